@@ -1,0 +1,73 @@
+"""``ctlrl bench``: the project measured against its own baseline and its peers, in one run.
+
+Each benchmark returns records ``{name, value, unit, baseline, ratio, peak_rss_mb}``: ``value``
+is ctlrl's number, ``baseline`` the comparison measured in the same process (a plain
+per-element loop over the same equations, or a peer library), ``ratio`` value / baseline
+(higher is better for rates).
+"""
+from __future__ import annotations
+
+import resource
+import time
+from dataclasses import asdict, dataclass
+from typing import Callable
+
+from ..errors import UsageError
+
+
+@dataclass
+class Record:
+    name: str
+    value: float
+    unit: str
+    baseline: float | None
+    baseline_name: str
+    ratio: float | None
+    peak_rss_mb: float
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+BENCHES: dict[str, list[Callable[[], list[Record]]]] = {}
+
+
+def bench(group: str):
+    def register(fn):
+        BENCHES.setdefault(group, []).append(fn)
+        return fn
+    return register
+
+
+def peak_rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def rate(fn: Callable[[], int], min_time: float = 0.3) -> float:
+    """Items per second of ``fn`` (which returns how many items it did), best of three timings."""
+    fn()  # warm-up
+    best = 0.0
+    for _ in range(3):
+        n, t0 = 0, time.perf_counter()
+        while time.perf_counter() - t0 < min_time:
+            n += fn()
+        best = max(best, n / (time.perf_counter() - t0))
+    return best
+
+
+def record(name: str, value: float, unit: str, baseline: float | None, baseline_name: str) -> Record:
+    ratio = value / baseline if baseline else None
+    return Record(name, value, unit, baseline, baseline_name, ratio, peak_rss_mb())
+
+
+def run(only: str | None = None) -> list[Record]:
+    from . import systems  # noqa: F401  (registers)
+
+    if only is not None and only not in BENCHES:
+        raise UsageError(f"no benchmark group {only!r}; groups: {', '.join(sorted(BENCHES))}")
+    out = []
+    for group, fns in sorted(BENCHES.items()):
+        if only is None or group == only:
+            for fn in fns:
+                out.extend(fn())
+    return out

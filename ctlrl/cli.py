@@ -1,0 +1,354 @@
+"""The ``ctlrl`` command line: run, list, show, status, export, plot, verify, check, bench.
+
+Exit codes: 0 success; 1 a claim with data does not hold / a regression check differs / a run
+failed; 2 bad input (experiments file, unknown figure, missing runs, unusable database);
+130 interrupted (Ctrl-C; the interrupted runs resume with the same command).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+import tempfile
+from pathlib import Path
+from typing import Optional
+
+import typer
+import yaml
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from . import reference as ref
+from . import runner
+from .errors import CtlrlError, UsageError
+from .schema import FieldError
+from .spec import DEFAULT_PROFILE, PROFILES, load, parse_seeds
+from .store import Store
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Run, store, plot and verify the experiments of the dissertation.")
+_WIDTH = None if sys.stdout.isatty() else 160  # rich would wrap tables at 80 columns in pipes and CI
+out = Console(width=_WIDTH)
+err = Console(stderr=True, width=_WIDTH)
+
+
+class State:
+    experiments: Optional[Path] = None
+    db: Optional[Path] = None
+
+
+state = State()
+
+
+@app.callback()
+def _global(
+    experiments: Optional[Path] = typer.Option(None, "--experiments", help="experiments file (default: ./experiments.yaml, else the packaged copy)"),
+    db: Optional[Path] = typer.Option(None, "--db", help="results database (default: $CTLRL_DB or results/ctlrl.db)"),
+):
+    state.experiments, state.db = experiments, db
+
+
+def _catalog():
+    return load(state.experiments)
+
+
+def _store(create: bool = True) -> Store:
+    return Store(state.db, create=create)
+
+
+def _check_profile(profile: str) -> str:
+    if profile not in PROFILES:
+        raise UsageError(f"--profile: unknown profile {profile!r}; expected one of: {', '.join(PROFILES)}")
+    return profile
+
+
+def _fail(message: str, code: int = 2):
+    err.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+def guarded(fn):
+    """Turn the errors a user can act on into one clear message and exit code 2."""
+    import functools
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except CtlrlError as e:
+            _fail(str(e))
+    return wrapper
+
+
+# -- list / show ------------------------------------------------------------------------------
+@app.command("list")
+@guarded
+def list_experiments():
+    """Experiments with the figures they feed, their variants, seeds and profiles."""
+    cat = _catalog()
+    table = Table(title=f"experiments in {cat.file}")
+    for col in ("name", "figures", "system / algorithm", "variants", "seeds (paper)", "profiles", "description"):
+        table.add_column(col, overflow="fold")
+    for exp in cat:
+        cfg = exp.resolve(exp.variant_names[0], "paper")
+        table.add_row(exp.name, ", ".join(exp.figures), f"{cfg['system']['name']} / {cfg['agent']['algo']}",
+                      ", ".join(exp.variant_names), str(len(cfg["seeds"])),
+                      ", ".join(p for p in PROFILES if p in exp.profiles or p == "paper"), exp.description)
+    out.print(table)
+
+
+@app.command()
+@guarded
+def show(name: str, profile: str = typer.Option(DEFAULT_PROFILE, help="smoke, quick or paper"),
+         variant: Optional[str] = typer.Option(None, help="only this variant")):
+    """The fully resolved config of an experiment, per variant, with its run ids."""
+    exp = _catalog()[name]
+    _check_profile(profile)
+    variants = [variant] if variant else exp.variant_names
+    doc = {"experiment": exp.name, "description": exp.description, "figures": exp.figures,
+           "profile": profile, "variants": {}}
+    for v in variants:
+        runs = exp.runs(profile, variants=[v])
+        cfg = exp.resolve(v, profile)
+        doc["variants"][v] = {**cfg, "runs": {r.seed: r.id for r in runs}}
+    out.print(yaml.safe_dump(doc, sort_keys=False), highlight=False, markup=False)
+
+
+# -- run / status ------------------------------------------------------------------------------
+@app.command()
+@guarded
+def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlrl list')"),
+        profile: str = typer.Option(DEFAULT_PROFILE, help="smoke, quick or paper"),
+        seeds: Optional[str] = typer.Option(None, help="seeds to run instead of the spec's, e.g. '0,1' or '0-4'"),
+        variant: Optional[list[str]] = typer.Option(None, help="only these variants (repeatable)"),
+        jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (1: run in this process)"),
+        device: str = typer.Option("cpu", help="cpu or cuda"),
+        force: bool = typer.Option(False, "--force", help="rerun finished and failed runs from scratch"),
+        quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bars")):
+    """Run experiments: skip finished runs, resume interrupted ones, store everything."""
+    _check_profile(profile)
+    if device not in ("cpu", "cuda"):
+        raise UsageError(f"--device: expected cpu or cuda, got {device!r}")
+    if device == "cuda":
+        import torch
+        if not torch.cuda.is_available():
+            raise UsageError("--device cuda: no CUDA device is available here; use --device cpu")
+    try:
+        seed_list = parse_seeds(seeds) if seeds is not None else None
+    except FieldError as e:
+        raise UsageError(f"--seeds: {e}") from None
+    cat = _catalog()
+    specs = [s for n in names for s in cat[n].runs(profile, seed_list, variant or None)]
+    store = _store()
+    plan = runner.plan(store, specs, jobs=jobs, force=force, device=device)
+    for spec, why in plan.skipped:
+        err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
+    try:
+        outcome = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet)
+    except KeyboardInterrupt:
+        err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
+        raise typer.Exit(130)
+    err.print(f"{len(outcome.finished)} finished, {len(outcome.failed)} failed, "
+              f"{len(outcome.interrupted)} interrupted, {len(outcome.skipped)} skipped -> {store.path}")
+    if outcome.failed:
+        for rid in outcome.failed:
+            row = store.run(rid)
+            err.print(f"[red]failed[/] {row['experiment']}/{row['variant']} seed {row['seed']}: "
+                      f"{(row['error'] or '').splitlines()[0]}", highlight=False)
+        raise typer.Exit(1)
+    if outcome.interrupted:
+        raise typer.Exit(1)
+
+
+@app.command()
+@guarded
+def status(name: Optional[str] = typer.Argument(None), profile: Optional[str] = typer.Option(None)):
+    """Stored runs with their status, steps, wall time and provenance."""
+    store = _store(create=False)
+    table = Table(title=str(store.path))
+    for col in ("experiment", "variant", "profile", "seed", "status", "steps", "wall s", "commit", "id", "error"):
+        table.add_column(col, overflow="fold")
+    for r in store.runs(experiment=name, profile=profile):
+        table.add_row(r["experiment"], r["variant"], r["profile"], str(r["seed"]), r["status"],
+                      str(r["steps_done"]), f"{r['wall_s'] or 0:.1f}", (r["git_commit"] or "")[:10], r["id"],
+                      (r["error"] or "").splitlines()[0][:60] if r["error"] else "")
+    out.print(table)
+
+
+# -- export ------------------------------------------------------------------------------------
+def _long_rows(data: dict):
+    for r in data["runs"]:
+        base = {"experiment": r["experiment"], "variant": r["variant"], "seed": r["seed"], "run_id": r["run_id"]}
+        for m, v in sorted(r["summary"].items()):
+            yield {**base, "kind": "summary", "step": "", "point": "", "coords": "", "metric": m, "value": v}
+        for m, c in r["curves"].items():
+            for s, v in zip(c["step"], c["value"]):
+                yield {**base, "kind": "curve", "step": s, "point": "", "coords": "", "metric": m, "value": v}
+        pts = r["evaluations"]["points"]
+        for m, vals in sorted(r["evaluations"]["metrics"].items()):
+            for i, v in enumerate(vals):
+                coords = ";".join(f"{a}={pts[a][i]:g}" for a in sorted(pts))
+                yield {**base, "kind": "evaluation", "step": "", "point": i, "coords": coords, "metric": m, "value": v}
+
+
+@app.command()
+@guarded
+def export(name: Optional[str] = typer.Argument(None, help="experiment (all when omitted)"),
+           format: str = typer.Option("csv", "--format", help="csv or json"),
+           profile: str = typer.Option(DEFAULT_PROFILE),
+           out_file: Optional[Path] = typer.Option(None, "--out", help="file to write (default: stdout)"),
+           reference: bool = typer.Option(False, "--reference", help="write results/reference/PROFILE.json")):
+    """Export stored results: summaries, curves and per-grid-point evaluations."""
+    _check_profile(profile)
+    cat = _catalog()
+    store = _store(create=False)
+    data = ref.build(store, cat, profile)
+    if reference:
+        path = out_file or ref.reference_path(profile)
+        ref.write(data, path)
+        err.print(f"wrote {len(data['runs'])} runs to {path}")
+        return
+    if format not in ("csv", "json"):
+        raise UsageError(f"--format: expected csv or json, got {format!r}")
+    if name is not None:
+        cat[name]
+        data["runs"] = [r for r in data["runs"] if r["experiment"] == name]
+    if not data["runs"]:
+        raise UsageError(f"no finished runs{' of ' + name if name else ''} at profile {profile!r} in {store.path}")
+    buf = io.StringIO()
+    if format == "json":
+        json.dump(data, buf, indent=1, sort_keys=True)
+    else:
+        fields = ["experiment", "variant", "seed", "run_id", "kind", "step", "point", "coords", "metric", "value"]
+        w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
+        w.writeheader()
+        w.writerows(_long_rows(data))
+    if out_file:
+        out_file.parent.mkdir(parents=True, exist_ok=True)
+        tmp = out_file.with_suffix(out_file.suffix + ".tmp")
+        tmp.write_text(buf.getvalue())
+        tmp.replace(out_file)
+        err.print(f"wrote {out_file}")
+    else:
+        sys.stdout.write(buf.getvalue())
+
+
+# -- plot / verify / check ------------------------------------------------------------------------
+@app.command()
+@guarded
+def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e.g. 3.4"),
+         all_: bool = typer.Option(False, "--all", help="every figure that has data"),
+         profile: str = typer.Option(DEFAULT_PROFILE),
+         out_dir: Path = typer.Option(Path("plots"), "--out")):
+    """Draw figures from stored runs (PNG and PDF)."""
+    from .figures import FIGURES, MissingRuns, lookup, render
+    from .results import StoreResults
+
+    _check_profile(profile)
+    if (fig is None) == (not all_):
+        raise UsageError("give either --fig N or --all")
+    results = StoreResults(_store(create=False))
+    if fig is not None:
+        for p in render(lookup(fig), results, profile, out_dir):
+            out.print(f"wrote {p}")
+        return
+    drawn = 0
+    for fdef in FIGURES.values():
+        try:
+            paths = render(fdef, results, profile, out_dir)
+        except MissingRuns as e:
+            err.print(f"skip figure {fdef.number}: {e}", highlight=False)
+            continue
+        drawn += 1
+        for p in paths:
+            out.print(f"wrote {p}")
+    if not drawn:
+        raise UsageError(f"no figure has data at profile {profile!r}")
+
+
+@app.command()
+@guarded
+def verify(profile: str = typer.Option(DEFAULT_PROFILE),
+           from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database")):
+    """Evaluate every registered claim over stored numbers; exit 1 if one with data does not hold."""
+    from .claims import FAILS, HOLDS, evaluate
+    from .results import ReferenceResults, StoreResults
+
+    _check_profile(profile)
+    if from_file is not None:
+        if not from_file.is_file():
+            raise UsageError(f"--from: no such file {from_file}")
+        results = ReferenceResults(from_file)
+        if results.data.get("profile") != profile:
+            profile = results.data.get("profile")
+    else:
+        results = StoreResults(_store(create=False))
+    verdicts = evaluate(results, profile)
+    table = Table(title=f"claims ({profile}) from {results.source}")
+    for col in ("claim", "fig", "measured", "status"):
+        table.add_column(col, overflow="fold")
+    colour = {HOLDS: "green", FAILS: "red"}
+    for v in verdicts:
+        table.add_row(f"{v.claim.id}: {v.claim.text} ({v.claim.source})", v.claim.figure, v.measured,
+                      f"[{colour.get(v.status, 'yellow')}]{v.status}[/]")
+    out.print(table)
+    if any(v.status == FAILS for v in verdicts):
+        raise typer.Exit(1)
+
+
+@app.command()
+@guarded
+def check(profile: str = typer.Option("smoke"),
+          reference: Optional[Path] = typer.Option(None, help="reference file (default results/reference/PROFILE.json)")):
+    """Rerun every experiment at PROFILE into a temporary database and compare with the reference."""
+    _check_profile(profile)
+    path = reference or ref.reference_path(profile)
+    if not path.is_file():
+        raise UsageError(f"no reference file {path}; write one with 'ctlrl export --reference --profile {profile}'")
+    stored = json.loads(path.read_text())
+    cat = _catalog()
+    with tempfile.TemporaryDirectory() as tmp:
+        store = Store(Path(tmp) / "check.db")
+        specs = [s for exp in cat for s in exp.runs(profile)]
+        outcome = runner.execute(store, runner.plan(store, specs), show_progress=False)
+        if outcome.failed:
+            _fail(f"{len(outcome.failed)} runs failed during the check", 1)
+        fresh = ref.build(store, cat, profile)
+        store.close()
+    exact, diffs = ref.compare(stored, fresh)
+    mode = "exact (same machine type)" if exact else f"within rtol {ref.RTOL:g}, atol {ref.ATOL:g} (other machine type)"
+    for d in diffs:
+        out.print(f"[red]differs[/] {escape(d)}", highlight=False)
+    out.print(f"check ({profile}): {len(fresh['runs'])} runs compared with {path}, {mode}: "
+              f"{'OK' if not diffs else f'{len(diffs)} differences'}")
+    if diffs:
+        raise typer.Exit(1)
+
+
+# -- bench -------------------------------------------------------------------------------------
+@app.command()
+@guarded
+def bench(only: Optional[str] = typer.Option(None, help="one benchmark group"),
+          as_json: bool = typer.Option(False, "--json", help="one JSON object per line")):
+    """Measure ctlrl against its own per-element baseline and its peers, side by side."""
+    from . import benchmarks
+
+    records = benchmarks.run(only)
+    if as_json:
+        for r in records:
+            sys.stdout.write(json.dumps(r.as_dict()) + "\n")
+        return
+    table = Table(title="ctlrl bench")
+    for col in ("name", "value", "unit", "baseline", "ratio", "peak RSS MB"):
+        table.add_column(col)
+    for r in records:
+        table.add_row(r.name, f"{r.value:,.0f}", r.unit,
+                      f"{r.baseline:,.0f} ({r.baseline_name})" if r.baseline else "-",
+                      f"{r.ratio:.1f}x" if r.ratio else "-", f"{r.peak_rss_mb:.0f}")
+    out.print(table)
+
+
+def main():
+    app()

@@ -1,0 +1,70 @@
+"""The figure registry: one drawing function per figure number, reading stored results only."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from ..errors import CtlrlError, UsageError  # noqa: E402
+from ..results import Results, RunResult  # noqa: E402
+
+
+class MissingRuns(CtlrlError):
+    """A figure or claim needs runs the store does not have; the message says how to make them."""
+
+    def __init__(self, experiments: list[str], profile: str, source: str):
+        self.experiments, self.profile = experiments, profile
+        cmds = "; ".join(f"ctlrl run {e} --profile {profile}" for e in experiments)
+        super().__init__(f"no finished runs of {', '.join(experiments)} at profile {profile!r} in {source}; "
+                         f"to make them: {cmds}")
+
+
+@dataclass(frozen=True)
+class FigureDef:
+    number: str
+    title: str
+    experiments: tuple[str, ...]
+    draw: Callable[[Results, str], "plt.Figure"]
+
+
+FIGURES: dict[str, FigureDef] = {}
+
+
+def figure(number: str, title: str, experiments: tuple[str, ...]):
+    def register(fn):
+        FIGURES[number] = FigureDef(number, title, experiments, fn)
+        return fn
+    return register
+
+
+def require(results: Results, experiment: str, profile: str) -> list[RunResult]:
+    runs = results.runs(experiment, profile)
+    if not runs:
+        raise MissingRuns([experiment], profile, results.source)
+    return runs
+
+
+def lookup(number: str) -> FigureDef:
+    if number not in FIGURES:
+        raise UsageError(f"no figure {number!r}; known figures: {', '.join(sorted(FIGURES))}")
+    return FIGURES[number]
+
+
+def render(fig_def: FigureDef, results: Results, profile: str, out_dir: Path) -> list[Path]:
+    """Draw one figure and write it as PNG and PDF; returns the paths written."""
+    fig = fig_def.draw(results, profile)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    stem = f"fig-{fig_def.number.replace('.', '_')}-{profile}"
+    paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.pdf"]
+    for p in paths:
+        fig.savefig(p, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    return paths
+
+
+from . import chapter3  # noqa: E402,F401  (registers the Chapter 3 figures)

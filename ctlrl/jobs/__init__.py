@@ -1,0 +1,40 @@
+"""What each algorithm does with a run: the registry the spec validates 'agent.algo' against.
+
+A job turns a task (one or more seeds of one variant, run together as a batch) into curves,
+per-grid-point evaluations, checkpoints and a summary per seed, reported through a
+``RunContext``; it never touches the database.
+"""
+from __future__ import annotations
+
+from ..schema import Schema
+
+
+class Diverged(RuntimeError):
+    """A loss or a state became NaN or infinite: the run is stored as failed, not as a result."""
+
+
+class Job:
+    """Base class of a runnable algorithm. Subclasses set the class attributes and ``run``."""
+
+    name: str = ""
+    version: int = 1  # bump when a change moves the numbers: it is part of the config hash
+    systems: tuple[str, ...] = ()
+    params: Schema = {}
+    protocol: Schema = {}
+
+    @classmethod
+    def check_config(cls, config: dict) -> None:
+        """Cross-field checks on a resolved config; raise schema.FieldError('path: message')."""
+
+    def run(self, task, ctx) -> dict[int, dict[str, float]]:  # pragma: no cover - interface
+        """Run the task; return {seed: {summary metric: value}}."""
+        raise NotImplementedError
+
+
+def _registry() -> dict[str, type[Job]]:
+    from .lqr_grid import LQRGridJob
+
+    return {job.name: job for job in (LQRGridJob,)}
+
+
+ALGORITHMS: dict[str, type[Job]] = _registry()

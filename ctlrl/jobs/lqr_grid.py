@@ -1,0 +1,98 @@
+"""The classical baseline of Chapter 3: an LQR on (3.14) linearised at the origin, scored over a grid.
+
+The reward (3.2) is the negative LQR cost, so the LQR is the optimal controller of the
+linearised plant; saturated to A = [-1, 1] and run from the hanging state (pi, 0) it must also
+swing the pendulum up, which a linear law can do only where the input is strong enough.
+Design choices (README, "Choices"): undiscounted infinite-horizon LQR; ``design`` is either a
+fixed (xi1, xi2), the controller a control engineer with one identified model would deploy on
+every real system, or ``matched``, each grid system's own xi (perfect identification).
+"""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import torch
+
+from ..agents.lqr import lqr_gain
+from ..schema import Field, FieldError
+from ..systems import xi_pendulum as plant
+from . import Diverged, Job
+
+
+def _design(value):
+    if value == "matched":
+        return value
+    if (isinstance(value, list) and len(value) == 2
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
+        return [float(v) for v in value]
+    raise FieldError(f"expected 'matched' or a model [xi1, xi2] to design on, got {value!r}")
+
+
+def grid_points(config: dict) -> tuple[list[str], np.ndarray]:
+    """Cartesian product of the grid axes (xi1 outermost); an axis not swept takes the system's xi."""
+    params, grid = config["system"]["params"], config["grid"]
+    values = [grid.get(axis, [params[axis]]) for axis in plant.GRID_AXES]
+    return list(plant.GRID_AXES), np.array(list(itertools.product(*values)), dtype=float)
+
+
+class LQRGridJob(Job):
+    name = "lqr"
+    version = 1
+    systems = ("xi-pendulum",)
+    params = {"design": Field("design", [0.5, 27.5], check=_design,
+                              doc="'matched' or [xi1, xi2] of the model the gain is designed on")}
+    protocol = {
+        "steps": Field("int", 1000, size=True, doc="K of the score (3.15): rewards k = 0..K"),
+        "checkpoint_every": Field("int", 100, size=True, doc="steps between checkpoints and curve points"),
+    }
+
+    @classmethod
+    def check_config(cls, config):
+        for key in ("steps", "checkpoint_every"):
+            if config["protocol"][key] < 1:
+                raise FieldError(f"protocol.{key}: must be at least 1, got {config['protocol'][key]}")
+
+    def run(self, task, ctx):
+        cfg = task.config
+        sp, proto = cfg["system"]["params"], cfg["protocol"]
+        axes, xi = grid_points(cfg)
+        design = cfg["agent"]["params"]["design"]
+        model = xi if design == "matched" else np.tile(design, (len(xi), 1))
+        A, B = plant.linearised(model, sp["g"], sp["dt"])
+        K = lqr_gain(A, B, plant.R1, np.array([[plant.R2]]))[:, 0, :]  # a = -K x
+
+        def policy(x):
+            return -(K * x).sum(axis=-1)
+
+        if ctx.resume is not None:
+            x, score, step = ctx.resume["x"].numpy(), ctx.resume["score"].numpy(), ctx.resume_step
+        else:
+            x, score, step = np.tile(np.array(sp["x0"], dtype=float), (len(xi), 1)), np.zeros(len(xi)), 0
+        n_seeds = len(task.seeds)  # the LQR is deterministic: every seed gets the same numbers
+        while step < proto["steps"]:
+            chunk = min(proto["checkpoint_every"], proto["steps"] - step)
+            x, partial = plant.rollout_score(policy, xi, x, chunk, sp["g"], sp["dt"])
+            score, step = score + partial, step + chunk
+            if not np.all(np.isfinite(x)):
+                raise Diverged(f"state became non-finite at step {step}")
+            settled = float(np.mean(np.linalg.norm(x, axis=1) < 0.05))
+            ctx.curve(step, {"settled_fraction": [settled] * n_seeds,
+                             "mean_partial_score": [float(score.mean())] * n_seeds})
+            ctx.checkpoint(step, {"x": torch.from_numpy(x), "score": torch.from_numpy(score)})
+            ctx.progress(step, proto["steps"], settled=settled)
+        final = score + plant.terminal_reward(policy, x)
+        norm = np.linalg.norm(x, axis=1)
+        points = {a: xi[:, i].tolist() for i, a in enumerate(axes)}
+        summary = {
+            "good_fraction": float(np.mean(final > plant.GOOD_SCORE)),
+            "worst_score": float(final.min()),
+            "best_score": float(final.max()),
+            "median_score": float(np.median(final)),
+            "settled_fraction": float(np.mean(norm < 0.05)),
+            "points": float(len(xi)),
+        }
+        for seed in task.seeds:
+            ctx.evaluations(seed, points, {"score": final.tolist(), "final_norm": norm.tolist(),
+                                           "gain_k1": K[:, 0].tolist(), "gain_k2": K[:, 1].tolist()})
+        return {seed: dict(summary) for seed in task.seeds}

@@ -1,0 +1,91 @@
+"""Stored metrics committed to the repository, and the regression check against them.
+
+``results/reference/<profile>.json`` holds, for every finished run of that profile, its
+summary, curves and per-grid-point evaluations, as sorted, indented JSON (floats written with
+their shortest round-tripping repr, so a diff shows exactly which number moved).
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from .provenance import machine_type
+from .results import StoreResults
+
+REFERENCE_DIR = Path("results") / "reference"
+RTOL, ATOL = 1e-6, 1e-9  # across machine types; on the same machine type the check is exact
+
+
+def reference_path(profile: str) -> Path:
+    return REFERENCE_DIR / f"{profile}.json"
+
+
+def build(store, catalog, profile: str) -> dict:
+    results = StoreResults(store)
+    runs = []
+    for exp in catalog:
+        for r in results.runs(exp.name, profile):
+            runs.append({
+                "experiment": r.experiment, "variant": r.variant, "seed": r.seed, "run_id": r.run_id,
+                "summary": r.summary,
+                "curves": {m: {"step": [s for s, _ in rows], "value": [v for _, v in rows]}
+                           for m, rows in sorted(r.curves.items())},
+                "evaluations": {"points": r.points, "metrics": r.metrics},
+            })
+    runs.sort(key=lambda r: (r["experiment"], r["variant"], r["seed"]))
+    return {"profile": profile, "machine": machine_type(), "runs": runs}
+
+
+def write(data: dict, path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    tmp.replace(path)
+
+
+def _close(a: float, b: float, exact: bool) -> bool:
+    if exact:
+        return a == b or (math.isnan(a) and math.isnan(b))
+    return math.isclose(a, b, rel_tol=RTOL, abs_tol=ATOL) or (math.isnan(a) and math.isnan(b))
+
+
+def _walk(prefix: str, ref, new, exact: bool, out: list[str]) -> None:
+    if isinstance(ref, dict) and isinstance(new, dict):
+        for k in sorted(set(ref) | set(new)):
+            if k not in new:
+                out.append(f"{prefix}.{k}: in the reference, not produced now")
+            elif k not in ref:
+                out.append(f"{prefix}.{k}: produced now, not in the reference")
+            else:
+                _walk(f"{prefix}.{k}", ref[k], new[k], exact, out)
+    elif isinstance(ref, list) and isinstance(new, list):
+        if len(ref) != len(new):
+            out.append(f"{prefix}: {len(ref)} values in the reference, {len(new)} now")
+            return
+        bad = [i for i, (a, b) in enumerate(zip(ref, new)) if not _close(float(a), float(b), exact)]
+        if bad:
+            i = bad[0]
+            out.append(f"{prefix}: {len(bad)} of {len(ref)} values differ, first [{i}]: {ref[i]!r} -> {new[i]!r}")
+    elif isinstance(ref, (int, float)) and isinstance(new, (int, float)):
+        if not _close(float(ref), float(new), exact):
+            out.append(f"{prefix}: {ref!r} -> {new!r}")
+    elif ref != new:
+        out.append(f"{prefix}: {ref!r} -> {new!r}")
+
+
+def compare(ref: dict, new: dict) -> tuple[bool, list[str]]:
+    """Differences between two reference documents; exact when both come from the same machine type."""
+    exact = ref.get("machine") == new.get("machine")
+    diffs: list[str] = []
+    key = lambda r: f"{r['experiment']}/{r['variant']}/seed{r['seed']}"  # noqa: E731
+    ref_runs, new_runs = {key(r): r for r in ref["runs"]}, {key(r): r for r in new["runs"]}
+    for k in sorted(set(ref_runs) | set(new_runs)):
+        if k not in new_runs:
+            diffs.append(f"{k}: in the reference, not produced now")
+        elif k not in ref_runs:
+            diffs.append(f"{k}: produced now, not in the reference")
+        else:
+            for part in ("summary", "curves", "evaluations"):
+                _walk(f"{k}.{part}", ref_runs[k][part], new_runs[k][part], exact, diffs)
+    return exact, diffs

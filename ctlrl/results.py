@@ -1,0 +1,84 @@
+"""Read-only views of stored results, for figures and claims.
+
+Two sources answer the same questions: the results database (``StoreResults``) and a
+committed reference file (``ReferenceResults``, see reference.py), so that the claims table
+can be evaluated from a fresh clone with no database at all.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+
+from .store import Store
+
+
+@dataclass
+class RunResult:
+    experiment: str
+    variant: str
+    profile: str
+    seed: int
+    run_id: str
+    summary: dict[str, float]
+    curves: dict[str, list[tuple[int, float]]] = field(repr=False)
+    points: dict[str, list[float]] = field(repr=False)
+    metrics: dict[str, list[float]] = field(repr=False)
+
+    def curve(self, metric: str) -> tuple[np.ndarray, np.ndarray]:
+        rows = self.curves.get(metric, [])
+        return np.array([s for s, _ in rows], dtype=int), np.array([v for _, v in rows], dtype=float)
+
+    def evaluation(self, metric: str) -> np.ndarray:
+        return np.asarray(self.metrics.get(metric, []), dtype=float)
+
+    def axis(self, name: str) -> np.ndarray:
+        return np.asarray(self.points.get(name, []), dtype=float)
+
+
+class Results(Protocol):
+    source: str
+
+    def runs(self, experiment: str, profile: str) -> list[RunResult]:
+        """Finished runs of one experiment at one profile, ordered by variant and seed."""
+
+
+class StoreResults:
+    def __init__(self, store: Store):
+        self.store, self.source = store, str(store.path)
+
+    def runs(self, experiment: str, profile: str) -> list[RunResult]:
+        out = []
+        for row in self.store.runs(experiment=experiment, profile=profile, status="finished"):
+            points, metrics = self.store.evaluations(row["id"])
+            out.append(RunResult(row["experiment"], row["variant"], row["profile"], row["seed"], row["id"],
+                                 self.store.summary(row["id"]), self.store.curves(row["id"]), points, metrics))
+        return out
+
+
+class ReferenceResults:
+    def __init__(self, path: str | Path):
+        self.source = str(path)
+        self.data = json.loads(Path(path).read_text())
+
+    def runs(self, experiment: str, profile: str) -> list[RunResult]:
+        if self.data.get("profile") != profile:
+            return []
+        out = []
+        for r in self.data["runs"]:
+            if r["experiment"] != experiment:
+                continue
+            curves = {m: list(zip(c["step"], c["value"])) for m, c in r["curves"].items()}
+            out.append(RunResult(r["experiment"], r["variant"], profile, r["seed"], r["run_id"], r["summary"],
+                                 curves, r["evaluations"]["points"], r["evaluations"]["metrics"]))
+        return sorted(out, key=lambda x: (x.variant, x.seed))
+
+
+def by_variant(runs: list[RunResult]) -> dict[str, list[RunResult]]:
+    out: dict[str, list[RunResult]] = {}
+    for r in runs:
+        out.setdefault(r.variant, []).append(r)
+    return out

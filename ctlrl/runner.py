@@ -1,0 +1,239 @@
+"""Spec -> runs -> tasks -> results in the store: the driver, the only writer of the database.
+
+``plan`` decides, for each run of an experiment, whether it is finished (skipped), resumable
+from a checkpoint (interrupted, or 'running' with a stale heartbeat), or new; it groups the
+seeds of a variant into tasks (seeds are a batch dimension), splitting groups when more
+worker processes than tasks are asked for. ``execute`` hands the tasks to an executor and
+turns every message it gets back into one database transaction.
+"""
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+from .executors import make_executor
+from .provenance import run_provenance
+from .spec import RunSpec
+from .store import Store, now
+from .worker import Task
+
+STALE_ENV = "CTLRL_HEARTBEAT_STALE_S"
+HEARTBEAT_EVERY_S = 5.0
+
+
+def stale_after_s() -> float:
+    return float(os.environ.get(STALE_ENV, "120"))
+
+
+@dataclass
+class Plan:
+    tasks: list[Task] = field(default_factory=list)
+    skipped: list[tuple[RunSpec, str]] = field(default_factory=list)
+    resumed: dict[str, int] = field(default_factory=dict)  # task id -> checkpoint step
+
+    @property
+    def runs(self) -> list[RunSpec]:
+        return [r for t in self.tasks for r in t.runs]
+
+
+@dataclass
+class Outcome:
+    finished: list[str] = field(default_factory=list)
+    failed: list[str] = field(default_factory=list)
+    interrupted: list[str] = field(default_factory=list)
+    skipped: list[tuple[RunSpec, str]] = field(default_factory=list)
+
+
+def task_id(runs: list[RunSpec]) -> str:
+    return hashlib.sha256(",".join(sorted(r.id for r in runs)).encode()).hexdigest()[:16]
+
+
+def _split(runs: list[RunSpec], parts: int) -> list[list[RunSpec]]:
+    size = math.ceil(len(runs) / parts)
+    return [runs[i:i + size] for i in range(0, len(runs), size)]
+
+
+def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False, device: str = "cpu") -> Plan:
+    out = Plan()
+    fresh: dict[str, list[RunSpec]] = {}
+    resumable: dict[tuple[str, str], list[RunSpec]] = {}
+    for spec in specs:
+        row = store.run(spec.id)
+        if row is None or force:
+            fresh.setdefault(spec.variant, []).append(spec)
+            continue
+        status = row["status"]
+        if status == "finished":
+            out.skipped.append((spec, "finished"))
+        elif status == "failed":
+            out.skipped.append((spec, f"failed earlier ({(row['error'] or '').splitlines()[0][:80]}); --force reruns it"))
+        elif status == "running" and now() - (row["heartbeat_at"] or 0) < stale_after_s():
+            out.skipped.append((spec, f"running in another process (heartbeat {now() - row['heartbeat_at']:.0f} s ago)"))
+        else:  # interrupted, or running with a stale heartbeat: a crashed driver
+            ckpt = store.latest_checkpoint(spec.id)
+            if ckpt is not None and Path(ckpt["path"]).is_file():
+                resumable.setdefault((row["task"], ckpt["path"]), []).append(spec)
+            else:
+                fresh.setdefault(spec.variant, []).append(spec)
+    for (old_task, path), runs in resumable.items():
+        ckpt_seeds = {r["seed"] for r in store.db.query("SELECT seed FROM runs WHERE task = ?", [old_task])}
+        if {r.seed for r in runs} == ckpt_seeds:
+            t = Task(old_task, runs, str(store.checkpoint_dir), resume_path=path, device=device)
+            out.tasks.append(t)
+            out.resumed[t.id] = store.latest_checkpoint(runs[0].id)["step"]
+        else:  # the checkpoint covers other seeds too: start these again
+            for r in runs:
+                fresh.setdefault(r.variant, []).append(r)
+    groups = list(fresh.values())
+    while groups and len(groups) + len(out.tasks) < jobs and max(len(g) for g in groups) > 1:
+        biggest = max(range(len(groups)), key=lambda i: len(groups[i]))
+        groups[biggest:biggest + 1] = _split(groups[biggest], 2)
+    for runs in groups:
+        out.tasks.append(Task(task_id(runs), runs, str(store.checkpoint_dir), device=device))
+    threads = max(1, (os.cpu_count() or 1) // max(1, min(jobs, len(out.tasks)))) if jobs > 1 else 0
+    for t in out.tasks:
+        t.threads = threads
+    return out
+
+
+class Driver:
+    """Receives the messages of running tasks and writes them to the store."""
+
+    def __init__(self, store: Store, plan_: Plan, console: Console | None = None, show_progress: bool = True):
+        self.store, self.plan = store, plan_
+        self.tasks = {t.id: t for t in plan_.tasks}
+        self.console = console or Console(stderr=True)
+        self.outcome = Outcome(skipped=list(plan_.skipped))
+        self.failed_seeds: dict[str, set[int]] = {}
+        self.active: set[str] = set()
+        self._last_beat = 0.0
+        self._steps: dict[str, int] = {}
+        self.progress = Progress(
+            TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+            TextColumn("{task.fields[info]}"), TimeElapsedColumn(), TimeRemainingColumn(),
+            console=self.console, disable=not show_progress)
+        self._bars: dict[str, int] = {}
+
+    def _run_id(self, task: Task, seed: int) -> str:
+        return next(r.id for r in task.runs if r.seed == seed)
+
+    def _live_ids(self, task: Task) -> list[str]:
+        failed = self.failed_seeds.get(task.id, set())
+        return [r.id for r in task.runs if r.seed not in failed]
+
+    # -- messages -----------------------------------------------------------------------
+    def handle(self, msg: tuple) -> None:
+        kind, tid, payload = msg
+        task = self.tasks[tid]
+        with self.store.transaction():
+            getattr(self, f"_on_{kind}")(task, **payload)
+        self.tick()
+
+    def _on_started(self, task: Task) -> None:
+        prov = run_provenance()
+        resume_step = self.plan.resumed.get(task.id)
+        if resume_step is None:
+            shutil.rmtree(Path(task.checkpoint_dir) / task.id, ignore_errors=True)
+        for r in task.runs:
+            self.store.delete_results(r.id, after_step=-1 if resume_step is None else resume_step)
+            self.store.start_run(r, task.id, prov)
+        self.active.add(task.id)
+        self._bars[task.id] = self.progress.add_task(task.label, total=None, info="")
+        if resume_step is not None:
+            self.progress.update(self._bars[task.id], completed=resume_step, info=f"resumed at {resume_step}")
+
+    def _on_progress(self, task: Task, step: int, total: int, fields: dict) -> None:
+        self._steps[task.id] = step
+        info = "  ".join(f"{k} {v:.4g}" for k, v in fields.items())
+        self.progress.update(self._bars[task.id], completed=step, total=total, info=info)
+        self.store.heartbeat(self._live_ids(task), steps_done=step)
+
+    def _on_curve(self, task: Task, step: int, metrics: dict) -> None:
+        rows = [{"run_id": r.id, "step": step, "metric": m, "value": vals[i]}
+                for m, vals in metrics.items() for i, r in enumerate(task.runs)
+                if r.seed not in self.failed_seeds.get(task.id, set())]
+        self.store.add_curve_points(rows)
+
+    def _on_evaluations(self, task: Task, seed: int, points: dict, metrics: dict) -> None:
+        self.store.add_evaluations(self._run_id(task, seed), points, metrics)
+
+    def _on_checkpoint(self, task: Task, step: int, path: str, bytes: int) -> None:
+        old_paths = set()
+        for rid in self._live_ids(task):
+            old_paths |= {c["path"] for c in self.store.older_checkpoints(rid, step)}
+            self.store.add_checkpoint(rid, step, path, bytes)
+            self.store.drop_checkpoint_rows(rid, step)
+        for p in old_paths - {path}:  # keep only the latest checkpoint of a task
+            Path(p).unlink(missing_ok=True)
+
+    def _on_seed_failed(self, task: Task, seed: int, error: str) -> None:
+        self.failed_seeds.setdefault(task.id, set()).add(seed)
+        self.store.set_status([self._run_id(task, seed)], "failed", error)
+        self.outcome.failed.append(self._run_id(task, seed))
+
+    def _on_finished(self, task: Task, summaries: dict) -> None:
+        for seed, summary in summaries.items():
+            rid = self._run_id(task, int(seed))
+            if int(seed) in self.failed_seeds.get(task.id, set()):
+                continue
+            self.store.set_summary(rid, summary)
+            self.store.set_status([rid], "finished")
+            self.outcome.finished.append(rid)
+        self._close(task, "done")
+
+    def _on_error(self, task: Task, error: str, traceback: str) -> None:
+        ids = self._live_ids(task)
+        self.store.set_status(ids, "failed", f"{error}\n{traceback}")
+        self.outcome.failed.extend(ids)
+        self._close(task, f"[red]failed: {error}")
+
+    def _on_crashed(self, task: Task, exitcode: int) -> None:
+        ids = self._live_ids(task)
+        self.store.set_status(ids, "interrupted", f"worker process exited with code {exitcode}; "
+                                                  "'ctlrl run' resumes it from its last checkpoint")
+        self.outcome.interrupted.extend(ids)
+        self._close(task, f"[yellow]worker died (exit {exitcode})")
+
+    def _close(self, task: Task, info: str) -> None:
+        self.active.discard(task.id)
+        self.progress.update(self._bars[task.id], info=info)
+
+    # -- liveness -----------------------------------------------------------------------
+    def tick(self) -> None:
+        if now() - self._last_beat < HEARTBEAT_EVERY_S:
+            return
+        self._last_beat = now()
+        with self.store.transaction():
+            for tid in self.active:
+                self.store.heartbeat(self._live_ids(self.tasks[tid]))
+
+    def interrupt(self) -> None:
+        """Ctrl-C: every run still active is marked interrupted (resumable), nothing is lost."""
+        with self.store.transaction():
+            for tid in list(self.active):
+                ids = self._live_ids(self.tasks[tid])
+                self.store.set_status(ids, "interrupted", "interrupted by the user (Ctrl-C)")
+                self.outcome.interrupted.extend(ids)
+        self.active.clear()
+
+
+def execute(store: Store, plan_: Plan, jobs: int = 1, console: Console | None = None,
+            show_progress: bool = True) -> Outcome:
+    """Run the plan; on Ctrl-C mark active runs interrupted and re-raise KeyboardInterrupt."""
+    driver = Driver(store, plan_, console, show_progress)
+    if not plan_.tasks:
+        return driver.outcome
+    with driver.progress:
+        try:
+            make_executor(jobs).run(plan_.tasks, driver.handle, driver.tick)
+        except KeyboardInterrupt:
+            driver.interrupt()
+            raise
+    return driver.outcome

@@ -1,0 +1,398 @@
+"""experiments.yaml -> typed, validated experiment specs (variants, profiles, grids, seeds).
+
+An experiment is written once at the dissertation's settings (the ``paper`` profile); a
+profile overrides sizes only (seeds, step counts, evaluation counts, grid resolution), never
+the method; variants are the curves or panels a figure compares and may change anything of
+the method. Every run is one (experiment, variant, profile, seed) with a fully resolved
+config whose hash identifies it in the results database.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .errors import CtlrlError
+from .jobs import ALGORITHMS
+from .schema import FieldError, resolve_params
+from .systems import SYSTEMS
+
+PROFILES = ("smoke", "quick", "paper")
+DEFAULT_PROFILE = "quick"
+EXPERIMENT_KEYS = {
+    "description": "a one-line description",
+    "figures": "the figure numbers this experiment feeds, e.g. ['3.4']",
+    "system": "the plant: {name, params}",
+    "agent": "the controller or learner: {algo, params}",
+    "protocol": "steps, evaluation cadence and checkpoints",
+    "grid": "parameter axes swept as one batch, e.g. {xi1: {start, stop, num}}",
+    "seeds": "a list of seeds or a count",
+    "variants": "named overrides, one per curve or panel",
+    "profiles": "size overrides for smoke / quick / paper",
+}
+METHOD_KEYS = ("system", "agent", "protocol", "grid", "seeds")
+
+
+class SpecError(CtlrlError):
+    """A problem in experiments.yaml: names the file, the YAML path (and line) and what was expected."""
+
+    def __init__(self, file: str | Path, path: str, message: str, line: int | None = None):
+        self.file, self.path, self.message, self.line = str(file), path, message, line
+        where = f"{self.file}:{line}" if line else self.file
+        super().__init__(f"{where}: {path}: {message}" if path else f"{where}: {message}")
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run: the unit the store keeps a row for."""
+
+    id: str
+    experiment: str
+    variant: str
+    profile: str
+    seed: int
+    config: dict = field(compare=False, hash=False)
+
+    @property
+    def algo(self) -> str:
+        return self.config["agent"]["algo"]
+
+
+@dataclass
+class Experiment:
+    name: str
+    description: str
+    figures: list[str]
+    base: dict
+    variants: dict[str, dict]
+    profiles: dict[str, dict]
+    catalog: "Catalog"
+
+    @property
+    def variant_names(self) -> list[str]:
+        return list(self.variants) or ["default"]
+
+    def resolve(self, variant: str, profile: str) -> dict:
+        """The fully resolved config of one variant at one profile (seeds included, as a list)."""
+        return self.catalog._resolve(self, variant, profile)
+
+    def runs(self, profile: str, seeds: list[int] | None = None, variants: list[str] | None = None) -> list[RunSpec]:
+        out = []
+        for v in variants or self.variant_names:
+            if v not in self.variant_names:
+                raise SpecError(self.catalog.file, f"experiments.{self.name}.variants",
+                                f"no variant {v!r}; this experiment has: {', '.join(self.variant_names)}")
+            cfg = self.resolve(v, profile)
+            for seed in seeds if seeds is not None else cfg["seeds"]:
+                run_cfg = {k: cfg[k] for k in ("system", "agent", "protocol", "grid")}
+                run_cfg.update(experiment=self.name, variant=v, profile=profile, seed=int(seed),
+                               code_version=ALGORITHMS[cfg["agent"]["algo"]].version)
+                out.append(RunSpec(config_hash(run_cfg), self.name, v, profile, int(seed), run_cfg))
+        return out
+
+
+def config_hash(config: dict) -> str:
+    """sha256 of the canonical JSON of a resolved run config (first 16 hex digits)."""
+    text = json.dumps(config, sort_keys=True, separators=(",", ":"), default=float)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _deep_merge(base: dict, override: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in override.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = _deep_merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def _leaf_paths(d: dict, prefix: tuple = ()) -> list[tuple]:
+    out = []
+    for k, v in d.items():
+        if isinstance(v, dict) and v:
+            out.extend(_leaf_paths(v, prefix + (k,)))
+        else:
+            out.append(prefix + (k,))
+    return out
+
+
+def _has_path(d: Any, path: tuple) -> bool:
+    for k in path:
+        if not isinstance(d, dict) or k not in d:
+            return False
+        d = d[k]
+    return True
+
+
+def _line_map(text: str) -> dict[tuple, int]:
+    """YAML path -> 1-based line, from the composed node tree (for error messages)."""
+    lines: dict[tuple, int] = {}
+
+    def walk(node, path):
+        lines[path] = node.start_mark.line + 1
+        if isinstance(node, yaml.MappingNode):
+            for key, value in node.value:
+                k = key.value
+                lines[path + (k,)] = key.start_mark.line + 1
+                walk(value, path + (k,))
+        elif isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                walk(item, path + (i,))
+
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError:
+        return lines
+    if root is not None:
+        walk(root, ())
+    return lines
+
+
+def parse_seeds(value: Any) -> list[int]:
+    """A list of ints, a count n (-> 0..n-1), or CLI text '0,1,2' / '0-4'."""
+    if isinstance(value, bool):
+        raise FieldError(f"expected a list of seeds or a count, got {value!r}")
+    if isinstance(value, int):
+        if value < 1:
+            raise FieldError(f"a seed count must be at least 1, got {value}")
+        return list(range(value))
+    if isinstance(value, str):
+        seeds: list[int] = []
+        for part in value.split(","):
+            part = part.strip()
+            try:
+                if "-" in part[1:]:
+                    lo, hi = part.split("-", 1)
+                    seeds.extend(range(int(lo), int(hi) + 1))
+                else:
+                    seeds.append(int(part))
+            except ValueError:
+                raise FieldError(f"expected seeds like '0,1,2' or '0-4', got {value!r}") from None
+        return seeds
+    if isinstance(value, list) and value and all(isinstance(s, int) and not isinstance(s, bool) for s in value):
+        if len(set(value)) != len(value):
+            raise FieldError(f"seeds repeat: {value}")
+        return list(value)
+    raise FieldError(f"expected a non-empty list of integer seeds or a count, got {value!r}")
+
+
+def _grid_axis(spec: Any) -> list[float]:
+    if isinstance(spec, list):
+        if not spec or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in spec):
+            raise FieldError(f"expected a non-empty list of numbers or {{start, stop, num}}, got {spec!r}")
+        return [float(v) for v in spec]
+    if isinstance(spec, dict):
+        if set(spec) != {"start", "stop", "num"}:
+            raise FieldError(f"expected exactly the keys start, stop, num, got {sorted(spec)}")
+        num = spec["num"]
+        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+            raise FieldError(f"num: expected a positive integer, got {num!r}")
+        for k in ("start", "stop"):
+            if isinstance(spec[k], bool) or not isinstance(spec[k], (int, float)):
+                raise FieldError(f"{k}: expected a number, got {spec[k]!r}")
+        return [float(v) for v in np.round(np.linspace(spec["start"], spec["stop"], num), 12)]
+    raise FieldError(f"expected a list of numbers or {{start, stop, num}}, got {spec!r}")
+
+
+class Catalog:
+    """All experiments of one experiments.yaml, validated at load time."""
+
+    def __init__(self, file: Path, data: Any, lines: dict[tuple, int]):
+        self.file, self._lines = file, lines
+        self.experiments: dict[str, Experiment] = {}
+        if not isinstance(data, dict):
+            raise self._error((), "expected a mapping with the keys 'version' and 'experiments'")
+        for key in data:
+            if key not in ("version", "experiments"):
+                raise self._error((key,), "unknown key; expected 'version' or 'experiments'")
+        if data.get("version", 1) != 1:
+            raise self._error(("version",), f"this ctlrl reads version 1, got {data.get('version')!r}")
+        exps = data.get("experiments")
+        if not isinstance(exps, dict) or not exps:
+            raise self._error(("experiments",), "expected a mapping of experiment names to experiments")
+        for name, body in exps.items():
+            self.experiments[name] = self._load_experiment(name, body)
+        for exp in self.experiments.values():  # every variant at every profile must resolve
+            for v in exp.variant_names:
+                for p in PROFILES:
+                    exp.resolve(v, p)
+
+    # -- errors -------------------------------------------------------------------------
+    def _error(self, path: tuple, message: str) -> SpecError:
+        line = None
+        for n in range(len(path), -1, -1):
+            if path[:n] in self._lines:
+                line = self._lines[path[:n]]
+                break
+        return SpecError(self.file, ".".join(map(str, path)), message, line)
+
+    # -- loading ------------------------------------------------------------------------
+    def _load_experiment(self, name: str, body: Any) -> Experiment:
+        at = ("experiments", name)
+        if not isinstance(body, dict):
+            raise self._error(at, "expected a mapping")
+        for key in body:
+            if key not in EXPERIMENT_KEYS:
+                raise self._error(at + (key,), "unknown key; expected one of: " + ", ".join(EXPERIMENT_KEYS))
+        for key in ("system", "agent", "protocol", "seeds"):
+            if key not in body:
+                raise self._error(at, f"missing required key {key!r} ({EXPERIMENT_KEYS[key]})")
+        desc = body.get("description", "")
+        if not isinstance(desc, str):
+            raise self._error(at + ("description",), "expected a string")
+        figs = body.get("figures", [])
+        if not isinstance(figs, list) or not all(isinstance(f, (str, int, float)) for f in figs):
+            raise self._error(at + ("figures",), "expected a list of figure numbers such as ['3.4', '3.6']")
+        variants = body.get("variants") or {}
+        if not isinstance(variants, dict):
+            raise self._error(at + ("variants",), "expected a mapping of variant names to overrides")
+        for v, over in variants.items():
+            if not isinstance(over, dict):
+                raise self._error(at + ("variants", v), "expected a mapping of overrides")
+            for key in over:
+                if key not in METHOD_KEYS:
+                    raise self._error(at + ("variants", v, key),
+                                      "a variant may override only: " + ", ".join(METHOD_KEYS))
+        profiles = body.get("profiles") or {}
+        if not isinstance(profiles, dict):
+            raise self._error(at + ("profiles",), "expected a mapping of smoke / quick / paper overrides")
+        for p, over in profiles.items():
+            if p not in PROFILES:
+                raise self._error(at + ("profiles", p), f"unknown profile; expected one of: {', '.join(PROFILES)}")
+            if over is None:
+                profiles[p] = {}
+            elif not isinstance(over, dict):
+                raise self._error(at + ("profiles", p), "expected a mapping of size overrides")
+        base = {k: body[k] for k in METHOD_KEYS if k in body}
+        exp = Experiment(name, desc, [str(f) for f in figs], base, variants, profiles, self)
+        for p, over in profiles.items():
+            self._check_profile_sizes(exp, p, over)
+        return exp
+
+    def _size_paths(self, merged: dict) -> set[tuple]:
+        algo = ALGORITHMS.get(merged.get("agent", {}).get("algo"))
+        sizes = {("seeds",)}
+        if algo is not None:
+            sizes |= {("protocol", k) for k, f in algo.protocol.items() if f.size}
+            sizes |= {("agent", "params", k) for k, f in algo.params.items() if f.size}
+        sizes |= {("grid", axis, "num") for axis in (merged.get("grid") or {})}
+        return sizes
+
+    def _check_profile_sizes(self, exp: Experiment, profile: str, override: dict) -> None:
+        sizes = self._size_paths(exp.base)
+        for path in _leaf_paths(override):
+            if path not in sizes:
+                allowed = ", ".join(".".join(s) for s in sorted(sizes))
+                raise self._error(("experiments", exp.name, "profiles", profile) + path,
+                                  f"a profile may change only sizes ({allowed}); "
+                                  f"'{'.'.join(path)}' would change the method")
+
+    def _origin(self, exp: Experiment, variant: str, profile: str, rel: tuple) -> tuple:
+        at = ("experiments", exp.name)
+        if _has_path(exp.profiles.get(profile, {}), rel):
+            return at + ("profiles", profile) + rel
+        if _has_path(exp.variants.get(variant, {}), rel):
+            return at + ("variants", variant) + rel
+        return at + rel
+
+    def _resolve(self, exp: Experiment, variant: str, profile: str) -> dict:
+        if profile not in PROFILES:
+            raise SpecError(self.file, "", f"unknown profile {profile!r}; expected one of: {', '.join(PROFILES)}")
+        merged = _deep_merge(exp.base, exp.variants.get(variant, {}))
+        merged = _deep_merge(merged, exp.profiles.get(profile, {}))
+
+        def fail(rel: tuple, msg: str):
+            return self._error(self._origin(exp, variant, profile, rel), msg)
+
+        out: dict[str, Any] = {}
+        for block, id_key, registry, kind in (("system", "name", SYSTEMS, "system"),
+                                              ("agent", "algo", ALGORITHMS, "algorithm")):
+            body = merged.get(block)
+            if not isinstance(body, dict):
+                raise fail((block,), f"expected a mapping with '{id_key}' and 'params'")
+            for key in body:
+                if key not in (id_key, "params"):
+                    raise fail((block, key), f"unknown key; expected '{id_key}' or 'params'")
+            ident = body.get(id_key)
+            if ident not in registry:
+                raise fail((block, id_key), f"unknown {kind} {ident!r}; known: {', '.join(sorted(registry))}")
+            try:
+                params = resolve_params(registry[ident].params, body.get("params") or {}, "params")
+            except FieldError as err:
+                rel, _, msg = str(err).partition(": ")
+                raise fail((block,) + tuple(rel.split(".")), msg) from None
+            out[block] = {id_key: ident, "params": params}
+        algo = ALGORITHMS[out["agent"]["algo"]]
+        system = SYSTEMS[out["system"]["name"]]
+        if system.name not in algo.systems:
+            raise fail(("agent", "algo"), f"algorithm {algo.name!r} runs on {', '.join(algo.systems)}, "
+                                          f"not on system {system.name!r}")
+        try:
+            out["protocol"] = resolve_params(algo.protocol, merged.get("protocol") or {}, "protocol")
+        except FieldError as err:
+            rel, _, msg = str(err).partition(": ")
+            raise fail(tuple(rel.split(".")), msg) from None
+        grid = merged.get("grid") or {}
+        if not isinstance(grid, dict):
+            raise fail(("grid",), "expected a mapping of axis names to values")
+        out["grid"] = {}
+        for axis, spec in grid.items():
+            if axis not in system.grid_axes:
+                raise fail(("grid", axis), f"system {system.name!r} cannot sweep {axis!r}; "
+                                           f"grid axes: {', '.join(system.grid_axes) or '(none)'}")
+            try:
+                out["grid"][axis] = _grid_axis(spec)
+            except FieldError as err:
+                raise fail(("grid", axis), str(err)) from None
+        try:
+            out["seeds"] = parse_seeds(merged.get("seeds"))
+        except FieldError as err:
+            raise fail(("seeds",), str(err)) from None
+        try:
+            algo.check_config(out)
+        except FieldError as err:
+            rel, _, msg = str(err).partition(": ")
+            raise fail(tuple(rel.split(".")), msg) from None
+        return out
+
+    # -- lookup -------------------------------------------------------------------------
+    def __getitem__(self, name: str) -> Experiment:
+        if name not in self.experiments:
+            close = [n for n in self.experiments if name.split("-")[0] in n]
+            hint = f"; did you mean: {', '.join(close)}" if close else ""
+            raise SpecError(self.file, "experiments", f"no experiment named {name!r}{hint} (see 'ctlrl list')")
+        return self.experiments[name]
+
+    def __iter__(self):
+        return iter(self.experiments.values())
+
+
+def default_experiments_file() -> Path:
+    """experiments.yaml in the working directory, else the copy shipped inside the package."""
+    local = Path("experiments.yaml")
+    if local.is_file():
+        return local
+    return Path(str(resources.files("ctlrl") / "experiments.yaml"))
+
+
+def load(path: str | Path | None = None) -> Catalog:
+    file = Path(path) if path is not None else default_experiments_file()
+    try:
+        text = file.read_text()
+    except OSError as err:
+        raise SpecError(file, "", f"cannot read experiments file: {err.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        raise SpecError(file, "", f"not valid YAML: {getattr(err, 'problem', err)}",
+                        mark.line + 1 if mark else None) from None
+    return Catalog(file, data, _line_map(text))

@@ -1,0 +1,227 @@
+"""The results database: runs, curves, evaluations, grid points, summaries, checkpoints.
+
+Embedded SQLite (``results/ctlrl.db`` unless ``--db`` or ``CTLRL_DB`` says otherwise), WAL
+mode, written through sqlite-utils by the driver process only. Each write is one
+``BEGIN IMMEDIATE`` transaction with a busy timeout, so a second driver on the same file waits
+instead of failing with "database is locked".
+"""
+from __future__ import annotations
+
+import json
+import os
+import sqlite3
+import time
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Iterable, Iterator
+
+import sqlite_utils
+
+from .errors import CtlrlError
+
+SCHEMA_VERSION = 1
+DEFAULT_DB = Path("results") / "ctlrl.db"
+STATUSES = ("running", "finished", "failed", "interrupted")
+
+
+class StoreError(CtlrlError):
+    """A database that cannot be used as it is (newer schema, not a ctlrl database)."""
+
+
+def default_db_path() -> Path:
+    return Path(os.environ.get("CTLRL_DB") or DEFAULT_DB)
+
+
+def now() -> float:
+    return time.time()
+
+
+class Store:
+    def __init__(self, path: str | Path | None = None, create: bool = True):
+        self.path = Path(path) if path is not None else default_db_path()
+        if not create and not self.path.exists():
+            raise StoreError(f"{self.path}: no results database here (run an experiment first, "
+                             f"or point --db / CTLRL_DB at one)")
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        conn = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
+        self.db = sqlite_utils.Database(conn)
+        try:
+            self.db.execute("PRAGMA busy_timeout = 60000")
+            if self.db.journal_mode != "wal":
+                self.db.enable_wal()
+            self._check_schema()
+        except sqlite3.DatabaseError as err:
+            conn.close()
+            raise StoreError(f"{self.path}: not a usable SQLite database ({err})") from None
+
+    @property
+    def checkpoint_dir(self) -> Path:
+        return self.path.parent / "checkpoints"
+
+    def close(self) -> None:
+        self.db.close()
+
+    # -- schema -------------------------------------------------------------------------
+    def _check_schema(self) -> None:
+        tables = set(self.db.table_names())
+        if "meta" in tables:
+            row = self.db.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
+            found = int(row[0]) if row else 0
+            if found > SCHEMA_VERSION:
+                raise StoreError(f"{self.path} has schema version {found}, but this ctlrl reads up to "
+                                 f"{SCHEMA_VERSION}: upgrade ctlrl, or use another --db")
+            if found == SCHEMA_VERSION:
+                return
+        elif tables:
+            raise StoreError(f"{self.path} is an SQLite database but not a ctlrl one (tables: {', '.join(sorted(tables))})")
+        with self.transaction():
+            self._create_tables()
+
+    def _create_tables(self) -> None:
+        db = self.db
+        db["meta"].create({"key": str, "value": str}, pk="key", if_not_exists=True)
+        db["runs"].create({
+            "id": str, "experiment": str, "variant": str, "profile": str, "seed": int,
+            "config": str, "status": str, "error": str, "task": str,
+            "created_at": float, "started_at": float, "finished_at": float, "heartbeat_at": float,
+            "wall_s": float, "steps_done": int, "git_commit": str, "versions": str, "host": str,
+        }, pk="id", if_not_exists=True)
+        db["curves"].create({"run_id": str, "step": int, "metric": str, "value": float},
+                            pk=("run_id", "metric", "step"), foreign_keys=[("run_id", "runs", "id")],
+                            if_not_exists=True)
+        db["evaluations"].create({"run_id": str, "point": int, "metric": str, "value": float},
+                                 pk=("run_id", "metric", "point"), foreign_keys=[("run_id", "runs", "id")],
+                                 if_not_exists=True)
+        db["grid_points"].create({"run_id": str, "point": int, "axis": str, "value": float},
+                                 pk=("run_id", "axis", "point"), foreign_keys=[("run_id", "runs", "id")],
+                                 if_not_exists=True)
+        db["summaries"].create({"run_id": str, "metric": str, "value": float},
+                               pk=("run_id", "metric"), foreign_keys=[("run_id", "runs", "id")],
+                               if_not_exists=True)
+        db["checkpoints"].create({"run_id": str, "step": int, "path": str, "bytes": int, "created_at": float},
+                                 pk=("run_id", "step"), foreign_keys=[("run_id", "runs", "id")],
+                                 if_not_exists=True)
+        db["runs"].create_index(["experiment", "profile", "status"], if_not_exists=True)
+        db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
+
+    @contextmanager
+    def transaction(self) -> Iterator[sqlite_utils.Database]:
+        """One write transaction, taken with BEGIN IMMEDIATE (never a deferred upgrade)."""
+        conn = self.db.conn
+        conn.execute("BEGIN IMMEDIATE")
+        try:
+            yield self.db
+        except BaseException:
+            conn.execute("ROLLBACK")
+            raise
+        conn.execute("COMMIT")
+
+    # -- runs ---------------------------------------------------------------------------
+    def run(self, run_id: str) -> dict | None:
+        rows = list(self.db.query("SELECT * FROM runs WHERE id = ?", [run_id]))
+        return rows[0] if rows else None
+
+    def runs(self, experiment: str | None = None, profile: str | None = None,
+             status: str | None = None) -> list[dict]:
+        where, args = [], []
+        for col, val in (("experiment", experiment), ("profile", profile), ("status", status)):
+            if val is not None:
+                where.append(f"{col} = ?")
+                args.append(val)
+        sql = "SELECT * FROM runs" + (" WHERE " + " AND ".join(where) if where else "")
+        return list(self.db.query(sql + " ORDER BY experiment, variant, profile, seed", args))
+
+    def start_run(self, spec, task_id: str, provenance: dict) -> None:
+        """Insert or reset the row of a run about to execute (its finished data stays if resuming)."""
+        t = now()
+        existing = self.run(spec.id)
+        row = {"id": spec.id, "experiment": spec.experiment, "variant": spec.variant,
+               "profile": spec.profile, "seed": spec.seed, "config": json.dumps(spec.config, sort_keys=True),
+               "status": "running", "error": None, "task": task_id, "started_at": t, "heartbeat_at": t,
+               "finished_at": None, **provenance}
+        if existing is None:
+            row.update(created_at=t, steps_done=0, wall_s=0.0)
+            self.db["runs"].insert(row)
+        else:
+            self.db["runs"].update(spec.id, row)
+
+    def set_status(self, run_ids: Iterable[str], status: str, error: str | None = None) -> None:
+        assert status in STATUSES
+        t = now()
+        for rid in run_ids:
+            row = self.run(rid)
+            if row is None:
+                continue
+            extra = {"finished_at": t} if status in ("finished", "failed") else {}
+            wall = (row["wall_s"] or 0.0) + (t - row["started_at"] if row["started_at"] else 0.0)
+            self.db["runs"].update(rid, {"status": status, "error": error, "heartbeat_at": t,
+                                         "wall_s": wall, "started_at": None, **extra})
+
+    def heartbeat(self, run_ids: Iterable[str], steps_done: int | None = None) -> None:
+        t = now()
+        for rid in run_ids:
+            values = {"heartbeat_at": t}
+            if steps_done is not None:
+                values["steps_done"] = steps_done
+            self.db["runs"].update(rid, values)
+
+    def delete_results(self, run_id: str, after_step: int = -1) -> None:
+        """Drop what a run produced after ``after_step`` (everything for -1): for resume and --force."""
+        self.db.execute("DELETE FROM curves WHERE run_id = ? AND step > ?", [run_id, after_step])
+        if after_step < 0:
+            for table in ("evaluations", "grid_points", "summaries", "checkpoints"):
+                self.db.execute(f"DELETE FROM {table} WHERE run_id = ?", [run_id])
+        else:
+            self.db.execute("DELETE FROM evaluations WHERE run_id = ?", [run_id])
+            self.db.execute("DELETE FROM summaries WHERE run_id = ?", [run_id])
+            self.db.execute("DELETE FROM checkpoints WHERE run_id = ? AND step > ?", [run_id, after_step])
+
+    # -- results ------------------------------------------------------------------------
+    def add_curve_points(self, rows: list[dict]) -> None:
+        self.db["curves"].upsert_all(rows, pk=("run_id", "metric", "step"))
+
+    def add_evaluations(self, run_id: str, points: dict[str, list[float]], metrics: dict[str, list[float]]) -> None:
+        self.db["grid_points"].upsert_all(
+            ({"run_id": run_id, "point": i, "axis": axis, "value": v}
+             for axis, vals in points.items() for i, v in enumerate(vals)), pk=("run_id", "axis", "point"))
+        self.db["evaluations"].upsert_all(
+            ({"run_id": run_id, "point": i, "metric": m, "value": v}
+             for m, vals in metrics.items() for i, v in enumerate(vals)), pk=("run_id", "metric", "point"))
+
+    def set_summary(self, run_id: str, summary: dict[str, float]) -> None:
+        self.db["summaries"].upsert_all(
+            ({"run_id": run_id, "metric": k, "value": float(v)} for k, v in summary.items()),
+            pk=("run_id", "metric"))
+
+    def add_checkpoint(self, run_id: str, step: int, path: str, size: int) -> None:
+        self.db["checkpoints"].upsert({"run_id": run_id, "step": step, "path": path, "bytes": size,
+                                       "created_at": now()}, pk=("run_id", "step"))
+
+    def latest_checkpoint(self, run_id: str) -> dict | None:
+        rows = list(self.db.query("SELECT * FROM checkpoints WHERE run_id = ? ORDER BY step DESC LIMIT 1", [run_id]))
+        return rows[0] if rows else None
+
+    def older_checkpoints(self, run_id: str, keep_step: int) -> list[dict]:
+        return list(self.db.query("SELECT * FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, keep_step]))
+
+    def drop_checkpoint_rows(self, run_id: str, before_step: int) -> None:
+        self.db.execute("DELETE FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, before_step])
+
+    def summary(self, run_id: str) -> dict[str, float]:
+        return {r["metric"]: r["value"] for r in self.db.query(
+            "SELECT metric, value FROM summaries WHERE run_id = ?", [run_id])}
+
+    def curves(self, run_id: str) -> dict[str, list[tuple[int, float]]]:
+        out: dict[str, list[tuple[int, float]]] = {}
+        for r in self.db.query("SELECT metric, step, value FROM curves WHERE run_id = ? ORDER BY metric, step", [run_id]):
+            out.setdefault(r["metric"], []).append((r["step"], r["value"]))
+        return out
+
+    def evaluations(self, run_id: str) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
+        points: dict[str, list[float]] = {}
+        for r in self.db.query("SELECT axis, value FROM grid_points WHERE run_id = ? ORDER BY axis, point", [run_id]):
+            points.setdefault(r["axis"], []).append(r["value"])
+        metrics: dict[str, list[float]] = {}
+        for r in self.db.query("SELECT metric, value FROM evaluations WHERE run_id = ? ORDER BY metric, point", [run_id]):
+            metrics.setdefault(r["metric"], []).append(r["value"])
+        return points, metrics

@@ -1,0 +1,125 @@
+"""The worker side of a run: the task it is given and the context it reports through.
+
+Workers never write the database: everything goes back to the driver as messages
+``(kind, task_id, payload)``; checkpoint files are the one thing a worker writes, atomically,
+before it tells the driver about them.
+"""
+from __future__ import annotations
+
+import os
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import torch
+
+from .spec import RunSpec
+
+Send = Callable[[tuple], None]
+FAULT_ENV = "CTLRL_FAULT"  # test hook: 'exit@N' kills the process, 'interrupt@N' raises Ctrl-C, after checkpoint N
+
+
+@dataclass
+class Task:
+    id: str
+    runs: list[RunSpec]
+    checkpoint_dir: str
+    resume_path: str | None = None
+    device: str = "cpu"
+    threads: int = 1
+    seeds: list[int] = field(init=False)
+
+    def __post_init__(self):
+        self.seeds = [r.seed for r in self.runs]
+
+    @property
+    def config(self) -> dict:
+        """The config shared by every seed of the task (seed-independent part)."""
+        return self.runs[0].config
+
+    @property
+    def label(self) -> str:
+        r = self.runs[0]
+        seeds = ",".join(map(str, self.seeds))
+        return f"{r.experiment}/{r.variant} ({r.profile}) seeds {seeds}"
+
+
+class RunContext:
+    """What a job reports through: progress, curves, evaluations, checkpoints, failed seeds."""
+
+    def __init__(self, task: Task, send: Send):
+        self.task, self._send = task, send
+        self._checkpoints = 0
+        self.resume: dict | None = None
+        self.resume_step = 0
+        if task.resume_path:
+            state = torch.load(task.resume_path, weights_only=True)
+            if state.get("seeds") != task.seeds:
+                raise RuntimeError(f"checkpoint {task.resume_path} is for seeds {state.get('seeds')}, not {task.seeds}")
+            self.resume, self.resume_step = state["job"], int(state["step"])
+
+    def send(self, kind: str, **payload) -> None:
+        self._send((kind, self.task.id, payload))
+
+    def progress(self, step: int, total: int, **fields: float) -> None:
+        self.send("progress", step=step, total=total, fields=fields)
+
+    def curve(self, step: int, metrics: dict[str, list[float]]) -> None:
+        """One point per seed of each metric at ``step``: metrics[name][i] belongs to task.seeds[i]."""
+        self.send("curve", step=step, metrics={k: [float(v) for v in vals] for k, vals in metrics.items()})
+
+    def evaluations(self, seed: int, points: dict[str, list[float]], metrics: dict[str, list[float]]) -> None:
+        """Per-grid-point results of one seed: points[axis][p], metrics[name][p]."""
+        self.send("evaluations", seed=seed, points=points, metrics=metrics)
+
+    def fail_seed(self, seed: int, error: str) -> None:
+        self.send("seed_failed", seed=seed, error=error)
+
+    def checkpoint(self, step: int, state: dict) -> None:
+        """Write ``state`` (tensors, numbers, lists, dicts only) atomically, then tell the driver."""
+        directory = Path(self.task.checkpoint_dir) / self.task.id
+        directory.mkdir(parents=True, exist_ok=True)
+        path = directory / f"step-{step:09d}.pt"
+        tmp = path.with_suffix(".tmp")
+        torch.save({"seeds": self.task.seeds, "step": step, "job": state}, tmp)
+        os.replace(tmp, path)
+        self.send("checkpoint", step=step, path=str(path), bytes=path.stat().st_size)
+        self._checkpoints += 1
+        self._maybe_fault()
+
+    def _maybe_fault(self) -> None:
+        fault = os.environ.get(FAULT_ENV, "")
+        if "@" not in fault:
+            return
+        what, _, n = fault.partition("@")
+        if int(n) != self._checkpoints:
+            return
+        if what == "exit":
+            os._exit(86)
+        if what == "interrupt":
+            raise KeyboardInterrupt
+
+
+def execute_task(task: Task, send: Send) -> None:
+    """Run one task to the end, reporting through ``send``; never raises except on Ctrl-C."""
+    from .jobs import ALGORITHMS
+
+    try:
+        ctx = RunContext(task, send)
+        job = ALGORITHMS[task.runs[0].algo]()
+        summaries = job.run(task, ctx)
+        send(("finished", task.id, {"summaries": summaries}))
+    except KeyboardInterrupt:
+        raise
+    except Exception as err:  # jobs.Diverged (NaN) included: the driver stores it on the run rows
+        send(("error", task.id, {"error": f"{type(err).__name__}: {err}", "traceback": traceback.format_exc()}))
+
+
+def worker_main(task: Task, queue) -> None:
+    """Entry point of a pool process: Ctrl-C is the driver's to handle."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    torch.set_num_threads(max(1, task.threads))
+    execute_task(task, queue.put)

@@ -1,0 +1,1 @@
+ctlrl/experiments.yaml

@@ -346,7 +346,7 @@ def bench(only: Optional[str] = typer.Option(None, help="one benchmark group"),
     for r in records:
         table.add_row(r.name, f"{r.value:,.0f}", r.unit,
                       f"{r.baseline:,.0f} ({r.baseline_name})" if r.baseline else "-",
-                      f"{r.ratio:.1f}x" if r.ratio else "-", f"{r.peak_rss_mb:.0f}")
+                      f"{r.ratio:.3g}x" if r.ratio else "-", f"{r.peak_rss_mb:.0f}")
     out.print(table)
 
 

@@ -7,7 +7,7 @@ Ray (or any other) executor only has to deliver the same messages.
 from __future__ import annotations
 
 import multiprocessing as mp
-import queue as queue_mod
+import time
 from typing import Callable, Protocol
 
 from .worker import Task, execute_task, worker_main
@@ -33,6 +33,8 @@ class ProcessExecutor:
 
     A process that dies without saying 'finished' or 'error' (killed, out of memory, a crash in
     native code) is reported as ('crashed', task id, {'exitcode': n}); its runs resume later.
+    The queue is a SimpleQueue: a put is written to the pipe before it returns, so nothing a
+    worker reported is lost when it is killed right after (mp.Queue buffers in a thread).
     """
 
     def __init__(self, jobs: int, poll_s: float = 0.25):
@@ -40,7 +42,7 @@ class ProcessExecutor:
 
     def run(self, tasks, handle, tick):
         ctx = mp.get_context("spawn")
-        queue = ctx.Queue()
+        queue = ctx.SimpleQueue()
         pending, live = list(tasks), {}
         done: set[str] = set()
         try:
@@ -51,10 +53,7 @@ class ProcessExecutor:
                     handle(("started", task.id, {}))
                     proc.start()
                     live[task.id] = proc
-                try:
-                    msg = queue.get(timeout=self.poll_s)
-                except queue_mod.Empty:
-                    msg = None
+                msg = _get(queue, self.poll_s)
                 if msg is not None:
                     handle(msg)
                     if msg[0] in ("finished", "error"):
@@ -81,14 +80,20 @@ class ProcessExecutor:
 
     @staticmethod
     def _drain(queue, handle, done: set[str]) -> None:
-        while True:
-            try:
-                msg = queue.get(timeout=0.5)
-            except queue_mod.Empty:
-                return
+        while (msg := _get(queue, 0.0)) is not None:
             handle(msg)
             if msg[0] in ("finished", "error"):
                 done.add(msg[1])
+
+
+def _get(queue, timeout: float):
+    """The next message, or None after ``timeout`` seconds without one."""
+    deadline = time.monotonic() + timeout
+    while queue.empty():
+        if time.monotonic() >= deadline:
+            return None
+        time.sleep(0.01)
+    return queue.get()
 
 
 def make_executor(jobs: int) -> Executor:

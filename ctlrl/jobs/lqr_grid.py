@@ -72,7 +72,8 @@ class LQRGridJob(Job):
         n_seeds = len(task.seeds)  # the LQR is deterministic: every seed gets the same numbers
         while step < proto["steps"]:
             chunk = min(proto["checkpoint_every"], proto["steps"] - step)
-            x, partial = plant.rollout_score(policy, xi, x, chunk, sp["g"], sp["dt"])
+            with np.errstate(over="ignore", invalid="ignore"):  # divergence is checked just below
+                x, partial = plant.rollout_score(policy, xi, x, chunk, sp["g"], sp["dt"])
             score, step = score + partial, step + chunk
             if not np.all(np.isfinite(x)):
                 raise Diverged(f"state became non-finite at step {step}")

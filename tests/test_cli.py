@@ -1,0 +1,97 @@
+"""The CLI end to end through Typer's CliRunner: run -> store -> plot -> verify -> export -> check."""
+import json
+from pathlib import Path
+
+
+def test_list_and_show(cli):
+    result = cli("list")
+    assert result.exit_code == 0 and "chapter3-lqr" in result.output and "lqr" in result.output
+    result = cli("show", "chapter3-lqr", "--profile", "smoke", "--variant", "matched")
+    assert result.exit_code == 0 and "design: matched" in result.output and "runs:" in result.output
+
+
+def test_unknown_experiment_exits_2_and_writes_nothing(cli):
+    result = cli("run", "chapter3-lqx")
+    assert result.exit_code == 2 and "no experiment named 'chapter3-lqx'" in result.output
+    assert not cli.db.exists()
+
+
+def test_bad_experiments_file_exits_2_naming_file_and_key(cli, experiments, shipped):
+    shipped["experiments"]["chapter3-lqr"]["protocol"]["stepz"] = 3
+    path = experiments(shipped)
+    result = cli("run", "chapter3-lqr", experiments=path)
+    assert result.exit_code == 2
+    assert str(path) in result.output and "experiments.chapter3-lqr.protocol.stepz" in result.output
+    assert not cli.db.exists()
+
+
+def test_bad_options_exit_2(cli):
+    assert cli("run", "chapter3-lqr", "--profile", "huge").exit_code == 2
+    assert cli("run", "chapter3-lqr", "--seeds", "a-b").exit_code == 2
+    assert cli("run", "chapter3-lqr", "--device", "tpu").exit_code == 2
+
+
+def test_plot_before_any_run_names_the_command(cli):
+    cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
+    result = cli("plot", "--fig", "lqr", "--profile", "quick")
+    assert result.exit_code == 2 and "ctlrl run chapter3-lqr --profile quick" in result.output
+    result = cli("plot", "--fig", "9.99", "--profile", "smoke")
+    assert result.exit_code == 2 and "no figure '9.99'" in result.output
+
+
+def test_run_plot_verify_export_check(cli, tmp_path):
+    result = cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
+    assert result.exit_code == 0 and "2 finished" in result.output
+    assert "2 skipped" in cli("run", "chapter3-lqr", "--profile", "smoke", "-q").output
+
+    result = cli("plot", "--fig", "lqr", "--profile", "smoke", "--out", tmp_path / "plots")
+    assert result.exit_code == 0
+    for ext in ("png", "pdf"):
+        assert (tmp_path / "plots" / f"fig-lqr-smoke.{ext}").stat().st_size > 1000
+    assert cli("plot", "--all", "--profile", "smoke", "--out", tmp_path / "plots").exit_code == 0
+
+    result = cli("verify", "--profile", "smoke")
+    assert result.exit_code == 0 and "holds" in result.output and "lqr-identification-error" in result.output
+
+    result = cli("export", "chapter3-lqr", "--format", "csv", "--profile", "smoke")
+    lines = result.output.splitlines()
+    assert lines[0] == "experiment,variant,seed,run_id,kind,step,point,coords,metric,value"
+    assert sum(",evaluation," in line and ",score," in line for line in lines) == 2 * 30
+    data = json.loads(cli("export", "chapter3-lqr", "--format", "json", "--profile", "smoke").output)
+    assert {r["variant"] for r in data["runs"]} == {"nominal", "matched"}
+
+    assert cli("export", "--reference", "--profile", "smoke").exit_code == 0
+    ref_file = Path("results/reference/smoke.json")
+    result = cli("verify", "--from", ref_file)
+    assert result.exit_code == 0 and "holds" in result.output
+
+    result = cli("check", "--profile", "smoke")
+    assert result.exit_code == 0 and "OK" in result.output and "exact" in result.output
+
+    doc = json.loads(ref_file.read_text())
+    doc["runs"][0]["summary"]["good_fraction"] += 0.01
+    ref_file.write_text(json.dumps(doc))
+    result = cli("check", "--profile", "smoke")
+    assert result.exit_code == 1 and "summary.good_fraction" in result.output
+
+
+def test_verify_exits_1_when_a_claim_with_data_does_not_hold(cli, tmp_path):
+    cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
+    cli("export", "--reference", "--profile", "smoke", "--out", tmp_path / "ref.json")
+    doc = json.loads((tmp_path / "ref.json").read_text())
+    for r in doc["runs"]:
+        if r["variant"] == "nominal":
+            r["summary"]["good_fraction"] = 1.0
+    (tmp_path / "ref.json").write_text(json.dumps(doc))
+    result = cli("verify", "--from", tmp_path / "ref.json")
+    assert result.exit_code == 1 and "does not hold" in result.output
+
+
+def test_bench_json_records(cli):
+    result = cli("bench", "--only", "systems", "--json")
+    assert result.exit_code == 0
+    records = [json.loads(line) for line in result.output.splitlines()]
+    names = {r["name"] for r in records}
+    assert {"systems/xi-pendulum/k1", "systems/xi-pendulum/k450"} <= names
+    assert all(r["value"] > 0 and r["baseline"] > 0 and r["unit"] == "env-steps/s" for r in records)
+    assert cli("bench", "--only", "nothing").exit_code == 2

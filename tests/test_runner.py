@@ -1,0 +1,98 @@
+"""Skipping by config hash, crash and Ctrl-C recovery, failed runs: the driver's promises."""
+import os
+import subprocess
+import sys
+
+from ctlrl import reference, runner, spec
+from ctlrl.store import Store
+
+
+def numbers(store):
+    """Everything a figure or claim could read, per run (experiment/variant/seed)."""
+    data = reference.build(store, spec.load(), "smoke")
+    return {(r["experiment"], r["variant"], r["seed"]): (r["summary"], r["curves"], r["evaluations"])
+            for r in data["runs"]}
+
+
+def smoke_runs():
+    return spec.load()["chapter3-lqr"].runs("smoke")
+
+
+def uninterrupted(tmp_path):
+    store = Store(tmp_path / "clean.db")
+    runner.execute(store, runner.plan(store, smoke_runs()), show_progress=False)
+    return numbers(store)
+
+
+def test_finished_runs_are_skipped_by_config_hash(tmp_path):
+    store = Store(tmp_path / "r.db")
+    first = runner.plan(store, smoke_runs())
+    assert len(first.runs) == 2 and not first.skipped
+    runner.execute(store, first, show_progress=False)
+    second = runner.plan(store, smoke_runs())
+    assert not second.tasks and [why for _, why in second.skipped] == ["finished", "finished"]
+    forced = runner.plan(store, smoke_runs(), force=True)
+    assert len(forced.runs) == 2
+
+
+def test_killed_worker_resumes_to_the_same_numbers(tmp_path, monkeypatch):
+    expected = uninterrupted(tmp_path)
+    store = Store(tmp_path / "r.db")
+    monkeypatch.setenv("CTLRL_FAULT", "exit@3")  # each worker dies right after its 3rd checkpoint
+    outcome = runner.execute(store, runner.plan(store, smoke_runs(), jobs=2), jobs=2, show_progress=False)
+    assert len(outcome.interrupted) == 2 and not outcome.finished
+    for run in smoke_runs():
+        row = store.run(run.id)
+        assert row["status"] == "interrupted" and "exited with code 86" in row["error"]
+        assert [s for s, _ in store.curves(run.id)["settled_fraction"]] == [100, 200, 300]  # finished rows intact
+        assert store.latest_checkpoint(run.id)["step"] == 300
+    monkeypatch.delenv("CTLRL_FAULT")
+    again = runner.plan(store, smoke_runs(), jobs=2)
+    assert sorted(again.resumed.values()) == [300, 300]
+    outcome = runner.execute(store, again, jobs=2, show_progress=False)
+    assert len(outcome.finished) == 2
+    assert numbers(store) == expected
+
+
+def test_crashed_driver_is_resumed_once_its_heartbeat_is_stale(tmp_path):
+    expected = uninterrupted(tmp_path)
+    db = tmp_path / "r.db"
+    env = {**os.environ, "CTLRL_FAULT": "exit@2"}
+    cmd = [sys.executable, "-m", "ctlrl", "--db", str(db), "run", "chapter3-lqr", "--profile", "smoke", "-q"]
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    assert proc.returncode == 86
+    store = Store(db)
+    rows = store.runs()
+    assert [r["status"] for r in rows] == ["running"]  # the first task died inside the driver
+    fresh = runner.plan(store, smoke_runs())
+    assert any("running in another process" in why for _, why in fresh.skipped)
+    env = {**os.environ, "CTLRL_HEARTBEAT_STALE_S": "0"}
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert numbers(Store(db)) == expected
+
+
+def test_ctrl_c_marks_interrupted_and_the_same_command_resumes(cli, tmp_path, monkeypatch):
+    expected = uninterrupted(tmp_path)
+    monkeypatch.setenv("CTLRL_FAULT", "interrupt@4")
+    result = cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
+    assert result.exit_code == 130 and "interrupted" in result.output
+    store = Store(cli.db)
+    assert [r["status"] for r in store.runs()] == ["interrupted"]
+    monkeypatch.delenv("CTLRL_FAULT")
+    result = cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
+    assert result.exit_code == 0, result.output
+    assert numbers(Store(cli.db)) == expected
+
+
+def test_diverging_run_is_stored_as_failed(cli, experiments, shipped):
+    exp = shipped["experiments"]["chapter3-lqr"]
+    exp["grid"] = {"xi1": [-50.0], "xi2": [5.5]}  # negative damping: the state overflows
+    exp["profiles"] = {}
+    path = experiments(shipped)
+    result = cli("run", "chapter3-lqr", "--profile", "smoke", "-q", "--variant", "nominal", experiments=path)
+    assert result.exit_code == 1 and "non-finite" in result.output
+    row = Store(cli.db).runs()[0]
+    assert row["status"] == "failed" and "Diverged" in row["error"]
+    again = cli("run", "chapter3-lqr", "--profile", "smoke", "-q", "--variant", "nominal", experiments=path)
+    assert "failed earlier" in again.output and "--force" in again.output

@@ -1,0 +1,59 @@
+import sqlite3
+
+import pytest
+
+from ctlrl import spec
+from ctlrl.store import SCHEMA_VERSION, Store, StoreError
+
+
+def test_round_trip(tmp_path):
+    store = Store(tmp_path / "r.db")
+    run = spec.load()["chapter3-lqr"].runs("smoke")[0]
+    with store.transaction():
+        store.start_run(run, "task1", {"git_commit": "abc", "versions": "{}", "host": "h"})
+        store.add_curve_points([{"run_id": run.id, "step": s, "metric": "m", "value": s / 10} for s in (1, 2, 3)])
+        store.add_evaluations(run.id, {"xi1": [0.1, 0.2]}, {"score": [-1.5, -2.5]})
+        store.set_summary(run.id, {"good_fraction": 0.5})
+        store.set_status([run.id], "finished")
+    store.close()
+    store = Store(tmp_path / "r.db", create=False)
+    assert store.run(run.id)["status"] == "finished"
+    assert store.run(run.id)["git_commit"] == "abc"
+    assert store.curves(run.id) == {"m": [(1, 0.1), (2, 0.2), (3, 0.3)]}
+    assert store.evaluations(run.id) == ({"xi1": [0.1, 0.2]}, {"score": [-1.5, -2.5]})
+    assert store.summary(run.id) == {"good_fraction": 0.5}
+    assert store.db.journal_mode == "wal"
+
+
+def test_failed_transaction_writes_nothing(tmp_path):
+    store = Store(tmp_path / "r.db")
+    run = spec.load()["chapter3-lqr"].runs("smoke")[0]
+    with pytest.raises(RuntimeError):
+        with store.transaction():
+            store.start_run(run, "t", {"git_commit": "", "versions": "{}", "host": ""})
+            raise RuntimeError("boom")
+    assert store.run(run.id) is None
+
+
+def test_newer_schema_is_a_clear_error(tmp_path):
+    Store(tmp_path / "r.db").close()
+    conn = sqlite3.connect(tmp_path / "r.db")
+    conn.execute("UPDATE meta SET value = ? WHERE key = 'schema_version'", [str(SCHEMA_VERSION + 1)])
+    conn.commit()
+    conn.close()
+    with pytest.raises(StoreError, match=f"schema version {SCHEMA_VERSION + 1}.*upgrade ctlrl"):
+        Store(tmp_path / "r.db")
+
+
+def test_foreign_database_is_refused(tmp_path):
+    conn = sqlite3.connect(tmp_path / "other.db")
+    conn.execute("CREATE TABLE songs (title TEXT)")
+    conn.commit()
+    conn.close()
+    with pytest.raises(StoreError, match="not a ctlrl one"):
+        Store(tmp_path / "other.db")
+
+
+def test_missing_database_when_reading(tmp_path):
+    with pytest.raises(StoreError, match="no results database"):
+        Store(tmp_path / "none.db", create=False)

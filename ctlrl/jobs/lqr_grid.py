@@ -74,10 +74,10 @@ class LQRGridJob(Job):
             chunk = min(proto["checkpoint_every"], proto["steps"] - step)
             with np.errstate(over="ignore", invalid="ignore"):  # divergence is checked just below
                 x, partial = plant.rollout_score(policy, xi, x, chunk, sp["g"], sp["dt"])
+                settled = float(np.mean(np.linalg.norm(x, axis=1) < 0.05))
             score, step = score + partial, step + chunk
             if not np.all(np.isfinite(x)):
                 raise Diverged(f"state became non-finite at step {step}")
-            settled = float(np.mean(np.linalg.norm(x, axis=1) < 0.05))
             ctx.curve(step, {"settled_fraction": [settled] * n_seeds,
                              "mean_partial_score": [float(score.mean())] * n_seeds})
             ctx.checkpoint(step, {"x": torch.from_numpy(x), "score": torch.from_numpy(score)})

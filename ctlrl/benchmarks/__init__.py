@@ -61,7 +61,7 @@ def record(name: str, value: float, unit: str, baseline: float | None, baseline_
 
 
 def run(only: str | None = None) -> list[Record]:
-    from . import systems  # noqa: F401  (registers)
+    from . import stl, systems  # noqa: F401  (registers)
 
     if only is not None and only not in BENCHES:
         raise UsageError(f"no benchmark group {only!r}; groups: {', '.join(sorted(BENCHES))}")

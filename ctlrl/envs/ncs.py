@@ -1,0 +1,103 @@
+"""Chapter 4: a continuous-time plant controlled over a network with random delays, batched.
+
+State choices (Sec. 4.2): ``latest`` (x_k only), ``extended`` (4.5) z_k = [x_k, a_{k-1}..a_{k-tau}]
+and ``output`` (4.6) z_k = [y_k..y_{k-s}, a_{k-1}..a_{k-(tau+s)}]. One step is one sampling
+period Delta = 2^-4: 64 RK4 sub-steps of 2^-10 during which the held input switches exactly at
+the sub-step where a delayed action arrives (4.3); u = 0 until the first action arrives.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..systems import continuous
+from ..systems.delays import Chapter4Delays
+from ..systems.rk4 import ActionQueue
+from . import rewards
+from .base import BatchedEnv
+from .history import History
+from .streams import Stream
+
+STATES = ("latest", "extended", "output")
+
+
+class NCSEnv(BatchedEnv):
+    def __init__(self, seeds, plant: str = "pendulum", state: str = "extended", tau: int = 10, s: int = 0,
+                 delays: bool = True, episode_steps: int = 400):
+        super().__init__(seeds)
+        if state not in STATES:
+            raise ValueError(f"state must be one of {STATES}, got {state!r}")
+        self.plant = {"pendulum": continuous.pendulum, "lorenz": continuous.lorenz}[plant]()
+        self.state_kind, self.tau, self.s, self.episode_steps = state, tau, s, episode_steps
+        p, K = self.plant, self.batch
+        self.act_dim = p.n_u
+        self.action_low, self.action_high = -p.u_max * np.ones(p.n_u), p.u_max * np.ones(p.n_u)
+        n_past = {"latest": 0, "extended": tau, "output": tau + s}[state]
+        self.actions = History(K, n_past, p.n_u)
+        self.outputs = History(K, s + 1 if state == "output" else 0, p.output(np.zeros((1, p.n_x))).shape[1])
+        enc_dim = p.encode(np.zeros((1, p.n_x))).shape[1]
+        self.obs_dim = (self.outputs.length * self.outputs.items.shape[2] if state == "output" else enc_dim) \
+            + n_past * p.n_u
+        self.delays = Chapter4Delays(K, enabled=delays)
+        self.queue = ActionQueue(K, p.n_u)
+        self.x = np.zeros((K, p.n_x))
+        self.u = np.zeros((K, p.n_u))
+        self._x0 = Stream(self.seeds, "ch4-x0", "uniform", p.n_x)
+        self._eps = Stream(self.seeds, "ch4-delay", "integers", 2, self.delays.low, self.delays.high)
+
+    # -- observations ---------------------------------------------------------------------------
+    @property
+    def observed(self) -> np.ndarray:
+        """x(k Delta) as the sensor reports it (pendulum angle wrapped into [-pi, pi))."""
+        return self.plant.observe(self.x)
+
+    def observation(self) -> np.ndarray:
+        if self.state_kind == "output":
+            return np.concatenate([self.outputs.flat(), self.actions.flat()], axis=1)
+        return np.concatenate([self.plant.encode(self.observed), self.actions.flat()], axis=1)
+
+    # -- dynamics -------------------------------------------------------------------------------
+    def reset(self, mask=None, x0=None) -> np.ndarray:
+        mask = self._mask(mask)
+        p = self.plant
+        draw = p.x0_low + (p.x0_high - p.x0_low) * self._x0.draw(mask)
+        start = draw if x0 is None else np.broadcast_to(np.asarray(x0, float), self.x.shape)
+        self.x[mask] = start[mask]
+        self.u[mask] = 0.0
+        self.queue.reset(mask)
+        self.k[mask] = 0
+        self.actions.fill(0.0, mask)
+        if self.outputs.length:
+            self.outputs.fill(p.output(self.observed), mask)
+        return self.observation()
+
+    def step(self, action):
+        a = self.clip_action(action)
+        x_before, past, out_before = self.observed, self.actions.items.copy(), self.outputs.items.copy()
+        arrival = self.delays.arrival(self.k, self._eps.draw())
+        self.queue.push(arrival, a)
+        q = self.queue
+        self.plant.period(self.x, self.u, self.k * continuous.SUBSTEPS, continuous.SUBSTEPS, continuous.DELTA,
+                          self.plant.params, q.time, q.action, q.head, q.count)
+        self.actions.push(a)
+        x_after = self.observed
+        if self.outputs.length:
+            self.outputs.push(self.plant.output(x_after))
+        reward = self._reward(x_before, past, out_before, a, x_after)
+        self.k += 1
+        truncated = self.k >= self.episode_steps
+        terminated = np.zeros(self.batch, bool)
+        return self.observation(), reward, terminated, truncated, {"x": x_after, "u": self.u.copy()}
+
+    def _reward(self, x, past, outputs, a, x_next) -> np.ndarray:
+        kind, plant = self.state_kind, self.plant.name
+        if plant == "pendulum":
+            if kind == "latest":
+                return rewards.pendulum_latest(x, a)                           # (4.11)
+            if kind == "extended":
+                return rewards.pendulum_extended(x, past, a)                   # (4.12)/(4.15)
+            return rewards.pendulum_output(outputs, past, a)                   # (4.17)
+        if kind == "latest":
+            return rewards.lorenz_latest(x, a, x_next)                         # (4.13)
+        if kind == "extended":
+            return rewards.lorenz_extended(x, past, a, x_next)                 # (4.14)
+        return rewards.lorenz_output(outputs, past, a, self.outputs.items)     # (4.19)

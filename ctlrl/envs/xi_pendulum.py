@@ -1,0 +1,52 @@
+"""Chapter 3: the pendulum (3.14) with parameters xi per environment, optionally varying in time.
+
+The 450 systems of Xi_plot are one batch. ``xi_ramp`` = (axis, start, end, until_k) moves one
+parameter linearly from start to end over steps 0..until_k and holds it (Figs 3.10/3.11).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..systems import xi_pendulum as plant
+from .base import BatchedEnv
+
+
+class XiPendulumEnv(BatchedEnv):
+    act_dim = 1
+    obs_dim = 3
+    action_low, action_high = np.array([-1.0]), np.array([1.0])
+
+    def __init__(self, seeds, xi, x0=(math.pi, 0.0), episode_steps: int = 1000, xi_ramp=None):
+        super().__init__(seeds)
+        self.xi0 = np.broadcast_to(np.asarray(xi, float), (self.batch, 2)).copy()
+        self.x0, self.episode_steps, self.ramp = np.asarray(x0, float), episode_steps, xi_ramp
+        self.x = np.zeros((self.batch, 2))
+
+    def xi(self) -> np.ndarray:
+        """xi of every environment at its current step k."""
+        if self.ramp is None:
+            return self.xi0
+        axis, start, end, until = self.ramp
+        xi = self.xi0.copy()
+        xi[:, {"xi1": 0, "xi2": 1}[axis]] = start + (end - start) * np.minimum(self.k, until) / until
+        return xi
+
+    def observation(self) -> np.ndarray:
+        """[sin x1, cos x1, x2]: the NAF input of the authors' code."""
+        return np.stack([np.sin(self.x[:, 0]), np.cos(self.x[:, 0]), self.x[:, 1]], -1)
+
+    def reset(self, mask=None, x0=None) -> np.ndarray:
+        mask = self._mask(mask)
+        self.x[mask] = self.x0 if x0 is None else np.broadcast_to(np.asarray(x0, float), self.x.shape)[mask]
+        self.k[mask] = 0
+        return self.observation()
+
+    def step(self, action):
+        a = self.clip_action(action)[:, 0]
+        r = plant.reward(self.x, a)                      # (3.2) on (x_k, a_k)
+        self.x = plant.step(self.x, a, self.xi())        # (3.14)
+        self.k += 1
+        truncated = self.k >= self.episode_steps
+        return self.observation(), r, np.zeros(self.batch, bool), truncated, {"x": self.x.copy()}

@@ -87,11 +87,13 @@ def test_verify_exits_1_when_a_claim_with_data_does_not_hold(cli, tmp_path):
     assert result.exit_code == 1 and "does not hold" in result.output
 
 
-def test_bench_json_records(cli):
+def test_bench_json_records(cli, monkeypatch):
+    monkeypatch.setenv("CTLRL_BENCH_MIN_TIME", "0.005")
     result = cli("bench", "--only", "systems", "--json")
     assert result.exit_code == 0
     records = [json.loads(line) for line in result.output.splitlines()]
     names = {r["name"] for r in records}
     assert {"systems/xi-pendulum/k1", "systems/xi-pendulum/k450"} <= names
-    assert all(r["value"] > 0 and r["baseline"] > 0 and r["unit"] == "env-steps/s" for r in records)
+    assert {"systems/pendulum-rk4/k10", "systems/lorenz-rk4/k10", "systems/robot/k10"} <= names
+    assert all(r["value"] > 0 and r["baseline"] > 0 and r["ratio"] == r["value"] / r["baseline"] for r in records)
     assert cli("bench", "--only", "nothing").exit_code == 2

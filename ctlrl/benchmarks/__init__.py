@@ -7,6 +7,7 @@ per-element loop over the same equations, or a peer library), ``ratio`` value / 
 """
 from __future__ import annotations
 
+import os
 import resource
 import time
 from dataclasses import asdict, dataclass
@@ -43,8 +44,11 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def rate(fn: Callable[[], int], min_time: float = 0.3) -> float:
-    """Items per second of ``fn`` (which returns how many items it did), best of three timings."""
+def rate(fn: Callable[[], int], min_time: float | None = None) -> float:
+    """Items per second of ``fn`` (which returns how many items it did), best of three timings
+    of at least ``min_time`` seconds each (CTLRL_BENCH_MIN_TIME, default 0.3)."""
+    if min_time is None:
+        min_time = float(os.environ.get("CTLRL_BENCH_MIN_TIME", "0.3"))
     fn()  # warm-up
     best = 0.0
     for _ in range(3):

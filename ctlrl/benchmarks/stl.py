@@ -41,7 +41,7 @@ def trajectory_robustness() -> list:
         theirs = spec.evaluate(data)[0][1]
         if abs(theirs - ours) > 1e-9:
             raise AssertionError(f"RTAMT and ctlrl disagree on the Chapter 5 robustness: {theirs} vs {ours}")
-        peer = rate(lambda: (spec.evaluate(data), 1)[1], min_time=0.5)
+        peer = rate(lambda: (spec.evaluate(data), 1)[1])
     return [record("stl/robustness/ch5/T1000", rate(lambda: (phi.robustness(traj), 1)[1]), "trajectories/s",
                    peer, "RTAMT offline")]
 
@@ -70,7 +70,7 @@ def step_reward_and_flags() -> list:
                     k = counter["k"] = counter["k"] + 1
                     spec.update(k, [("x", float(states[k % 256, 0, 0])), ("y", float(states[k % 256, 0, 1]))])
                 return n
-            peer = rate(theirs, min_time=0.5)
+            peer = rate(theirs)
         out.append(record(f"stl/step-reward-flags/ch5/b{b}", rate(ours), "env-steps/s", peer,
                           "RTAMT online (reward only)" if peer else ""))
     return out

@@ -62,12 +62,12 @@ def _split(runs: list[RunSpec], parts: int) -> list[list[RunSpec]]:
 
 def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False, device: str = "cpu") -> Plan:
     out = Plan()
-    fresh: dict[str, list[RunSpec]] = {}
+    fresh: dict[tuple[str, str], list[RunSpec]] = {}  # (experiment, variant) -> runs
     resumable: dict[tuple[str, str], list[RunSpec]] = {}
     for spec in specs:
         row = store.run(spec.id)
         if row is None or force:
-            fresh.setdefault(spec.variant, []).append(spec)
+            fresh.setdefault((spec.experiment, spec.variant), []).append(spec)
             continue
         status = row["status"]
         if status == "finished":
@@ -81,7 +81,7 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
             if ckpt is not None and Path(ckpt["path"]).is_file():
                 resumable.setdefault((row["task"], ckpt["path"]), []).append(spec)
             else:
-                fresh.setdefault(spec.variant, []).append(spec)
+                fresh.setdefault((spec.experiment, spec.variant), []).append(spec)
     for (old_task, path), runs in resumable.items():
         ckpt_seeds = {r["seed"] for r in store.db.query("SELECT seed FROM runs WHERE task = ?", [old_task])}
         if {r.seed for r in runs} == ckpt_seeds:
@@ -90,7 +90,7 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
             out.resumed[t.id] = store.latest_checkpoint(runs[0].id)["step"]
         else:  # the checkpoint covers other seeds too: start these again
             for r in runs:
-                fresh.setdefault(r.variant, []).append(r)
+                fresh.setdefault((r.experiment, r.variant), []).append(r)
     groups = list(fresh.values())
     while groups and len(groups) + len(out.tasks) < jobs and max(len(g) for g in groups) > 1:
         biggest = max(range(len(groups)), key=lambda i: len(groups[i]))

@@ -11,6 +11,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import re
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -22,7 +23,7 @@ import yaml
 from .errors import CtlrlError
 from .jobs import ALGORITHMS
 from .schema import FieldError, resolve_params
-from .systems import SYSTEMS
+from .catalog import SYSTEMS
 
 PROFILES = ("smoke", "quick", "paper")
 DEFAULT_PROFILE = "quick"
@@ -148,7 +149,7 @@ def _line_map(text: str) -> dict[tuple, int]:
                 walk(item, path + (i,))
 
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = yaml.compose(text, Loader=_Loader)
     except yaml.YAMLError:
         return lines
     if root is not None:
@@ -375,6 +376,20 @@ class Catalog:
         return iter(self.experiments.values())
 
 
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that also reads 3e-4 as a float (YAML 1.2), not as the string '3e-4' (YAML 1.1)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+                  |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+                  |\.[0-9_]+(?:[eE][-+][0-9]+)?
+                  |[-+]?\.(?:inf|Inf|INF)
+                  |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."))
+
+
 def default_experiments_file() -> Path:
     """experiments.yaml in the working directory, else the copy shipped inside the package."""
     local = Path("experiments.yaml")
@@ -390,7 +405,7 @@ def load(path: str | Path | None = None) -> Catalog:
     except OSError as err:
         raise SpecError(file, "", f"cannot read experiments file: {err.strerror}") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         raise SpecError(file, "", f"not valid YAML: {getattr(err, 'problem', err)}",

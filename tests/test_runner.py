@@ -96,3 +96,13 @@ def test_diverging_run_is_stored_as_failed(cli, experiments, shipped):
     assert row["status"] == "failed" and "Diverged" in row["error"]
     again = cli("run", "chapter3-lqr", "--profile", "smoke", "-q", "--variant", "nominal", experiments=path)
     assert "failed earlier" in again.output and "--force" in again.output
+
+
+def test_tasks_never_mix_experiments_or_variants(tmp_path, experiments, shipped):
+    other = dict(shipped["experiments"]["chapter3-lqr"])
+    shipped["experiments"]["chapter3-lqr-copy"] = other
+    cat = spec.load(experiments(shipped))
+    specs = cat["chapter3-lqr"].runs("smoke") + cat["chapter3-lqr-copy"].runs("smoke")
+    tasks = runner.plan(Store(tmp_path / "r.db"), specs).tasks
+    assert len(tasks) == 4
+    assert all(len({(r.experiment, r.variant) for r in t.runs}) == 1 for t in tasks)

@@ -25,6 +25,10 @@ class BatchedEnv:
     def _mask(self, mask) -> np.ndarray:
         return np.ones(self.batch, bool) if mask is None else np.asarray(mask, bool)
 
+    def streams(self) -> dict:
+        """The random streams whose state a checkpoint must keep (at an episode boundary)."""
+        return {}
+
     def clip_action(self, a: np.ndarray) -> np.ndarray:
         a = np.asarray(a, dtype=float).reshape(self.batch, self.act_dim)
         return np.clip(a, self.action_low, self.action_high)

@@ -44,6 +44,9 @@ class NCSEnv(BatchedEnv):
         self._x0 = Stream(self.seeds, "ch4-x0", "uniform", p.n_x)
         self._eps = Stream(self.seeds, "ch4-delay", "integers", 2, self.delays.low, self.delays.high)
 
+    def streams(self) -> dict:
+        return {"x0": self._x0, "delay": self._eps}
+
     # -- observations ---------------------------------------------------------------------------
     @property
     def observed(self) -> np.ndarray:

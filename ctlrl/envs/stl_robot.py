@@ -63,6 +63,9 @@ class STLRobotEnv(BatchedEnv):
         self._ca = Stream(self.seeds, "robot-dca", "uniform", 1)
         self.window_min = np.zeros(K)  # running (5.7) over windows ending at t >= tau - 1
 
+    def streams(self) -> dict:
+        return {"x0": self._x0, "noise": self._noise, "d_ca": self._ca}
+
     # -- observation --------------------------------------------------------------------------
     def observation(self) -> np.ndarray:
         parts = [(self.states.items[:, ::-1] - SHIFT).reshape(self.batch, -1)]  # oldest .. newest

@@ -33,8 +33,9 @@ class Job:
 
 def _registry() -> dict[str, type[Job]]:
     from .lqr_grid import LQRGridJob
+    from .train import DDPGJob, NAFJob, SACJob, TD3Job
 
-    return {job.name: job for job in (LQRGridJob,)}
+    return {job.name: job for job in (LQRGridJob, NAFJob, DDPGJob, TD3Job, SACJob)}
 
 
 ALGORITHMS: dict[str, type[Job]] = _registry()

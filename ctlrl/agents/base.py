@@ -1,0 +1,87 @@
+"""What every batched agent shares: hyper-parameters, tensors in and out, per-seed losses."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+
+@dataclass
+class Lagrangian:
+    """The tau-CMDP part of an agent (Sec. 6.4): STL critics, kappa, and the two-phase schedule."""
+
+    l_stl: float
+    kappa_lr: float = 1e-5
+    kappa0: float = 1.0
+    pretrain_updates: int = 0      # K_pre of Algorithms 5, 7, 8
+    handover_updates: int = 0      # > 0: blend the actor objective from pre-training to fine-tuning (Remark of 6.4.3)
+
+
+@dataclass
+class HyperParams:
+    hidden: list[int] = field(default_factory=lambda: [256, 256])
+    actor_lr: float = 3e-4
+    critic_lr: float = 3e-4
+    lr: list[float] | float = 3e-4       # NAF: one rate, or one per member
+    gamma: float = 0.99
+    tau: float = 0.005                   # soft update rate (2.18)
+    twin: bool = True                    # double Q (off for Fig. 6.15)
+    smoothing_sigma: float = 0.0         # TD3 target smoothing (2.26)
+    smoothing_clip: float = 0.5
+    policy_delay: int = 1
+    act_scale: float = 1.0               # tanh x act_scale
+    alpha0: float = 1.0                  # SAC
+    alpha_lr: float = 3e-4
+    target_entropy: float | None = None  # SAC H0 (default -act_dim)
+    grad_clip: float | None = None
+    lagrangian: Lagrangian | None = None
+
+
+class Agent:
+    """K agents (one per seed or member) updated together; numpy in, numpy out at the boundary."""
+
+    K: int
+    act_dim: int
+    device: str
+
+    def tensor(self, x) -> torch.Tensor:
+        return torch.as_tensor(np.asarray(x, np.float32), device=self.device)
+
+    def act(self, obs: np.ndarray, explore: bool) -> np.ndarray:  # pragma: no cover - interface
+        """obs [K, ..., obs_dim] -> actions [K, ..., act_dim] within the action bounds."""
+        raise NotImplementedError
+
+    def update(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:  # pragma: no cover
+        """One gradient step per member; returns per-member losses [K]."""
+        raise NotImplementedError
+
+    def modules(self) -> dict:  # pragma: no cover
+        raise NotImplementedError
+
+    def optimisers(self) -> dict:  # pragma: no cover
+        raise NotImplementedError
+
+    def state(self) -> dict:
+        out = {f"net/{k}": m.state_dict() for k, m in self.modules().items()}
+        out.update({f"opt/{k}": o.state_dict() for k, o in self.optimisers().items()})
+        out["updates"] = self.updates
+        return out
+
+    def load(self, state: dict) -> None:
+        for k, m in self.modules().items():
+            m.load_state_dict(state[f"net/{k}"])
+        for k, o in self.optimisers().items():
+            o.load_state_dict(state[f"opt/{k}"])
+        self.updates = int(state["updates"])
+
+
+def flat(x: torch.Tensor) -> tuple[torch.Tensor, tuple]:
+    """[K, ..., d] -> [K, B, d] and the middle shape, so networks see one batch axis."""
+    mid = tuple(x.shape[1:-1])
+    return x.reshape(x.shape[0], -1, x.shape[-1]), mid
+
+
+def per_member_mse(pred: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Mean squared error over every axis but the first: [K]."""
+    return (pred - target).pow(2).flatten(1).mean(1)

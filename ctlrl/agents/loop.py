@@ -1,0 +1,174 @@
+"""One training loop for every off-policy agent, K seeds at once.
+
+Act (batched over seeds), step the batched environment, store, update every step, evaluate on
+the protocol's schedule with a fixed evaluation set and the deterministic policy, report curves,
+and checkpoint at episode boundaries (weights, optimisers, replay, random streams, counters) so
+that a resumed run continues exactly. A member whose loss becomes NaN or infinite is reported as
+failed; the others go on (members share no parameters).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import torch
+
+from ..envs.streams import Stream
+from .noise import GaussianNoise, OUNoise
+from .replay import Replay
+
+
+@dataclass
+class LoopConfig:
+    steps: int
+    batch_size: int = 64
+    replay_capacity: int = 100_000
+    warmup_steps: int = 0            # uniformly random actions before this step
+    learning_starts: int = 0
+    updates_per_step: int = 1
+    eval_every: int = 10_000
+    checkpoint_every: int = 10_000
+    noise: str = "ou"                # ou | gaussian | none (SAC explores by itself)
+    noise_sigma: float = 0.3
+    noise_theta: float = 0.15
+    init_states: int = 2000          # tau-CMDP: initial states kept for the kappa loss (6.11)/(6.17)
+
+
+def _np_to_saveable(obj):
+    if isinstance(obj, np.ndarray):
+        return {"__np__": torch.from_numpy(np.ascontiguousarray(obj))}
+    if isinstance(obj, dict):
+        return {k: _np_to_saveable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_np_to_saveable(v) for v in obj]
+    return obj
+
+
+def _saveable_to_np(obj):
+    if isinstance(obj, dict):
+        if set(obj) == {"__np__"}:
+            return obj["__np__"].numpy().copy()
+        return {k: _saveable_to_np(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_saveable_to_np(v) for v in obj]
+    return obj
+
+
+class Trainer:
+    """The loop's state; ``run`` drives it to cfg.steps, reporting through a RunContext."""
+
+    def __init__(self, agent, env, cfg: LoopConfig, evaluate: Callable, seeds: list[int], device: str = "cpu"):
+        self.agent, self.env, self.cfg, self.evaluate, self.seeds = agent, env, cfg, evaluate, seeds
+        self.lagrangian = getattr(agent, "lag", None) is not None
+        fields = {"obs": env.obs_dim, "action": env.act_dim, "reward": 1, "next_obs": env.obs_dim, "done": 1}
+        if self.lagrangian:
+            fields["stl_reward"] = 1
+        self.replay = Replay(seeds, cfg.replay_capacity, fields, device)
+        self.init_states = Replay(seeds, cfg.init_states, {"obs": env.obs_dim}, device) if self.lagrangian else None
+        if cfg.noise == "ou":
+            self.noise = OUNoise(seeds, env.act_dim, cfg.noise_theta, 0.0, cfg.noise_sigma)
+        elif cfg.noise == "gaussian":
+            self.noise = GaussianNoise(seeds, env.act_dim, cfg.noise_sigma)
+        else:
+            self.noise = None
+        self.random_actions = Stream(seeds, "warmup-actions", "uniform", env.act_dim)
+        self.step, self.episode = 0, 0
+        self.failed: set[int] = set()
+        self.obs = None
+        self._losses: dict[str, list[np.ndarray]] = {}
+
+    # -- checkpoints ------------------------------------------------------------------------------
+    def state(self) -> dict:
+        return {"agent": self.agent.state(), "replay": self.replay.state(),
+                "init_states": self.init_states.state() if self.init_states else {},
+                "np": _np_to_saveable({"env": {k: s.state() for k, s in self.env.streams().items()},
+                                       "noise": self.noise.state() if self.noise else {},
+                                       "random_actions": self.random_actions.state()}),
+                "step": self.step, "episode": self.episode, "failed": sorted(self.failed)}
+
+    def load(self, state: dict) -> None:
+        self.agent.load(state["agent"])
+        self.replay.load(state["replay"])
+        if self.init_states:
+            self.init_states.load(state["init_states"])
+        npstate = _saveable_to_np(state["np"])
+        for k, s in self.env.streams().items():
+            s.load(npstate["env"][k])
+        if self.noise:
+            self.noise.load(npstate["noise"])
+        self.random_actions.load(npstate["random_actions"])
+        self.step, self.episode, self.failed = int(state["step"]), int(state["episode"]), set(state["failed"])
+
+    # -- the loop -----------------------------------------------------------------------------------
+    def _begin_episode(self) -> None:
+        self.obs = self.env.reset()
+        if self.noise:
+            self.noise.reset()
+        if self.init_states:
+            self.init_states.add(obs=self.obs)
+        self.episode += 1
+
+    def _action(self) -> np.ndarray:
+        env = self.env
+        if self.step < self.cfg.warmup_steps:
+            u = self.random_actions.draw()
+            return env.action_low + (env.action_high - env.action_low) * u
+        a = self.agent.act(self.obs, explore=True)
+        if self.noise is not None:
+            a = a + self.noise.sample()
+        return np.clip(a, env.action_low, env.action_high)
+
+    def _check(self, losses: dict, ctx) -> None:
+        for name, v in losses.items():
+            v = v.detach().cpu().numpy().reshape(len(self.seeds), -1)
+            self._losses.setdefault(name, []).append(v.mean(1))
+            bad = ~np.isfinite(v).all(1)
+            for i in np.flatnonzero(bad):
+                if self.seeds[i] not in self.failed:
+                    self.failed.add(self.seeds[i])
+                    ctx.fail_seed(self.seeds[i], f"Diverged: {name} became non-finite at step {self.step}")
+
+    def run(self, ctx) -> dict[int, dict[str, float]]:
+        """Train to cfg.steps; returns the last evaluation per surviving seed."""
+        cfg = self.cfg
+        if ctx.resume is not None:
+            self.load(ctx.resume)  # checkpoints are taken at episode boundaries only
+        every = cfg.checkpoint_every
+        next_ckpt = (self.step // every + 1) * every
+        last_eval: dict[str, np.ndarray] = {}
+        episode_over = True
+        while self.step < cfg.steps:
+            if episode_over:
+                if self.step >= next_ckpt:
+                    ctx.checkpoint(self.step, self.state())
+                    next_ckpt = (self.step // every + 1) * every
+                self._begin_episode()
+            a = self._action()
+            nxt, reward, terminated, truncated, info = self.env.step(a)
+            extra = {"stl_reward": info["stl_reward"]} if self.lagrangian else {}
+            self.replay.add(obs=self.obs, action=a, reward=reward, next_obs=nxt, done=terminated.astype(float), **extra)
+            self.obs = nxt
+            self.step += 1
+            done = terminated | truncated
+            if done.any() and not done.all():
+                raise RuntimeError("the environments of a batch must end their episodes together")
+            episode_over = bool(done.all())
+            if self.step >= cfg.learning_starts and self.replay.size >= cfg.batch_size:
+                for _ in range(cfg.updates_per_step):
+                    batch = self.replay.sample(cfg.batch_size)
+                    if self.init_states:
+                        batch["init_obs"] = self.init_states.sample(cfg.batch_size)["obs"]
+                    self._check(self.agent.update(batch), ctx)
+            if self.step % cfg.eval_every == 0 or self.step == cfg.steps:
+                last_eval = self.evaluate(self.agent)
+                curve = {k: np.asarray(v).tolist() for k, v in last_eval.items()}
+                for name, vals in self._losses.items():
+                    curve[f"train/{name}"] = np.mean(vals, axis=0).tolist()
+                self._losses = {}
+                ctx.curve(self.step, curve)
+                ctx.progress(self.step, cfg.steps, **{k: float(np.nanmean(v)) for k, v in last_eval.items()})
+            elif self.step % 500 == 0:
+                ctx.progress(self.step, cfg.steps)
+        return {s: {k: float(np.asarray(v)[i]) for k, v in last_eval.items()}
+                for i, s in enumerate(self.seeds) if s not in self.failed}

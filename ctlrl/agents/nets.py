@@ -1,0 +1,69 @@
+"""Networks whose weights carry a leading axis of K independent members (seeds, or seeds x critics).
+
+``BatchedMLP`` computes K MLPs at once with ``baddbmm``: x [K, B, in] -> [K, B, out]. Member i
+is initialised from its own generator (seeded by ``member_seeds[i]``), exactly as a
+``torch.nn.Linear`` stack would be (U(-1/sqrt(in), 1/sqrt(in)) for weights and biases), so
+member i does not depend on which other members share the tensor.
+"""
+from __future__ import annotations
+
+import hashlib
+
+import torch
+from torch import nn
+
+
+def member_seed(seed: int, name: str, index: int = 0) -> int:
+    """A seed for one network member, from the run seed and the network's name (stable across K)."""
+    h = hashlib.sha256(f"{seed}/{name}/{index}".encode()).digest()
+    return int.from_bytes(h[:8], "little") & ((1 << 63) - 1)
+
+
+class BatchedLinear(nn.Module):
+    def __init__(self, member_seeds: list[int], n_in: int, n_out: int, layer: int):
+        super().__init__()
+        K = len(member_seeds)
+        w, b = torch.empty(K, n_in, n_out), torch.empty(K, 1, n_out)
+        bound = 1.0 / n_in**0.5
+        for i, s in enumerate(member_seeds):
+            g = torch.Generator().manual_seed(s + layer)
+            w[i] = torch.empty(n_out, n_in).uniform_(-bound, bound, generator=g).T
+            b[i, 0] = torch.empty(n_out).uniform_(-bound, bound, generator=g)
+        self.weight, self.bias = nn.Parameter(w), nn.Parameter(b)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.baddbmm(self.bias, x, self.weight)
+
+
+class BatchedMLP(nn.Module):
+    """Linear layers with ReLU between them; no activation after the last."""
+
+    def __init__(self, member_seeds: list[int], sizes: list[int]):
+        super().__init__()
+        self.layers = nn.ModuleList(BatchedLinear(member_seeds, a, b, 7919 * i)
+                                    for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:])))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        for i, layer in enumerate(self.layers):
+            x = layer(x)
+            if i < len(self.layers) - 1:
+                x = torch.relu(x)
+        return x
+
+
+def make_mlp(seeds: list[int], name: str, sizes: list[int], copies: int = 1) -> BatchedMLP:
+    """K * copies members ordered seed-major: member k * copies + c is copy c of seed k."""
+    return BatchedMLP([member_seed(s, name, c) for s in seeds for c in range(copies)], sizes)
+
+
+@torch.no_grad()
+def soft_update(target: nn.Module, source: nn.Module, rate: float) -> None:
+    """(2.18)/(6.9): theta^- <- rate theta + (1 - rate) theta^-."""
+    t, s = list(target.parameters()), list(source.parameters())
+    torch._foreach_lerp_(t, s, rate)
+
+
+@torch.no_grad()
+def hard_update(target: nn.Module, source: nn.Module) -> None:
+    for t, s in zip(target.parameters(), source.parameters()):
+        t.copy_(s)

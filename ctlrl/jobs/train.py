@@ -1,0 +1,188 @@
+"""Off-policy training runs: NAF, DDPG, TD3 and SAC (and their Lagrangian forms) on any env system.
+
+The seeds of a task train as one batch (agents/loop.py). Evaluation follows the text: every
+``eval_every`` steps the deterministic policy runs ``eval_episodes`` episodes from initial
+states drawn once from p0 with ``eval_seed`` (or from the fixed ``eval_x0``), in one batched
+environment of K x episodes; it reports the discounted return, the average reward, and where
+the system has an STL task the success rate (robustness of Phi on the whole trajectory >= 0)
+and the discounted STL-reward sum.
+"""
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from ..agents.actor_critic import DeterministicActorCritic
+from ..agents.base import HyperParams, Lagrangian
+from ..agents.loop import LoopConfig, Trainer
+from ..agents.naf import NAF
+from ..agents.sac import SAC
+from ..envs.factory import make_env
+from ..schema import Field, FieldError
+from . import Job
+
+ENV_SYSTEMS = ("xi-pendulum", "ncs-pendulum", "ncs-lorenz", "stl-robot")
+
+
+def _rates(value):
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0:
+        return [float(value)]
+    if isinstance(value, list) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0
+                                                 for v in value):
+        return [float(v) for v in value]
+    raise FieldError(f"expected a positive learning rate or a list of them (one per seed), got {value!r}")
+
+AGENT_PARAMS = {
+    "hidden": Field("list[int]", None, doc="hidden layer sizes"),
+    "actor_lr": Field("float", None),
+    "critic_lr": Field("float", None),
+    "lr": Field("rates", None, check=_rates, doc="NAF: one rate, or one per seed"),
+    "gamma": Field("float", 0.99),
+    "tau": Field("float", None, doc="soft target update rate (2.18)"),
+    "twin": Field("bool", None, doc="double Q"),
+    "smoothing_sigma": Field("float", None, doc="TD3 target smoothing (2.26)"),
+    "smoothing_clip": Field("float", 0.5),
+    "policy_delay": Field("int", None),
+    "alpha0": Field("float", 1.0),
+    "alpha_lr": Field("float", 3e-4),
+    "target_entropy": Field("float", None, doc="SAC H0 (default -action dimension)"),
+    "grad_clip": Field("float", None),
+    "batch_size": Field("int", 64),
+    "replay_capacity": Field("int", 100_000, size=True),
+    "warmup_steps": Field("int", 0, size=True, doc="uniformly random actions first"),
+    "learning_starts": Field("int", 0, size=True),
+    "updates_per_step": Field("int", 1),
+    "noise": Field("str", None, choices=("ou", "gaussian", "none")),
+    "noise_sigma": Field("float", 0.3),
+    "noise_theta": Field("float", 0.15),
+    "l_stl": Field("float", None, doc="tau-CMDP threshold: set to train the Lagrangian form"),
+    "kappa_lr": Field("float", 1e-5),
+    "kappa0": Field("float", 1.0),
+    "pretrain_updates": Field("int", 0, size=True, doc="K_pre: updates on the STL reward only"),
+    "handover_updates": Field("int", 0, size=True, doc="updates over which the objective moves smoothly"),
+}
+PROTOCOL = {
+    "steps": Field("int", required=True, size=True, doc="environment steps per seed"),
+    "eval_every": Field("int", 10_000, size=True),
+    "eval_episodes": Field("int", 100, size=True),
+    "eval_seed": Field("int", 2023),
+    "eval_x0": Field("list[angle]", [], doc="fixed initial state for evaluation (Ch. 3/4); empty: draw from p0"),
+    "checkpoint_every": Field("int", 10_000, size=True),
+    "eval_steps": Field("int", 0, doc="episode length of evaluation; 0: the training episode length"),
+}
+
+
+def evaluator(system: dict, seeds: list[int], protocol: dict, gamma: float):
+    """A function agent -> {metric: [K]} running the fixed evaluation set with the deterministic policy."""
+    K, E = len(seeds), protocol["eval_episodes"]
+    eval_seeds = [protocol["eval_seed"] * 1000 + e for _ in seeds for e in range(E)]
+    x0 = protocol["eval_x0"] or None
+    if protocol["eval_steps"]:
+        system = {**system, "params": {**system["params"], "episode_steps": protocol["eval_steps"]}}
+
+    def evaluate(agent) -> dict[str, np.ndarray]:
+        env = make_env(system, eval_seeds)
+        obs = env.reset(x0=None if x0 is None else np.array(x0, float))
+        ret, stl_ret, total = np.zeros(K * E), np.zeros(K * E), np.zeros(K * E)
+        disc, info = 1.0, {}
+        for _ in range(env.episode_steps):
+            a = agent.act(obs.reshape(K, E, -1), explore=False).reshape(K * E, -1)
+            obs, r, term, trunc, info = env.step(a)
+            ret += disc * r
+            total += r
+            if "stl_reward" in info:
+                stl_ret += disc * info["stl_reward"]
+            disc *= gamma
+        out = {"return": ret.reshape(K, E).mean(1), "total_reward": total.reshape(K, E).mean(1),
+               "average_reward": (total / env.episode_steps).reshape(K, E).mean(1)}
+        if "task_robustness" in info:
+            out["success_rate"] = (info["task_robustness"] >= 0).reshape(K, E).mean(1)
+            if getattr(env, "mdp", "") == "tau-c":
+                out["stl_return"] = stl_ret.reshape(K, E).mean(1)
+        for name in ("kappa", "alpha"):
+            if getattr(agent, "lag", None) is not None or name == "alpha":
+                value = getattr(agent, name, None)
+                if isinstance(value, torch.Tensor):
+                    out[name] = value.cpu().numpy().astype(float)
+        return out
+
+    return evaluate
+
+
+class TrainJob(Job):
+    version = 1
+    systems = ENV_SYSTEMS
+    params = AGENT_PARAMS
+    protocol = PROTOCOL
+    agent_cls: type = None
+    defaults: dict = {}
+
+    @classmethod
+    def check_config(cls, config):
+        p, proto = config["agent"]["params"], config["protocol"]
+        for key in ("steps", "eval_every", "checkpoint_every", "eval_episodes"):
+            if proto[key] < 1:
+                raise FieldError(f"protocol.{key}: must be at least 1, got {proto[key]}")
+        if p["l_stl"] is not None:
+            if cls.name not in ("ddpg", "td3", "sac"):
+                raise FieldError(f"agent.params.l_stl: the Lagrangian form exists for ddpg, td3 and sac, not {cls.name}")
+            if config["system"]["name"] != "stl-robot" or config["system"]["params"]["mdp"] != "tau-c":
+                raise FieldError("agent.params.l_stl: the Lagrangian form needs system stl-robot with mdp tau-c")
+
+    @classmethod
+    def hyperparams(cls, params: dict, act_scale: float) -> HyperParams:
+        def pick(key):
+            return params[key] if params.get(key) is not None else cls.defaults.get(key, getattr(HyperParams(), key))
+        lag = None
+        if params["l_stl"] is not None:
+            lag = Lagrangian(params["l_stl"], params["kappa_lr"], params["kappa0"], params["pretrain_updates"],
+                             params["handover_updates"])
+        lr = pick("lr")
+        return HyperParams(hidden=pick("hidden"), actor_lr=pick("actor_lr"), critic_lr=pick("critic_lr"),
+                           lr=lr[0] if isinstance(lr, list) and len(lr) == 1 else lr, gamma=params["gamma"],
+                           tau=pick("tau"), twin=pick("twin"), smoothing_sigma=pick("smoothing_sigma"),
+                           smoothing_clip=params["smoothing_clip"], policy_delay=pick("policy_delay"),
+                           act_scale=act_scale, alpha0=params["alpha0"], alpha_lr=params["alpha_lr"],
+                           target_entropy=params["target_entropy"], grad_clip=params["grad_clip"], lagrangian=lag)
+
+    def build(self, config: dict, seeds: list[int], device: str = "cpu") -> Trainer:
+        p = config["agent"]["params"]
+        env = make_env(config["system"], seeds)
+        hp = self.hyperparams(p, float(env.action_high[0]))
+        agent = self.agent_cls(seeds, env.obs_dim, env.act_dim, hp, device)
+        noise = p["noise"] or self.defaults.get("noise", "none")
+        loop = LoopConfig(steps=config["protocol"]["steps"], batch_size=p["batch_size"],
+                          replay_capacity=p["replay_capacity"], warmup_steps=p["warmup_steps"],
+                          learning_starts=p["learning_starts"], updates_per_step=p["updates_per_step"],
+                          eval_every=config["protocol"]["eval_every"], checkpoint_every=config["protocol"]["checkpoint_every"],
+                          noise=noise, noise_sigma=p["noise_sigma"], noise_theta=p["noise_theta"])
+        return Trainer(agent, env, loop, evaluator(config["system"], seeds, config["protocol"], hp.gamma), seeds, device)
+
+    def run(self, task, ctx):
+        return self.build(task.config, task.seeds, task.device).run(ctx)
+
+
+class NAFJob(TrainJob):
+    name = "naf"
+    agent_cls = NAF
+    defaults = {"hidden": [128, 128, 128, 128], "lr": 1e-4, "tau": 0.005, "noise": "ou"}
+
+
+class DDPGJob(TrainJob):
+    name = "ddpg"
+    agent_cls = DeterministicActorCritic
+    defaults = {"actor_lr": 1e-4, "critic_lr": 1e-3, "tau": 0.001, "twin": False, "smoothing_sigma": 0.0,
+                "policy_delay": 1, "noise": "ou"}
+
+
+class TD3Job(TrainJob):
+    name = "td3"
+    agent_cls = DeterministicActorCritic
+    defaults = {"actor_lr": 3e-4, "critic_lr": 3e-4, "tau": 0.01, "twin": True, "smoothing_sigma": 0.2,
+                "policy_delay": 2, "noise": "ou"}
+
+
+class SACJob(TrainJob):
+    name = "sac"
+    agent_cls = SAC
+    defaults = {"actor_lr": 3e-4, "critic_lr": 3e-4, "tau": 0.01, "twin": True, "noise": "none"}

@@ -13,7 +13,6 @@ from typing import Callable
 
 import numpy as np
 import torch
-
 from ..envs.streams import Stream
 from .noise import GaussianNoise, OUNoise
 from .replay import Replay
@@ -33,26 +32,6 @@ class LoopConfig:
     noise_sigma: float = 0.3
     noise_theta: float = 0.15
     init_states: int = 2000          # tau-CMDP: initial states kept for the kappa loss (6.11)/(6.17)
-
-
-def _np_to_saveable(obj):
-    if isinstance(obj, np.ndarray):
-        return {"__np__": torch.from_numpy(np.ascontiguousarray(obj))}
-    if isinstance(obj, dict):
-        return {k: _np_to_saveable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_np_to_saveable(v) for v in obj]
-    return obj
-
-
-def _saveable_to_np(obj):
-    if isinstance(obj, dict):
-        if set(obj) == {"__np__"}:
-            return obj["__np__"].numpy().copy()
-        return {k: _saveable_to_np(v) for k, v in obj.items()}
-    if isinstance(obj, list):
-        return [_saveable_to_np(v) for v in obj]
-    return obj
 
 
 class Trainer:
@@ -82,9 +61,10 @@ class Trainer:
     def state(self) -> dict:
         return {"agent": self.agent.state(), "replay": self.replay.state(),
                 "init_states": self.init_states.state() if self.init_states else {},
-                "np": _np_to_saveable({"env": {k: s.state() for k, s in self.env.streams().items()},
-                                       "noise": self.noise.state() if self.noise else {},
-                                       "random_actions": self.random_actions.state()}),
+                "env": {k: s.state() for k, s in self.env.streams().items()},
+                "noise": self.noise.state() if self.noise else {},
+                "random_actions": self.random_actions.state(),
+                "losses": {k: torch.from_numpy(np.stack(v)) for k, v in self._losses.items()},
                 "step": self.step, "episode": self.episode, "failed": sorted(self.failed)}
 
     def load(self, state: dict) -> None:
@@ -92,12 +72,12 @@ class Trainer:
         self.replay.load(state["replay"])
         if self.init_states:
             self.init_states.load(state["init_states"])
-        npstate = _saveable_to_np(state["np"])
         for k, s in self.env.streams().items():
-            s.load(npstate["env"][k])
+            s.load(state["env"][k])
         if self.noise:
-            self.noise.load(npstate["noise"])
-        self.random_actions.load(npstate["random_actions"])
+            self.noise.load(state["noise"])
+        self.random_actions.load(state["random_actions"])
+        self._losses = {k: list(v.numpy()) for k, v in state["losses"].items()}
         self.step, self.episode, self.failed = int(state["step"]), int(state["episode"]), set(state["failed"])
 
     # -- the loop -----------------------------------------------------------------------------------

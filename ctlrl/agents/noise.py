@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+import torch
 
 from ..envs.streams import Stream
 
@@ -23,10 +24,10 @@ class OUNoise:
         return self.eps.copy()
 
     def state(self) -> dict:
-        return {"eps": self.eps.copy(), "stream": self.stream.state()}
+        return {"eps": torch.from_numpy(self.eps.copy()), "stream": self.stream.state()}
 
     def load(self, state: dict) -> None:
-        self.eps = state["eps"].copy()
+        self.eps = state["eps"].numpy().copy()
         self.stream.load(state["stream"])
 
 

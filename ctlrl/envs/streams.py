@@ -8,6 +8,7 @@ Draws come from pre-drawn blocks [K, block, n]; the loop over K happens once per
 from __future__ import annotations
 
 import numpy as np
+import torch
 
 BLOCK = 1024
 
@@ -48,10 +49,11 @@ class Stream:
         return out
 
     def state(self) -> dict:
-        """Everything needed to continue the stream exactly (for checkpoints)."""
-        return {"gens": [g.bit_generator.state for g in self.gens], "buf": self._buf.copy(), "pos": self._pos.copy()}
+        """Everything needed to continue the stream exactly, as tensors and ints (checkpoints load weights_only)."""
+        return {"gens": [g.bit_generator.state for g in self.gens], "buf": torch.from_numpy(self._buf.copy()),
+                "pos": torch.from_numpy(self._pos.copy())}
 
     def load(self, state: dict) -> None:
         for g, s in zip(self.gens, state["gens"]):
             g.bit_generator.state = s
-        self._buf, self._pos = state["buf"].copy(), state["pos"].copy()
+        self._buf, self._pos = state["buf"].numpy().copy(), state["pos"].numpy().copy()

@@ -1,0 +1,166 @@
+"""Batched agents: per-seed independence, Adam, NAF and stage-2 greedy actions, learning, resume."""
+import copy
+
+import numpy as np
+import pytest
+import torch
+import yaml
+
+from ctlrl import reference, runner, spec
+from ctlrl.agents.base import HyperParams, Lagrangian
+from ctlrl.agents.actor_critic import DeterministicActorCritic
+from ctlrl.agents.naf import NAF
+from ctlrl.agents.nets import make_mlp
+from ctlrl.agents.optim import BatchedAdam
+from ctlrl.agents.sac import SAC
+from ctlrl.agents.stage2 import LinearQ
+from ctlrl.jobs.train import SACJob, TD3Job
+from ctlrl.store import Store
+
+PENDULUM = {"name": "xi-pendulum", "params": {"xi1": 0.95, "xi2": 30.0, "x0": [np.pi, 0.0], "g": 9.81,
+                                              "dt": 2**-4, "episode_steps": 200, "xi2_ramp": []}}
+
+
+def test_adam_on_stacked_parameters_equals_k_separate_adams():
+    torch.manual_seed(0)
+    stacked = torch.nn.Parameter(torch.randn(3, 4, 5))
+    singles = [torch.nn.Parameter(stacked.detach()[i].clone()) for i in range(3)]
+    lrs = [1e-3, 5e-4, 1e-4]
+    ours = BatchedAdam([stacked], lrs)
+    theirs = [torch.optim.Adam([p], lr=lr) for p, lr in zip(singles, lrs)]
+    for step in range(50):
+        g = torch.randn(3, 4, 5)
+        stacked.grad = g.clone()
+        ours.step()
+        for i, (p, opt) in enumerate(zip(singles, theirs)):
+            p.grad = g[i].clone()
+            opt.step()
+    for i in range(3):
+        torch.testing.assert_close(stacked.detach()[i], singles[i].detach(), rtol=1e-6, atol=1e-7)
+
+
+def test_members_are_initialised_independently_of_the_batch():
+    a = make_mlp([0, 1, 2], "actor", [4, 8, 2])
+    b = make_mlp([1], "actor", [4, 8, 2])
+    for pa, pb in zip(a.parameters(), b.parameters()):
+        torch.testing.assert_close(pa.detach()[1], pb.detach()[0])
+
+
+@pytest.mark.parametrize("job", [TD3Job, SACJob])
+def test_seed_in_a_batch_of_three_matches_the_seed_alone(job):
+    """200 updates of seed 1 trained with seeds 0 and 2 beside it, and alone: the same to 1e-5."""
+    config = {"system": PENDULUM, "agent": {"algo": job.name, "params": {**{k: f.default for k, f in job.params.items()},
+                                                                          "hidden": [32, 32], "batch_size": 32}},
+              "protocol": {"steps": 231, "eval_every": 10**6, "eval_episodes": 1, "eval_seed": 0, "eval_x0": [],
+                           "checkpoint_every": 10**6, "eval_steps": 0}}
+    trained = {}
+    for seeds in ([0, 1, 2], [1]):
+        trainer = job().build(config, seeds)
+
+        class Ctx:
+            resume = None
+            def curve(self, *a): pass
+            def progress(self, *a, **k): pass
+            def checkpoint(self, *a): pass
+            def fail_seed(self, *a): raise AssertionError(a)
+        trainer.run(Ctx())
+        assert trainer.agent.updates == 200
+        trained[len(seeds)] = trainer.agent
+    for big, small in zip(trained[3].actor.parameters(), trained[1].actor.parameters()):
+        torch.testing.assert_close(big.detach()[1], small.detach()[0], rtol=1e-5, atol=1e-5)
+
+
+def test_naf_greedy_action_maximises_its_q():
+    hp = HyperParams(hidden=[16, 16], act_scale=2.0)
+    naf = NAF([0, 1], obs_dim=3, act_dim=2, hp=hp)
+    x = torch.randn(2, 5, 3)
+    _, mu, P = naf.heads(x)
+    assert torch.all(torch.linalg.eigvalsh(P) > 0)
+    grid = torch.linspace(-2, 2, 81)
+    a = torch.stack(torch.meshgrid(grid, grid, indexing="ij"), -1).reshape(-1, 2)     # [G, 2]
+    q = naf.q(x[:, :, None, :].expand(2, 5, len(a), 3).reshape(2, -1, 3), a.repeat(2, 5, 1).reshape(2, -1, 2))
+    best = a[q.reshape(2, 5, -1).argmax(-1)]
+    q_mu = naf.q(x, mu)
+    assert torch.all(q_mu >= q.reshape(2, 5, -1).max(-1).values - 1e-5)
+    assert torch.allclose(best, mu.clamp(-2, 2), atol=0.06)
+
+
+def test_stage2_keeps_w_on_the_simplex_and_acts_greedily():
+    basis = NAF([3, 4, 5], obs_dim=3, act_dim=1, hp=HyperParams(hidden=[16, 16]))
+    learner = LinearQ(basis, systems=6, alpha=0.5)  # a large rate forces the step halving
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        obs, nxt = rng.normal(size=(6, 3)), rng.normal(size=(6, 3))
+        a = learner.greedy(obs)
+        learner.update(obs, a, rng.normal(size=6) * 50, nxt)
+        w = learner.w.numpy()
+        assert np.all(w > 0) and np.allclose(w.sum(1), 1.0)
+    obs = rng.normal(size=(6, 3))
+    a = learner.greedy(obs)
+    grid = np.linspace(-1.5, 1.5, 3001)
+    q = np.stack([(learner.w.numpy() * learner.q_values(obs, np.full((6, 1), g))).sum(1) for g in grid], 1)
+    np.testing.assert_allclose(a[:, 0], grid[q.argmax(1)], atol=2e-3)
+
+
+def test_lagrangian_sac_pretrains_on_the_stl_reward_then_moves_kappa():
+    hp = HyperParams(hidden=[16, 16], lagrangian=Lagrangian(l_stl=-40.0, kappa_lr=0.1, pretrain_updates=3))
+    agent = SAC([0, 1], obs_dim=5, act_dim=2, hp=hp)
+    batch = {"obs": torch.randn(2, 8, 5), "action": torch.rand(2, 8, 2) * 2 - 1, "reward": torch.randn(2, 8, 1),
+             "stl_reward": -torch.ones(2, 8, 1), "next_obs": torch.randn(2, 8, 5), "done": torch.zeros(2, 8, 1),
+             "init_obs": torch.randn(2, 8, 5)}
+    kappas = []
+    for _ in range(6):
+        out = agent.update(batch)
+        kappas.append(agent.kappa.clone())
+    assert torch.equal(kappas[0], kappas[2]) and not torch.equal(kappas[2], kappas[5])  # fixed while pre-training
+    assert "kappa_loss" in out and torch.all(agent.kappa > 0)
+    ddpg = DeterministicActorCritic([0], 5, 2, HyperParams(hidden=[16], twin=False, lagrangian=Lagrangian(-1.0)))
+    assert ddpg.critics.heads == 2 and ddpg.critics.copies == 1
+
+
+LEARN = """
+version: 1
+experiments:
+  learn-ALGO:
+    system: {name: xi-pendulum, params: {xi1: 0.95, xi2: 30.0, episode_steps: 200}}
+    agent: {algo: ALGO, params: PARAMS}
+    protocol: {steps: 6000, eval_every: 1000, eval_episodes: 1, checkpoint_every: 600, eval_x0: [pi, 0], eval_steps: 1000}
+    seeds: 1
+"""
+PARAMS = {"sac": "{hidden: [64, 64], warmup_steps: 500}", "td3": "{hidden: [64, 64], warmup_steps: 500}",
+          "ddpg": "{hidden: [64, 64], warmup_steps: 500, actor_lr: 1e-3, critic_lr: 1e-3, tau: 0.005}",
+          "naf": "{hidden: [64, 64], warmup_steps: 500, lr: 1e-3}"}
+
+
+def learn_spec(tmp_path, algo, steps=6000):
+    path = tmp_path / f"{algo}.yaml"
+    path.write_text(LEARN.replace("ALGO", algo).replace("PARAMS", PARAMS[algo]).replace("steps: 6000", f"steps: {steps}"))
+    return spec.load(path)
+
+
+@pytest.mark.parametrize("algo", ["naf", "ddpg", "td3", "sac"])
+def test_each_algorithm_learns_the_chapter3_pendulum(tmp_path, algo):
+    """Score (3.15) from (pi, 0) over 1000 steps: about -9900 hanging; learning must reach > -2000."""
+    cat = learn_spec(tmp_path, algo)
+    store = Store(tmp_path / "r.db")
+    out = runner.execute(store, runner.plan(store, cat[f"learn-{algo}"].runs("paper")), show_progress=False)
+    assert len(out.finished) == 1
+    scores = [v for _, v in store.curves(out.finished[0])["total_reward"]]
+    assert max(scores) > -2000, scores
+
+
+def test_resume_gives_bit_identical_curves(tmp_path, monkeypatch):
+    cat = learn_spec(tmp_path, "td3", steps=2000)
+    runs = cat["learn-td3"].runs("paper")
+    clean = Store(tmp_path / "clean.db")
+    runner.execute(clean, runner.plan(clean, runs), show_progress=False)
+    store = Store(tmp_path / "r.db")
+    monkeypatch.setenv("CTLRL_FAULT", "exit@2")  # dies right after the checkpoint at step 1200
+    out = runner.execute(store, runner.plan(store, runs, jobs=2), jobs=2, show_progress=False)
+    assert out.interrupted and store.latest_checkpoint(runs[0].id)["step"] == 1200
+    monkeypatch.delenv("CTLRL_FAULT")
+    again = runner.plan(store, runs)
+    assert list(again.resumed.values()) == [1200]
+    assert runner.execute(store, again, show_progress=False).finished == [runs[0].id]
+    assert store.curves(runs[0].id) == clean.curves(runs[0].id)
+    assert store.summary(runs[0].id) == clean.summary(runs[0].id)

@@ -26,11 +26,28 @@ class Critics:
         self.net = make_mlp(seeds, "critic", [obs_dim + act_dim, *hidden, 1], copies=heads * copies).to(device)
         self.target = copy.deepcopy(self.net)
 
+    def frozen(self):
+        """Context: differentiate through the critics w.r.t. actions only (the actor's loss)."""
+        return _NoWeightGrad(self.net)
+
     def __call__(self, obs, act, target: bool = False) -> torch.Tensor:
         K, B, _ = obs.shape
         x = torch.cat([obs, act], -1).repeat_interleave(self.heads * self.copies, 0)
         q = (self.target if target else self.net)(x)
         return q.view(K, self.heads, self.copies, B)
+
+
+class _NoWeightGrad:
+    def __init__(self, net):
+        self.params = list(net.parameters())
+
+    def __enter__(self):
+        for p in self.params:
+            p.requires_grad_(False)
+
+    def __exit__(self, *exc):
+        for p in self.params:
+            p.requires_grad_(True)
 
 
 def phase_weight(updates: int, lag) -> float:
@@ -117,7 +134,8 @@ class DeterministicActorCritic(Agent):
         out = {"critic_loss": critic_loss.detach()}
         self.updates += 1
         if self.updates % hp.policy_delay == 0:
-            q_pi = self.critics(obs, self.policy(obs))[:, :, 0]                         # Q1 of each head (2.27)
+            with self.critics.frozen():
+                q_pi = self.critics(obs, self.policy(obs))[:, :, 0]                     # Q1 of each head (2.27)
             w = phase_weight(self.updates - 1, self.lag)
             if self.lag:
                 objective = (1 - w) * q_pi[:, 1] + w * (q_pi[:, 0] + self.kappa[:, None] * q_pi[:, 1])  # (6.19)/(6.10)

@@ -111,7 +111,8 @@ class SAC(Agent):
         self.critic_opt.step()
 
         a_pi, logp = self.sample(obs)
-        q_pi = self.critics(obs, a_pi).min(dim=2).values
+        with self.critics.frozen():
+            q_pi = self.critics(obs, a_pi).min(dim=2).values
         if self.lag:
             value = (1 - w) * q_pi[:, 1] + w * (q_pi[:, 0] + self.kappa[:, None] * q_pi[:, 1])   # (6.20)/(6.16)
         else:

@@ -33,9 +33,9 @@ class Job:
 
 def _registry() -> dict[str, type[Job]]:
     from .lqr_grid import LQRGridJob
-    from .train import DDPGJob, NAFJob, SACJob, TD3Job
+    from .train import ALGORITHM_JOBS
 
-    return {job.name: job for job in (LQRGridJob, NAFJob, DDPGJob, TD3Job, SACJob)}
+    return {LQRGridJob.name: LQRGridJob, **ALGORITHM_JOBS}
 
 
 ALGORITHMS: dict[str, type[Job]] = _registry()

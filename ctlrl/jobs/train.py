@@ -186,3 +186,6 @@ class SACJob(TrainJob):
     name = "sac"
     agent_cls = SAC
     defaults = {"actor_lr": 3e-4, "critic_lr": 3e-4, "tau": 0.01, "twin": True, "noise": "none"}
+
+
+ALGORITHM_JOBS = {job.name: job for job in (NAFJob, DDPGJob, TD3Job, SACJob)}

@@ -1,0 +1,87 @@
+"""Training throughput of the batched agents (seed-steps per second, one update per step, 2 x 256
+networks) against Stable-Baselines3's SAC/TD3/DDPG on the same environment, in the same run."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..jobs.train import ALGORITHM_JOBS
+from . import bench, record
+
+ALGOS = ("ddpg", "td3", "sac", "naf")
+STEPS = 200     # timed steps per repetition (best of REPEATS, as for every ctlrl bench)
+REPEATS = 3
+SYSTEM = {"name": "xi-pendulum", "params": {"xi1": 0.95, "xi2": 30.0, "x0": [np.pi, 0.0], "g": 9.81,
+                                            "dt": 2**-4, "episode_steps": 1000, "xi2_ramp": []}}
+
+
+class _Quiet:
+    resume = None
+
+    def curve(self, *a):
+        pass
+
+    def progress(self, *a, **k):
+        pass
+
+    def checkpoint(self, *a):
+        pass
+
+    def fail_seed(self, *a):
+        pass
+
+
+def ctlrl_rate(algo: str, k: int, batch: int, device: str = "cpu") -> float:
+    job = ALGORITHM_JOBS[algo]
+    params = {name: f.default for name, f in job.params.items()}
+    params.update(hidden=[256, 256], batch_size=batch, replay_capacity=10_000)
+    if algo == "naf":
+        params["hidden"] = [256, 256]
+    config = {"system": SYSTEM, "agent": {"algo": algo, "params": params},
+              "protocol": {"steps": batch + 50, "eval_every": 10**9, "eval_episodes": 1, "eval_seed": 0,
+                           "eval_x0": [], "checkpoint_every": 10**9, "eval_steps": 0}}
+    trainer = job().build(config, list(range(k)), device)
+    trainer.evaluate = lambda agent: {}
+    trainer.run(_Quiet())  # fills the buffer and warms up
+    best = 0.0
+    for _ in range(REPEATS):
+        trainer.cfg.steps = trainer.step + STEPS
+        t0 = time.perf_counter()
+        trainer.run(_Quiet())
+        best = max(best, k * STEPS / (time.perf_counter() - t0))
+    return best
+
+
+def sb3_rate(algo: str, batch: int) -> float | None:
+    try:
+        import gymnasium as gym
+        import stable_baselines3 as sb3
+    except ImportError:
+        return None
+    if algo not in ("ddpg", "td3", "sac"):
+        return None
+    env = gym.make("ctlrl/XiPendulum-v0")
+    cls = {"ddpg": sb3.DDPG, "td3": sb3.TD3, "sac": sb3.SAC}[algo]
+    model = cls("MlpPolicy", env, policy_kwargs={"net_arch": [256, 256]}, batch_size=batch, learning_starts=batch,
+                train_freq=1, gradient_steps=1, buffer_size=10_000, verbose=0, device="cpu", seed=0)
+    model.learn(total_timesteps=batch + 50)
+    best = 0.0
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        model.learn(total_timesteps=STEPS, reset_num_timesteps=False)
+        best = max(best, STEPS / (time.perf_counter() - t0))
+    return best
+
+
+@bench("agents")
+def training_throughput() -> list:
+    out = []
+    for batch in (64, 256):
+        peers = {algo: sb3_rate(algo, batch) for algo in ALGOS}
+        for algo in ALGOS:
+            for k in (1, 10):
+                peer = peers[algo]
+                out.append(record(f"agents/{algo}/k{k}/b{batch}", ctlrl_rate(algo, k, batch), "seed-steps/s", peer,
+                                  f"SB3 {algo.upper()}" if peer else ""))
+    return out

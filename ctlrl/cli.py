@@ -140,16 +140,19 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
     except FieldError as e:
         raise UsageError(f"--seeds: {e}") from None
     cat = _catalog()
-    specs = [s for n in names for s in cat[n].runs(profile, seed_list, variant or None)]
+    stages = [(exp, exp.runs(profile, seed_list, variant or None)) for exp in cat.ordered(list(dict.fromkeys(names)))]
     store = _store()
-    plan = runner.plan(store, specs, jobs=jobs, force=force, device=device)
-    for spec, why in plan.skipped:
-        err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
-    try:
-        outcome = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet)
-    except KeyboardInterrupt:
-        err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
-        raise typer.Exit(130)
+    outcome = runner.Outcome()
+    for exp, specs in stages:  # an experiment that loads another's networks runs after it
+        plan = runner.plan(store, specs, jobs=jobs, force=force, device=device)
+        for spec, why in plan.skipped:
+            err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
+        try:
+            done = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet)
+        except KeyboardInterrupt:
+            err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
+            raise typer.Exit(130)
+        outcome.merge(done)
     err.print(f"{len(outcome.finished)} finished, {len(outcome.failed)} failed, "
               f"{len(outcome.interrupted)} interrupted, {len(outcome.skipped)} skipped -> {store.path}")
     if outcome.failed:
@@ -311,10 +314,10 @@ def check(profile: str = typer.Option("smoke"),
     cat = _catalog()
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(Path(tmp) / "check.db")
-        specs = [s for exp in cat for s in exp.runs(profile)]
-        outcome = runner.execute(store, runner.plan(store, specs), show_progress=False)
-        if outcome.failed:
-            _fail(f"{len(outcome.failed)} runs failed during the check", 1)
+        for exp in cat.ordered():
+            outcome = runner.execute(store, runner.plan(store, exp.runs(profile)), show_progress=False)
+            if outcome.failed:
+                _fail(f"{len(outcome.failed)} runs of {exp.name} failed during the check", 1)
         fresh = ref.build(store, cat, profile)
         store.close()
     exact, diffs = ref.compare(stored, fresh)

@@ -27,3 +27,136 @@ experiments:
       smoke:
         grid: {xi1: {num: 3}, xi2: {num: 10}}
       quick: {}
+
+  chapter3-pretrain:
+    description: >-
+      Stage 1 of Chapter 3: NAF (2.19)-(2.22) on each of the 8 virtual systems xi(1..8), episodes
+      from (pi, 0), the per-system learning rates of Sec. 3.3; later Chapter 3 experiments load
+      the trained networks by variant name
+    figures: ['3.3', '3.4']
+    system:
+      name: xi-pendulum
+      params: {x0: [pi, 0], episode_steps: 500}
+    agent:
+      algo: naf
+      params: {hidden: [128, 128, 128, 128], batch_size: 128, replay_capacity: 1000000, tau: 0.005,
+               gamma: 0.99, noise: ou, noise_theta: 0.15, noise_sigma: 0.3}
+    protocol: {steps: 30000, eval_every: 5000, eval_episodes: 1, eval_x0: [pi, 0], eval_steps: 1000,
+               checkpoint_every: 10000}
+    seeds: [0]
+    variants:
+      v1: {system: {params: {xi1: 0.0, xi2: 5.0}}, agent: {params: {lr: 5.0e-4}}}
+      v2: {system: {params: {xi1: 1.0, xi2: 5.0}}, agent: {params: {lr: 5.0e-5}}}
+      v3: {system: {params: {xi1: 0.0, xi2: 50.0}}, agent: {params: {lr: 1.0e-4}}}
+      v4: {system: {params: {xi1: 1.0, xi2: 50.0}}, agent: {params: {lr: 1.0e-4}}}
+      v5: {system: {params: {xi1: 0.4, xi2: 16.0}}, agent: {params: {lr: 5.0e-5}}}
+      v6: {system: {params: {xi1: 0.6, xi2: 16.0}}, agent: {params: {lr: 5.0e-5}}}
+      v7: {system: {params: {xi1: 0.4, xi2: 32.0}}, agent: {params: {lr: 1.0e-4}}}
+      v8: {system: {params: {xi1: 0.6, xi2: 32.0}}, agent: {params: {lr: 1.0e-4}}}
+    profiles:
+      smoke: {protocol: {steps: 600, eval_every: 300, checkpoint_every: 300}}
+      quick: {protocol: {steps: 30000}}
+
+  chapter3-policy-maps:
+    description: The 8 pre-trained greedy policies mu_j*(x) over the state plane (Fig. 3.3)
+    figures: ['3.3']
+    system: {name: xi-pendulum}
+    agent: {algo: naf-policy-map, params: {basis: [v1, v2, v3, v4, v5, v6, v7, v8]}}
+    protocol: {}
+    seeds: [0]
+    profiles:
+      smoke: {agent: {params: {resolution: 11}}}
+
+  chapter3-grid: &xi_grid
+    description: Score (3.15) of each pre-trained policy mu_j* on all 450 systems of Xi_plot (Fig. 3.4)
+    figures: ['3.4']
+    system: {name: xi-pendulum, params: {x0: [pi, 0]}}
+    agent: {algo: naf-score, params: {basis: [v1, v2, v3, v4, v5, v6, v7, v8]}}
+    protocol: {steps: 1000}
+    grid:
+      xi1: {start: 0.05, stop: 0.95, num: 10}
+      xi2: {start: 5.5, stop: 49.5, num: 45}
+    seeds: [0]
+    profiles:
+      smoke: {grid: {xi1: {num: 3}, xi2: {num: 5}}}
+
+  chapter3-case1: &stage2
+    <<: *xi_grid
+    description: "Stage 2 (Algorithm 1) online on every system of Xi_plot, basis {Q1, Q2, Q3, Q4} (Table 3.1 case 1)"
+    figures: ['3.6']
+    agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4]}}
+    protocol: {steps: 1000}
+  chapter3-case2:
+    <<: *stage2
+    description: "Stage 2 on Xi_plot, basis {Q5, Q6, Q7, Q8} (Table 3.1 case 2)"
+    agent: {algo: linear-q, params: {basis: [v5, v6, v7, v8]}}
+  chapter3-case3:
+    <<: *stage2
+    description: "Stage 2 on Xi_plot, basis {Q1, Q6, Q7, Q8} (Table 3.1 case 3)"
+    agent: {algo: linear-q, params: {basis: [v1, v6, v7, v8]}}
+  chapter3-case4:
+    <<: *stage2
+    description: "Stage 2 on Xi_plot, basis {Q5, Q2, Q7, Q8} (Table 3.1 case 4)"
+    agent: {algo: linear-q, params: {basis: [v5, v2, v7, v8]}}
+  chapter3-case5:
+    <<: *stage2
+    description: "Stage 2 on Xi_plot, basis {Q1, Q2, Q7, Q8} (Table 3.1 case 5)"
+    agent: {algo: linear-q, params: {basis: [v1, v2, v7, v8]}}
+  chapter3-set-q12:
+    <<: *stage2
+    description: "Stage 2 on Xi_plot, basis {Q1, Q2} (Fig. 3.9a)"
+    figures: ['3.9']
+    agent: {algo: linear-q, params: {basis: [v1, v2]}}
+  chapter3-set-q124:
+    <<: *stage2
+    description: "Stage 2 on Xi_plot, basis {Q1, Q2, Q4} (Fig. 3.9b)"
+    figures: ['3.9']
+    agent: {algo: linear-q, params: {basis: [v1, v2, v4]}}
+  chapter3-set-all8:
+    <<: *stage2
+    description: "Stage 2 on Xi_plot, all 8 basis functions (Fig. 3.9c)"
+    figures: ['3.9']
+    agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4, v5, v6, v7, v8]}}
+
+  chapter3-response:
+    description: "Time response and w_j(k) of stage 2 at xi = (0.95, 5.5): case 1 (Fig. 3.7) and case 2 (Fig. 3.8)"
+    figures: ['3.7', '3.8']
+    system: {name: xi-pendulum, params: {xi1: 0.95, xi2: 5.5, x0: [pi, 0]}}
+    agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4]}}
+    protocol: {steps: 1000, trace: true}
+    seeds: [0]
+    variants:
+      case1: {agent: {params: {basis: [v1, v2, v3, v4]}}}
+      case2: {agent: {params: {basis: [v5, v6, v7, v8]}}}
+
+  chapter3-varying:
+    description: >-
+      Stage 2 with {Q1, Q2, Q4} on a system whose xi2 moves linearly until k = 200 (xi1 = 1),
+      noise 0.1 N(0, 1) only while ||x|| >= 0.05: rising 5 -> 50 (Fig. 3.10), falling 50 -> 5 (Fig. 3.11)
+    figures: ['3.10', '3.11']
+    system: {name: xi-pendulum, params: {xi1: 1.0, xi2: 5.0, x0: [pi, 0], xi2_ramp: [5.0, 50.0, 200]}}
+    agent: {algo: linear-q, params: {basis: [v1, v2, v4], noise: gated}}
+    protocol: {steps: 1000, trace: true}
+    seeds: [0]
+    variants:
+      rising: {system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      falling: {system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+
+  chapter3-plain-naf:
+    description: >-
+      Standard NAF learning online on the real system for 1000 steps (Sec. 3.3.3): from random
+      weights at xi = (0.95, 5.5) (Fig. 3.12), from theta_Q2 with xi2 rising (Fig. 3.13), from
+      theta_Q4 with xi2 falling (Fig. 3.14)
+    figures: ['3.12', '3.13', '3.14']
+    system: {name: xi-pendulum, params: {xi1: 0.95, xi2: 5.5, x0: [pi, 0]}}
+    agent: {algo: naf-online, params: {lr: 5.0e-5, batch_size: 128, grad_clip: 1.0}}
+    protocol: {steps: 1000, trace: true}
+    seeds: [0]
+    variants:
+      scratch: {agent: {params: {init_from: "", noise: decay}}}
+      rising:
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated}}
+      falling:
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated}}

@@ -18,6 +18,7 @@ from pathlib import Path
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
+from .errors import CtlrlError
 from .executors import make_executor
 from .provenance import run_provenance
 from .spec import RunSpec
@@ -25,6 +26,11 @@ from .store import Store, now
 from .worker import Task
 
 STALE_ENV = "CTLRL_HEARTBEAT_STALE_S"
+
+
+class MissingInputs(CtlrlError):
+    """A run needs another experiment's trained networks first."""
+
 HEARTBEAT_EVERY_S = 5.0
 
 
@@ -49,6 +55,10 @@ class Outcome:
     failed: list[str] = field(default_factory=list)
     interrupted: list[str] = field(default_factory=list)
     skipped: list[tuple[RunSpec, str]] = field(default_factory=list)
+
+    def merge(self, other: "Outcome") -> None:
+        for name in ("finished", "failed", "interrupted", "skipped"):
+            getattr(self, name).extend(getattr(other, name))
 
 
 def task_id(runs: list[RunSpec]) -> str:
@@ -100,6 +110,22 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
     threads = max(1, (os.cpu_count() or 1) // max(1, min(jobs, len(out.tasks)))) if jobs > 1 else 0
     for t in out.tasks:
         t.threads = threads
+        t.inputs = _inputs(store, t.runs[0])
+    return out
+
+
+def _inputs(store: Store, spec: RunSpec) -> dict[str, str]:
+    """The final checkpoints of the runs this run loads; a missing one is an error naming the command."""
+    out = {}
+    for key, run_id in spec.config.get("inputs", {}).items():
+        row = store.run(run_id)
+        ckpt = store.latest_checkpoint(run_id) if row and row["status"] == "finished" else None
+        if ckpt is None or not Path(ckpt["path"]).is_file():
+            experiment, variant, _ = key.split("/")
+            raise MissingInputs(f"{spec.experiment}/{spec.variant} loads the trained networks of {experiment}/{variant} "
+                                f"({spec.profile}), which are not in {store.path}; run first: "
+                                f"ctlrl run {experiment} --profile {spec.profile}")
+        out[key] = ckpt["path"]
     return out
 
 

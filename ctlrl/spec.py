@@ -91,10 +91,13 @@ class Experiment:
                 raise SpecError(self.catalog.file, f"experiments.{self.name}.variants",
                                 f"no variant {v!r}; this experiment has: {', '.join(self.variant_names)}")
             cfg = self.resolve(v, profile)
+            job = ALGORITHMS[cfg["agent"]["algo"]]
             for seed in seeds if seeds is not None else cfg["seeds"]:
                 run_cfg = {k: cfg[k] for k in ("system", "agent", "protocol", "grid")}
                 run_cfg.update(experiment=self.name, variant=v, profile=profile, seed=int(seed),
-                               code_version=ALGORITHMS[cfg["agent"]["algo"]].version)
+                               code_version=job.version,
+                               inputs={f"{e}/{ev}/{s}": self.catalog[e].runs(profile, [s], [ev])[0].id
+                                       for e, ev, s in job.requires(run_cfg)})
                 out.append(RunSpec(config_hash(run_cfg), self.name, v, profile, int(seed), run_cfg))
         return out
 
@@ -224,7 +227,11 @@ class Catalog:
         for exp in self.experiments.values():  # every variant at every profile must resolve
             for v in exp.variant_names:
                 for p in PROFILES:
-                    exp.resolve(v, p)
+                    cfg = exp.resolve(v, p)
+                    for e, ev, _ in ALGORITHMS[cfg["agent"]["algo"]].requires(cfg):
+                        if e not in self.experiments or ev not in self.experiments[e].variant_names:
+                            raise self._error(self._origin(exp, v, p, ("agent", "params")),
+                                              f"needs the runs of {e}/{ev}, which experiments.yaml does not define")
 
     # -- errors -------------------------------------------------------------------------
     def _error(self, path: tuple, message: str) -> SpecError:
@@ -374,6 +381,32 @@ class Catalog:
 
     def __iter__(self):
         return iter(self.experiments.values())
+
+    def dependencies(self, name: str) -> set[str]:
+        """Experiments whose finished runs ``name`` loads (at any variant and profile)."""
+        exp = self[name]
+        out = set()
+        for v in exp.variant_names:
+            cfg = exp.resolve(v, "paper")
+            out |= {e for e, _, _ in ALGORITHMS[cfg["agent"]["algo"]].requires(cfg)}
+        return out
+
+    def ordered(self, names: list[str] | None = None) -> list[Experiment]:
+        """The named experiments (all when None) with their dependencies first."""
+        seen: list[str] = []
+
+        def visit(n, path=()):
+            if n in path:
+                raise SpecError(self.file, f"experiments.{n}", f"depends on itself through {' -> '.join(path)}")
+            for d in sorted(self.dependencies(n)):
+                visit(d, path + (n,))
+            if n not in seen:
+                seen.append(n)
+
+        for n in names if names is not None else list(self.experiments):
+            visit(n)
+        wanted = set(names) if names is not None else set(self.experiments)
+        return [self[n] for n in seen if n in wanted]
 
 
 class _Loader(yaml.SafeLoader):

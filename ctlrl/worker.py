@@ -28,6 +28,7 @@ class Task:
     resume_path: str | None = None
     device: str = "cpu"
     threads: int = 1
+    inputs: dict = field(default_factory=dict)  # "experiment/variant/seed" -> final checkpoint file
     seeds: list[int] = field(init=False)
 
     def __post_init__(self):

@@ -150,5 +150,8 @@ class Trainer:
                 ctx.progress(self.step, cfg.steps, **{k: float(np.nanmean(v)) for k, v in last_eval.items()})
             elif self.step % 500 == 0:
                 ctx.progress(self.step, cfg.steps)
+        if not last_eval:  # resumed from the final checkpoint of a run that died before it was recorded
+            last_eval = self.evaluate(self.agent)
+        ctx.checkpoint(self.step, self.state())  # the trained networks, for experiments that load them
         return {s: {k: float(np.asarray(v)[i]) for k, v in last_eval.items()}
                 for i, s in enumerate(self.seeds) if s not in self.failed}

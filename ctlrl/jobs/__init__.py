@@ -23,6 +23,11 @@ class Job:
     protocol: Schema = {}
 
     @classmethod
+    def requires(cls, config: dict) -> list[tuple[str, str, int]]:
+        """Finished runs (experiment, variant, seed) whose final checkpoint this run loads."""
+        return []
+
+    @classmethod
     def check_config(cls, config: dict) -> None:
         """Cross-field checks on a resolved config; raise schema.FieldError('path: message')."""
 
@@ -32,10 +37,12 @@ class Job:
 
 
 def _registry() -> dict[str, type[Job]]:
+    from .chapter3 import LinearQJob, NAFOnlineJob, NAFPolicyMapJob, NAFScoreJob
     from .lqr_grid import LQRGridJob
     from .train import ALGORITHM_JOBS
 
-    return {LQRGridJob.name: LQRGridJob, **ALGORITHM_JOBS}
+    jobs = (LQRGridJob, NAFScoreJob, NAFPolicyMapJob, LinearQJob, NAFOnlineJob)
+    return {**{job.name: job for job in jobs}, **ALGORITHM_JOBS}
 
 
 ALGORITHMS: dict[str, type[Job]] = _registry()

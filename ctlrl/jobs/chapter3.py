@@ -1,0 +1,247 @@
+"""Chapter 3 jobs that use the NAF networks pre-trained on virtual systems (experiment chapter3-pretrain).
+
+- ``naf-score``: the score (3.15) of each pre-trained greedy policy mu_j* on every grid system (Fig. 3.4).
+- ``naf-policy-map``: mu_j*(x) over the state plane (Fig. 3.3).
+- ``linear-q``: stage 2, Algorithm 1, online on every grid system at once (Figs 3.6-3.11).
+- ``naf-online``: plain NAF learning online on the real system, from scratch or from one
+  pre-trained network (Figs 3.12-3.14).
+The pre-trained networks arrive as the final checkpoints of the chapter3-pretrain runs.
+"""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import torch
+
+from ..agents.base import HyperParams
+from ..agents.naf import NAF
+from ..agents.noise import stage2_scale
+from ..agents.replay import Replay
+from ..agents.stage2 import LinearQ
+from ..envs.streams import Stream
+from ..envs.xi_pendulum import XiPendulumEnv
+from ..schema import Field, FieldError
+from ..systems import xi_pendulum as plant
+from . import Diverged, Job
+
+PRETRAIN = "chapter3-pretrain"
+
+
+def _names(value):
+    if isinstance(value, list) and value and all(isinstance(v, str) for v in value):
+        return value
+    raise FieldError(f"expected a non-empty list of {PRETRAIN} variant names such as [v1, v2], got {value!r}")
+
+
+def load_basis(task, names: list[str], source: str = PRETRAIN) -> NAF:
+    """The pre-trained NAF networks as one NAF whose N members are the named virtual systems."""
+    states = [torch.load(task.inputs[f"{source}/{n}/0"], weights_only=True)["job"]["agent"]["net/net"] for n in names]
+    weights = [k for k in states[0] if k.endswith("weight")]
+    sizes = [states[0][weights[0]].shape[1]] + [states[0][w].shape[2] for w in weights]
+    act_dim = 1
+    basis = NAF(list(range(len(names))), sizes[0], act_dim, HyperParams(hidden=sizes[1:-1], act_scale=1.0))
+    basis.net.load_state_dict({k: torch.cat([s[k] for s in states]) for k in states[0]})
+    return basis
+
+
+def grid_xi(config: dict) -> np.ndarray:
+    params, grid = config["system"]["params"], config["grid"]
+    values = [grid.get(axis, [params[axis]]) for axis in plant.GRID_AXES]
+    return np.array(list(itertools.product(*values)), dtype=float)
+
+
+def points(xi: np.ndarray) -> dict[str, list[float]]:
+    return {"xi1": xi[:, 0].tolist(), "xi2": xi[:, 1].tolist()}
+
+
+def greedy_policy(basis: NAF, member: int):
+    """mu_j*(x) of one basis network as a numpy policy on states x [B, 2]."""
+    def policy(x):
+        obs = np.stack([np.sin(x[:, 0]), np.cos(x[:, 0]), x[:, 1]], -1)[None]
+        return basis.act(np.repeat(obs, basis.K, 0), explore=False)[member, :, 0]
+    return policy
+
+
+def score_summary(score: np.ndarray, prefix: str = "") -> dict[str, float]:
+    return {f"{prefix}good_fraction": float(np.mean(score > plant.GOOD_SCORE)), f"{prefix}worst_score": float(score.min()),
+            f"{prefix}median_score": float(np.median(score))}
+
+
+class _Basis(Job):
+    systems = ("xi-pendulum",)
+    basis_key = "basis"
+
+    @classmethod
+    def requires(cls, config):
+        names = config["agent"]["params"][cls.basis_key]
+        names = [names] if isinstance(names, str) else names
+        return [(PRETRAIN, n, 0) for n in names if n]
+
+
+class NAFScoreJob(_Basis):
+    name = "naf-score"
+    params = {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names)}
+    protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15)")}
+
+    def run(self, task, ctx):
+        names = task.config["agent"]["params"]["basis"]
+        basis, xi = load_basis(task, names), grid_xi(task.config)
+        x0 = np.tile(task.config["system"]["params"]["x0"], (len(xi), 1))
+        metrics, summary = {}, {}
+        for j, name in enumerate(names):
+            policy = greedy_policy(basis, j)
+            x, total = plant.rollout_score(policy, xi, x0.copy(), task.config["protocol"]["steps"])
+            score = total + plant.terminal_reward(policy, x)
+            metrics[f"score_{name}"] = score.tolist()
+            summary.update(score_summary(score, f"{name}/"))
+            ctx.progress(j + 1, len(names))
+        for seed in task.seeds:
+            ctx.evaluations(seed, points(xi), metrics)
+        return {seed: summary for seed in task.seeds}
+
+
+class NAFPolicyMapJob(_Basis):
+    name = "naf-policy-map"
+    params = {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
+              "x2_max": Field("float", 8.0), "resolution": Field("int", 61, size=True)}
+    protocol = {}
+
+    def run(self, task, ctx):
+        p = task.config["agent"]["params"]
+        basis = load_basis(task, p["basis"])
+        x1 = np.linspace(-np.pi, np.pi, p["resolution"])
+        x2 = np.linspace(-p["x2_max"], p["x2_max"], p["resolution"])
+        grid = np.array(list(itertools.product(x1, x2)))
+        obs = np.stack([np.sin(grid[:, 0]), np.cos(grid[:, 0]), grid[:, 1]], -1)
+        mu = basis.act(np.repeat(obs[None], basis.K, 0), explore=False)[..., 0]
+        at_origin = basis.act(np.repeat(np.array([[[0.0, 1.0, 0.0]]]), basis.K, 0), explore=False)[:, 0, 0]
+        metrics = {f"mu_{n}": mu[j].tolist() for j, n in enumerate(p["basis"])}
+        for seed in task.seeds:
+            ctx.evaluations(seed, {"x1": grid[:, 0].tolist(), "x2": grid[:, 1].tolist()}, metrics)
+        return {seed: {f"{n}/mu_at_origin": float(at_origin[j]) for j, n in enumerate(p["basis"])} for seed in task.seeds}
+
+
+def _noise_params():
+    return {
+        "noise": Field("str", "decay", choices=("decay", "gated"),
+                       doc="decay: (3.17) 0.1 N(0,1) scaled to 0 over 400 steps; gated: 0.1 N(0,1) while ||x|| >= 0.05"),
+        "noise_scale": Field("float", 0.1),
+        "noise_until": Field("int", 400),
+        "gate": Field("float", 0.05),
+    }
+
+
+def exploration(p: dict, k: int, x: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """The stage-2 / online exploration noise at step k for states x [G, 2] (Sec. 3.3.1 / 3.3.2)."""
+    if p["noise"] == "decay":
+        return stage2_scale(k, p["noise_scale"], p["noise_until"]) * normal
+    return np.where(np.linalg.norm(x, axis=1) >= p["gate"], p["noise_scale"], 0.0) * normal
+
+
+def _trace(ctx, k: int, x: np.ndarray, a: np.ndarray, n_seeds: int, extra: dict | None = None) -> None:
+    values = {"x1": [float(x[0, 0])] * n_seeds, "x2": [float(x[0, 1])] * n_seeds, "a": [float(a[0])] * n_seeds,
+              "norm": [float(np.linalg.norm(x[0]))] * n_seeds}
+    for name, v in (extra or {}).items():
+        values[name] = [float(v)] * n_seeds
+    ctx.curve(k, values)
+
+
+class LinearQJob(_Basis):
+    """Algorithm 1 online on every system of the grid at once (one seed: the noise draws)."""
+
+    name = "linear-q"
+    params = {"basis": Field("names", ["v1", "v2", "v3", "v4"], check=_names),
+              "alpha": Field("float", 5e-5), "eta": Field("float", 1e-7), "eps_w": Field("float", 1e-9),
+              "gamma": Field("float", 0.99), **_noise_params()}
+    protocol = {"steps": Field("int", 1000, size=True, doc="K of Algorithm 1"),
+                "trace": Field("bool", False, doc="store x, a and w_j at every step (single-system runs)")}
+
+    def run(self, task, ctx):
+        cfg, p = task.config, task.config["agent"]["params"]
+        sp, steps = cfg["system"]["params"], cfg["protocol"]["steps"]
+        basis, xi = load_basis(task, p["basis"]), grid_xi(cfg)
+        G, seed = len(xi), task.seeds[0]
+        ramp = ("xi2", *sp["xi2_ramp"]) if sp["xi2_ramp"] else None
+        env = XiPendulumEnv([seed * 100_003 + g for g in range(G)], xi=xi, x0=sp["x0"], episode_steps=steps + 1,
+                            xi_ramp=ramp)
+        learner = LinearQ(basis, G, alpha=p["alpha"], gamma=p["gamma"], eta=p["eta"], eps_w=p["eps_w"])
+        noise = Stream([seed * 100_003 + g for g in range(G)], "stage2-noise", "normal", 1)
+        obs = env.reset()
+        online = np.zeros(G)
+        for k in range(steps + 1):                       # Algorithm 1: k = 0..K
+            x = env.x.copy()
+            a = np.clip(learner.greedy(obs)[:, 0] + exploration(p, k, x, noise.draw()[:, 0]), -1, 1)
+            if cfg["protocol"]["trace"]:
+                _trace(ctx, k, x, a, len(task.seeds), {f"w_{n}": learner.w[0, j] for j, n in enumerate(p["basis"])})
+            nxt, r, *_ = env.step(a[:, None])
+            online += r
+            learner.update(obs, a[:, None], r, nxt)
+            if not np.all(np.isfinite(learner.w.numpy())):
+                raise Diverged(f"stage-2 weights became non-finite at step {k}")
+            obs = nxt
+            if k % 100 == 0:
+                ctx.progress(k, steps)
+        final = self._final_score(learner, xi, sp, steps)
+        metrics = {"score": online.tolist(), "final_policy_score": final.tolist(),
+                   "final_norm": np.linalg.norm(env.x, axis=1).tolist(),
+                   **{f"w_{n}": learner.w[:, j].tolist() for j, n in enumerate(p["basis"])}}
+        for s in task.seeds:
+            ctx.evaluations(s, points(xi), metrics)
+        summary = {**score_summary(online), **score_summary(final, "final_policy/"),
+                   "settled_fraction": float(np.mean(np.linalg.norm(env.x, axis=1) < 0.05))}
+        return {s: summary for s in task.seeds}
+
+    @staticmethod
+    def _final_score(learner: LinearQ, xi, sp, steps) -> np.ndarray:
+        """G of the greedy policy with the final w, rerun from x0 without learning (3.15)."""
+        def policy(x):
+            obs = np.stack([np.sin(x[:, 0]), np.cos(x[:, 0]), x[:, 1]], -1)
+            return learner.greedy(obs)[:, 0]
+        x, total = plant.rollout_score(policy, xi, np.tile(sp["x0"], (len(xi), 1)), steps)
+        return total + plant.terminal_reward(policy, x)
+
+
+class NAFOnlineJob(_Basis):
+    """Standard NAF on the real system for K steps (Sec. 3.3.3), from random weights or one pre-trained net."""
+
+    name = "naf-online"
+    basis_key = "init_from"
+    params = {"init_from": Field("str", "", doc="a chapter3-pretrain variant to start from; empty: random"),
+              "lr": Field("float", 5e-5), "batch_size": Field("int", 128), "gamma": Field("float", 0.99),
+              "tau": Field("float", 0.005), "grad_clip": Field("float", 1.0), "hidden": Field("list[int]", [128] * 4),
+              **_noise_params()}
+    protocol = {"steps": Field("int", 1000, size=True), "trace": Field("bool", True)}
+
+    def run(self, task, ctx):
+        cfg, p = task.config, task.config["agent"]["params"]
+        sp, steps, seeds = cfg["system"]["params"], cfg["protocol"]["steps"], task.seeds
+        ramp = ("xi2", *sp["xi2_ramp"]) if sp["xi2_ramp"] else None
+        env = XiPendulumEnv(seeds, xi=(sp["xi1"], sp["xi2"]), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp)
+        hp = HyperParams(hidden=p["hidden"], lr=p["lr"], gamma=p["gamma"], tau=p["tau"], grad_clip=p["grad_clip"])
+        agent = NAF(seeds, env.obs_dim, env.act_dim, hp, task.device)
+        if p["init_from"]:
+            state = load_basis(task, [p["init_from"]]).net.state_dict()
+            agent.net.load_state_dict({k: v.repeat(len(seeds), *[1] * (v.dim() - 1)) for k, v in state.items()})
+            agent.target.load_state_dict(agent.net.state_dict())
+        replay = Replay(seeds, steps + 1, {"obs": 3, "action": 1, "reward": 1, "next_obs": 3, "done": 1}, task.device)
+        noise = Stream(seeds, "naf-online-noise", "normal", 1)
+        obs, online = env.reset(), np.zeros(len(seeds))
+        for k in range(steps + 1):
+            x = env.x.copy()
+            raw = agent.act(obs, explore=False)[:, 0] + exploration(p, k, x, noise.draw()[:, 0])
+            if cfg["protocol"]["trace"]:
+                _trace(ctx, k, x, np.clip(raw, -1, 1), len(seeds))
+            nxt, r, *_ = env.step(raw[:, None])
+            online += r
+            if np.all(np.abs(raw) <= 1):  # the authors' code keeps only transitions with |a| <= 1
+                replay.add(obs=obs, action=raw[:, None], reward=r, next_obs=nxt, done=np.zeros(len(seeds)))
+            if replay.size >= p["batch_size"]:
+                loss = agent.update(replay.sample(p["batch_size"]))["q_loss"]
+                if not torch.all(torch.isfinite(loss)):
+                    raise Diverged(f"NAF loss became non-finite at step {k}")
+            obs = nxt
+            if k % 100 == 0:
+                ctx.progress(k, steps)
+        norm = np.linalg.norm(env.x, axis=1)
+        return {s: {"score": float(online[i]), "final_norm": float(norm[i])} for i, s in enumerate(seeds)}

@@ -140,7 +140,17 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
     except FieldError as e:
         raise UsageError(f"--seeds: {e}") from None
     cat = _catalog()
-    stages = [(exp, exp.runs(profile, seed_list, variant or None)) for exp in cat.ordered(list(dict.fromkeys(names)))]
+    ordered = cat.ordered(list(dict.fromkeys(names)))
+    for v in variant or []:  # with several experiments, each takes the variants it has
+        if not any(v in exp.variant_names for exp in ordered):
+            raise UsageError(f"--variant: no experiment named here has a variant {v!r}")
+    stages = []
+    for exp in ordered:
+        mine = [v for v in variant if v in exp.variant_names] if variant else None
+        if mine == []:
+            raise UsageError(f"--variant: none of {', '.join(variant)} is a variant of {exp.name} "
+                             f"({', '.join(exp.variant_names)})")
+        stages.append((exp, exp.runs(profile, seed_list, mine)))
     store = _store()
     outcome = runner.Outcome()
     for exp, specs in stages:  # an experiment that loads another's networks runs after it

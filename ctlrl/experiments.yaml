@@ -160,3 +160,78 @@ experiments:
       falling:
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated}}
+
+  chapter5-td3: &ch5
+    description: >-
+      Recurrence task (5.25) under constant unknown delays d_sc = 3, d_ca = 4 (d = 10), TD3:
+      tau-MDP (no past actions in the state) vs tau-d-MDP (Def. 5.2), both pre-processed (Figs 5.12/5.13)
+    figures: ['5.12', '5.13', '5.11']
+    system:
+      name: stl-robot
+      params:
+        formula: "G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))"
+        mdp: tau-d
+        preprocess: true
+        beta: 100.0
+        d_sc: 3
+        d_ca: 4
+        d: 10
+    agent:
+      algo: td3
+      params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
+               tau: 0.01, gamma: 0.99, noise: ou, noise_theta: 0.15, noise_sigma: 0.3, smoothing_sigma: 0.2,
+               smoothing_clip: 0.5, policy_delay: 2, warmup_steps: 10000}
+    protocol: {steps: 600000, eval_every: 10000, eval_episodes: 100, eval_seed: 2023, checkpoint_every: 50000,
+               record_trajectories: 4}
+    seeds: 10
+    variants:
+      tau-mdp: {system: {params: {mdp: tau}}}
+      taud-mdp: {system: {params: {mdp: tau-d}}}
+    profiles:
+      smoke: {protocol: {steps: 3000, eval_every: 1500, eval_episodes: 4, checkpoint_every: 1000}, seeds: 1,
+              agent: {params: {warmup_steps: 500}}}
+      quick: {protocol: {steps: 300000, eval_every: 10000, eval_episodes: 100}, seeds: 1}
+  chapter5-sac:
+    <<: *ch5
+    description: Same as chapter5-td3 with SAC (H0 = -2, alpha0 = 1) (Figs 5.12/5.13)
+    agent:
+      algo: sac
+      params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
+               alpha_lr: 3.0e-4, tau: 0.01, gamma: 0.99, target_entropy: -2.0, alpha0: 1.0, warmup_steps: 10000}
+  chapter5-preprocess-td3:
+    <<: *ch5
+    description: tau-d-MDP with TD3, with pre-processing (25 inputs) vs without (320 inputs) (Figs 5.14/5.15)
+    figures: ['5.14', '5.15']
+    variants:
+      with: {system: {params: {preprocess: true}}}
+      without: {system: {params: {preprocess: false}}}
+  chapter5-preprocess-sac:
+    <<: *ch5
+    description: tau-d-MDP with SAC, with vs without pre-processing (Figs 5.14/5.15)
+    figures: ['5.14', '5.15']
+    agent:
+      algo: sac
+      params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
+               alpha_lr: 3.0e-4, tau: 0.01, gamma: 0.99, target_entropy: -2.0, alpha0: 1.0, warmup_steps: 10000}
+    variants:
+      with: {system: {params: {preprocess: true}}}
+      without: {system: {params: {preprocess: false}}}
+  chapter5-random-delay:
+    <<: *ch5
+    description: >-
+      Sec. 5.6: d_sc = 5 and a random controller-to-actuator delay, P(d_ca = 1..5) = 1/4, 1/2,
+      1/8, 1/12, 1/24, stale actions dropped, the latest one held; SAC on the tau-d-MDP (Fig. 5.16)
+    figures: ['5.16']
+    system:
+      name: stl-robot
+      params:
+        formula: "G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))"
+        mdp: tau-d
+        d_sc: 5
+        d_ca: random
+        d: 10
+    agent:
+      algo: sac
+      params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
+               alpha_lr: 3.0e-4, tau: 0.01, gamma: 0.99, target_entropy: -2.0, alpha0: 1.0, warmup_steps: 10000}
+    variants: {}

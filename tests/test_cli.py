@@ -97,3 +97,13 @@ def test_bench_json_records(cli, monkeypatch):
     assert {"systems/pendulum-rk4/k10", "systems/lorenz-rk4/k10", "systems/robot/k10"} <= names
     assert all(r["value"] > 0 and r["baseline"] > 0 and r["ratio"] == r["value"] / r["baseline"] for r in records)
     assert cli("bench", "--only", "nothing").exit_code == 2
+
+
+def test_an_experiment_that_loads_trained_networks_needs_them_first(cli):
+    result = cli("run", "chapter3-plain-naf", "--variant", "rising", "--profile", "smoke", "-q")
+    assert result.exit_code == 2 and "ctlrl run chapter3-pretrain --profile smoke" in result.output
+    # named together, the dependency runs first whatever the order on the command line
+    result = cli("run", "chapter3-plain-naf", "chapter3-pretrain", "--variant", "rising", "--variant", "v2",
+                 "--profile", "smoke", "-q")
+    assert result.exit_code == 0, result.output
+    assert "2 finished" in result.output

@@ -32,6 +32,7 @@ class LoopConfig:
     noise_sigma: float = 0.3
     noise_theta: float = 0.15
     init_states: int = 2000          # tau-CMDP: initial states kept for the kappa loss (6.11)/(6.17)
+    record_trajectories: int = 0     # final policy: store this many evaluation trajectories
 
 
 class Trainer:
@@ -109,6 +110,15 @@ class Trainer:
                     self.failed.add(self.seeds[i])
                     ctx.fail_seed(self.seeds[i], f"Diverged: {name} became non-finite at step {self.step}")
 
+    def _record(self, ctx, traj: np.ndarray) -> None:
+        """Trajectories of the final deterministic policy, as evaluations over (episode, t) points (Fig. 5.11)."""
+        _, n_ep, n_t, n_x = traj.shape
+        episode, t = np.meshgrid(np.arange(n_ep), np.arange(n_t), indexing="ij")
+        pts = {"episode": episode.ravel().astype(float).tolist(), "t": t.ravel().astype(float).tolist()}
+        for i, seed in enumerate(self.seeds):
+            if seed not in self.failed:
+                ctx.evaluations(seed, pts, {f"state{j}": traj[i, :, :, j].ravel().tolist() for j in range(n_x)})
+
     def run(self, ctx) -> dict[int, dict[str, float]]:
         """Train to cfg.steps; returns the last evaluation per surviving seed."""
         cfg = self.cfg
@@ -152,6 +162,8 @@ class Trainer:
                 ctx.progress(self.step, cfg.steps)
         if not last_eval:  # resumed from the final checkpoint of a run that died before it was recorded
             last_eval = self.evaluate(self.agent)
+        if self.cfg.record_trajectories:
+            self._record(ctx, self.evaluate(self.agent, record=self.cfg.record_trajectories)["trajectories"])
         ctx.checkpoint(self.step, self.state())  # the trained networks, for experiments that load them
         return {s: {k: float(np.asarray(v)[i]) for k, v in last_eval.items()}
                 for i, s in enumerate(self.seeds) if s not in self.failed}

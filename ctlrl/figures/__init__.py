@@ -1,6 +1,7 @@
 """The figure registry: one drawing function per figure number, reading stored results only."""
 from __future__ import annotations
 
+import csv
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -63,8 +64,15 @@ def render(fig_def: FigureDef, results: Results, profile: str, out_dir: Path) ->
     paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.pdf"]
     for p in paths:
         fig.savefig(p, dpi=150, bbox_inches="tight")
+    for name, rows in getattr(fig, "_ctlrl_tables", {}).items():  # tables a figure carries, e.g. Fig. 3.6's coverage
+        path = out_dir / f"{stem}-{name}.csv"
+        with path.open("w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["empty"])
+            writer.writeheader()
+            writer.writerows(rows)
+        paths.append(path)
     plt.close(fig)
     return paths
 
 
-from . import chapter3  # noqa: E402,F401  (registers the Chapter 3 figures)
+from . import chapter3, chapter5  # noqa: E402,F401  (registers the figures)

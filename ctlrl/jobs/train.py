@@ -69,6 +69,7 @@ PROTOCOL = {
     "eval_x0": Field("list[angle]", [], doc="fixed initial state for evaluation (Ch. 3/4); empty: draw from p0"),
     "checkpoint_every": Field("int", 10_000, size=True),
     "eval_steps": Field("int", 0, doc="episode length of evaluation; 0: the training episode length"),
+    "record_trajectories": Field("int", 0, doc="store this many trajectories of the final policy (Fig. 5.11)"),
 }
 
 
@@ -80,14 +81,19 @@ def evaluator(system: dict, seeds: list[int], protocol: dict, gamma: float):
     if protocol["eval_steps"]:
         system = {**system, "params": {**system["params"], "episode_steps": protocol["eval_steps"]}}
 
-    def evaluate(agent) -> dict[str, np.ndarray]:
+    def evaluate(agent, record: int = 0) -> dict[str, np.ndarray]:
+        """The metrics [K]; with ``record`` > 0 also 'trajectories' [K, record, T + 1, n] of the first episodes."""
         env = make_env(system, eval_seeds)
         obs = env.reset(x0=None if x0 is None else np.array(x0, float))
         ret, stl_ret, total = np.zeros(K * E), np.zeros(K * E), np.zeros(K * E)
         disc, info = 1.0, {}
+        keep = min(record, E)
+        traj = [env.x.reshape(K, E, -1)[:, :keep].copy()] if keep else []
         for _ in range(env.episode_steps):
             a = agent.act(obs.reshape(K, E, -1), explore=False).reshape(K * E, -1)
             obs, r, term, trunc, info = env.step(a)
+            if keep:
+                traj.append(env.x.reshape(K, E, -1)[:, :keep].copy())
             ret += disc * r
             total += r
             if "stl_reward" in info:
@@ -99,6 +105,8 @@ def evaluator(system: dict, seeds: list[int], protocol: dict, gamma: float):
             out["success_rate"] = (info["task_robustness"] >= 0).reshape(K, E).mean(1)
             if getattr(env, "mdp", "") == "tau-c":
                 out["stl_return"] = stl_ret.reshape(K, E).mean(1)
+        if keep:
+            out["trajectories"] = np.stack(traj, axis=2)
         for name in ("kappa", "alpha"):
             if getattr(agent, "lag", None) is not None or name == "alpha":
                 value = getattr(agent, name, None)
@@ -155,7 +163,8 @@ class TrainJob(Job):
                           replay_capacity=p["replay_capacity"], warmup_steps=p["warmup_steps"],
                           learning_starts=p["learning_starts"], updates_per_step=p["updates_per_step"],
                           eval_every=config["protocol"]["eval_every"], checkpoint_every=config["protocol"]["checkpoint_every"],
-                          noise=noise, noise_sigma=p["noise_sigma"], noise_theta=p["noise_theta"])
+                          noise=noise, noise_sigma=p["noise_sigma"], noise_theta=p["noise_theta"],
+                          record_trajectories=config["protocol"]["record_trajectories"])
         return Trainer(agent, env, loop, evaluator(config["system"], seeds, config["protocol"], hp.gamma), seeds, device)
 
     def run(self, task, ctx):

@@ -1,0 +1,110 @@
+"""Chapter 5 figures: learning curves and success rates (mean +- std over seeds), trajectories."""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..results import RunResult, by_variant
+from . import MissingRuns, figure, require
+
+LABELS = {"tau-mdp": "tau-MDP (no past actions)", "taud-mdp": "tau-d-MDP", "with": "with pre-processing",
+          "without": "without pre-processing", "default": "random delays"}
+
+
+def mean_std(runs: list[RunResult], metric: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Curves of one metric across seeds, on the steps every seed has: (steps, mean, std)."""
+    curves = [r.curve(metric) for r in runs]
+    common = sorted(set.intersection(*(set(s.tolist()) for s, _ in curves)))
+    values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves])
+    return np.array(common), values.mean(0), values.std(0)
+
+
+def _panel(ax, runs_by_variant: dict, metric: str, title: str, ylabel: str):
+    for variant, runs in runs_by_variant.items():
+        steps, m, s = mean_std(runs, metric)
+        line, = ax.plot(steps, m, label=f"{LABELS.get(variant, variant)} ({len(runs)} seeds)")
+        ax.fill_between(steps, m - s, m + s, color=line.get_color(), alpha=0.2)
+    ax.set_title(title, fontsize=10)
+    ax.set_xlabel("steps")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=8)
+
+
+def _curves(results, profile, experiments: dict[str, str], metric: str, ylabel: str, title: str):
+    have = {e: t for e, t in experiments.items() if results.runs(e, profile)}
+    if not have:
+        raise MissingRuns(list(experiments), profile, results.source)
+    fig, axes = plt.subplots(1, len(have), figsize=(6 * len(have), 4), squeeze=False)
+    for ax, (e, t) in zip(axes[0], have.items()):
+        _panel(ax, by_variant(results.runs(e, profile)), metric, t, ylabel)
+    fig.suptitle(f"{title} ({profile})")
+    return fig
+
+
+MDP = {"chapter5-td3": "TD3", "chapter5-sac": "SAC"}
+PRE = {"chapter5-preprocess-td3": "TD3", "chapter5-preprocess-sac": "SAC"}
+
+
+@figure("5.12", "Learning curves (discounted return over 100 fixed initial states), tau-MDP vs tau-d-MDP",
+        tuple(MDP))
+def returns_mdp(results, profile):
+    return _curves(results, profile, MDP, "return", "mean discounted return", "Fig. 5.12")
+
+
+@figure("5.13", "Success rates, tau-MDP vs tau-d-MDP", tuple(MDP))
+def success_mdp(results, profile):
+    return _curves(results, profile, MDP, "success_rate", "success rate", "Fig. 5.13")
+
+
+@figure("5.14", "Learning curves with vs without pre-processing", tuple(PRE))
+def returns_pre(results, profile):
+    return _curves(results, profile, PRE, "return", "mean discounted return", "Fig. 5.14")
+
+
+@figure("5.15", "Success rates with vs without pre-processing", tuple(PRE))
+def success_pre(results, profile):
+    return _curves(results, profile, PRE, "success_rate", "success rate", "Fig. 5.15")
+
+
+@figure("5.16", "Random delays (Sec. 5.6), SAC: learning curve and success rate", ("chapter5-random-delay",))
+def random_delay(results, profile):
+    runs = {"default": require(results, "chapter5-random-delay", profile)}
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4))
+    _panel(axes[0], runs, "return", "(a) learning curve", "mean discounted return")
+    _panel(axes[1], runs, "success_rate", "(b) success rate", "success rate")
+    fig.suptitle(f"Fig. 5.16 ({profile})")
+    return fig
+
+
+@figure("5.11", "Trajectories of the learned tau-d-MDP policy over the two regions (beyond the dissertation)",
+        ("chapter5-td3", "chapter5-sac"))
+def trajectories(results, profile):
+    from .. import stl
+    from ..envs.stl_robot import CH5_FORMULA
+
+    runs = [r for e in ("chapter5-td3", "chapter5-sac") for r in results.runs(e, profile)
+            if r.variant == "taud-mdp" and "state0" in r.metrics]
+    if not runs:
+        raise MissingRuns(["chapter5-td3"], profile, results.source)
+    run = runs[0]
+    ep, x, y = run.axis("episode"), run.evaluation("state0"), run.evaluation("state1")
+    theta = run.evaluation("state2")
+    phi = stl.parse(CH5_FORMULA)
+    inner = stl.task(phi).inner
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for (x0, x1, y0, y1), c in (((3.75, 5, 3.75, 5), "tab:blue"), ((3.75, 5, 1.25, 2.5), "tab:green")):
+        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color=c, alpha=0.25))
+    for e in np.unique(ep):
+        m = ep == e
+        traj = np.stack([x[m], y[m], theta[m]], -1)
+        rho = inner.robustness_signal(traj)              # windows ending at t = tau-1 .. T
+        ok = np.concatenate([np.ones(inner.horizon, bool), rho >= 0])
+        ax.plot(traj[:, 0], traj[:, 1], color="0.6", lw=0.5)
+        ax.scatter(traj[:, 0], traj[:, 1], c=np.where(ok, "tab:green", "tab:red"), s=2)
+    ax.set_xlim(-0.5, 5.5)
+    ax.set_ylim(-0.5, 5.5)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_title(f"{run.experiment} seed {run.seed}: green where the window ending there satisfies phi ({profile})",
+                 fontsize=8)
+    return fig

@@ -24,7 +24,7 @@ from . import reference as ref
 from . import runner
 from .errors import CtlrlError, UsageError
 from .schema import FieldError
-from .spec import DEFAULT_PROFILE, PROFILES, load, parse_seeds
+from .spec import DEFAULT_PROFILE, PROFILES, RunSpec, load, parse_seeds
 from .store import Store
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -126,6 +126,8 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (1: run in this process)"),
         device: str = typer.Option("cpu", help="cpu or cuda"),
         force: bool = typer.Option(False, "--force", help="rerun finished and failed runs from scratch"),
+        with_deps: bool = typer.Option(True, "--with-deps/--no-deps",
+                                       help="also run the runs whose trained networks these load"),
         quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bars")):
     """Run experiments: skip finished runs, resume interrupted ones, store everything."""
     _check_profile(profile)
@@ -140,17 +142,29 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
     except FieldError as e:
         raise UsageError(f"--seeds: {e}") from None
     cat = _catalog()
-    ordered = cat.ordered(list(dict.fromkeys(names)))
+    named = [cat[n] for n in dict.fromkeys(names)]
     for v in variant or []:  # with several experiments, each takes the variants it has
-        if not any(v in exp.variant_names for exp in ordered):
+        if not any(v in exp.variant_names for exp in named):
             raise UsageError(f"--variant: no experiment named here has a variant {v!r}")
-    stages = []
-    for exp in ordered:
+    wanted: dict[str, list[RunSpec]] = {}
+    for exp in named:
         mine = [v for v in variant if v in exp.variant_names] if variant else None
         if mine == []:
             raise UsageError(f"--variant: none of {', '.join(variant)} is a variant of {exp.name} "
                              f"({', '.join(exp.variant_names)})")
-        stages.append((exp, exp.runs(profile, seed_list, mine)))
+        wanted[exp.name] = exp.runs(profile, seed_list, mine)
+    if with_deps:  # the runs whose trained networks these load, at the same profile, first
+        todo = [s for specs in wanted.values() for s in specs]
+        while todo:
+            spec = todo.pop()
+            for key in spec.config.get("inputs", {}):
+                e, v, seed = key.split("/")
+                dep = cat[e].runs(profile, [int(seed)], [v])
+                have = wanted.setdefault(e, [])
+                new = [d for d in dep if d.id not in {h.id for h in have}]
+                have.extend(new)
+                todo.extend(new)
+    stages = [(exp, wanted[exp.name]) for exp in cat.ordered(list(wanted))]
     store = _store()
     outcome = runner.Outcome()
     for exp, specs in stages:  # an experiment that loads another's networks runs after it
@@ -262,7 +276,7 @@ def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e
     _check_profile(profile)
     if (fig is None) == (not all_):
         raise UsageError("give either --fig N or --all")
-    results = StoreResults(_store(create=False))
+    results = StoreResults(_store(create=False), _catalog())
     if fig is not None:
         for p in render(lookup(fig), results, profile, out_dir):
             out.print(f"wrote {p}")
@@ -297,7 +311,7 @@ def verify(profile: str = typer.Option(DEFAULT_PROFILE),
         if results.data.get("profile") != profile:
             profile = results.data.get("profile")
     else:
-        results = StoreResults(_store(create=False))
+        results = StoreResults(_store(create=False), _catalog())
     verdicts = evaluate(results, profile)
     table = Table(title=f"claims ({profile}) from {results.source}")
     for col in ("claim", "fig", "measured", "status"):
@@ -313,7 +327,8 @@ def verify(profile: str = typer.Option(DEFAULT_PROFILE),
 
 @app.command()
 @guarded
-def check(profile: str = typer.Option("smoke"),
+def check(names: Optional[list[str]] = typer.Argument(None, help="only these experiments (default: all)"),
+          profile: str = typer.Option("smoke"),
           reference: Optional[Path] = typer.Option(None, help="reference file (default results/reference/PROFILE.json)")):
     """Rerun every experiment at PROFILE into a temporary database and compare with the reference."""
     _check_profile(profile)
@@ -322,13 +337,19 @@ def check(profile: str = typer.Option("smoke"),
         raise UsageError(f"no reference file {path}; write one with 'ctlrl export --reference --profile {profile}'")
     stored = json.loads(path.read_text())
     cat = _catalog()
+    if names:
+        for n in names:
+            cat[n]
+        stored["runs"] = [r for r in stored["runs"] if r["experiment"] in names]
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(Path(tmp) / "check.db")
-        for exp in cat.ordered():
+        for exp in cat.ordered(names or None):
             outcome = runner.execute(store, runner.plan(store, exp.runs(profile)), show_progress=False)
             if outcome.failed:
                 _fail(f"{len(outcome.failed)} runs of {exp.name} failed during the check", 1)
         fresh = ref.build(store, cat, profile)
+        if names:
+            fresh["runs"] = [r for r in fresh["runs"] if r["experiment"] in names]
         store.close()
     exact, diffs = ref.compare(stored, fresh)
     mode = "exact (same machine type)" if exact else f"within rtol {ref.RTOL:g}, atol {ref.ATOL:g} (other machine type)"

@@ -22,7 +22,7 @@ def reference_path(profile: str) -> Path:
 
 
 def build(store, catalog, profile: str) -> dict:
-    results = StoreResults(store)
+    results = StoreResults(store, catalog)
     runs = []
     for exp in catalog:
         for r in results.runs(exp.name, profile):

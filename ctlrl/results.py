@@ -47,12 +47,25 @@ class Results(Protocol):
 
 
 class StoreResults:
-    def __init__(self, store: Store):
-        self.store, self.source = store, str(store.path)
+    """Finished runs in the database; with a catalog, only those whose config is the catalog's current one
+    (a run made before its experiment, or the code version, changed is kept in the store but not shown)."""
+
+    def __init__(self, store: Store, catalog=None):
+        self.store, self.source, self.catalog = store, str(store.path), catalog
+
+    def _current(self, row: dict) -> bool:
+        if self.catalog is None or row["experiment"] not in self.catalog.experiments:
+            return self.catalog is None
+        exp = self.catalog[row["experiment"]]
+        if row["variant"] not in exp.variant_names:
+            return False
+        return exp.runs(row["profile"], [row["seed"]], [row["variant"]])[0].id == row["id"]
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         out = []
         for row in self.store.runs(experiment=experiment, profile=profile, status="finished"):
+            if not self._current(row):
+                continue
             points, metrics = self.store.evaluations(row["id"])
             out.append(RunResult(row["experiment"], row["variant"], row["profile"], row["seed"], row["id"],
                                  self.store.summary(row["id"]), self.store.curves(row["id"]), points, metrics))

@@ -122,9 +122,11 @@ def _inputs(store: Store, spec: RunSpec) -> dict[str, str]:
         ckpt = store.latest_checkpoint(run_id) if row and row["status"] == "finished" else None
         if ckpt is None or not Path(ckpt["path"]).is_file():
             experiment, variant, _ = key.split("/")
+            state = f"is {row['status']}" if row else "has not run"
+            fix = f"ctlrl run {experiment} --variant {variant} --profile {spec.profile}" + \
+                (" --force" if row and row["status"] == "failed" else "")
             raise MissingInputs(f"{spec.experiment}/{spec.variant} loads the trained networks of {experiment}/{variant} "
-                                f"({spec.profile}), which are not in {store.path}; run first: "
-                                f"ctlrl run {experiment} --profile {spec.profile}")
+                                f"({spec.profile}), which {state} in {store.path}; run first: {fix}")
         out[key] = ckpt["path"]
     return out
 

@@ -65,13 +65,13 @@ def test_run_plot_verify_export_check(cli, tmp_path):
     result = cli("verify", "--from", ref_file)
     assert result.exit_code == 0 and "holds" in result.output
 
-    result = cli("check", "--profile", "smoke")
+    result = cli("check", "chapter3-lqr", "--profile", "smoke")
     assert result.exit_code == 0 and "OK" in result.output and "exact" in result.output
 
     doc = json.loads(ref_file.read_text())
     doc["runs"][0]["summary"]["good_fraction"] += 0.01
     ref_file.write_text(json.dumps(doc))
-    result = cli("check", "--profile", "smoke")
+    result = cli("check", "chapter3-lqr", "--profile", "smoke")
     assert result.exit_code == 1 and "summary.good_fraction" in result.output
 
 
@@ -100,10 +100,9 @@ def test_bench_json_records(cli, monkeypatch):
 
 
 def test_an_experiment_that_loads_trained_networks_needs_them_first(cli):
+    result = cli("run", "chapter3-plain-naf", "--variant", "rising", "--profile", "smoke", "-q", "--no-deps")
+    assert result.exit_code == 2 and "ctlrl run chapter3-pretrain --variant v2 --profile smoke" in result.output
+    # by default the runs it loads (only chapter3-pretrain/v2 here) run first
     result = cli("run", "chapter3-plain-naf", "--variant", "rising", "--profile", "smoke", "-q")
-    assert result.exit_code == 2 and "ctlrl run chapter3-pretrain --profile smoke" in result.output
-    # named together, the dependency runs first whatever the order on the command line
-    result = cli("run", "chapter3-plain-naf", "chapter3-pretrain", "--variant", "rising", "--variant", "v2",
-                 "--profile", "smoke", "-q")
     assert result.exit_code == 0, result.output
     assert "2 finished" in result.output

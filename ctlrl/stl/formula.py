@@ -168,9 +168,13 @@ class Not(Formula):
 
 
 @dataclass(frozen=True, eq=True)
-class And(Formula):
+class _Binary(Formula):
+    """A conjunction (min of the robustness, 'and' of the truth) or disjunction (max, 'or') of two formulas."""
+
     left: Formula
     right: Formula
+    _combine = staticmethod(np.minimum)
+    _symbol = "&"
 
     @property
     def signals(self):
@@ -184,35 +188,22 @@ class And(Formula):
         return (self.left, self.right)
 
     def evaluate_range(self, margins, index, start, length, boolean):
-        return np.minimum(self.left.evaluate_range(margins, index, start, length, boolean),
-                          self.right.evaluate_range(margins, index, start, length, boolean))
+        return self._combine(self.left.evaluate_range(margins, index, start, length, boolean),
+                             self.right.evaluate_range(margins, index, start, length, boolean))
 
     def __str__(self) -> str:
-        return f"{_wrap(self.left, And)} & {_wrap(self.right)}"
+        return f"{_wrap(self.left, type(self))} {self._symbol} {_wrap(self.right)}"
 
 
 @dataclass(frozen=True, eq=True)
-class Or(Formula):
-    left: Formula
-    right: Formula
+class And(_Binary):
+    pass
 
-    @property
-    def signals(self):
-        return self.left.signals
 
-    @property
-    def horizon(self) -> int:
-        return max(self.left.horizon, self.right.horizon)
-
-    def children(self):
-        return (self.left, self.right)
-
-    def evaluate_range(self, margins, index, start, length, boolean):
-        return np.maximum(self.left.evaluate_range(margins, index, start, length, boolean),
-                          self.right.evaluate_range(margins, index, start, length, boolean))
-
-    def __str__(self) -> str:
-        return f"{_wrap(self.left, Or)} | {_wrap(self.right)}"
+@dataclass(frozen=True, eq=True)
+class Or(_Binary):
+    _combine = staticmethod(np.maximum)
+    _symbol = "|"
 
 
 @dataclass(frozen=True, eq=True)

@@ -31,16 +31,17 @@ experiments:
   chapter3-pretrain:
     description: >-
       Stage 1 of Chapter 3: NAF (2.19)-(2.22) on each of the 8 virtual systems xi(1..8), episodes
-      from (pi, 0), the per-system learning rates of Sec. 3.3; later Chapter 3 experiments load
-      the trained networks by variant name
+      of 300 steps from (pi, 0) that also end when |x2| > 15, gradients clipped at norm 1, the
+      per-system learning rates of Sec. 3.3; later Chapter 3 experiments load the trained
+      networks by variant name
     figures: ['3.3', '3.4']
     system:
       name: xi-pendulum
-      params: {x0: [pi, 0], episode_steps: 500}
+      params: {x0: [pi, 0], episode_steps: 300, x2_limit: 15.0}
     agent:
       algo: naf
       params: {hidden: [128, 128, 128, 128], batch_size: 128, replay_capacity: 1000000, tau: 0.005,
-               gamma: 0.99, noise: ou, noise_theta: 0.15, noise_sigma: 0.3}
+               gamma: 0.99, noise: ou, noise_theta: 0.15, noise_sigma: 0.3, grad_clip: 1.0}
     protocol: {steps: 30000, eval_every: 5000, eval_episodes: 1, eval_x0: [pi, 0], eval_steps: 1000,
                checkpoint_every: 10000}
     seeds: [0]

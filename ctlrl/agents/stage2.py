@@ -37,7 +37,11 @@ class LinearQ:
     def _greedy(self, mu, P):
         wP = (self.w[:, :, None, None] * P).sum(1)                                     # [G, m, m]
         rhs = (self.w[:, :, None, None] * P @ mu.unsqueeze(-1)).sum(1)                  # [G, m, 1]
-        return torch.linalg.solve(wP, rhs)[..., 0]
+        a, info = torch.linalg.solve_ex(wP, rhs)
+        bad = (info != 0) | ~torch.isfinite(a).all(dim=-1).all(dim=-1)
+        if bad.any():  # a P_j that under- or overflowed (a diverged basis network): fall back to sum_j w_j mu_j
+            a[bad] = (self.w[bad][:, :, None] * mu[bad]).sum(1).unsqueeze(-1)
+        return a[..., 0]
 
     @staticmethod
     def _basis_q(v, mu, P, a):

@@ -38,6 +38,7 @@ ROBOT_PARAMS = {
 XI_PARAMS = {
     "episode_steps": Field("int", 1000),
     "xi2_ramp": Field("list[float]", [], doc="[start, end, until_k]: xi2 moves linearly (Figs 3.10/3.11)"),
+    "x2_limit": Field("float", 0.0, doc="> 0: a training episode also ends when |x2| exceeds it"),
 }
 
 
@@ -45,7 +46,8 @@ def make_env(system: dict, seeds: list[int]):
     name, p = system["name"], system["params"]
     if name == "xi-pendulum":
         ramp = ("xi2", *p["xi2_ramp"]) if p["xi2_ramp"] else None
-        return XiPendulumEnv(seeds, xi=(p["xi1"], p["xi2"]), x0=p["x0"], episode_steps=p["episode_steps"], xi_ramp=ramp)
+        return XiPendulumEnv(seeds, xi=(p["xi1"], p["xi2"]), x0=p["x0"], episode_steps=p["episode_steps"], xi_ramp=ramp,
+                             x2_limit=p["x2_limit"])
     if name in ("ncs-pendulum", "ncs-lorenz"):
         return NCSEnv(seeds, plant=name[4:], state=p["state"], tau=p["tau"], s=p["s"], delays=p["delays"],
                       episode_steps=p["episode_steps"])

@@ -18,8 +18,10 @@ class XiPendulumEnv(BatchedEnv):
     obs_dim = 3
     action_low, action_high = np.array([-1.0]), np.array([1.0])
 
-    def __init__(self, seeds, xi, x0=(math.pi, 0.0), episode_steps: int = 1000, xi_ramp=None):
+    def __init__(self, seeds, xi, x0=(math.pi, 0.0), episode_steps: int = 1000, xi_ramp=None,
+                 x2_limit: float = 0.0):
         super().__init__(seeds)
+        self.x2_limit = x2_limit  # > 0: an episode also ends when |x2| exceeds it (a spinning pendulum)
         self.xi0 = np.broadcast_to(np.asarray(xi, float), (self.batch, 2)).copy()
         self.x0, self.episode_steps, self.ramp = np.asarray(x0, float), episode_steps, xi_ramp
         self.x = np.zeros((self.batch, 2))
@@ -49,4 +51,6 @@ class XiPendulumEnv(BatchedEnv):
         self.x = plant.step(self.x, a, self.xi())        # (3.14)
         self.k += 1
         truncated = self.k >= self.episode_steps
+        if self.x2_limit > 0:
+            truncated = truncated | (np.abs(self.x[:, 1]) > self.x2_limit)
         return self.observation(), r, np.zeros(self.batch, bool), truncated, {"x": self.x.copy()}

@@ -27,7 +27,8 @@ def _lqr_runs(results, profile) -> list[tuple[str, RunResult]]:
 
 def _grid_figure(panels: list[tuple[str, RunResult, str]], title: str, cols: int = 4):
     rows = -(-len(panels) // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.3 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.9 * rows), squeeze=False)
+    fig.subplots_adjust(hspace=0.55, wspace=0.3)
     mesh = None
     for ax, (name, run, metric) in zip(axes.flat, panels):
         mesh = draw_score_grid(ax, run, name, metric)
@@ -93,7 +94,7 @@ def coverage_rows(results, profile) -> list[dict]:
     for r in results.runs("chapter3-grid", profile):
         for m in sorted(k for k in r.metrics if k.startswith("score_")):
             s = r.evaluation(m)
-            rows.append({"method": f"pre-trained mu_{m[7:][1:]}*", "experiment": "chapter3-grid",
+            rows.append({"method": f"pre-trained mu_{m[7:]}*", "experiment": "chapter3-grid",
                          "good_fraction": float(np.mean(s > GOOD_SCORE)), "worst_score": float(s.min()), "points": len(s)})
     for title, r in _lqr_runs(results, profile):
         s = r.evaluation("score")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import signal
 import sys
 import tempfile
 from pathlib import Path
@@ -62,6 +63,10 @@ def _check_profile(profile: str) -> str:
     if profile not in PROFILES:
         raise UsageError(f"--profile: unknown profile {profile!r}; expected one of: {', '.join(PROFILES)}")
     return profile
+
+
+def _terminate(signum, frame):
+    raise KeyboardInterrupt
 
 
 def _fail(message: str, code: int = 2):
@@ -167,6 +172,7 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
     stages = [(exp, wanted[exp.name]) for exp in cat.ordered(list(wanted))]
     store = _store()
     outcome = runner.Outcome()
+    signal.signal(signal.SIGTERM, _terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
     for exp, specs in stages:  # an experiment that loads another's networks runs after it
         plan = runner.plan(store, specs, jobs=jobs, force=force, device=device)
         for spec, why in plan.skipped:

@@ -49,6 +49,9 @@ class Store:
             self.db.execute("PRAGMA busy_timeout = 60000")
             if self.db.journal_mode != "wal":
                 self.db.enable_wal()
+            # WAL with synchronous=NORMAL: a commit is durable against a crash of the process (what a
+            # killed run needs), not against power loss; it spares one fsync per message
+            self.db.execute("PRAGMA synchronous = NORMAL")
             self._check_schema()
         except sqlite3.DatabaseError as err:
             conn.close()

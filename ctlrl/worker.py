@@ -117,10 +117,24 @@ def execute_task(task: Task, send: Send) -> None:
         send(("error", task.id, {"error": f"{type(err).__name__}: {err}", "traceback": traceback.format_exc()}))
 
 
+def _exit_with_parent(parent: int) -> None:
+    """A worker whose driver is gone (killed, even with SIGKILL) stops instead of running on as an orphan."""
+    import threading
+    import time
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(0)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def worker_main(task: Task, queue) -> None:
     """Entry point of a pool process: Ctrl-C is the driver's to handle."""
     import signal
 
+    _exit_with_parent(os.getppid())
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     torch.set_num_threads(max(1, task.threads))
     execute_task(task, queue.put)

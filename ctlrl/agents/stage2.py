@@ -24,7 +24,7 @@ class LinearQ:
     @torch.no_grad()
     def _heads(self, obs: np.ndarray):
         """V [G, N], mu [G, N, m], P [G, N, m, m] of every basis function at each system's state."""
-        x = self.basis.tensor(obs)[None].expand(self.N, -1, -1)          # [N, G, obs]
+        x = self.basis.tensor(obs)[None].expand(self.N, -1, -1).contiguous()  # [N, G, obs]
         v, mu, P = self.basis.heads(x)
         return v.T.double(), mu.transpose(0, 1).double(), P.transpose(0, 1).double()
 

@@ -349,13 +349,13 @@ def check(names: Optional[list[str]] = typer.Argument(None, help="only these exp
         stored["runs"] = [r for r in stored["runs"] if r["experiment"] in names]
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(Path(tmp) / "check.db")
-        for exp in cat.ordered(names or None):
-            outcome = runner.execute(store, runner.plan(store, exp.runs(profile)), show_progress=False)
-            if outcome.failed:
-                _fail(f"{len(outcome.failed)} runs of {exp.name} failed during the check", 1)
+        for exp in cat.ordered(names or None):  # failed runs are compared with the reference's failures
+            runner.execute(store, runner.plan(store, exp.runs(profile)), show_progress=False)
         fresh = ref.build(store, cat, profile)
         if names:
             fresh["runs"] = [r for r in fresh["runs"] if r["experiment"] in names]
+            fresh["failed"] = [r for r in fresh["failed"] if r["experiment"] in names]
+            stored["failed"] = [r for r in stored.get("failed", []) if r["experiment"] in names]
         store.close()
     exact, diffs = ref.compare(stored, fresh)
     mode = "exact (same machine type)" if exact else f"within rtol {ref.RTOL:g}, atol {ref.ATOL:g} (other machine type)"

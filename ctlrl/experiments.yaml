@@ -189,7 +189,7 @@ experiments:
       tau-mdp: {system: {params: {mdp: tau}}}
       taud-mdp: {system: {params: {mdp: tau-d}}}
     profiles:
-      smoke: {protocol: {steps: 3000, eval_every: 1500, eval_episodes: 4, checkpoint_every: 1000}, seeds: 1,
+      smoke: {protocol: {steps: 3000, eval_every: 1500, eval_episodes: 4, checkpoint_every: 1000, record_trajectories: 1}, seeds: 1,
               agent: {params: {warmup_steps: 500}}}
       quick: {protocol: {steps: 300000, eval_every: 10000, eval_episodes: 100}, seeds: 1}
   chapter5-sac:

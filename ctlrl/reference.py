@@ -34,13 +34,31 @@ def build(store, catalog, profile: str) -> dict:
                 "evaluations": {"points": r.points, "metrics": r.metrics},
             })
     runs.sort(key=lambda r: (r["experiment"], r["variant"], r["seed"]))
-    return {"profile": profile, "machine": machine_type(), "runs": runs}
+    failed = [{"experiment": row["experiment"], "variant": row["variant"], "seed": row["seed"],
+               "error": (row["error"] or "").splitlines()[0]}
+              for exp in catalog for row in store.runs(experiment=exp.name, profile=profile, status="failed")
+              if results._current(row)]
+    failed.sort(key=lambda r: (r["experiment"], r["variant"], r["seed"]))
+    return {"profile": profile, "machine": machine_type(), "runs": runs, "failed": failed}
+
+
+def _dumps(obj, depth: int = 0) -> str:
+    """Sorted, indented JSON with each list of numbers on one line (one line per metric in a diff)."""
+    pad, inner = " " * depth, " " * (depth + 1)
+    if isinstance(obj, dict):
+        if not obj:
+            return "{}"
+        items = [f"{inner}{json.dumps(k)}: {_dumps(v, depth + 1)}" for k, v in sorted(obj.items())]
+        return "{\n" + ",\n".join(items) + f"\n{pad}}}"
+    if isinstance(obj, list) and obj and not all(isinstance(v, (int, float)) for v in obj):
+        return "[\n" + ",\n".join(f"{inner}{_dumps(v, depth + 1)}" for v in obj) + f"\n{pad}]"
+    return json.dumps(obj)
 
 
 def write(data: dict, path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    tmp.write_text(_dumps(data) + "\n")
     tmp.replace(path)
 
 
@@ -88,4 +106,10 @@ def compare(ref: dict, new: dict) -> tuple[bool, list[str]]:
         else:
             for part in ("summary", "curves", "evaluations"):
                 _walk(f"{k}.{part}", ref_runs[k][part], new_runs[k][part], exact, diffs)
+    ref_failed = {key(r): r["error"] for r in ref.get("failed", [])}
+    new_failed = {key(r): r["error"] for r in new.get("failed", [])}
+    for k in sorted(set(ref_failed) | set(new_failed)):  # a divergence is a result too, when it is the same one
+        if ref_failed.get(k) != new_failed.get(k):
+            diffs.append(f"{k}: failed {ref_failed.get(k, '(not failed)')!r} in the reference, "
+                         f"{new_failed.get(k, '(not failed)')!r} now")
     return exact, diffs

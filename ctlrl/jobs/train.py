@@ -69,7 +69,7 @@ PROTOCOL = {
     "eval_x0": Field("list[angle]", [], doc="fixed initial state for evaluation (Ch. 3/4); empty: draw from p0"),
     "checkpoint_every": Field("int", 10_000, size=True),
     "eval_steps": Field("int", 0, doc="episode length of evaluation; 0: the training episode length"),
-    "record_trajectories": Field("int", 0, doc="store this many trajectories of the final policy (Fig. 5.11)"),
+    "record_trajectories": Field("int", 0, size=True, doc="store this many trajectories of the final policy (Fig. 5.11)"),
 }
 
 

@@ -17,10 +17,6 @@ from ctlrl.agents.stage2 import LinearQ
 from ctlrl.jobs.train import SACJob, TD3Job
 from ctlrl.store import Store
 
-PENDULUM = {"name": "xi-pendulum", "params": {"xi1": 0.95, "xi2": 30.0, "x0": [np.pi, 0.0], "g": 9.81,
-                                              "dt": 2**-4, "episode_steps": 200, "xi2_ramp": []}}
-
-
 def test_adam_on_stacked_parameters_equals_k_separate_adams():
     torch.manual_seed(0)
     stacked = torch.nn.Parameter(torch.randn(3, 4, 5))
@@ -49,10 +45,9 @@ def test_members_are_initialised_independently_of_the_batch():
 @pytest.mark.parametrize("job", [TD3Job, SACJob])
 def test_seed_in_a_batch_of_three_matches_the_seed_alone(job):
     """200 updates of seed 1 trained with seeds 0 and 2 beside it, and alone: the same to 1e-5."""
-    config = {"system": PENDULUM, "agent": {"algo": job.name, "params": {**{k: f.default for k, f in job.params.items()},
-                                                                          "hidden": [32, 32], "batch_size": 32}},
-              "protocol": {"steps": 231, "eval_every": 10**6, "eval_episodes": 1, "eval_seed": 0, "eval_x0": [],
-                           "checkpoint_every": 10**6, "eval_steps": 0}}
+    config = job.make_config("xi-pendulum", {"xi1": 0.95, "xi2": 30.0, "episode_steps": 200},
+                             {"hidden": [32, 32], "batch_size": 32},
+                             {"steps": 231, "eval_every": 10**6, "eval_episodes": 1, "checkpoint_every": 10**6})
     trained = {}
     for seeds in ([0, 1, 2], [1]):
         trainer = job().build(config, seeds)

@@ -4,18 +4,12 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-
 from ..jobs.train import ALGORITHM_JOBS
 from . import bench, record
 
 ALGOS = ("ddpg", "td3", "sac", "naf")
 STEPS = 200     # timed steps per repetition (best of REPEATS, as for every ctlrl bench)
 REPEATS = 3
-SYSTEM = {"name": "xi-pendulum", "params": {"xi1": 0.95, "xi2": 30.0, "x0": [np.pi, 0.0], "g": 9.81,
-                                            "dt": 2**-4, "episode_steps": 1000, "xi2_ramp": []}}
-
-
 class _Quiet:
     resume = None
 
@@ -34,13 +28,9 @@ class _Quiet:
 
 def ctlrl_rate(algo: str, k: int, batch: int, device: str = "cpu") -> float:
     job = ALGORITHM_JOBS[algo]
-    params = {name: f.default for name, f in job.params.items()}
-    params.update(hidden=[256, 256], batch_size=batch, replay_capacity=10_000)
-    if algo == "naf":
-        params["hidden"] = [256, 256]
-    config = {"system": SYSTEM, "agent": {"algo": algo, "params": params},
-              "protocol": {"steps": batch + 50, "eval_every": 10**9, "eval_episodes": 1, "eval_seed": 0,
-                           "eval_x0": [], "checkpoint_every": 10**9, "eval_steps": 0}}
+    config = job.make_config("xi-pendulum", {"xi1": 0.95, "xi2": 30.0},
+                             {"hidden": [256, 256], "batch_size": batch, "replay_capacity": 10_000},
+                             {"steps": batch + 50, "eval_every": 10**9, "eval_episodes": 1, "checkpoint_every": 10**9})
     trainer = job().build(config, list(range(k)), device)
     trainer.evaluate = lambda agent: {}
     trainer.run(_Quiet())  # fills the buffer and warms up

@@ -138,6 +138,16 @@ class TrainJob(Job):
                 raise FieldError("agent.params.l_stl: the Lagrangian form needs system stl-robot with mdp tau-c")
 
     @classmethod
+    def make_config(cls, system: str, system_params: dict, params: dict, protocol: dict) -> dict:
+        """A resolved run config from partial parameters, defaults filled from the schemas (for code and benches)."""
+        from ..catalog import SYSTEMS
+        from ..schema import resolve_params
+
+        return {"system": {"name": system, "params": resolve_params(SYSTEMS[system].params, system_params, "params")},
+                "agent": {"algo": cls.name, "params": resolve_params(cls.params, params, "params")},
+                "protocol": resolve_params(cls.protocol, protocol, "protocol"), "grid": {}}
+
+    @classmethod
     def hyperparams(cls, params: dict, act_scale: float) -> HyperParams:
         def pick(key):
             return params[key] if params.get(key) is not None else cls.defaults.get(key, getattr(HyperParams(), key))

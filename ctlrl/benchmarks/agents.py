@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+
 from ..jobs.train import ALGORITHM_JOBS
-from . import bench, record
+from . import bench, rate, record
 
 ALGOS = ("ddpg", "td3", "sac", "naf")
 STEPS = 200     # timed steps per repetition (best of REPEATS, as for every ctlrl bench)
@@ -75,3 +77,30 @@ def training_throughput() -> list:
                 out.append(record(f"agents/{algo}/k{k}/b{batch}", ctlrl_rate(algo, k, batch), "seed-steps/s", peer,
                                   f"SB3 {algo.upper()}" if peer else ""))
     return out
+
+
+@bench("agents")
+def stage2_grid() -> list:
+    """Algorithm 1 on the 450 systems of Xi_plot as one batch vs the same learners one after another."""
+    from ..agents.base import HyperParams
+    from ..agents.naf import NAF
+    from ..agents.stage2 import LinearQ
+
+    basis = NAF([0, 1, 2, 3], 3, 1, HyperParams(hidden=[128] * 4))
+    rng = np.random.default_rng(0)
+
+    def steps(G: int, n: int = 20):
+        learner = LinearQ(basis, G)
+        obs, r = rng.normal(size=(G, 3)), rng.normal(size=G)
+
+        def go():
+            for _ in range(n):
+                a = learner.greedy(obs)
+                learner.update(obs, a, r, obs)
+            return n * G
+        return go
+
+    batched = rate(steps(450))
+    one = steps(1)
+    sequential = rate(lambda: sum(one() for _ in range(5)))  # the 450 learners one after another, per system-step
+    return [record("agents/stage2/g450", batched, "system-steps/s", sequential, "one system at a time")]

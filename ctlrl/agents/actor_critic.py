@@ -75,7 +75,8 @@ class DeterministicActorCritic(Agent):
         self.log_kappa = torch.full((self.K,), float(np.log(self.lag.kappa0)) if self.lag else 0.0,
                                     device=device, requires_grad=True)
         self.kappa_opt = BatchedAdam([self.log_kappa], self.lag.kappa_lr if self.lag else 0.0)
-        self._noise_gen = [torch.Generator(device=device).manual_seed(int(s) + 17) for s in seeds]
+        self.generators = [torch.Generator(device=device).manual_seed(int(s) + 17) for s in seeds]
+        self.state_tensors = ("log_kappa",)
         self.updates = 0
 
     def modules(self):
@@ -84,19 +85,6 @@ class DeterministicActorCritic(Agent):
 
     def optimisers(self):
         return {"actor": self.actor_opt, "critic": self.critic_opt, "kappa": self.kappa_opt}
-
-    def state(self):
-        out = super().state()
-        out["log_kappa"] = self.log_kappa.detach().clone()
-        out["noise_gen"] = [g.get_state() for g in self._noise_gen]
-        return out
-
-    def load(self, state):
-        super().load(state)
-        with torch.no_grad():
-            self.log_kappa.copy_(state["log_kappa"])
-        for g, s in zip(self._noise_gen, state["noise_gen"]):
-            g.set_state(s)
 
     @property
     def kappa(self) -> torch.Tensor:
@@ -113,7 +101,7 @@ class DeterministicActorCritic(Agent):
 
     def _smoothing(self, shape) -> torch.Tensor:
         """(2.26): clip(N(0, sigma^2), -c, c), drawn per member from its own generator."""
-        noise = torch.stack([torch.randn(shape[1:], generator=g, device=self.device) for g in self._noise_gen])
+        noise = torch.stack([torch.randn(shape[1:], generator=g, device=self.device) for g in self.generators])
         return (self.hp.smoothing_sigma * noise).clamp(-self.hp.smoothing_clip, self.hp.smoothing_clip)
 
     def update(self, batch):

@@ -37,7 +37,8 @@ class SAC(Agent):
                                     requires_grad=True)
         self.kappa_opt = BatchedAdam([self.log_kappa], self.lag.kappa_lr if self.lag else 0.0)
         self.target_entropy = -float(act_dim) if hp.target_entropy is None else hp.target_entropy
-        self._gens = [torch.Generator(device=device).manual_seed(int(s) + 29) for s in seeds]
+        self.generators = [torch.Generator(device=device).manual_seed(int(s) + 29) for s in seeds]
+        self.state_tensors = ("log_alpha", "log_kappa")
         self.updates = 0
 
     def modules(self):
@@ -45,20 +46,6 @@ class SAC(Agent):
 
     def optimisers(self):
         return {"actor": self.actor_opt, "critic": self.critic_opt, "alpha": self.alpha_opt, "kappa": self.kappa_opt}
-
-    def state(self):
-        out = super().state()
-        out.update(log_alpha=self.log_alpha.detach().clone(), log_kappa=self.log_kappa.detach().clone(),
-                   gens=[g.get_state() for g in self._gens])
-        return out
-
-    def load(self, state):
-        super().load(state)
-        with torch.no_grad():
-            self.log_alpha.copy_(state["log_alpha"])
-            self.log_kappa.copy_(state["log_kappa"])
-        for g, s in zip(self._gens, state["gens"]):
-            g.set_state(s)
 
     @property
     def alpha(self) -> torch.Tensor:
@@ -70,7 +57,7 @@ class SAC(Agent):
 
     def _eps(self, shape) -> torch.Tensor:
         """N(0, I) per member from its own generator: [K, *shape]."""
-        return torch.stack([torch.randn(shape, generator=g, device=self.device) for g in self._gens])
+        return torch.stack([torch.randn(shape, generator=g, device=self.device) for g in self.generators])
 
     def sample(self, x: torch.Tensor, deterministic: bool = False):
         """Action [K, B, m] and log pi(a|x) [K, B] with the tanh change of variables."""

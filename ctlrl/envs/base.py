@@ -7,10 +7,12 @@ truncated, info) with arrays over K. Environment i draws its randomness from str
 """
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
+
 import numpy as np
 
 
-class BatchedEnv:
+class BatchedEnv(ABC):
     obs_dim: int
     act_dim: int
     action_low: np.ndarray
@@ -33,8 +35,10 @@ class BatchedEnv:
         a = np.asarray(a, dtype=float).reshape(self.batch, self.act_dim)
         return np.clip(a, self.action_low, self.action_high)
 
-    def reset(self, mask=None, x0=None) -> np.ndarray:  # pragma: no cover - interface
-        raise NotImplementedError
+    @abstractmethod
+    def reset(self, mask=None, x0=None) -> np.ndarray:
+        """Restart the masked environments (all when None), from x0 if given; observations [K, obs_dim]."""
 
-    def step(self, action):  # pragma: no cover - interface
-        raise NotImplementedError
+    @abstractmethod
+    def step(self, action):
+        """(obs, reward, terminated, truncated, info) for actions [K, act_dim]."""

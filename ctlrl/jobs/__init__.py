@@ -6,6 +6,8 @@ per-grid-point evaluations, checkpoints and a summary per seed, reported through
 """
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
+
 from ..schema import Schema
 
 
@@ -13,7 +15,7 @@ class Diverged(RuntimeError):
     """A loss or a state became NaN or infinite: the run is stored as failed, not as a result."""
 
 
-class Job:
+class Job(ABC):
     """Base class of a runnable algorithm. Subclasses set the class attributes and ``run``."""
 
     name: str = ""
@@ -31,9 +33,9 @@ class Job:
     def check_config(cls, config: dict) -> None:
         """Cross-field checks on a resolved config; raise schema.FieldError('path: message')."""
 
-    def run(self, task, ctx) -> dict[int, dict[str, float]]:  # pragma: no cover - interface
+    @abstractmethod
+    def run(self, task, ctx) -> dict[int, dict[str, float]]:
         """Run the task; return {seed: {summary metric: value}}."""
-        raise NotImplementedError
 
 
 def _registry() -> dict[str, type[Job]]:

@@ -5,6 +5,7 @@ trajectory of shape (T, n) or a batch (B, T, n) and are vectorised over time and
 """
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,14 +17,14 @@ class STLError(ValueError):
     """A formula that cannot be evaluated as asked (e.g. a trajectory shorter than its horizon)."""
 
 
-class Formula:
+class Formula(ABC):
     signals: tuple[str, ...]
 
     # -- structure ------------------------------------------------------------------------
     @property
+    @abstractmethod
     def horizon(self) -> int:
         """hrz(phi) of (5.4): the number of steps after t the formula looks at."""
-        raise NotImplementedError
 
     def children(self) -> tuple["Formula", ...]:
         return ()
@@ -44,13 +45,13 @@ class Formula:
     def is_temporal(self) -> bool:
         return any(isinstance(n, Temporal) for n in self.walk())
 
+    @abstractmethod
     def evaluate_range(self, margins: np.ndarray, index: dict, start: int, length: int, boolean: bool) -> np.ndarray:
         """Robustness (5.3) or satisfaction (5.2) at times start .. start+length-1: [..., length].
 
         ``margins`` [..., T, P] holds coef . x + const of each predicate; ``index`` maps each
         predicate of the tree to its column.
         """
-        raise NotImplementedError
 
     def walk(self):
         yield self
@@ -144,20 +145,26 @@ class Predicate(Formula):
         return f"{text} {self.op} {_num(-self.const + 0.0)}"
 
 
-@dataclass(frozen=True, eq=True)
-class Not(Formula):
+class _OneChild:
+    """Signals and children of an operator over one sub-formula (Not, G, F)."""
+
     child: Formula
 
     @property
     def signals(self):
         return self.child.signals
 
+    def children(self):
+        return (self.child,)
+
+
+@dataclass(frozen=True, eq=True)
+class Not(_OneChild, Formula):
+    child: Formula
+
     @property
     def horizon(self) -> int:
         return self.child.horizon
-
-    def children(self):
-        return (self.child,)
 
     def evaluate_range(self, margins, index, start, length, boolean):
         inner = self.child.evaluate_range(margins, index, start, length, boolean)
@@ -207,7 +214,7 @@ class Or(_Binary):
 
 
 @dataclass(frozen=True, eq=True)
-class Temporal(Formula):
+class Temporal(_OneChild, Formula):
     """G[a,b] child (op 'G', min over the window) or F[a,b] child (op 'F', max)."""
 
     op: str
@@ -216,15 +223,8 @@ class Temporal(Formula):
     child: Formula
 
     @property
-    def signals(self):
-        return self.child.signals
-
-    @property
     def horizon(self) -> int:
         return self.b + self.child.horizon
-
-    def children(self):
-        return (self.child,)
 
     def evaluate_range(self, margins, index, start, length, boolean):
         width = self.b - self.a + 1

@@ -26,7 +26,7 @@ from . import runner
 from .errors import CtlrlError, UsageError
 from .schema import FieldError
 from .spec import DEFAULT_PROFILE, PROFILES, RunSpec, load, parse_seeds
-from .store import Store
+from .store import Store, now
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Run, store, plot and verify the experiments of the dissertation.")
@@ -169,21 +169,26 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
                 new = [d for d in dep if d.id not in {h.id for h in have}]
                 have.extend(new)
                 todo.extend(new)
-    stages = [(exp, wanted[exp.name]) for exp in cat.ordered(list(wanted))]
+    stages = [[s for exp in stage for s in wanted[exp.name]] for stage in cat.stages(list(wanted))]
     store = _store()
     outcome = runner.Outcome()
     signal.signal(signal.SIGTERM, _terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
-    for exp, specs in stages:  # an experiment that loads another's networks runs after it
+    for specs in stages:  # an experiment that loads another's networks runs in a later stage
         plan = runner.plan(store, specs, jobs=jobs, force=force, device=device)
         for spec, why in plan.skipped:
             err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
+        for c in plan.copies:
+            err.print(f"copy {c.spec.experiment}/{c.spec.variant} seed {c.spec.seed}: the same computation as "
+                      f"{c.source}{' (copied when it finishes)' if c.waits else ''}", highlight=False)
         try:
             done = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet)
         except KeyboardInterrupt:
             err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
             raise typer.Exit(130)
+        for spec, why in done.skipped[len(plan.skipped):]:
+            err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
         outcome.merge(done)
-    err.print(f"{len(outcome.finished)} finished, {len(outcome.failed)} failed, "
+    err.print(f"{len(outcome.finished)} finished, {len(outcome.copied)} copied, {len(outcome.failed)} failed, "
               f"{len(outcome.interrupted)} interrupted, {len(outcome.skipped)} skipped -> {store.path}")
     if outcome.failed:
         for rid in outcome.failed:
@@ -204,9 +209,14 @@ def status(name: Optional[str] = typer.Argument(None), profile: Optional[str] = 
     for col in ("experiment", "variant", "profile", "seed", "status", "steps", "wall s", "commit", "id", "error"):
         table.add_column(col, overflow="fold")
     for r in store.runs(experiment=name, profile=profile):
-        table.add_row(r["experiment"], r["variant"], r["profile"], str(r["seed"]), r["status"],
-                      str(r["steps_done"]), f"{r['wall_s'] or 0:.1f}", (r["git_commit"] or "")[:10], r["id"],
-                      (r["error"] or "").splitlines()[0][:60] if r["error"] else "")
+        note = (r["error"] or "").splitlines()[0][:60] if r["error"] else ""
+        if r["copied_from"]:
+            note = f"copy of {r['copied_from']} (the same computation)"
+        status_ = r["status"]
+        if status_ == "running" and now() - (r["heartbeat_at"] or 0) > runner.stale_after_s():
+            status_ = "stale"  # its driver is gone; 'ctlrl run' resumes it
+        table.add_row(r["experiment"], r["variant"], r["profile"], str(r["seed"]), status_,
+                      str(r["steps_done"]), f"{r['wall_s'] or 0:.1f}", (r["git_commit"] or "")[:10], r["id"], note)
     out.print(table)
 
 

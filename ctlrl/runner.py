@@ -1,7 +1,9 @@
 """Spec -> runs -> tasks -> results in the store: the driver, the only writer of the database.
 
 ``plan`` decides, for each run of an experiment, whether it is finished (skipped), resumable
-from a checkpoint (interrupted, or 'running' with a stale heartbeat), or new; it groups the
+from a checkpoint (interrupted, or 'running' with a stale heartbeat), a copy (another run with
+the same work key, i.e. the same computation under another name, finished or runs in this
+plan), or new; it groups the
 seeds of a variant into tasks (seeds are a batch dimension), splitting groups when more
 worker processes than tasks are asked for. ``execute`` hands the tasks to an executor and
 turns every message it gets back into one database transaction.
@@ -39,10 +41,21 @@ def stale_after_s() -> float:
 
 
 @dataclass
+class Copy:
+    """A run whose work key equals another's: it gets that run's results instead of computing them."""
+
+    spec: RunSpec
+    source_id: str
+    source: str     # experiment/variant seed N of the source, for messages
+    waits: bool     # the source runs in this plan: copied when it finishes
+
+
+@dataclass
 class Plan:
     tasks: list[Task] = field(default_factory=list)
     skipped: list[tuple[RunSpec, str]] = field(default_factory=list)
     resumed: dict[str, int] = field(default_factory=dict)  # task id -> checkpoint step
+    copies: list[Copy] = field(default_factory=list)
 
     @property
     def runs(self) -> list[RunSpec]:
@@ -55,9 +68,10 @@ class Outcome:
     failed: list[str] = field(default_factory=list)
     interrupted: list[str] = field(default_factory=list)
     skipped: list[tuple[RunSpec, str]] = field(default_factory=list)
+    copied: list[str] = field(default_factory=list)
 
     def merge(self, other: "Outcome") -> None:
-        for name in ("finished", "failed", "interrupted", "skipped"):
+        for name in ("finished", "failed", "interrupted", "skipped", "copied"):
             getattr(self, name).extend(getattr(other, name))
 
 
@@ -74,17 +88,31 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
     out = Plan()
     fresh: dict[tuple[str, str], list[RunSpec]] = {}  # (experiment, variant) -> runs
     resumable: dict[tuple[str, str], list[RunSpec]] = {}
+    computing: dict[str, RunSpec] = {}  # work key -> the run of this plan that computes it
     for spec in specs:
         row = store.run(spec.id)
-        if row is None or force:
+        status = None if row is None or force else row["status"]
+        live = status == "running" and now() - (row["heartbeat_at"] or 0) < stale_after_s()
+        if not force and status not in ("finished", "failed") and not live:
+            twin = store.finished_twin(spec)
+            if twin is not None:
+                out.copies.append(Copy(spec, twin["id"], f"{twin['experiment']}/{twin['variant']} seed {twin['seed']}",
+                                       waits=False))
+                continue
+            if spec.work_key in computing:
+                first = computing[spec.work_key]
+                out.copies.append(Copy(spec, first.id, f"{first.experiment}/{first.variant} seed {first.seed}",
+                                       waits=True))
+                continue
+            computing[spec.work_key] = spec
+        if status is None:
             fresh.setdefault((spec.experiment, spec.variant), []).append(spec)
             continue
-        status = row["status"]
         if status == "finished":
             out.skipped.append((spec, "finished"))
         elif status == "failed":
             out.skipped.append((spec, f"failed earlier ({(row['error'] or '').splitlines()[0][:80]}); --force reruns it"))
-        elif status == "running" and now() - (row["heartbeat_at"] or 0) < stale_after_s():
+        elif live:
             out.skipped.append((spec, f"running in another process (heartbeat {now() - row['heartbeat_at']:.0f} s ago)"))
         else:  # interrupted, or running with a stale heartbeat: a crashed driver
             ckpt = store.latest_checkpoint(spec.id)
@@ -148,6 +176,14 @@ class Driver:
             TextColumn("{task.fields[info]}"), TimeElapsedColumn(), TimeRemainingColumn(),
             console=self.console, disable=not show_progress)
         self._bars: dict[str, int] = {}
+        self.followers: dict[str, list[Copy]] = {}
+        for c in plan_.copies:  # runs of this plan whose twin computes in it
+            if c.waits:
+                self.followers.setdefault(c.source_id, []).append(c)
+
+    def copy(self, c: Copy) -> None:
+        self.store.copy_run(c.source_id, c.spec, run_provenance())
+        self.outcome.copied.append(c.spec.id)
 
     def _run_id(self, task: Task, seed: int) -> str:
         return next(r.id for r in task.runs if r.seed == seed)
@@ -214,6 +250,8 @@ class Driver:
             self.store.set_summary(rid, summary)
             self.store.set_status([rid], "finished")
             self.outcome.finished.append(rid)
+            for c in self.followers.pop(rid, []):
+                self.copy(c)
         self._close(task, "done")
 
     def _on_error(self, task: Task, error: str, traceback: str) -> None:
@@ -256,12 +294,18 @@ def execute(store: Store, plan_: Plan, jobs: int = 1, console: Console | None = 
             show_progress: bool = True) -> Outcome:
     """Run the plan; on Ctrl-C mark active runs interrupted and re-raise KeyboardInterrupt."""
     driver = Driver(store, plan_, console, show_progress)
-    if not plan_.tasks:
-        return driver.outcome
-    with driver.progress:
-        try:
-            make_executor(jobs).run(plan_.tasks, driver.handle, driver.tick)
-        except KeyboardInterrupt:
-            driver.interrupt()
-            raise
+    with store.transaction():
+        for c in plan_.copies:
+            if not c.waits:
+                driver.copy(c)
+    if plan_.tasks:
+        with driver.progress:
+            try:
+                make_executor(jobs).run(plan_.tasks, driver.handle, driver.tick)
+            except KeyboardInterrupt:
+                driver.interrupt()
+                raise
+    for waiting in driver.followers.values():  # their source failed or was interrupted
+        for c in waiting:
+            driver.outcome.skipped.append((c.spec, f"the same computation as {c.source}, which did not finish"))
     return driver.outcome

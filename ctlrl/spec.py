@@ -65,6 +65,10 @@ class RunSpec:
     def algo(self) -> str:
         return self.config["agent"]["algo"]
 
+    @property
+    def work_key(self) -> str:
+        return work_key(self.config)
+
 
 @dataclass
 class Experiment:
@@ -106,6 +110,18 @@ def config_hash(config: dict) -> str:
     """sha256 of the canonical JSON of a resolved run config (first 16 hex digits)."""
     text = json.dumps(config, sort_keys=True, separators=(",", ":"), default=float)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+LABELS = ("experiment", "variant", "profile")
+
+
+def work_key(config: dict) -> str:
+    """The hash of what a run computes: its config without the labels naming it.
+
+    Two runs with the same work key (e.g. chapter5-td3/taud-mdp and chapter5-preprocess-td3/with,
+    or a profile that equals another) compute the same numbers; the runner copies the finished one.
+    """
+    return config_hash({k: v for k, v in config.items() if k not in LABELS})
 
 
 def _deep_merge(base: dict, override: dict) -> dict:
@@ -407,6 +423,20 @@ class Catalog:
             visit(n)
         wanted = set(names) if names is not None else set(self.experiments)
         return [self[n] for n in seen if n in wanted]
+
+
+    def stages(self, names: list[str] | None = None) -> list[list[Experiment]]:
+        """The named experiments in stages: each depends only on experiments of earlier stages
+        (or on ones not named, whose runs must exist already), so one stage runs as one plan."""
+        order = self.ordered(names)
+        wanted = {e.name for e in order}
+        level: dict[str, int] = {}
+        for exp in order:  # dependencies come first in ``order``
+            level[exp.name] = 1 + max((level[d] for d in self.dependencies(exp.name) if d in wanted), default=-1)
+        out: list[list[Experiment]] = [[] for _ in range(1 + max(level.values(), default=-1))]
+        for exp in order:
+            out[level[exp.name]].append(exp)
+        return out
 
 
 class _Loader(yaml.SafeLoader):

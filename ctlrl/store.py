@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import sqlite3
 import time
 from contextlib import contextmanager
@@ -19,7 +20,7 @@ import sqlite_utils
 
 from .errors import CtlrlError
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: runs.work_key and runs.copied_from (copies of identical computations)
 DEFAULT_DB = Path("results") / "ctlrl.db"
 STATUSES = ("running", "finished", "failed", "interrupted")
 
@@ -75,6 +76,10 @@ class Store:
                                  f"{SCHEMA_VERSION}: upgrade ctlrl, or use another --db")
             if found == SCHEMA_VERSION:
                 return
+            if found == 1:
+                with self.transaction():
+                    self._migrate_1_to_2()
+                return
         elif tables:
             raise StoreError(f"{self.path} is an SQLite database but not a ctlrl one (tables: {', '.join(sorted(tables))})")
         with self.transaction():
@@ -88,6 +93,7 @@ class Store:
             "config": str, "status": str, "error": str, "task": str,
             "created_at": float, "started_at": float, "finished_at": float, "heartbeat_at": float,
             "wall_s": float, "steps_done": int, "git_commit": str, "versions": str, "host": str,
+            "work_key": str, "copied_from": str,
         }, pk="id", if_not_exists=True)
         db["curves"].create({"run_id": str, "step": int, "metric": str, "value": float},
                             pk=("run_id", "metric", "step"), foreign_keys=[("run_id", "runs", "id")],
@@ -105,7 +111,18 @@ class Store:
                                  pk=("run_id", "step"), foreign_keys=[("run_id", "runs", "id")],
                                  if_not_exists=True)
         db["runs"].create_index(["experiment", "profile", "status"], if_not_exists=True)
+        db["runs"].create_index(["work_key", "status"], if_not_exists=True)
         db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
+
+    def _migrate_1_to_2(self) -> None:
+        from .spec import work_key
+
+        self.db.execute("ALTER TABLE runs ADD COLUMN work_key TEXT")
+        self.db.execute("ALTER TABLE runs ADD COLUMN copied_from TEXT")
+        for row in list(self.db.query("SELECT id, config FROM runs")):
+            self.db["runs"].update(row["id"], {"work_key": work_key(json.loads(row["config"]))})
+        self.db["runs"].create_index(["work_key", "status"], if_not_exists=True)
+        self.db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     @contextmanager
     def transaction(self) -> Iterator[sqlite_utils.Database]:
@@ -141,12 +158,49 @@ class Store:
         row = {"id": spec.id, "experiment": spec.experiment, "variant": spec.variant,
                "profile": spec.profile, "seed": spec.seed, "config": json.dumps(spec.config, sort_keys=True),
                "status": "running", "error": None, "task": task_id, "started_at": t, "heartbeat_at": t,
-               "finished_at": None, **provenance}
+               "finished_at": None, "work_key": spec.work_key, "copied_from": None, **provenance}
         if existing is None:
             row.update(created_at=t, steps_done=0, wall_s=0.0)
             self.db["runs"].insert(row)
         else:
             self.db["runs"].update(spec.id, row)
+
+    def finished_twin(self, spec) -> dict | None:
+        """A finished run, other than ``spec``, that computed the same thing (same work key)."""
+        rows = list(self.db.query("SELECT * FROM runs WHERE work_key = ? AND status = 'finished' AND id != ? "
+                                  "AND copied_from IS NULL ORDER BY finished_at LIMIT 1", [spec.work_key, spec.id]))
+        return rows[0] if rows else None
+
+    def copy_run(self, source_id: str, spec, provenance: dict) -> None:
+        """Make ``spec`` a finished run holding the results of ``source_id`` (same work key).
+
+        Curves, evaluations, grid points and summaries are copied; the final checkpoint is
+        hard-linked (copied where links are not possible) under the copy's own directory, so that
+        rerunning the source with --force does not take it away.
+        """
+        src = self.run(source_id)
+        t = now()
+        self.delete_results(spec.id)
+        row = {"id": spec.id, "experiment": spec.experiment, "variant": spec.variant, "profile": spec.profile,
+               "seed": spec.seed, "config": json.dumps(spec.config, sort_keys=True), "status": "finished",
+               "error": None, "task": src["task"], "created_at": t, "started_at": None, "finished_at": t,
+               "heartbeat_at": t, "wall_s": 0.0, "steps_done": src["steps_done"], "work_key": spec.work_key,
+               "copied_from": source_id, **provenance}
+        self.db["runs"].upsert(row, pk="id")
+        for table, cols in (("curves", "step, metric, value"), ("evaluations", "point, metric, value"),
+                            ("grid_points", "point, axis, value"), ("summaries", "metric, value")):
+            self.db.execute(f"INSERT INTO {table} (run_id, {cols}) SELECT ?, {cols} FROM {table} WHERE run_id = ?",
+                            [spec.id, source_id])
+        ckpt = self.latest_checkpoint(source_id)
+        if ckpt is not None and Path(ckpt["path"]).is_file():
+            target = self.checkpoint_dir / "copies" / spec.id / Path(ckpt["path"]).name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.unlink(missing_ok=True)
+            try:
+                os.link(ckpt["path"], target)
+            except OSError:
+                shutil.copyfile(ckpt["path"], target)
+            self.add_checkpoint(spec.id, ckpt["step"], str(target), ckpt["bytes"])
 
     def set_status(self, run_ids: Iterable[str], status: str, error: str | None = None) -> None:
         assert status in STATUSES

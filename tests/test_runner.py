@@ -1,4 +1,5 @@
-"""Skipping by config hash, crash and Ctrl-C recovery, failed runs: the driver's promises."""
+"""Skipping by config hash, crash and Ctrl-C recovery, failed runs, copies: the driver's promises."""
+import copy
 import os
 import subprocess
 import sys
@@ -99,10 +100,68 @@ def test_diverging_run_is_stored_as_failed(cli, experiments, shipped):
 
 
 def test_tasks_never_mix_experiments_or_variants(tmp_path, experiments, shipped):
-    other = dict(shipped["experiments"]["chapter3-lqr"])
+    other = copy.deepcopy(shipped["experiments"]["chapter3-lqr"])
+    other["protocol"]["steps"] = 900  # another computation, else it would be a copy (below)
     shipped["experiments"]["chapter3-lqr-copy"] = other
     cat = spec.load(experiments(shipped))
     specs = cat["chapter3-lqr"].runs("smoke") + cat["chapter3-lqr-copy"].runs("smoke")
     tasks = runner.plan(Store(tmp_path / "r.db"), specs).tasks
     assert len(tasks) == 4
     assert all(len({(r.experiment, r.variant) for r in t.runs}) == 1 for t in tasks)
+
+
+def _twin_catalog(experiments, shipped):
+    shipped["experiments"]["chapter3-lqr-twin"] = copy.deepcopy(shipped["experiments"]["chapter3-lqr"])
+    return spec.load(experiments(shipped))
+
+
+def test_the_same_computation_under_another_name_runs_once(tmp_path, experiments, shipped):
+    cat = _twin_catalog(experiments, shipped)
+    source, twin = cat["chapter3-lqr"].runs("smoke"), cat["chapter3-lqr-twin"].runs("smoke")
+    assert [s.work_key for s in source] == [t.work_key for t in twin] and source[0].id != twin[0].id
+    store = Store(tmp_path / "r.db")
+    p = runner.plan(store, source + twin)
+    assert len(p.tasks) == 2 and [c.waits for c in p.copies] == [True, True]
+    outcome = runner.execute(store, p, show_progress=False)
+    assert len(outcome.finished) == 2 and sorted(outcome.copied) == sorted(t.id for t in twin)
+    for s, t in zip(source, twin):
+        row = store.run(t.id)
+        assert row["status"] == "finished" and row["copied_from"] == s.id and row["experiment"] == "chapter3-lqr-twin"
+        assert store.curves(t.id) == store.curves(s.id) and store.summary(t.id) == store.summary(s.id)
+        assert store.evaluations(t.id) == store.evaluations(s.id) and store.summary(t.id)
+        own = store.latest_checkpoint(t.id)["path"]
+        assert own != store.latest_checkpoint(s.id)["path"] and os.path.isfile(own)
+    again = runner.plan(store, source + twin)
+    assert not again.tasks and not again.copies and len(again.skipped) == 4
+    runner.execute(store, runner.plan(store, source, force=True), show_progress=False)  # new source checkpoints
+    assert all(os.path.isfile(store.latest_checkpoint(t.id)["path"]) for t in twin)
+
+
+def test_a_finished_twin_is_copied_without_running(tmp_path, experiments, shipped):
+    cat = _twin_catalog(experiments, shipped)
+    store = Store(tmp_path / "r.db")
+    runner.execute(store, runner.plan(store, cat["chapter3-lqr"].runs("smoke")), show_progress=False)
+    p = runner.plan(store, cat["chapter3-lqr-twin"].runs("smoke", variants=["matched"]))
+    assert not p.tasks and [(c.waits, c.source) for c in p.copies] == [(False, "chapter3-lqr/matched seed 0")]
+    assert len(runner.execute(store, p, show_progress=False).copied) == 1
+    forced = runner.plan(store, cat["chapter3-lqr-twin"].runs("smoke"), force=True)
+    assert len(forced.runs) == 2 and not forced.copies  # --force computes
+
+
+def test_schema_1_database_is_migrated_with_work_keys(tmp_path):
+    db = tmp_path / "r.db"
+    store = Store(db)
+    runner.execute(store, runner.plan(store, smoke_runs()), show_progress=False)
+    for sql in ("DROP INDEX idx_runs_work_key_status", "ALTER TABLE runs DROP COLUMN work_key",
+                "ALTER TABLE runs DROP COLUMN copied_from", "UPDATE meta SET value = '1' WHERE key = 'schema_version'"):
+        store.db.execute(sql)
+    store.close()
+    migrated = Store(db)
+    assert {r["id"]: r["work_key"] for r in migrated.runs()} == {s.id: s.work_key for s in smoke_runs()}
+    assert not runner.plan(migrated, smoke_runs()).tasks
+
+
+def test_independent_experiments_share_a_stage():
+    stages = [{e.name for e in st} for st in spec.load().stages(
+        ["chapter3-case1", "chapter3-lqr", "chapter3-pretrain", "chapter3-grid", "chapter5-td3"])]
+    assert stages == [{"chapter3-lqr", "chapter3-pretrain", "chapter5-td3"}, {"chapter3-grid", "chapter3-case1"}]

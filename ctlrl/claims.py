@@ -11,6 +11,7 @@ from typing import Callable
 import numpy as np
 
 from .figures import MissingRuns, require
+from .figures.chapter5 import MDP, PRE
 from .results import Results, by_variant
 from .systems.xi_pendulum import GOOD_SCORE
 
@@ -242,35 +243,34 @@ def _variants(results, experiment, profile, *names):
     return [runs[n] for n in names]
 
 
-@claim("5.13-taud-above-tau", "5.13", "With past actions in the state (tau-d-MDP) the success rate is higher than "
-       "without (tau-MDP), for TD3 and for SAC (authors' stored runs: 0.80 +- 0.27 vs 0.055 +- 0.07)",
-       "Sec. 5.5.1, Figs 5.12/5.13")
+def _per_algorithm(results, profile, experiments: dict[str, str], *variants):
+    """(label, runs of each variant) for each of ``experiments`` (name -> label) that has runs."""
+    out = [(label, _variants(results, e, profile, *variants)) for e, label in experiments.items()
+           if results.runs(e, profile)]
+    if not out:
+        raise MissingRuns(list(experiments), profile, results.source)
+    return out
+
+
+
+
+@claim("5.13-taud-above-tau", "5.13", "With past actions in the state (tau-d-MDP) the success rate is much higher "
+       "than without (tau-MDP), at least 0.2, for TD3 and for SAC (authors' stored runs: 0.80 +- 0.27 vs "
+       "0.055 +- 0.07)", "Sec. 5.5.1, Figs 5.12/5.13")
 def _c513(results, profile):
-    parts, ok, seen = [], True, False
-    for e, label in (("chapter5-td3", "TD3"), ("chapter5-sac", "SAC")):
-        if not results.runs(e, profile):
-            continue
-        tau, taud = _variants(results, e, profile, "tau-mdp", "taud-mdp")
+    parts, ok = [], True
+    for label, (tau, taud) in _per_algorithm(results, profile, MDP, "tau-mdp", "taud-mdp"):
         (a, sa), (b, sb) = _final(tau, "success_rate"), _final(taud, "success_rate")
-        ok &= b > a
-        seen = True
+        ok &= b >= a + 0.2
         parts.append(f"{label}: tau-d {b:.2f} +- {sb:.2f} vs tau {a:.2f} +- {sa:.2f}")
-    if not seen:
-        raise MissingRuns(["chapter5-td3", "chapter5-sac"], profile, results.source)
     return ok, "; ".join(parts) + " (success, mean of the last 5 evaluations)"
 
 
 @claim("5.13-tau-flat", "5.13", "Without past actions the success rate stays flat (never above 0.4)",
        "Sec. 5.5.1, Fig. 5.13")
 def _c513b(results, profile):
-    peaks, seen = [], False
-    for e in ("chapter5-td3", "chapter5-sac"):
-        if results.runs(e, profile):
-            (tau,) = _variants(results, e, profile, "tau-mdp")
-            peaks += [float(r.curve("success_rate")[1].max()) for r in tau]
-            seen = True
-    if not seen:
-        raise MissingRuns(["chapter5-td3", "chapter5-sac"], profile, results.source)
+    peaks = [float(r.curve("success_rate")[1].max())
+             for _, (tau,) in _per_algorithm(results, profile, MDP, "tau-mdp") for r in tau]
     return max(peaks) <= 0.4, f"highest tau-MDP success of any seed: {max(peaks):.2f}"
 
 
@@ -285,17 +285,11 @@ def _c513c(results, profile):
 @claim("5.15-preprocessing-needed", "5.15", "Without pre-processing (320 inputs) the success rate stays far below "
        "the pre-processed one (25 inputs): at least 0.3 lower (authors: 0.12 +- 0.23 vs 0.80)", "Sec. 5.5.2")
 def _c515(results, profile):
-    parts, ok, seen = [], True, False
-    for e, label in (("chapter5-preprocess-td3", "TD3"), ("chapter5-preprocess-sac", "SAC")):
-        if not results.runs(e, profile):
-            continue
-        w, wo = _variants(results, e, profile, "with", "without")
+    parts, ok = [], True
+    for label, (w, wo) in _per_algorithm(results, profile, PRE, "with", "without"):
         a, b = _final(w, "success_rate")[0], _final(wo, "success_rate")[0]
         ok &= b <= a - 0.3
-        seen = True
         parts.append(f"{label}: with {a:.2f}, without {b:.2f}")
-    if not seen:
-        raise MissingRuns(["chapter5-preprocess-td3", "chapter5-preprocess-sac"], profile, results.source)
     return ok, "; ".join(parts)
 
 

@@ -279,20 +279,35 @@ def export(name: Optional[str] = typer.Argument(None, help="experiment (all when
 
 
 # -- plot / verify / check ------------------------------------------------------------------------
+def _results(profile: str, from_file: Optional[Path]):
+    """The results to read, and their profile: the database's at ``profile``, or a reference file's own."""
+    from .results import ReferenceResults, StoreResults
+
+    _check_profile(profile)
+    if from_file is None:
+        return StoreResults(_store(create=False), _catalog()), profile
+    if not from_file.is_file():
+        raise UsageError(f"--from: no such file {from_file}")
+    try:
+        results = ReferenceResults(from_file)
+        return results, results.data["profile"]
+    except (ValueError, KeyError, TypeError) as e:
+        raise UsageError(f"--from {from_file}: not a ctlrl reference file ({e})") from None
+
+
 @app.command()
 @guarded
 def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e.g. 3.4"),
          all_: bool = typer.Option(False, "--all", help="every figure that has data"),
          profile: str = typer.Option(DEFAULT_PROFILE),
-         out_dir: Path = typer.Option(Path("plots"), "--out")):
-    """Draw figures from stored runs (PNG and PDF)."""
+         out_dir: Path = typer.Option(Path("plots"), "--out"),
+         from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database")):
+    """Draw figures from stored runs (PNG and PDF), or from a reference file's runs."""
     from .figures import FIGURES, MissingRuns, lookup, render
-    from .results import StoreResults
 
-    _check_profile(profile)
     if (fig is None) == (not all_):
         raise UsageError("give either --fig N or --all")
-    results = StoreResults(_store(create=False), _catalog())
+    results, profile = _results(profile, from_file)
     if fig is not None:
         for p in render(lookup(fig), results, profile, out_dir):
             out.print(f"wrote {p}")
@@ -317,17 +332,8 @@ def verify(profile: str = typer.Option(DEFAULT_PROFILE),
            from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database")):
     """Evaluate every registered claim over stored numbers; exit 1 if one with data does not hold."""
     from .claims import FAILS, HOLDS, evaluate
-    from .results import ReferenceResults, StoreResults
 
-    _check_profile(profile)
-    if from_file is not None:
-        if not from_file.is_file():
-            raise UsageError(f"--from: no such file {from_file}")
-        results = ReferenceResults(from_file)
-        if results.data.get("profile") != profile:
-            profile = results.data.get("profile")
-    else:
-        results = StoreResults(_store(create=False), _catalog())
+    results, profile = _results(profile, from_file)
     verdicts = evaluate(results, profile)
     table = Table(title=f"claims ({profile}) from {results.source}")
     for col in ("claim", "fig", "measured", "status"):

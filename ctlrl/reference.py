@@ -32,6 +32,7 @@ def build(store, catalog, profile: str) -> dict:
                 "curves": {m: {"step": [s for s, _ in rows], "value": [v for _, v in rows]}
                            for m, rows in sorted(r.curves.items())},
                 "evaluations": {"points": r.points, "metrics": r.metrics},
+                "system": r.system,
             })
     runs.sort(key=lambda r: (r["experiment"], r["variant"], r["seed"]))
     failed = [{"experiment": row["experiment"], "variant": row["variant"], "seed": row["seed"],

@@ -27,6 +27,7 @@ class RunResult:
     curves: dict[str, list[tuple[int, float]]] = field(repr=False)
     points: dict[str, list[float]] = field(repr=False)
     metrics: dict[str, list[float]] = field(repr=False)
+    system: dict = field(default_factory=dict, repr=False)  # the run's system config (name, params)
 
     def curve(self, metric: str) -> tuple[np.ndarray, np.ndarray]:
         rows = self.curves.get(metric, [])
@@ -68,7 +69,8 @@ class StoreResults:
                 continue
             points, metrics = self.store.evaluations(row["id"])
             out.append(RunResult(row["experiment"], row["variant"], row["profile"], row["seed"], row["id"],
-                                 self.store.summary(row["id"]), self.store.curves(row["id"]), points, metrics))
+                                 self.store.summary(row["id"]), self.store.curves(row["id"]), points, metrics,
+                                 json.loads(row["config"])["system"]))
         return out
 
 
@@ -86,7 +88,7 @@ class ReferenceResults:
                 continue
             curves = {m: list(zip(c["step"], c["value"])) for m, c in r["curves"].items()}
             out.append(RunResult(r["experiment"], r["variant"], profile, r["seed"], r["run_id"], r["summary"],
-                                 curves, r["evaluations"]["points"], r["evaluations"]["metrics"]))
+                                 curves, r["evaluations"]["points"], r["evaluations"]["metrics"], r.get("system", {})))
         return sorted(out, key=lambda x: (x.variant, x.seed))
 
 

@@ -94,15 +94,18 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
         status = None if row is None or force else row["status"]
         live = status == "running" and now() - (row["heartbeat_at"] or 0) < stale_after_s()
         if not force and status not in ("finished", "failed") and not live:
-            twin = store.finished_twin(spec)
+            twin = store.twin(spec)
             if twin is not None:
-                out.copies.append(Copy(spec, twin["id"], f"{twin['experiment']}/{twin['variant']} seed {twin['seed']}",
-                                       waits=False))
+                out.copies.append(Copy(spec, twin["id"], _label(twin), waits=False))
+                continue
+            twin = store.twin(spec, "running")
+            if twin is not None and now() - (twin["heartbeat_at"] or 0) < stale_after_s():
+                out.skipped.append((spec, f"the same computation as {_label(twin)}, running in another process; "
+                                          "run this again after it finishes to copy it"))
                 continue
             if spec.work_key in computing:
                 first = computing[spec.work_key]
-                out.copies.append(Copy(spec, first.id, f"{first.experiment}/{first.variant} seed {first.seed}",
-                                       waits=True))
+                out.copies.append(Copy(spec, first.id, _label(first.__dict__), waits=True))
                 continue
             computing[spec.work_key] = spec
         if status is None:
@@ -140,6 +143,10 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
         t.threads = threads
         t.inputs = _inputs(store, t.runs[0])
     return out
+
+
+def _label(run: dict) -> str:
+    return f"{run['experiment']}/{run['variant']} seed {run['seed']}"
 
 
 def _inputs(store: Store, spec: RunSpec) -> dict[str, str]:

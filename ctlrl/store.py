@@ -165,10 +165,11 @@ class Store:
         else:
             self.db["runs"].update(spec.id, row)
 
-    def finished_twin(self, spec) -> dict | None:
-        """A finished run, other than ``spec``, that computed the same thing (same work key)."""
-        rows = list(self.db.query("SELECT * FROM runs WHERE work_key = ? AND status = 'finished' AND id != ? "
-                                  "AND copied_from IS NULL ORDER BY finished_at LIMIT 1", [spec.work_key, spec.id]))
+    def twin(self, spec, status: str = "finished") -> dict | None:
+        """A run other than ``spec`` with the same work key (the same computation) and this status."""
+        rows = list(self.db.query("SELECT * FROM runs WHERE work_key = ? AND status = ? AND id != ? "
+                                  "AND copied_from IS NULL ORDER BY finished_at, heartbeat_at DESC LIMIT 1",
+                                  [spec.work_key, status, spec.id]))
         return rows[0] if rows else None
 
     def copy_run(self, source_id: str, spec, provenance: dict) -> None:

@@ -2,6 +2,8 @@
 import json
 from pathlib import Path
 
+from conftest import REPO
+
 
 def test_list_and_show(cli):
     result = cli("list")
@@ -106,3 +108,16 @@ def test_an_experiment_that_loads_trained_networks_needs_them_first(cli):
     result = cli("run", "chapter3-plain-naf", "--variant", "rising", "--profile", "smoke", "-q")
     assert result.exit_code == 0, result.output
     assert "2 finished" in result.output
+
+
+def test_every_figure_is_drawn_from_the_committed_smoke_reference(cli, tmp_path):
+    from ctlrl.figures import FIGURES
+
+    result = cli("plot", "--all", "--from", REPO / "results" / "reference" / "smoke.json", "--out", tmp_path / "p")
+    assert result.exit_code == 0 and "skip figure" not in result.output
+    drawn = {p.stem for p in (tmp_path / "p").glob("*.png")}
+    assert {f"fig-{n.replace('.', '_')}-smoke" for n in FIGURES} <= drawn
+    bad = tmp_path / "bad.json"
+    bad.write_text("{}")
+    result = cli("plot", "--all", "--from", bad)
+    assert result.exit_code == 2 and "bad.json" in result.output and "not a ctlrl reference" in result.output

@@ -3,6 +3,7 @@ import copy
 import os
 import subprocess
 import sys
+import time
 
 from ctlrl import reference, runner, spec
 from ctlrl.store import Store
@@ -146,6 +147,10 @@ def test_a_finished_twin_is_copied_without_running(tmp_path, experiments, shippe
     assert len(runner.execute(store, p, show_progress=False).copied) == 1
     forced = runner.plan(store, cat["chapter3-lqr-twin"].runs("smoke"), force=True)
     assert len(forced.runs) == 2 and not forced.copies  # --force computes
+    source = cat["chapter3-lqr"].runs("smoke", variants=["nominal"])[0]
+    store.db["runs"].update(source.id, {"status": "running", "heartbeat_at": time.time()})  # another driver
+    waiting = runner.plan(store, cat["chapter3-lqr-twin"].runs("smoke", variants=["nominal"]))
+    assert not waiting.tasks and "running in another process" in waiting.skipped[0][1]
 
 
 def test_schema_1_database_is_migrated_with_work_keys(tmp_path):

@@ -238,3 +238,12 @@ def test_extra_past_states_of_table_5_1():
     assert stl.task(stl.parse(CH5)).extra_past_states == 0
     fig58 = stl.parse("G[0,10] (G[2,4] (x >= 0) & F[0,7] (x >= 1))", ("x",))
     assert stl.task(fig58).tau == 8 and stl.task(fig58).extra_past_states == 3
+
+
+def test_axis_box_of_a_region_and_of_what_is_not_one():
+    phi = stl.parse("G[0,50] (F[0,9] (3.75 <= x <= 5 & y >= 1.25 & 2*y <= 5) & G[0,3] (x + y <= 1))")
+    (a, b) = stl.task(phi).subformulae
+    assert stl.axis_box(a.body) == {"x": (3.75, 5.0), "y": (1.25, 2.5)}
+    assert stl.axis_box(b.body) is None  # x + y <= 1 is not axis-aligned
+    assert stl.axis_box(stl.parse("x <= 2 | y <= 1")) is None
+    assert stl.axis_box(stl.parse("x <= 2")) == {"x": (-np.inf, 2.0)}

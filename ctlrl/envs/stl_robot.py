@@ -25,6 +25,7 @@ from .streams import Stream
 CH5_FORMULA = ("G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & "
                "F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))")
 MDPS = ("tau", "tau-d", "tau-c")
+SIGNALS = ("x", "y", "theta")  # the names a formula uses for the robot's state
 SHIFT = np.array([2.5, 2.5, 0.0])
 
 
@@ -41,7 +42,7 @@ class STLRobotEnv(BatchedEnv):
             raise ValueError(f"mdp must be one of {MDPS}, got {mdp!r}")
         if stl_reward not in ("exp", "normalised"):
             raise ValueError("stl_reward must be 'exp' (5.16) or 'normalised' (Phi2 of Ch. 6)")
-        self.phi = stl.parse(formula, signals=("x", "y", "theta"))
+        self.phi = stl.parse(formula, signals=SIGNALS)
         self.task = stl.task(self.phi)
         self.mdp, self.preprocess, self.beta, self.stl_reward_kind = mdp, preprocess, beta, stl_reward
         self.tau = self.task.tau

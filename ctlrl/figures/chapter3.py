@@ -25,12 +25,17 @@ def _lqr_runs(results, profile) -> list[tuple[str, RunResult]]:
     return [(LQR_TITLES.get(v, v), rs[0]) for v, rs in sorted(runs.items(), reverse=True)]
 
 
-def _grid_figure(panels: list[tuple[str, RunResult, str]], title: str, cols: int = 4):
+def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, cols: int = 4):
     rows = -(-len(panels) // cols)
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.9 * rows), squeeze=False)
     fig.subplots_adjust(hspace=0.55, wspace=0.3)
     mesh = None
     for ax, (name, run, metric) in zip(axes.flat, panels):
+        if run is None:  # its experiment has no finished run (e.g. it diverged): say so in its place
+            ax.text(0.5, 0.5, f"{name}\nno finished run", ha="center", va="center", transform=ax.transAxes)
+            ax.set_xticks([])
+            ax.set_yticks([])
+            continue
         mesh = draw_score_grid(ax, run, name, metric)
     for ax in list(axes.flat)[len(panels):]:
         ax.axis("off")
@@ -77,10 +82,11 @@ def pretrained_scores(results, profile):
 
 
 def _experiment_panels(results, profile, names: dict[str, str]) -> list[tuple[str, RunResult, str]]:
-    missing = [e for e in names if not results.runs(e, profile)]
-    if missing:
-        raise MissingRuns(missing, profile, results.source)
-    return [(label, results.runs(e, profile)[0], "score") for e, label in names.items()]
+    """One panel per experiment; one without a finished run is a panel saying so (None), unless all are."""
+    runs = {e: results.runs(e, profile) for e in names}
+    if not any(runs.values()):
+        raise MissingRuns(list(names), profile, results.source)
+    return [(label, runs[e][0] if runs[e] else None, "score") for e, label in names.items()]
 
 
 def coverage_rows(results, profile) -> list[dict]:

@@ -76,35 +76,49 @@ def random_delay(results, profile):
     return fig
 
 
-@figure("5.11", "Trajectories of the learned tau-d-MDP policy over the two regions (beyond the dissertation)",
+@figure("5.11", "Trajectories of the learned tau-d-MDP policy over the regions of its task (beyond the dissertation)",
         ("chapter5-td3", "chapter5-sac"))
 def trajectories(results, profile):
+    """The stored final-policy trajectories of the first tau-d-MDP run, coloured per step by whether the
+    window of the task's inner formula ending there is satisfied (robustness >= 0, as in (5.7));
+    the first tau - 1 steps, before any window is complete, are drawn grey. The regions are the
+    box-shaped sub-goals of the run's own formula (so a changed formula is drawn as it is)."""
     from .. import stl
-    from ..envs.stl_robot import CH5_FORMULA
+    from ..envs.stl_robot import SIGNALS
 
     runs = [r for e in ("chapter5-td3", "chapter5-sac") for r in results.runs(e, profile)
             if r.variant == "taud-mdp" and "state0" in r.metrics]
     if not runs:
         raise MissingRuns(["chapter5-td3"], profile, results.source)
     run = runs[0]
-    ep, x, y = run.axis("episode"), run.evaluation("state0"), run.evaluation("state1")
-    theta = run.evaluation("state2")
-    phi = stl.parse(CH5_FORMULA)
-    inner = stl.task(phi).inner
+    if "formula" not in run.system.get("params", {}):
+        raise MissingRuns(["chapter5-td3"], profile, f"{results.source} (made before runs kept their formula)")
+    task = stl.task(stl.parse(run.system["params"]["formula"], signals=SIGNALS))
+    ep = run.axis("episode")
+    states = np.stack([run.evaluation(f"state{j}") for j in range(len(SIGNALS))], -1)
     fig, ax = plt.subplots(figsize=(6, 6))
-    for (x0, x1, y0, y1), c in (((3.75, 5, 3.75, 5), "tab:blue"), ((3.75, 5, 1.25, 2.5), "tab:green")):
-        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color=c, alpha=0.25))
+    colours = iter(["tab:blue", "tab:orange", "tab:purple", "tab:brown"] * 4)
+    boxes = []
+    for sub in task.subformulae:
+        box = stl.axis_box(sub.body)
+        if box is None or set(box) - {"x", "y"}:
+            continue
+        boxes.append(box)
+        (x0, x1), (y0, y1) = [np.clip(box.get(c, (-np.inf, np.inf)), -100, 100) for c in ("x", "y")]
+        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color=next(colours), alpha=0.25,
+                                   label=f"{sub.op}[{sub.ts},{sub.te}] ({sub.body})"))
     for e in np.unique(ep):
-        m = ep == e
-        traj = np.stack([x[m], y[m], theta[m]], -1)
-        rho = inner.robustness_signal(traj)              # windows ending at t = tau-1 .. T
-        ok = np.concatenate([np.ones(inner.horizon, bool), rho >= 0])
+        traj = states[ep == e]
+        rho = task.inner.robustness_signal(traj)           # windows ending at t = tau-1 .. T
+        colour = np.array(["0.7"] * (task.tau - 1) + ["tab:green" if v >= 0 else "tab:red" for v in rho])
         ax.plot(traj[:, 0], traj[:, 1], color="0.6", lw=0.5)
-        ax.scatter(traj[:, 0], traj[:, 1], c=np.where(ok, "tab:green", "tab:red"), s=2)
-    ax.set_xlim(-0.5, 5.5)
-    ax.set_ylim(-0.5, 5.5)
+        ax.scatter(traj[:, 0], traj[:, 1], c=colour[:len(traj)], s=2)
+    for axis, col, set_lim in ((0, "x", ax.set_xlim), (1, "y", ax.set_ylim)):
+        values = np.concatenate([states[:, axis]] + [[v for v in box.get(col, ()) if np.isfinite(v)] for box in boxes])
+        set_lim(values.min() - 0.25, values.max() + 0.25)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
-    ax.set_title(f"{run.experiment} seed {run.seed}: green where the window ending there satisfies phi ({profile})",
-                 fontsize=8)
+    ax.legend(fontsize=6, loc="lower right")
+    ax.set_title(f"{run.experiment} seed {run.seed}, {len(np.unique(ep))} trajectories: green where the window "
+                 f"ending there satisfies the task, red where not ({profile})", fontsize=7)
     return fig

@@ -6,11 +6,11 @@ pieces of Secs. 5.3-5.4 and 6.4.4 (tau, STL rewards, flags, a batched incrementa
     >>> phi.horizon, stl.task(phi).tau
     (999, 100)
 """
-from .formula import F, G, And, Formula, Not, Or, Predicate, STLError, Temporal
+from .formula import F, G, And, Formula, Not, Or, Predicate, STLError, Temporal, axis_box
 from .parser import STLSyntaxError, parse
 from .rl import (STLMonitor, SubFormula, Task, flag_values, indicator, lse_max, lse_min, normalised_stl_reward,
                  stl_reward, task, task_robustness, transform_flags, update_flags)
 
-__all__ = ["parse", "STLSyntaxError", "STLError", "Formula", "Predicate", "Not", "And", "Or", "Temporal", "G", "F",
+__all__ = ["parse", "STLSyntaxError", "STLError", "Formula", "Predicate", "Not", "And", "Or", "Temporal", "G", "F", "axis_box",
            "task", "Task", "SubFormula", "STLMonitor", "indicator", "stl_reward", "normalised_stl_reward",
            "lse_min", "lse_max", "task_robustness", "flag_values", "transform_flags", "update_flags"]

@@ -252,3 +252,21 @@ def _wrap(node: Formula, same: type | None = None) -> str:
     if isinstance(node, (Not, Temporal)) or (same is not None and isinstance(node, same)):
         return str(node)
     return f"({node})"
+
+
+def axis_box(body: Formula) -> dict[str, tuple[float, float]] | None:
+    """The region of a conjunction of one-signal predicates (e.g. 3.75 <= x <= 5 & 1.25 <= y <= 2.5)
+    as {signal: (low, high)}, unbounded sides infinite; None when the body is not such a box."""
+    if not all(isinstance(n, (And, Predicate)) for n in body.walk()):
+        return None
+    box: dict[str, list[float]] = {}
+    for p in body.predicates():
+        used = [i for i, c in enumerate(p.coef) if c != 0]
+        if len(used) != 1:
+            return None
+        i = used[0]
+        bound = -p.const / p.coef[i]  # coef > 0 (Predicate keeps its first coefficient positive)
+        lo, hi = box.setdefault(p.signals[i], [-np.inf, np.inf])
+        box[p.signals[i]] = [lo, min(hi, bound)] if p.upper else [max(lo, bound), hi]
+    return {k: (lo, hi) for k, (lo, hi) in box.items()}
+

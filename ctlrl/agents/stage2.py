@@ -20,13 +20,23 @@ class LinearQ:
         self.alpha, self.gamma, self.eta, self.eps_w, self.max_halvings = alpha, gamma, eta, eps_w, max_halvings
         self.w = torch.full((systems, self.N), 1.0 / self.N, dtype=torch.float64) if w0 is None else \
             torch.as_tensor(w0, dtype=torch.float64).expand(systems, self.N).clone()
+        self._cached = None  # (obs, heads) of the last state asked for
 
     @torch.no_grad()
     def _heads(self, obs: np.ndarray):
-        """V [G, N], mu [G, N, m], P [G, N, m, m] of every basis function at each system's state."""
+        """V [G, N], mu [G, N, m], P [G, N, m, m] of every basis function at each system's state.
+
+        The basis networks are fixed, so the heads at a state are computed once: a step asks for
+        them at x (greedy action, Q(x, a)) and at x' (target), and the next step's x is this x'.
+        """
+        obs = np.asarray(obs)
+        if self._cached is not None and np.array_equal(self._cached[0], obs):
+            return self._cached[1]
         x = self.basis.tensor(obs)[None].expand(self.N, -1, -1).contiguous()  # [N, G, obs]
         v, mu, P = self.basis.heads(x)
-        return v.T.double(), mu.transpose(0, 1).double(), P.transpose(0, 1).double()
+        heads = v.T.double(), mu.transpose(0, 1).double(), P.transpose(0, 1).double()
+        self._cached = (obs.copy(), heads)
+        return heads
 
     @torch.no_grad()
     def greedy(self, obs: np.ndarray) -> np.ndarray:

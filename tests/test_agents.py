@@ -159,3 +159,38 @@ def test_resume_gives_bit_identical_curves(tmp_path, monkeypatch):
     assert runner.execute(store, again, show_progress=False).finished == [runs[0].id]
     assert store.curves(runs[0].id) == clean.curves(runs[0].id)
     assert store.summary(runs[0].id) == clean.summary(runs[0].id)
+
+
+def test_all_basis_policies_rolled_out_as_one_batch_equal_one_at_a_time():
+    from ctlrl.jobs.chapter3 import greedy_policies
+    from ctlrl.systems import xi_pendulum as plant
+
+    basis = NAF([0, 1, 2], obs_dim=3, act_dim=1, hp=HyperParams(hidden=[16, 16], act_scale=1.0))
+    xi = np.array([[0.1, 5.5], [0.5, 20.0], [0.9, 49.5], [0.3, 7.5]])
+    x0 = np.tile([np.pi, 0.0], (3 * len(xi), 1))
+    x, total = plant.rollout_score(greedy_policies(basis, len(xi)), np.tile(xi, (3, 1)), x0, 50)
+    for j in range(3):
+        def one(x, j=j):
+            obs = np.stack([np.sin(x[:, 0]), np.cos(x[:, 0]), x[:, 1]], -1)[None]
+            return basis.act(np.repeat(obs, 3, 0), explore=False)[j, :, 0]
+        xj, tj = plant.rollout_score(one, xi, np.tile([np.pi, 0.0], (len(xi), 1)), 50)
+        np.testing.assert_array_equal(total[j * len(xi):(j + 1) * len(xi)], tj)
+        np.testing.assert_array_equal(x[j * len(xi):(j + 1) * len(xi)], xj)
+
+
+def test_stage2_reusing_the_heads_of_x_prime_changes_nothing():
+    basis = NAF([3, 4], obs_dim=3, act_dim=1, hp=HyperParams(hidden=[16, 16]))
+    cached, fresh = LinearQ(basis, systems=5, alpha=0.05), LinearQ(basis, systems=5, alpha=0.05)
+    rng = np.random.default_rng(1)
+    obs = rng.normal(size=(5, 3))
+    for _ in range(20):
+        nxt, r = rng.normal(size=(5, 3)), rng.normal(size=5) * 10
+        a = cached.greedy(obs)
+        cached.update(obs, a, r, nxt)
+        fresh._cached = None  # recompute the heads at every call
+        b = fresh.greedy(obs)
+        fresh._cached = None
+        fresh.update(obs, b, r, nxt)
+        np.testing.assert_array_equal(a, b)
+        obs = nxt
+    assert torch.equal(cached.w, fresh.w) and not torch.equal(cached.w, torch.full_like(cached.w, 0.5))

@@ -55,11 +55,12 @@ def points(xi: np.ndarray) -> dict[str, list[float]]:
     return {"xi1": xi[:, 0].tolist(), "xi2": xi[:, 1].tolist()}
 
 
-def greedy_policy(basis: NAF, member: int):
-    """mu_j*(x) of one basis network as a numpy policy on states x [B, 2]."""
+def greedy_policies(basis: NAF, systems: int):
+    """All K policies mu_j*(x) of the basis at once as one numpy policy on states x [K * systems, 2],
+    block j (rows j*systems .. (j+1)*systems - 1) following mu_j*."""
     def policy(x):
-        obs = np.stack([np.sin(x[:, 0]), np.cos(x[:, 0]), x[:, 1]], -1)[None]
-        return basis.act(np.repeat(obs, basis.K, 0), explore=False)[member, :, 0]
+        obs = np.stack([np.sin(x[:, 0]), np.cos(x[:, 0]), x[:, 1]], -1).reshape(basis.K, systems, 3)
+        return basis.act(obs, explore=False)[..., 0].reshape(-1)
     return policy
 
 
@@ -87,15 +88,16 @@ class NAFScoreJob(_Basis):
     def run(self, task, ctx):
         names = task.config["agent"]["params"]["basis"]
         basis, xi = load_basis(task, names), grid_xi(task.config)
-        x0 = np.tile(task.config["system"]["params"]["x0"], (len(xi), 1))
+        N, G = len(names), len(xi)
+        x0 = np.tile(task.config["system"]["params"]["x0"], (N * G, 1))
+        policy = greedy_policies(basis, G)  # every policy on every system: one batch of N x G rollouts
+        x, total = plant.rollout_score(policy, np.tile(xi, (N, 1)), x0, task.config["protocol"]["steps"])
+        scores = (total + plant.terminal_reward(policy, x)).reshape(N, G)
         metrics, summary = {}, {}
         for j, name in enumerate(names):
-            policy = greedy_policy(basis, j)
-            x, total = plant.rollout_score(policy, xi, x0.copy(), task.config["protocol"]["steps"])
-            score = total + plant.terminal_reward(policy, x)
-            metrics[f"score_{name}"] = score.tolist()
-            summary.update(score_summary(score, f"{name}/"))
-            ctx.progress(j + 1, len(names))
+            metrics[f"score_{name}"] = scores[j].tolist()
+            summary.update(score_summary(scores[j], f"{name}/"))
+        ctx.progress(1, 1)
         for seed in task.seeds:
             ctx.evaluations(seed, points(xi), metrics)
         return {seed: summary for seed in task.seeds}

@@ -352,7 +352,8 @@ def verify(profile: str = typer.Option(DEFAULT_PROFILE),
 def check(names: Optional[list[str]] = typer.Argument(None, help="only these experiments (default: all)"),
           profile: str = typer.Option("smoke"),
           reference: Optional[Path] = typer.Option(None, help="reference file (default results/reference/PROFILE.json)")):
-    """Rerun every experiment at PROFILE into a temporary database and compare with the reference."""
+    """Rerun every experiment (or NAMES and what they load) at PROFILE into a temporary database and
+    compare the named ones with the reference."""
     _check_profile(profile)
     path = reference or ref.reference_path(profile)
     if not path.is_file():
@@ -365,7 +366,7 @@ def check(names: Optional[list[str]] = typer.Argument(None, help="only these exp
         stored["runs"] = [r for r in stored["runs"] if r["experiment"] in names]
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(Path(tmp) / "check.db")
-        for exp in cat.ordered(names or None):  # failed runs are compared with the reference's failures
+        for exp in cat.ordered(names or None, with_dependencies=True):  # failures are compared like results
             runner.execute(store, runner.plan(store, exp.runs(profile)), show_progress=False)
         fresh = ref.build(store, cat, profile)
         if names:

@@ -407,8 +407,8 @@ class Catalog:
             out |= {e for e, _, _ in ALGORITHMS[cfg["agent"]["algo"]].requires(cfg)}
         return out
 
-    def ordered(self, names: list[str] | None = None) -> list[Experiment]:
-        """The named experiments (all when None) with their dependencies first."""
+    def ordered(self, names: list[str] | None = None, with_dependencies: bool = False) -> list[Experiment]:
+        """The named experiments (all when None) in dependency order; with_dependencies adds what they load."""
         seen: list[str] = []
 
         def visit(n, path=()):
@@ -421,7 +421,7 @@ class Catalog:
 
         for n in names if names is not None else list(self.experiments):
             visit(n)
-        wanted = set(names) if names is not None else set(self.experiments)
+        wanted = set(seen if with_dependencies else names) if names is not None else set(self.experiments)
         return [self[n] for n in seen if n in wanted]
 
 

@@ -72,12 +72,13 @@ def _close(a: float, b: float, exact: bool) -> bool:
 def _walk(prefix: str, ref, new, exact: bool, out: list[str]) -> None:
     if isinstance(ref, dict) and isinstance(new, dict):
         for k in sorted(set(ref) | set(new)):
+            at = f"{prefix}.{k}" if prefix else k
             if k not in new:
-                out.append(f"{prefix}.{k}: in the reference, not produced now")
+                out.append(f"{at}: in the reference, not produced now")
             elif k not in ref:
-                out.append(f"{prefix}.{k}: produced now, not in the reference")
+                out.append(f"{at}: produced now, not in the reference")
             else:
-                _walk(f"{prefix}.{k}", ref[k], new[k], exact, out)
+                _walk(at, ref[k], new[k], exact, out)
     elif isinstance(ref, list) and isinstance(new, list):
         if len(ref) != len(new):
             out.append(f"{prefix}: {len(ref)} values in the reference, {len(new)} now")
@@ -98,15 +99,9 @@ def compare(ref: dict, new: dict) -> tuple[bool, list[str]]:
     exact = ref.get("machine") == new.get("machine")
     diffs: list[str] = []
     key = lambda r: f"{r['experiment']}/{r['variant']}/seed{r['seed']}"  # noqa: E731
-    ref_runs, new_runs = {key(r): r for r in ref["runs"]}, {key(r): r for r in new["runs"]}
-    for k in sorted(set(ref_runs) | set(new_runs)):
-        if k not in new_runs:
-            diffs.append(f"{k}: in the reference, not produced now")
-        elif k not in ref_runs:
-            diffs.append(f"{k}: produced now, not in the reference")
-        else:
-            for part in ("summary", "curves", "evaluations"):
-                _walk(f"{k}.{part}", ref_runs[k][part], new_runs[k][part], exact, diffs)
+    numbers = lambda doc: {key(r): {p: r[p] for p in ("summary", "curves", "evaluations")}  # noqa: E731
+                           for r in doc["runs"]}
+    _walk("", numbers(ref), numbers(new), exact, diffs)
     ref_failed = {key(r): r["error"] for r in ref.get("failed", [])}
     new_failed = {key(r): r["error"] for r in new.get("failed", [])}
     for k in sorted(set(ref_failed) | set(new_failed)):  # a divergence is a result too, when it is the same one

@@ -111,8 +111,9 @@ def trajectories(results, profile):
         traj = states[ep == e]
         rho = task.inner.robustness_signal(traj)           # windows ending at t = tau-1 .. T
         colour = np.array(["0.7"] * (task.tau - 1) + ["tab:green" if v >= 0 else "tab:red" for v in rho])
-        ax.plot(traj[:, 0], traj[:, 1], color="0.6", lw=0.5)
-        ax.scatter(traj[:, 0], traj[:, 1], c=colour[:len(traj)], s=2)
+        ax.plot(traj[:, 0], traj[:, 1], color="0.6", lw=0.5, zorder=1)
+        ax.scatter(traj[:, 0], traj[:, 1], c=colour[:len(traj)], s=2, zorder=2)
+        ax.plot(*traj[0, :2], "k^", ms=4, zorder=3)                 # the initial state
     for axis, col, set_lim in ((0, "x", ax.set_xlim), (1, "y", ax.set_ylim)):
         values = np.concatenate([states[:, axis]] + [[v for v in box.get(col, ()) if np.isfinite(v)] for box in boxes])
         set_lim(values.min() - 0.25, values.max() + 0.25)

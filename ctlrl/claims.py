@@ -269,9 +269,10 @@ def _c513(results, profile):
 @claim("5.13-tau-flat", "5.13", "Without past actions the success rate stays flat (never above 0.4)",
        "Sec. 5.5.1, Fig. 5.13")
 def _c513b(results, profile):
-    peaks = [float(r.curve("success_rate")[1].max())
-             for _, (tau,) in _per_algorithm(results, profile, MDP, "tau-mdp") for r in tau]
-    return max(peaks) <= 0.4, f"highest tau-MDP success of any seed: {max(peaks):.2f}"
+    peaks = {label: max(float(r.curve("success_rate")[1].max()) for r in tau)
+             for label, (tau,) in _per_algorithm(results, profile, MDP, "tau-mdp")}
+    return max(peaks.values()) <= 0.4, "highest tau-MDP success of any seed and evaluation: " + \
+        ", ".join(f"{label} {p:.2f}" for label, p in peaks.items())
 
 
 @claim("5.13-td3-at-or-above-sac", "5.13", "TD3 does at least as well as SAC on the tau-d-MDP", "Sec. 5.5.1")

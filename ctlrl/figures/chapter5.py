@@ -22,7 +22,7 @@ def mean_std(runs: list[RunResult], metric: str) -> tuple[np.ndarray, np.ndarray
 def _panel(ax, runs_by_variant: dict, metric: str, title: str, ylabel: str):
     for variant, runs in runs_by_variant.items():
         steps, m, s = mean_std(runs, metric)
-        line, = ax.plot(steps, m, label=f"{LABELS.get(variant, variant)} ({len(runs)} seeds)")
+        line, = ax.plot(steps, m, label=f"{LABELS.get(variant, variant)} ({len(runs)} seed{'' if len(runs) == 1 else 's'})")
         ax.fill_between(steps, m - s, m + s, color=line.get_color(), alpha=0.2)
     ax.set_title(title, fontsize=10)
     ax.set_xlabel("steps")

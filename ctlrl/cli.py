@@ -180,6 +180,9 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         for c in plan.copies:
             err.print(f"copy {c.spec.experiment}/{c.spec.variant} seed {c.spec.seed}: the same computation as "
                       f"{c.source}{' (copied when it finishes)' if c.waits else ''}", highlight=False)
+        crowded = runner.core_sharing(store, plan, jobs)
+        if crowded:
+            err.print(f"[yellow]warning:[/] {crowded}", highlight=False)
         try:
             done = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet)
         except KeyboardInterrupt:

@@ -79,6 +79,24 @@ def task_id(runs: list[RunSpec]) -> str:
     return hashlib.sha256(",".join(sorted(r.id for r in runs)).encode()).hexdigest()[:16]
 
 
+def core_sharing(store: Store, plan_: Plan, jobs: int) -> str | None:
+    """A warning when this command's worker processes and the live runs of other drivers on the
+    same database are more processes than cores: each then gets a fraction of a core and the
+    cores' throughput drops (context switches, cache), so the whole finishes later than with
+    one process per core."""
+    mine = min(jobs, len(plan_.tasks)) if plan_.tasks else 0
+    cutoff = now() - stale_after_s()
+    others = {r["task"]: f"{r['experiment']}/{r['variant']}" for r in store.runs(status="running")
+              if (r["heartbeat_at"] or 0) > cutoff and r["task"] not in {t.id for t in plan_.tasks}}
+    cores = os.cpu_count() or 1
+    if mine == 0 or mine + len(others) <= cores:
+        return None
+    elsewhere = f" and {len(others)} training in other processes ({', '.join(sorted(set(others.values())))})" \
+        if others else ""
+    return (f"{mine} worker process(es) of this command{elsewhere} on {cores} cores: they share the cores and "
+            f"finish later in all than {cores} at a time would; lower -j or wait for the others")
+
+
 def _split(runs: list[RunSpec], parts: int) -> list[list[RunSpec]]:
     size = math.ceil(len(runs) / parts)
     return [runs[i:i + size] for i in range(0, len(runs), size)]

@@ -172,3 +172,24 @@ def test_independent_experiments_share_a_stage():
     assert stages == [{"chapter3-lqr", "chapter3-pretrain", "chapter5-td3"}, {"chapter3-grid", "chapter3-case1"}]
     with_deps = [e.name for e in spec.load().ordered(["chapter3-case1"], with_dependencies=True)]
     assert with_deps == ["chapter3-pretrain", "chapter3-case1"]
+
+
+def test_more_processes_than_cores_is_warned_about(tmp_path, monkeypatch):
+    store = Store(tmp_path / "r.db")
+    both = runner.plan(store, smoke_runs(), jobs=2)
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    assert len(both.tasks) == 2 and runner.core_sharing(store, both, jobs=2) is None
+    assert runner.core_sharing(store, both, jobs=3) is None  # 2 tasks make 2 workers, whatever -j says
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    assert "2 worker process(es) of this command on 1 cores" in runner.core_sharing(store, both, jobs=2)
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    nominal, matched = (spec.load()["chapter3-lqr"].runs("smoke", variants=[v]) for v in ("nominal", "matched"))
+    runner.execute(store, runner.plan(store, nominal), show_progress=False)
+    store.db["runs"].update(nominal[0].id, {"status": "running", "heartbeat_at": time.time()})  # another driver
+    one = runner.plan(store, matched)
+    assert runner.core_sharing(store, one, jobs=1) is None  # 1 + 1 processes on 2 cores
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    warning = runner.core_sharing(store, one, jobs=1)
+    assert "1 training in other processes (chapter3-lqr/nominal) on 1 cores" in warning
+    store.db["runs"].update(nominal[0].id, {"heartbeat_at": time.time() - 3600})  # its driver is gone
+    assert runner.core_sharing(store, one, jobs=1) is None

@@ -252,6 +252,11 @@ def _per_algorithm(results, profile, experiments: dict[str, str], *variants):
     return out
 
 
+def _absent(results, profile, experiments: dict[str, str]) -> str:
+    """'; SAC: no runs at paper' for each of ``experiments`` without runs, so a claim about both
+    algorithms that was measured on one says so."""
+    return "".join(f"; {label}: no runs at {profile}" for e, label in experiments.items()
+                   if not results.runs(e, profile))
 
 
 @claim("5.13-taud-above-tau", "5.13", "With past actions in the state (tau-d-MDP) the success rate is much higher "
@@ -263,7 +268,7 @@ def _c513(results, profile):
         (a, sa), (b, sb) = _final(tau, "success_rate"), _final(taud, "success_rate")
         ok &= b >= a + 0.2
         parts.append(f"{label}: tau-d {b:.2f} +- {sb:.2f} vs tau {a:.2f} +- {sa:.2f}")
-    return ok, "; ".join(parts) + " (success, mean of the last 5 evaluations)"
+    return ok, "; ".join(parts) + " (success, mean of the last 5 evaluations)" + _absent(results, profile, MDP)
 
 
 @claim("5.13-tau-flat", "5.13", "Without past actions the success rate stays flat (never above 0.4)",
@@ -272,7 +277,7 @@ def _c513b(results, profile):
     peaks = {label: max(float(r.curve("success_rate")[1].max()) for r in tau)
              for label, (tau,) in _per_algorithm(results, profile, MDP, "tau-mdp")}
     return max(peaks.values()) <= 0.4, "highest tau-MDP success of any seed and evaluation: " + \
-        ", ".join(f"{label} {p:.2f}" for label, p in peaks.items())
+        ", ".join(f"{label} {p:.2f}" for label, p in peaks.items()) + _absent(results, profile, MDP)
 
 
 @claim("5.13-td3-at-or-above-sac", "5.13", "TD3 does at least as well as SAC on the tau-d-MDP", "Sec. 5.5.1")
@@ -291,7 +296,7 @@ def _c515(results, profile):
         a, b = _final(w, "success_rate")[0], _final(wo, "success_rate")[0]
         ok &= b <= a - 0.3
         parts.append(f"{label}: with {a:.2f}, without {b:.2f}")
-    return ok, "; ".join(parts)
+    return ok, "; ".join(parts) + _absent(results, profile, PRE)
 
 
 @claim("5.16-random-delay-learns", "5.16", "Under random delays SAC learns: the success rate rises by at least 0.3 "

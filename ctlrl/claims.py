@@ -236,6 +236,14 @@ def _final(runs, metric: str, last: int = 5) -> tuple[float, float]:
     return float(np.mean(vals)), float(np.std(vals))
 
 
+def _seeds(*groups) -> str:
+    """'1 seed each', '3 seeds each', or '3 and 2 seeds' for the runs of the variants compared."""
+    n = [len(g) for g in groups]
+    if len(set(n)) == 1:
+        return f"{n[0]} seed{'s' if n[0] != 1 else ''} each"
+    return " and ".join(map(str, n)) + " seeds"
+
+
 def _variants(results, experiment, profile, *names):
     runs = by_variant(require(results, experiment, profile))
     if any(n not in runs for n in names):
@@ -267,8 +275,10 @@ def _c513(results, profile):
     for label, (tau, taud) in _per_algorithm(results, profile, MDP, "tau-mdp", "taud-mdp"):
         (a, sa), (b, sb) = _final(tau, "success_rate"), _final(taud, "success_rate")
         ok &= b >= a + 0.2
-        parts.append(f"{label}: tau-d {b:.2f} +- {sb:.2f} vs tau {a:.2f} +- {sa:.2f}")
-    return ok, "; ".join(parts) + " (success, mean of the last 5 evaluations)" + _absent(results, profile, MDP)
+        parts.append(f"{label}: tau-d {b:.2f} +- {sb:.2f} vs tau {a:.2f} +- {sa:.2f} "
+                     f"({_seeds(taud, tau)})")
+    return ok, "; ".join(parts) + " (success: mean +- std over seeds of the mean of the last 5 evaluations)" + \
+        _absent(results, profile, MDP)
 
 
 @claim("5.13-tau-flat", "5.13", "Without past actions the success rate stays flat (never above 0.4)",

@@ -106,6 +106,10 @@ def execute_task(task: Task, send: Send) -> None:
     """Run one task to the end, reporting through ``send``; never raises except on Ctrl-C."""
     from .jobs import ALGORITHMS
 
+    # Subnormal floats (|x| < 1.2e-38) that build up in trained networks and their Adam moments take
+    # the CPU's slow path: a TD3 update after 3.5e5 steps cost 14.6 ms instead of 7.2 ms. Flushing
+    # them to zero changes no number above that size; every task runs with it (inline and in workers).
+    torch.set_flush_denormal(True)
     try:
         ctx = RunContext(task, send)
         job = ALGORITHMS[task.runs[0].algo]()

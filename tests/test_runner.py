@@ -193,3 +193,14 @@ def test_more_processes_than_cores_is_warned_about(tmp_path, monkeypatch):
     assert "1 training in other processes (chapter3-lqr/nominal) on 1 cores" in warning
     store.db["runs"].update(nominal[0].id, {"heartbeat_at": time.time() - 3600})  # its driver is gone
     assert runner.core_sharing(store, one, jobs=1) is None
+
+
+def test_tasks_flush_subnormal_floats(tmp_path):
+    """Subnormals take the CPU's slow path (a trained TD3 update ran at half speed); tasks flush them."""
+    import torch
+    tiny = torch.tensor([1e-40], dtype=torch.float32)
+    torch.set_flush_denormal(False)
+    assert (tiny * 1.0).item() != 0.0
+    store = Store(tmp_path / "r.db")
+    runner.execute(store, runner.plan(store, smoke_runs()[:1]), show_progress=False)
+    assert (tiny * 1.0).item() == 0.0

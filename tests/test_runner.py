@@ -198,8 +198,8 @@ def test_more_processes_than_cores_is_warned_about(tmp_path, monkeypatch):
 def test_tasks_flush_subnormal_floats(tmp_path):
     """Subnormals take the CPU's slow path (a trained TD3 update ran at half speed); tasks flush them."""
     import torch
+    torch.set_flush_denormal(False)  # an earlier test's task may have turned it on in this process
     tiny = torch.tensor([1e-40], dtype=torch.float32)
-    torch.set_flush_denormal(False)
     assert (tiny * 1.0).item() != 0.0
     store = Store(tmp_path / "r.db")
     runner.execute(store, runner.plan(store, smoke_runs()[:1]), show_progress=False)

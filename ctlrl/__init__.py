@@ -5,7 +5,15 @@ Importing ctlrl registers its Gymnasium environments (ctlrl/XiPendulum-v0, ctlrl
 ctlrl/NCSLorenz-v0, ctlrl/STLRobot-v0).
 """
 
+import os
+
 __version__ = "0.1.0"
+
+# MKL's conditional numerical reproducibility, strict mode: matrix products give the same bits
+# whatever the number of threads (measured: a TD3 smoke run with 1 and 2 torch threads stored
+# different losses without it, identical ones with it, at no measurable cost). It must be set
+# before MKL initialises, so before torch is first used; every worker process imports ctlrl first.
+os.environ.setdefault("MKL_CBWR", "AUTO,STRICT")
 
 
 def _register_envs() -> None:

@@ -14,7 +14,7 @@ import numpy as np
 import torch
 
 from .base import Agent, HyperParams, flat, per_member_mse
-from .nets import make_mlp, soft_update
+from .nets import make_mlp, member_seed, soft_update
 from .optim import BatchedAdam
 
 
@@ -75,7 +75,8 @@ class DeterministicActorCritic(Agent):
         self.log_kappa = torch.full((self.K,), float(np.log(self.lag.kappa0)) if self.lag else 0.0,
                                     device=device, requires_grad=True)
         self.kappa_opt = BatchedAdam([self.log_kappa], self.lag.kappa_lr if self.lag else 0.0)
-        self.generators = [torch.Generator(device=device).manual_seed(int(s) + 17) for s in seeds]
+        self.generators = [torch.Generator(device=device).manual_seed(member_seed(s, "target-smoothing"))
+                           for s in seeds]
         self.state_tensors = ("log_kappa",)
         self.updates = 0
 

@@ -44,8 +44,9 @@ class Trainer:
         fields = {"obs": env.obs_dim, "action": env.act_dim, "reward": 1, "next_obs": env.obs_dim, "done": 1}
         if self.lagrangian:
             fields["stl_reward"] = 1
-        self.replay = Replay(seeds, cfg.replay_capacity, fields, device)
-        self.init_states = Replay(seeds, cfg.init_states, {"obs": env.obs_dim}, device) if self.lagrangian else None
+        self.replay = Replay(seeds, cfg.replay_capacity, fields, device, purpose="replay")
+        self.init_states = Replay(seeds, cfg.init_states, {"obs": env.obs_dim}, device,
+                                  purpose="initial-states") if self.lagrangian else None
         if cfg.noise == "ou":
             self.noise = OUNoise(seeds, env.act_dim, cfg.noise_theta, 0.0, cfg.noise_sigma)
         elif cfg.noise == "gaussian":
@@ -154,7 +155,8 @@ class Trainer:
                 last_eval = self.evaluate(self.agent)
                 curve = {k: np.asarray(v).tolist() for k, v in last_eval.items()}
                 for name, vals in self._losses.items():
-                    curve[f"train/{name}"] = np.mean(vals, axis=0).tolist()
+                    # each seed's losses contiguous, so its mean is summed in the same order in any batch
+                    curve[f"train/{name}"] = np.ascontiguousarray(np.stack(vals).T).mean(1).tolist()
                 self._losses = {}
                 ctx.curve(self.step, curve)
                 ctx.progress(self.step, cfg.steps, **{k: float(np.nanmean(v)) for k, v in last_eval.items()})

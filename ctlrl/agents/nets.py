@@ -32,6 +32,12 @@ class BatchedLinear(nn.Module):
         self.weight, self.bias = nn.Parameter(w), nn.Parameter(b)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
+        if x.shape[1] == 1:
+            # One row per member (acting on one state): MKL computes a one-row product of a batch of
+            # one member with another kernel than in a batch of several, and the last bits differ
+            # (measured). Two identical rows take the same kernel for any K, so seed s acts alike
+            # alone and in a batch.
+            return torch.baddbmm(self.bias, torch.cat([x, x], 1), self.weight)[:, :1]
         return torch.baddbmm(self.bias, x, self.weight)
 
 

@@ -10,7 +10,13 @@ import torch
 
 
 class BatchedAdam:
-    """torch's fused Adam over the stacked tensors; a per-member learning rate rescales each member's step."""
+    """torch's Adam (foreach form) over the stacked tensors; a per-member learning rate rescales each member's step.
+
+    Not the fused form: its vector and scalar code paths round differently, so a member's update
+    depended on how many members share the tensor (a SAC bias [K, 1, 4] drifted by one ulp after
+    175 updates at K = 2 against K = 1; measured). The foreach ops round each operation alike in
+    both paths, so member k of any batch gets the bits it gets alone (tests/test_agents.py).
+    """
 
     def __init__(self, params, lr, betas=(0.9, 0.999), eps: float = 1e-8):
         self.params = [p for p in params]
@@ -18,7 +24,7 @@ class BatchedAdam:
         self.lr = torch.as_tensor(lr, dtype=torch.float64).expand(K).clone()
         self.uniform = bool(torch.all(self.lr == self.lr[0]))
         top = float(self.lr.max())
-        self.inner = torch.optim.Adam(self.params, lr=top, betas=betas, eps=eps, fused=True)
+        self.inner = torch.optim.Adam(self.params, lr=top, betas=betas, eps=eps, foreach=True)
         self._ratio = [(self.lr / top).to(p.dtype).view(-1, *[1] * (p.dim() - 1)) for p in self.params]
 
     def zero_grad(self) -> None:

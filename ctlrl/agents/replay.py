@@ -10,7 +10,8 @@ from ..envs.streams import Stream
 class Replay:
     """All fields live side by side in one tensor [K, capacity, sum of widths], so a sample is one gather."""
 
-    def __init__(self, seeds: list[int], capacity: int, fields: dict[str, int], device: str = "cpu"):
+    def __init__(self, seeds: list[int], capacity: int, fields: dict[str, int], device: str = "cpu",
+                 purpose: str = "replay"):
         self.K, self.capacity, self.device = len(seeds), capacity, device
         self.fields, offset = {}, 0
         for name, width in fields.items():
@@ -18,7 +19,7 @@ class Replay:
             offset += width
         self.storage = torch.zeros(self.K, capacity, offset, device=device)
         self.ptr, self.size = 0, 0
-        self._seeds = seeds
+        self._seeds, self.purpose = seeds, purpose  # each buffer samples from its own streams
         self._streams: dict[int, Stream] = {}
         self._rows = torch.arange(self.K, device=device)[:, None]
 
@@ -32,7 +33,7 @@ class Replay:
     def sample(self, batch: int) -> dict[str, torch.Tensor]:
         """batch transitions per seed, each seed drawing its own indices from its own stream: [K, batch, width]."""
         if batch not in self._streams:
-            self._streams[batch] = Stream(self._seeds, f"replay-{batch}", "uniform", batch)
+            self._streams[batch] = Stream(self._seeds, f"{self.purpose}-{batch}", "uniform", batch)
         u = self._streams[batch].draw()
         idx = torch.from_numpy(np.minimum((u * self.size).astype(np.int64), self.size - 1)).to(self.device)
         rows = self.storage[self._rows, idx]
@@ -46,5 +47,5 @@ class Replay:
         self.ptr, self.size = int(state["ptr"]), int(state["size"])
         self.storage[:, :self.size] = state["storage"].to(self.device)
         for b, s in state["streams"].items():
-            self._streams[int(b)] = Stream(self._seeds, f"replay-{int(b)}", "uniform", int(b))
+            self._streams[int(b)] = Stream(self._seeds, f"{self.purpose}-{int(b)}", "uniform", int(b))
             self._streams[int(b)].load(s)

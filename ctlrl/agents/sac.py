@@ -15,7 +15,7 @@ import torch.nn.functional as F
 
 from .actor_critic import Critics, phase_weight
 from .base import Agent, HyperParams, flat, per_member_mse
-from .nets import make_mlp, soft_update
+from .nets import make_mlp, member_seed, soft_update
 from .optim import BatchedAdam
 
 LOG_STD_MIN, LOG_STD_MAX = -20.0, 2.0
@@ -37,7 +37,8 @@ class SAC(Agent):
                                     requires_grad=True)
         self.kappa_opt = BatchedAdam([self.log_kappa], self.lag.kappa_lr if self.lag else 0.0)
         self.target_entropy = -float(act_dim) if hp.target_entropy is None else hp.target_entropy
-        self.generators = [torch.Generator(device=device).manual_seed(int(s) + 29) for s in seeds]
+        self.generators = [torch.Generator(device=device).manual_seed(member_seed(s, "policy-sampling"))
+                           for s in seeds]
         self.state_tensors = ("log_alpha", "log_kappa")
         self.updates = 0
 

@@ -7,10 +7,18 @@ Draws come from pre-drawn blocks [K, block, n]; the loop over K happens once per
 """
 from __future__ import annotations
 
+import hashlib
+
 import numpy as np
 import torch
 
 BLOCK = 1024
+
+
+def purpose_words(purpose: str) -> list[int]:
+    """The whole purpose, hashed (sha256) into eight 32-bit words: distinct purposes never share a stream."""
+    digest = hashlib.sha256(purpose.encode()).digest()
+    return [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 32, 4)]
 
 
 class Stream:
@@ -18,8 +26,8 @@ class Stream:
 
     def __init__(self, seeds: list[int], purpose: str, kind: str, n: int, low=0, high=1):
         self.kind, self.n, self.low, self.high = kind, n, low, high
-        tag = int.from_bytes(purpose.encode()[:8].ljust(8, b"\0"), "little")
-        self.gens = [np.random.Generator(np.random.PCG64(np.random.SeedSequence([int(s), tag]))) for s in seeds]
+        tag = purpose_words(purpose)
+        self.gens = [np.random.Generator(np.random.PCG64(np.random.SeedSequence([int(s), *tag]))) for s in seeds]
         self._buf = np.empty((len(seeds), 0, n))
         self._pos = np.zeros(len(seeds), dtype=np.int64)
 

@@ -150,7 +150,9 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
         else:  # the checkpoint covers other seeds too: start these again
             for r in runs:
                 fresh.setdefault((r.experiment, r.variant), []).append(r)
-    groups = list(fresh.values())
+    groups = []
+    for runs in fresh.values():  # a job that cannot batch its seeds gets one task per seed
+        groups.extend([runs] if runs[0].job.batches_seeds(runs[0].config) else [[r] for r in runs])
     while groups and len(groups) + len(out.tasks) < jobs and max(len(g) for g in groups) > 1:
         biggest = max(range(len(groups)), key=lambda i: len(groups[i]))
         groups[biggest:biggest + 1] = _split(groups[biggest], 2)

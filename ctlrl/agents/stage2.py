@@ -21,6 +21,7 @@ class LinearQ:
         self.w = torch.full((systems, self.N), 1.0 / self.N, dtype=torch.float64) if w0 is None else \
             torch.as_tensor(w0, dtype=torch.float64).expand(systems, self.N).clone()
         self._cached = None  # (obs, heads) of the last state asked for
+        self.fallbacks = np.zeros(systems, dtype=np.int64)  # greedy solves that fell back to sum_j w_j mu_j
 
     @torch.no_grad()
     def _heads(self, obs: np.ndarray):
@@ -50,7 +51,8 @@ class LinearQ:
         a, info = torch.linalg.solve_ex(wP, rhs)
         bad = (info != 0) | ~torch.isfinite(a).all(dim=-1).all(dim=-1)
         if bad.any():  # a P_j that under- or overflowed (a diverged basis network): fall back to sum_j w_j mu_j
-            a[bad] = (self.w[bad][:, :, None] * mu[bad]).sum(1).unsqueeze(-1)
+            a[bad] = (self.w[bad][:, :, None] * mu[bad]).sum(1).unsqueeze(-1)   # not in the text: counted, stored
+            self.fallbacks += bad.numpy()
         return a[..., 0]
 
     @staticmethod

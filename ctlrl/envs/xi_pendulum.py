@@ -19,8 +19,9 @@ class XiPendulumEnv(BatchedEnv):
     action_low, action_high = np.array([-1.0]), np.array([1.0])
 
     def __init__(self, seeds, xi, x0=(math.pi, 0.0), episode_steps: int = 1000, xi_ramp=None,
-                 x2_limit: float = 0.0):
+                 x2_limit: float = 0.0, g: float = plant.G, dt: float = plant.DT):
         super().__init__(seeds)
+        self.g, self.dt = g, dt
         self.x2_limit = x2_limit  # > 0: an episode also ends when |x2| exceeds it (a spinning pendulum)
         self.xi0 = np.broadcast_to(np.asarray(xi, float), (self.batch, 2)).copy()
         self.x0, self.episode_steps, self.ramp = np.asarray(x0, float), episode_steps, xi_ramp
@@ -48,7 +49,7 @@ class XiPendulumEnv(BatchedEnv):
     def step(self, action):
         a = self.clip_action(action)[:, 0]
         r = plant.reward(self.x, a)                      # (3.2) on (x_k, a_k)
-        self.x = plant.step(self.x, a, self.xi())        # (3.14)
+        self.x = plant.step(self.x, a, self.xi(), self.g, self.dt)  # (3.14)
         self.k += 1
         truncated = self.k >= self.episode_steps
         if self.x2_limit > 0:

@@ -19,7 +19,8 @@ class Job(ABC):
     """Base class of a runnable algorithm. Subclasses set the class attributes and ``run``."""
 
     name: str = ""
-    version: int = 1  # bump when a change moves the numbers: it is part of the config hash
+    version: int = 2  # bump when a change moves the numbers: it is part of the config hash
+    deterministic: bool = False  # no randomness at all: takes exactly one seed (the spec refuses more)
     systems: tuple[str, ...] = ()
     params: Schema = {}
     protocol: Schema = {}
@@ -28,6 +29,12 @@ class Job(ABC):
     def requires(cls, config: dict) -> list[tuple[str, str, int]]:
         """Finished runs (experiment, variant, seed) whose final checkpoint this run loads."""
         return []
+
+    @classmethod
+    def batches_seeds(cls, config: dict) -> bool:
+        """Whether the seeds of one variant may run as one batch. A job that says yes guarantees that
+        seed s of a batch computes exactly what seed s computes alone (tests/test_job_seeds.py)."""
+        return True
 
     @classmethod
     def check_config(cls, config: dict) -> None:

@@ -24,6 +24,7 @@ from ..envs.xi_pendulum import XiPendulumEnv
 from ..schema import Field, FieldError
 from ..systems import xi_pendulum as plant
 from . import Diverged, Job
+from .lqr_grid import grid_points
 
 PRETRAIN = "chapter3-pretrain"
 
@@ -43,12 +44,6 @@ def load_basis(task, names: list[str], source: str = PRETRAIN) -> NAF:
     basis = NAF(list(range(len(names))), sizes[0], act_dim, HyperParams(hidden=sizes[1:-1], act_scale=1.0))
     basis.net.load_state_dict({k: torch.cat([s[k] for s in states]) for k in states[0]})
     return basis
-
-
-def grid_xi(config: dict) -> np.ndarray:
-    params, grid = config["system"]["params"], config["grid"]
-    values = [grid.get(axis, [params[axis]]) for axis in plant.GRID_AXES]
-    return np.array(list(itertools.product(*values)), dtype=float)
 
 
 def points(xi: np.ndarray) -> dict[str, list[float]]:
@@ -82,29 +77,32 @@ class _Basis(Job):
 
 class NAFScoreJob(_Basis):
     name = "naf-score"
+    deterministic = True
     params = {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names)}
     protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15)")}
 
     def run(self, task, ctx):
         names = task.config["agent"]["params"]["basis"]
-        basis, xi = load_basis(task, names), grid_xi(task.config)
+        basis, xi = load_basis(task, names), grid_points(task.config)[1]
         N, G = len(names), len(xi)
         x0 = np.tile(task.config["system"]["params"]["x0"], (N * G, 1))
         policy = greedy_policies(basis, G)  # every policy on every system: one batch of N x G rollouts
-        x, total = plant.rollout_score(policy, np.tile(xi, (N, 1)), x0, task.config["protocol"]["steps"])
+        sp = task.config["system"]["params"]
+        x, total = plant.rollout_score(policy, np.tile(xi, (N, 1)), x0, task.config["protocol"]["steps"], sp["g"], sp["dt"])
         scores = (total + plant.terminal_reward(policy, x)).reshape(N, G)
         metrics, summary = {}, {}
         for j, name in enumerate(names):
             metrics[f"score_{name}"] = scores[j].tolist()
             summary.update(score_summary(scores[j], f"{name}/"))
         ctx.progress(1, 1)
-        for seed in task.seeds:
-            ctx.evaluations(seed, points(xi), metrics)
-        return {seed: summary for seed in task.seeds}
+        (seed,) = task.seeds
+        ctx.evaluations(seed, points(xi), metrics)
+        return {seed: summary}
 
 
 class NAFPolicyMapJob(_Basis):
     name = "naf-policy-map"
+    deterministic = True
     params = {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
               "x2_max": Field("float", 8.0), "resolution": Field("int", 61, size=True)}
     protocol = {}
@@ -119,9 +117,9 @@ class NAFPolicyMapJob(_Basis):
         mu = basis.act(np.repeat(obs[None], basis.K, 0), explore=False)[..., 0]
         at_origin = basis.act(np.repeat(np.array([[[0.0, 1.0, 0.0]]]), basis.K, 0), explore=False)[:, 0, 0]
         metrics = {f"mu_{n}": mu[j].tolist() for j, n in enumerate(p["basis"])}
-        for seed in task.seeds:
-            ctx.evaluations(seed, {"x1": grid[:, 0].tolist(), "x2": grid[:, 1].tolist()}, metrics)
-        return {seed: {f"{n}/mu_at_origin": float(at_origin[j]) for j, n in enumerate(p["basis"])} for seed in task.seeds}
+        (seed,) = task.seeds
+        ctx.evaluations(seed, {"x1": grid[:, 0].tolist(), "x2": grid[:, 1].tolist()}, metrics)
+        return {seed: {f"{n}/mu_at_origin": float(at_origin[j]) for j, n in enumerate(p["basis"])}}
 
 
 def _noise_params():
@@ -141,16 +139,18 @@ def exploration(p: dict, k: int, x: np.ndarray, normal: np.ndarray) -> np.ndarra
     return np.where(np.linalg.norm(x, axis=1) >= p["gate"], p["noise_scale"], 0.0) * normal
 
 
-def _trace(ctx, k: int, x: np.ndarray, a: np.ndarray, n_seeds: int, extra: dict | None = None) -> None:
-    values = {"x1": [float(x[0, 0])] * n_seeds, "x2": [float(x[0, 1])] * n_seeds, "a": [float(a[0])] * n_seeds,
-              "norm": [float(np.linalg.norm(x[0]))] * n_seeds}
-    for name, v in (extra or {}).items():
-        values[name] = [float(v)] * n_seeds
+def _trace(ctx, k: int, x: np.ndarray, a: np.ndarray, extra: dict | None = None) -> None:
+    """One curve point per seed: x [S, 2] and a [S] of each seed's first system (the traced one)."""
+    values = {"x1": x[:, 0], "x2": x[:, 1], "a": a, "norm": np.linalg.norm(x, axis=1), **(extra or {})}
     ctx.curve(k, values)
 
 
 class LinearQJob(_Basis):
-    """Algorithm 1 online on every system of the grid at once (one seed: the noise draws)."""
+    """Algorithm 1 online on every system of the grid at once, for every seed at once.
+
+    Seed s owns the exploration noise of its G systems (a stream per (seed, system)); the batch
+    is S x G systems, seed-major, so seed s of a batch computes what seed s computes alone.
+    """
 
     name = "linear-q"
     params = {"basis": Field("names", ["v1", "v2", "v3", "v4"], check=_names),
@@ -161,21 +161,23 @@ class LinearQJob(_Basis):
 
     def run(self, task, ctx):
         cfg, p = task.config, task.config["agent"]["params"]
-        sp, steps = cfg["system"]["params"], cfg["protocol"]["steps"]
-        basis, xi = load_basis(task, p["basis"]), grid_xi(cfg)
-        G, seed = len(xi), task.seeds[0]
+        sp, steps, seeds = cfg["system"]["params"], cfg["protocol"]["steps"], task.seeds
+        basis, xi = load_basis(task, p["basis"]), grid_points(cfg)[1]
+        S, G = len(seeds), len(xi)
+        streams = [s * 100_003 + g for s in seeds for g in range(G)]  # G < 100_003: one stream per (seed, system)
         ramp = ("xi2", *sp["xi2_ramp"]) if sp["xi2_ramp"] else None
-        env = XiPendulumEnv([seed * 100_003 + g for g in range(G)], xi=xi, x0=sp["x0"], episode_steps=steps + 1,
-                            xi_ramp=ramp)
-        learner = LinearQ(basis, G, alpha=p["alpha"], gamma=p["gamma"], eta=p["eta"], eps_w=p["eps_w"])
-        noise = Stream([seed * 100_003 + g for g in range(G)], "stage2-noise", "normal", 1)
+        env = XiPendulumEnv(streams, xi=np.tile(xi, (S, 1)), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp,
+                            g=sp["g"], dt=sp["dt"])
+        learner = LinearQ(basis, S * G, alpha=p["alpha"], gamma=p["gamma"], eta=p["eta"], eps_w=p["eps_w"])
+        noise = Stream(streams, "stage2-noise", "normal", 1)
         obs = env.reset()
-        online = np.zeros(G)
+        online = np.zeros(S * G)
         for k in range(steps + 1):                       # Algorithm 1: k = 0..K
             x = env.x.copy()
             a = np.clip(learner.greedy(obs)[:, 0] + exploration(p, k, x, noise.draw()[:, 0]), -1, 1)
             if cfg["protocol"]["trace"]:
-                _trace(ctx, k, x, a, len(task.seeds), {f"w_{n}": learner.w[0, j] for j, n in enumerate(p["basis"])})
+                w = learner.w.numpy()[::G]
+                _trace(ctx, k, x[::G], a[::G], {f"w_{n}": w[:, j] for j, n in enumerate(p["basis"])})
             nxt, r, *_ = env.step(a[:, None])
             online += r
             learner.update(obs, a[:, None], r, nxt)
@@ -184,23 +186,33 @@ class LinearQJob(_Basis):
             obs = nxt
             if k % 100 == 0:
                 ctx.progress(k, steps)
-        final = self._final_score(learner, xi, sp, steps)
-        metrics = {"score": online.tolist(), "final_policy_score": final.tolist(),
-                   "final_norm": np.linalg.norm(env.x, axis=1).tolist(),
-                   **{f"w_{n}": learner.w[:, j].tolist() for j, n in enumerate(p["basis"])}}
-        for s in task.seeds:
-            ctx.evaluations(s, points(xi), metrics)
-        summary = {**score_summary(online), **score_summary(final, "final_policy/"),
-                   "settled_fraction": float(np.mean(np.linalg.norm(env.x, axis=1) < 0.05))}
-        return {s: summary for s in task.seeds}
+        final = self._final_score(learner, np.tile(xi, (S, 1)), sp, steps)
+        norm = np.linalg.norm(env.x, axis=1)
+        w = learner.w.numpy()
+        out = {}
+        for i, seed in enumerate(seeds):
+            mine = slice(i * G, (i + 1) * G)
+            fallbacks = learner.fallbacks[mine]
+            ctx.evaluations(seed, points(xi), {
+                "score": online[mine].tolist(), "final_policy_score": final[mine].tolist(),
+                "final_norm": norm[mine].tolist(), "fallback_solves": fallbacks.astype(float).tolist(),
+                **{f"w_{n}": w[mine, j].tolist() for j, n in enumerate(p["basis"])}})
+            out[seed] = {**score_summary(online[mine]), **score_summary(final[mine], "final_policy/"),
+                         "settled_fraction": float(np.mean(norm[mine] < 0.05)),
+                         "fallback_solves": float(fallbacks.sum()),
+                         "fallback_systems": float(np.count_nonzero(fallbacks))}
+        return out
 
     @staticmethod
     def _final_score(learner: LinearQ, xi, sp, steps) -> np.ndarray:
         """G of the greedy policy with the final w, rerun from x0 without learning (3.15)."""
+        counted = learner.fallbacks.copy()  # the rerun's solves are not learning steps
+
         def policy(x):
             obs = np.stack([np.sin(x[:, 0]), np.cos(x[:, 0]), x[:, 1]], -1)
             return learner.greedy(obs)[:, 0]
-        x, total = plant.rollout_score(policy, xi, np.tile(sp["x0"], (len(xi), 1)), steps)
+        x, total = plant.rollout_score(policy, xi, np.tile(sp["x0"], (len(xi), 1)), steps, g=sp["g"], dt=sp["dt"])
+        learner.fallbacks = counted
         return total + plant.terminal_reward(policy, x)
 
 
@@ -209,6 +221,12 @@ class NAFOnlineJob(_Basis):
 
     name = "naf-online"
     basis_key = "init_from"
+
+    @classmethod
+    def batches_seeds(cls, config):
+        """No: a transition is kept only when its action is within [-1, 1] (the authors' code), so the
+        seeds' buffers fill at different rates, and the batched Adam steps all members together."""
+        return False
     params = {"init_from": Field("str", "", doc="a chapter3-pretrain variant to start from; empty: random"),
               "lr": Field("float", 5e-5), "batch_size": Field("int", 128), "gamma": Field("float", 0.99),
               "tau": Field("float", 0.005), "grad_clip": Field("float", 1.0), "hidden": Field("list[int]", [128] * 4),
@@ -219,7 +237,8 @@ class NAFOnlineJob(_Basis):
         cfg, p = task.config, task.config["agent"]["params"]
         sp, steps, seeds = cfg["system"]["params"], cfg["protocol"]["steps"], task.seeds
         ramp = ("xi2", *sp["xi2_ramp"]) if sp["xi2_ramp"] else None
-        env = XiPendulumEnv(seeds, xi=(sp["xi1"], sp["xi2"]), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp)
+        env = XiPendulumEnv(seeds, xi=(sp["xi1"], sp["xi2"]), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp,
+                            g=sp["g"], dt=sp["dt"])
         hp = HyperParams(hidden=p["hidden"], lr=p["lr"], gamma=p["gamma"], tau=p["tau"], grad_clip=p["grad_clip"])
         agent = NAF(seeds, env.obs_dim, env.act_dim, hp, task.device)
         if p["init_from"]:
@@ -233,10 +252,10 @@ class NAFOnlineJob(_Basis):
             x = env.x.copy()
             raw = agent.act(obs, explore=False)[:, 0] + exploration(p, k, x, noise.draw()[:, 0])
             if cfg["protocol"]["trace"]:
-                _trace(ctx, k, x, np.clip(raw, -1, 1), len(seeds))
+                _trace(ctx, k, x, np.clip(raw, -1, 1))
             nxt, r, *_ = env.step(raw[:, None])
             online += r
-            if np.all(np.abs(raw) <= 1):  # the authors' code keeps only transitions with |a| <= 1
+            if np.all(np.abs(raw) <= 1):  # the authors' code keeps only transitions with |a| <= 1 (one seed a task)
                 replay.add(obs=obs, action=raw[:, None], reward=r, next_obs=nxt, done=np.zeros(len(seeds)))
             if replay.size >= p["batch_size"]:
                 loss = agent.update(replay.sample(p["batch_size"]))["q_loss"]

@@ -39,6 +39,7 @@ def grid_points(config: dict) -> tuple[list[str], np.ndarray]:
 class LQRGridJob(Job):
     name = "lqr"
     version = 1
+    deterministic = True
     systems = ("xi-pendulum",)
     params = {"design": Field("design", [0.5, 27.5], check=_design,
                               doc="'matched' or [xi1, xi2] of the model the gain is designed on")}

@@ -17,7 +17,7 @@ from ..agents.base import HyperParams, Lagrangian
 from ..agents.loop import LoopConfig, Trainer
 from ..agents.naf import NAF
 from ..agents.sac import SAC
-from ..envs.factory import make_env
+from ..envs.factory import episodes_end_together, make_env
 from ..schema import Field, FieldError
 from . import Job
 
@@ -32,35 +32,31 @@ def _rates(value):
         return [float(v) for v in value]
     raise FieldError(f"expected a positive learning rate or a list of them (one per seed), got {value!r}")
 
-AGENT_PARAMS = {
-    "hidden": Field("list[int]", None, doc="hidden layer sizes"),
-    "actor_lr": Field("float", None),
-    "critic_lr": Field("float", None),
-    "lr": Field("rates", None, check=_rates, doc="NAF: one rate, or one per seed"),
-    "gamma": Field("float", 0.99),
-    "tau": Field("float", None, doc="soft target update rate (2.18)"),
-    "twin": Field("bool", None, doc="double Q"),
-    "smoothing_sigma": Field("float", None, doc="TD3 target smoothing (2.26)"),
-    "smoothing_clip": Field("float", 0.5),
-    "policy_delay": Field("int", None),
-    "alpha0": Field("float", 1.0),
-    "alpha_lr": Field("float", 3e-4),
-    "target_entropy": Field("float", None, doc="SAC H0 (default -action dimension)"),
-    "grad_clip": Field("float", None),
+LOOP_PARAMS = {  # what the training loop reads, for every algorithm (agents/loop.py LoopConfig)
     "batch_size": Field("int", 64),
     "replay_capacity": Field("int", 100_000, size=True),
     "warmup_steps": Field("int", 0, size=True, doc="uniformly random actions first"),
     "learning_starts": Field("int", 0, size=True),
     "updates_per_step": Field("int", 1),
-    "noise": Field("str", None, choices=("ou", "gaussian", "none")),
+    "noise": Field("str", "ou", choices=("ou", "gaussian", "none")),
     "noise_sigma": Field("float", 0.3),
-    "noise_theta": Field("float", 0.15),
+    "noise_theta": Field("float", 0.15, doc="OU only"),
+}
+LAGRANGIAN_PARAMS = {  # the tau-CMDP form (Sec. 6.4), read when l_stl is set
     "l_stl": Field("float", None, doc="tau-CMDP threshold: set to train the Lagrangian form"),
     "kappa_lr": Field("float", 1e-5),
     "kappa0": Field("float", 1.0),
     "pretrain_updates": Field("int", 0, size=True, doc="K_pre: updates on the STL reward only"),
     "handover_updates": Field("int", 0, size=True, doc="updates over which the objective moves smoothly"),
 }
+
+
+def _actor_critic(actor_lr, critic_lr, tau) -> dict:
+    return {"hidden": Field("list[int]", [256, 256], doc="hidden layer sizes"),
+            "actor_lr": Field("float", actor_lr), "critic_lr": Field("float", critic_lr),
+            "gamma": Field("float", 0.99), "tau": Field("float", tau, doc="soft target update rate (2.18)")}
+
+
 PROTOCOL = {
     "steps": Field("int", required=True, size=True, doc="environment steps per seed"),
     "eval_every": Field("int", 10_000, size=True),
@@ -118,12 +114,17 @@ def evaluator(system: dict, seeds: list[int], protocol: dict, gamma: float):
 
 
 class TrainJob(Job):
-    version = 1
+    """An off-policy learner on an environment system. ``params`` holds exactly what the agent and the
+    loop read, with their defaults; ``fixed`` holds the hyper-parameters that define the algorithm."""
+
     systems = ENV_SYSTEMS
-    params = AGENT_PARAMS
     protocol = PROTOCOL
     agent_cls: type = None
-    defaults: dict = {}
+    fixed: dict = {}
+
+    @classmethod
+    def batches_seeds(cls, config):
+        return episodes_end_together(config["system"])
 
     @classmethod
     def check_config(cls, config):
@@ -131,9 +132,7 @@ class TrainJob(Job):
         for key in ("steps", "eval_every", "checkpoint_every", "eval_episodes"):
             if proto[key] < 1:
                 raise FieldError(f"protocol.{key}: must be at least 1, got {proto[key]}")
-        if p["l_stl"] is not None:
-            if cls.name not in ("ddpg", "td3", "sac"):
-                raise FieldError(f"agent.params.l_stl: the Lagrangian form exists for ddpg, td3 and sac, not {cls.name}")
+        if p.get("l_stl") is not None:
             if config["system"]["name"] != "stl-robot" or config["system"]["params"]["mdp"] != "tau-c":
                 raise FieldError("agent.params.l_stl: the Lagrangian form needs system stl-robot with mdp tau-c")
 
@@ -149,32 +148,24 @@ class TrainJob(Job):
 
     @classmethod
     def hyperparams(cls, params: dict, act_scale: float) -> HyperParams:
-        def pick(key):
-            return params[key] if params.get(key) is not None else cls.defaults.get(key, getattr(HyperParams(), key))
+        known = HyperParams.__dataclass_fields__
+        hp = {k: v for k, v in params.items() if k in known and v is not None}
+        if isinstance(hp.get("lr"), list):
+            hp["lr"] = hp["lr"][0] if len(hp["lr"]) == 1 else hp["lr"]
         lag = None
-        if params["l_stl"] is not None:
-            lag = Lagrangian(params["l_stl"], params["kappa_lr"], params["kappa0"], params["pretrain_updates"],
-                             params["handover_updates"])
-        lr = pick("lr")
-        return HyperParams(hidden=pick("hidden"), actor_lr=pick("actor_lr"), critic_lr=pick("critic_lr"),
-                           lr=lr[0] if isinstance(lr, list) and len(lr) == 1 else lr, gamma=params["gamma"],
-                           tau=pick("tau"), twin=pick("twin"), smoothing_sigma=pick("smoothing_sigma"),
-                           smoothing_clip=params["smoothing_clip"], policy_delay=pick("policy_delay"),
-                           act_scale=act_scale, alpha0=params["alpha0"], alpha_lr=params["alpha_lr"],
-                           target_entropy=params["target_entropy"], grad_clip=params["grad_clip"], lagrangian=lag)
+        if params.get("l_stl") is not None:
+            lag = Lagrangian(**{k: params[k] for k in LAGRANGIAN_PARAMS})
+        return HyperParams(**hp, **cls.fixed, act_scale=act_scale, lagrangian=lag)
 
     def build(self, config: dict, seeds: list[int], device: str = "cpu") -> Trainer:
         p = config["agent"]["params"]
         env = make_env(config["system"], seeds)
         hp = self.hyperparams(p, float(env.action_high[0]))
         agent = self.agent_cls(seeds, env.obs_dim, env.act_dim, hp, device)
-        noise = p["noise"] or self.defaults.get("noise", "none")
-        loop = LoopConfig(steps=config["protocol"]["steps"], batch_size=p["batch_size"],
-                          replay_capacity=p["replay_capacity"], warmup_steps=p["warmup_steps"],
-                          learning_starts=p["learning_starts"], updates_per_step=p["updates_per_step"],
-                          eval_every=config["protocol"]["eval_every"], checkpoint_every=config["protocol"]["checkpoint_every"],
-                          noise=noise, noise_sigma=p["noise_sigma"], noise_theta=p["noise_theta"],
-                          record_trajectories=config["protocol"]["record_trajectories"])
+        loop = LoopConfig(steps=config["protocol"]["steps"], eval_every=config["protocol"]["eval_every"],
+                          checkpoint_every=config["protocol"]["checkpoint_every"],
+                          record_trajectories=config["protocol"]["record_trajectories"],
+                          **{k: p[k] for k in LOOP_PARAMS})
         return Trainer(agent, env, loop, evaluator(config["system"], seeds, config["protocol"], hp.gamma), seeds, device)
 
     def run(self, task, ctx):
@@ -182,29 +173,47 @@ class TrainJob(Job):
 
 
 class NAFJob(TrainJob):
+    """NAF (2.19)-(2.22): one network with the heads V, mu and L."""
+
     name = "naf"
     agent_cls = NAF
-    defaults = {"hidden": [128, 128, 128, 128], "lr": 1e-4, "tau": 0.005, "noise": "ou"}
+    params = {"hidden": Field("list[int]", [128, 128, 128, 128], doc="hidden layer sizes"),
+              "lr": Field("rates", 1e-4, check=_rates, doc="one rate, or one per seed"),
+              "gamma": Field("float", 0.99), "tau": Field("float", 0.005, doc="soft target update rate (2.18)"),
+              "grad_clip": Field("float", None, doc="per-member gradient norm clip; none: no clipping"),
+              **LOOP_PARAMS}
 
 
 class DDPGJob(TrainJob):
+    """DDPG (Algorithm 2): one critic, no target smoothing, the actor updated every step."""
+
     name = "ddpg"
     agent_cls = DeterministicActorCritic
-    defaults = {"actor_lr": 1e-4, "critic_lr": 1e-3, "tau": 0.001, "twin": False, "smoothing_sigma": 0.0,
-                "policy_delay": 1, "noise": "ou"}
+    params = {**_actor_critic(1e-4, 1e-3, 0.001), **LOOP_PARAMS, **LAGRANGIAN_PARAMS}
+    fixed = {"twin": False, "smoothing_sigma": 0.0, "policy_delay": 1}
 
 
 class TD3Job(TrainJob):
+    """TD3 (2.24)-(2.27): double Q (``twin: false`` for Fig. 6.15), target smoothing, delayed actor."""
+
     name = "td3"
     agent_cls = DeterministicActorCritic
-    defaults = {"actor_lr": 3e-4, "critic_lr": 3e-4, "tau": 0.01, "twin": True, "smoothing_sigma": 0.2,
-                "policy_delay": 2, "noise": "ou"}
+    params = {**_actor_critic(3e-4, 3e-4, 0.01), "twin": Field("bool", True, doc="double Q"),
+              "smoothing_sigma": Field("float", 0.2, doc="target smoothing (2.26)"),
+              "smoothing_clip": Field("float", 0.5), "policy_delay": Field("int", 2),
+              **LOOP_PARAMS, **LAGRANGIAN_PARAMS}
 
 
 class SACJob(TrainJob):
+    """SAC (2.28)-(2.31) with the temperature learned towards H0; explores by itself (noise 'none')."""
+
     name = "sac"
     agent_cls = SAC
-    defaults = {"actor_lr": 3e-4, "critic_lr": 3e-4, "tau": 0.01, "twin": True, "noise": "none"}
+    params = {**_actor_critic(3e-4, 3e-4, 0.01), "twin": Field("bool", True, doc="double Q"),
+              "alpha0": Field("float", 1.0), "alpha_lr": Field("float", 3e-4),
+              "target_entropy": Field("float", None, doc="H0; none: minus the action dimension"),
+              **LOOP_PARAMS, "noise": Field("str", "none", choices=("ou", "gaussian", "none")),
+              **LAGRANGIAN_PARAMS}
 
 
 ALGORITHM_JOBS = {job.name: job for job in (NAFJob, DDPGJob, TD3Job, SACJob)}

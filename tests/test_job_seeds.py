@@ -1,0 +1,117 @@
+"""Every registered job: a run id fixes its numbers, whatever -j, the executor or the seeds beside it.
+
+For each job the test takes one shipped experiment that uses it (or, for a job no experiment uses
+yet, the small example below) at `smoke` and stores it twice:
+
+- a job that batches seeds: `--seeds 0-1 -j 1` (one task, seeds 0 and 1 as one batch, in this
+  process) and `--seeds 0-1 -j 2` (two worker processes, each seed alone);
+- a job that cannot batch them: the same two commands (each seed is its own task either way);
+- a deterministic job: `-j 1` and `-j 2` with its one seed, and `--seeds 0-1` is refused (exit 2,
+  naming the experiment).
+
+Both stores must hold identical numbers under identical run ids. A job registered without a
+shipped experiment and without an example here fails the test: no job is exempt.
+"""
+import copy
+import shutil
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from ctlrl import reference, spec
+from ctlrl.cli import app
+from ctlrl.jobs import ALGORITHMS
+from ctlrl.store import Store
+
+from conftest import SHIPPED
+
+# Jobs that no shipped experiment uses yet: a small experiment each (smoke-sized in its base).
+EXAMPLES = {
+    "ddpg": {
+        "description": "test only: DDPG on the Chapter 4 pendulum",
+        "system": {"name": "ncs-pendulum", "params": {"state": "extended", "tau": 4, "episode_steps": 50}},
+        "agent": {"algo": "ddpg", "params": {"hidden": [16, 16], "batch_size": 16, "replay_capacity": 1000}},
+        "protocol": {"steps": 300, "eval_every": 150, "eval_episodes": 2, "checkpoint_every": 100,
+                     "eval_x0": ["pi", 0]},
+        "seeds": [0],
+    },
+}
+
+
+def _experiment_for(job: str) -> tuple[str, str]:
+    """(experiment, variant) of the first shipped experiment that runs ``job`` at smoke."""
+    cat = spec.load()
+    for exp in cat:
+        for v in exp.variant_names:
+            if exp.resolve(v, "smoke")["agent"]["algo"] == job:
+                return exp.name, v
+    if job in EXAMPLES:
+        return f"example-{job}", "default"
+    pytest.fail(f"job {job!r} is registered but no shipped experiment uses it and tests/test_job_seeds.py "
+                "has no example for it: add one, so that its seeds and -j are tested")
+
+
+def _experiments_file(tmp_path):
+    data = copy.deepcopy(SHIPPED)
+    for job, body in EXAMPLES.items():
+        data["experiments"][f"example-{job}"] = body
+    path = tmp_path / "experiments.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.fixture(scope="module")
+def pretrained(tmp_path_factory):
+    """A directory whose store holds every chapter3-pretrain smoke run (the networks stage 2 loads)."""
+    base = tmp_path_factory.mktemp("pretrained")
+    path = _experiments_file(base)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(base)
+        result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run",
+                                          "chapter3-pretrain", "--profile", "smoke", "-q"], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return base
+
+
+def _store_numbers(workdir, monkeypatch, experiment, variant, *args):
+    monkeypatch.chdir(workdir)
+    path = workdir / "experiments.yaml"
+    result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run", experiment,
+                                      "--variant", variant, "--profile", "smoke", "-q", *args],
+                                catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    store = Store(workdir / "results" / "ctlrl.db")
+    data = reference.build(store, spec.load(path), "smoke")
+    store.close()
+    return {r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"])
+            for r in data["runs"] if r["experiment"] == experiment}
+
+
+@pytest.mark.parametrize("job", sorted(ALGORITHMS))
+def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pretrained, tmp_path, monkeypatch):
+    experiment, variant = _experiment_for(job)
+    one, two = tmp_path / "j1", tmp_path / "j2"
+    for workdir in (one, two):  # the pre-training runs themselves are computed, not found
+        if experiment == "chapter3-pretrain":
+            workdir.mkdir()
+            _experiments_file(workdir)
+        else:
+            shutil.copytree(pretrained, workdir)
+    if ALGORITHMS[job].deterministic:
+        monkeypatch.chdir(one)
+        refused = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(one / "experiments.yaml"),
+                                           "run", experiment, "--profile", "smoke", "--seeds", "0-1"])
+        assert refused.exit_code == 2 and experiment in refused.output and "deterministic" in refused.output
+        seeds = ["--seeds", "0"]
+    else:
+        seeds = ["--seeds", "0-1"]
+    alone = _store_numbers(one, monkeypatch, experiment, variant, *seeds, "-j", "1")
+    apart = _store_numbers(two, monkeypatch, experiment, variant, *seeds, "-j", "2")
+    assert len(alone) == (1 if ALGORITHMS[job].deterministic else 2)
+    assert alone.keys() == apart.keys()
+    for run_id in alone:
+        assert alone[run_id] == apart[run_id], f"{experiment}/{variant} run {run_id} differs between -j 1 and -j 2"
+    if len(alone) == 2:  # two seeds computed two different things
+        (s0, *first), (s1, *second) = alone.values()
+        assert s0 != s1 and first != second

@@ -66,6 +66,10 @@ class RunSpec:
         return self.config["agent"]["algo"]
 
     @property
+    def job(self):
+        return ALGORITHMS[self.algo]
+
+    @property
     def work_key(self) -> str:
         return work_key(self.config)
 
@@ -96,6 +100,9 @@ class Experiment:
                                 f"no variant {v!r}; this experiment has: {', '.join(self.variant_names)}")
             cfg = self.resolve(v, profile)
             job = ALGORITHMS[cfg["agent"]["algo"]]
+            if seeds is not None and job.deterministic and len(seeds) > 1:
+                raise SpecError(self.catalog.file, f"experiments.{self.name}",
+                                f"{job.name!r} is deterministic and takes one seed; --seeds gave {len(seeds)}")
             for seed in seeds if seeds is not None else cfg["seeds"]:
                 run_cfg = {k: cfg[k] for k in ("system", "agent", "protocol", "grid")}
                 run_cfg.update(experiment=self.name, variant=v, profile=profile, seed=int(seed),
@@ -156,16 +163,19 @@ def _line_map(text: str) -> dict[tuple, int]:
     """YAML path -> 1-based line, from the composed node tree (for error messages)."""
     lines: dict[tuple, int] = {}
 
-    def walk(node, path):
+    def walk(node, path, seen=frozenset()):
+        if id(node) in seen:  # a recursive alias: _cycle reports it
+            return
+        seen = seen | {id(node)}
         lines[path] = node.start_mark.line + 1
         if isinstance(node, yaml.MappingNode):
             for key, value in node.value:
                 k = key.value
                 lines[path + (k,)] = key.start_mark.line + 1
-                walk(value, path + (k,))
+                walk(value, path + (k,), seen)
         elif isinstance(node, yaml.SequenceNode):
             for i, item in enumerate(node.value):
-                walk(item, path + (i,))
+                walk(item, path + (i,), seen)
 
     try:
         root = yaml.compose(text, Loader=_Loader)
@@ -174,6 +184,20 @@ def _line_map(text: str) -> dict[tuple, int]:
     if root is not None:
         walk(root, ())
     return lines
+
+
+def _cycle(data: Any, path: tuple = (), seen: frozenset = frozenset()) -> tuple | None:
+    """The YAML path of a value that contains itself (a recursive alias), or None."""
+    if isinstance(data, (dict, list)):
+        if id(data) in seen:
+            return path
+        seen = seen | {id(data)}
+        items = data.items() if isinstance(data, dict) else enumerate(data)
+        for k, v in items:
+            found = _cycle(v, path + (k,), seen)
+            if found is not None:
+                return found
+    return None
 
 
 def parse_seeds(value: Any) -> list[int]:
@@ -302,7 +326,9 @@ class Catalog:
         return exp
 
     def _size_paths(self, merged: dict) -> set[tuple]:
-        algo = ALGORITHMS.get(merged.get("agent", {}).get("algo"))
+        agent = merged.get("agent")
+        name = agent.get("algo") if isinstance(agent, dict) else None
+        algo = ALGORITHMS.get(name) if isinstance(name, str) else None
         sizes = {("seeds",)}
         if algo is not None:
             sizes |= {("protocol", k) for k, f in algo.protocol.items() if f.size}
@@ -346,7 +372,7 @@ class Catalog:
                 if key not in (id_key, "params"):
                     raise fail((block, key), f"unknown key; expected '{id_key}' or 'params'")
             ident = body.get(id_key)
-            if ident not in registry:
+            if not isinstance(ident, str) or ident not in registry:
                 raise fail((block, id_key), f"unknown {kind} {ident!r}; known: {', '.join(sorted(registry))}")
             try:
                 params = resolve_params(registry[ident].params, body.get("params") or {}, "params")
@@ -380,6 +406,9 @@ class Catalog:
             out["seeds"] = parse_seeds(merged.get("seeds"))
         except FieldError as err:
             raise fail(("seeds",), str(err)) from None
+        if algo.deterministic and len(out["seeds"]) > 1:
+            raise fail(("seeds",), f"{algo.name!r} is deterministic (every seed would compute the same numbers): "
+                                   f"give one seed, e.g. seeds: [0]")
         try:
             algo.check_config(out)
         except FieldError as err:
@@ -473,4 +502,9 @@ def load(path: str | Path | None = None) -> Catalog:
         mark = getattr(err, "problem_mark", None)
         raise SpecError(file, "", f"not valid YAML: {getattr(err, 'problem', err)}",
                         mark.line + 1 if mark else None) from None
-    return Catalog(file, data, _line_map(text))
+    lines = _line_map(text)
+    loop = _cycle(data)
+    if loop is not None:
+        raise SpecError(file, ".".join(map(str, loop)), "an alias refers to a mapping that contains it (a loop)",
+                        lines.get(loop))
+    return Catalog(file, data, lines)

@@ -1,4 +1,6 @@
 """Validation of experiments.yaml: each error class names the file, the YAML path and what was expected."""
+import copy
+
 import pytest
 
 from ctlrl import spec
@@ -80,10 +82,21 @@ def test_profile_that_changes_the_method(experiments, shipped):
 
 
 def test_profile_may_change_sizes(experiments, shipped):
-    shipped["experiments"]["chapter3-lqr"]["profiles"]["quick"] = {"protocol": {"steps": 10}, "seeds": 2,
-                                                                   "grid": {"xi1": {"num": 2}}}
-    cfg = spec.load(experiments(shipped))["chapter3-lqr"].resolve("nominal", "quick")
+    shipped["experiments"]["chapter3-case1"] = copy.deepcopy(shipped["experiments"]["chapter3-case1"])  # YAML merges share
+    shipped["experiments"]["chapter3-case1"]["profiles"]["quick"] = {"protocol": {"steps": 10}, "seeds": 2,
+                                                                     "grid": {"xi1": {"num": 2}}}
+    cfg = spec.load(experiments(shipped))["chapter3-case1"].resolve("default", "quick")
     assert cfg["protocol"]["steps"] == 10 and cfg["seeds"] == [0, 1] and len(cfg["grid"]["xi1"]) == 2
+
+
+def test_a_deterministic_job_takes_one_seed(experiments, shipped):
+    shipped["experiments"]["chapter3-lqr"]["seeds"] = [0, 1]
+    try:
+        spec.load(experiments(shipped))
+    except spec.SpecError as err:
+        assert "chapter3-lqr" in str(err) and "seeds" in str(err) and "deterministic" in str(err)
+    else:
+        raise AssertionError("two seeds of a deterministic job were accepted")
 
 
 def test_unknown_profile(experiments, shipped):

@@ -15,6 +15,20 @@ def _d_ca(value):
     raise FieldError(f"expected a non-negative integer or 'random' (Sec. 5.6), got {value!r}")
 
 
+def _formula(value):
+    """An STL formula over the robot's signals, parsed at load: a typo is exit 2 with its column."""
+    from .. import stl
+    from .stl_robot import SIGNALS
+
+    if not isinstance(value, str):
+        raise FieldError(f"expected an STL formula as a string, got {value!r}")
+    try:
+        stl.parse(value, signals=SIGNALS)
+    except stl.STLSyntaxError as err:
+        raise FieldError(f"not a valid STL formula: {err}") from None
+    return value
+
+
 NCS_PARAMS = {
     "state": Field("str", "extended", choices=STATES, doc="latest | extended (4.5) | output (4.6)"),
     "tau": Field("int", 10, doc="past actions in the extended state"),
@@ -23,7 +37,7 @@ NCS_PARAMS = {
     "episode_steps": Field("int", 400, doc="t in [0, 25] at Delta = 2^-4"),
 }
 ROBOT_PARAMS = {
-    "formula": Field("str", CH5_FORMULA, doc="the STL task Phi, over signals x, y, theta"),
+    "formula": Field("str", CH5_FORMULA, check=_formula, doc="the STL task Phi, over signals x, y, theta"),
     "mdp": Field("str", "tau-d", choices=MDPS),
     "preprocess": Field("bool", True, doc="flags instead of the window (Algorithm 3 / 6)"),
     "beta": Field("float", 100.0),
@@ -42,12 +56,18 @@ XI_PARAMS = {
 }
 
 
+def episodes_end_together(system: dict) -> bool:
+    """Whether a batch of this system's environments always ends its episodes at the same step: not when
+    the xi-pendulum also ends an episode at |x2| > x2_limit (each seed then needs its own task)."""
+    return not (system["name"] == "xi-pendulum" and system["params"]["x2_limit"] > 0)
+
+
 def make_env(system: dict, seeds: list[int]):
     name, p = system["name"], system["params"]
     if name == "xi-pendulum":
         ramp = ("xi2", *p["xi2_ramp"]) if p["xi2_ramp"] else None
         return XiPendulumEnv(seeds, xi=(p["xi1"], p["xi2"]), x0=p["x0"], episode_steps=p["episode_steps"], xi_ramp=ramp,
-                             x2_limit=p["x2_limit"])
+                             x2_limit=p["x2_limit"], g=p["g"], dt=p["dt"])
     if name in ("ncs-pendulum", "ncs-lorenz"):
         return NCSEnv(seeds, plant=name[4:], state=p["state"], tau=p["tau"], s=p["s"], delays=p["delays"],
                       episode_steps=p["episode_steps"])

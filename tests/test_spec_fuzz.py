@@ -1,0 +1,47 @@
+"""Malformed experiments files: `ctlrl list` and `ctlrl show` answer exit 0 or exit 2 naming the file, never a
+traceback. Hypothesis mutates the shipped file line by line (delete, duplicate, replace a value by a
+list, a mapping, a string, a number or null) and feeds the result to both commands."""
+from pathlib import Path
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from typer.testing import CliRunner
+
+from ctlrl.cli import app
+
+SHIPPED = (Path(__file__).resolve().parent.parent / "ctlrl" / "experiments.yaml").read_text().splitlines()
+VALUES = ["[1, 2]", "{a: 1}", "'text'", "7", "-1", "0", "null", "true", "[]", "{}", "*xi_grid", "[[1]]", "3.5"]
+
+
+def _mutate(lines: list[str], kind: str, i: int, value: str) -> list[str]:
+    out = list(lines)
+    if kind == "delete":
+        del out[i]
+    elif kind == "duplicate":
+        out.insert(i, out[i])
+    else:  # replace what follows the first ': ' (or a list item's '- ') by another kind of value
+        line = out[i]
+        head, sep, _ = line.partition(": ")
+        if not sep:
+            head, sep, _ = line.partition("- ")
+        out[i] = head + (sep or ": ") + value
+    return out
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.tuples(st.sampled_from(["delete", "duplicate", "replace"]),
+                          st.integers(0, len(SHIPPED) - 1), st.sampled_from(VALUES)), min_size=1, max_size=3))
+def test_a_mutated_experiments_file_is_exit_0_or_2_with_the_file_named(tmp_path, mutations):
+    lines = SHIPPED
+    for kind, i, value in mutations:
+        lines = _mutate(lines, kind, min(i, len(lines) - 1), value)
+    path = tmp_path / "experiments.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    runner = CliRunner()
+    for args in (["list"], ["show", "chapter5-td3", "--profile", "smoke"], ["show", "chapter3-case1"]):
+        result = runner.invoke(app, ["--experiments", str(path), *args])
+        assert result.exception is None or isinstance(result.exception, SystemExit), \
+            f"{args}: {type(result.exception).__name__}: {result.exception}\n{''.join(lines)}"
+        assert result.exit_code in (0, 2), (args, result.output)
+        if result.exit_code == 2 and args == ["list"]:
+            assert str(path) in " ".join(result.output.split()) or "experiments.yaml" in result.output, result.output

@@ -12,6 +12,7 @@ import json
 import signal
 import sys
 import tempfile
+from enum import Enum
 from pathlib import Path
 from typing import Optional
 
@@ -21,6 +22,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from . import readme
 from . import reference as ref
 from . import runner
 from .errors import CtlrlError, UsageError
@@ -215,6 +217,10 @@ def status(name: Optional[str] = typer.Argument(None), profile: Optional[str] = 
         note = (r["error"] or "").splitlines()[0][:60] if r["error"] else ""
         if r["copied_from"]:
             note = f"copy of {r['copied_from']} (the same computation)"
+        summary = store.summary(r["id"]) if r["status"] == "finished" else {}
+        if summary.get("fallback_solves"):  # stage 2's departure from (3.7), counted (agents/stage2.py)
+            note = (note + "; " if note else "") + (f"stage-2 fallback to sum w_j mu_j: {summary['fallback_solves']:.0f} "
+                                                    f"solves on {summary['fallback_systems']:.0f} systems")
         status_ = r["status"]
         if status_ == "running" and now() - (r["heartbeat_at"] or 0) > runner.stale_after_s():
             status_ = "stale"  # its driver is gone; 'ctlrl run' resumes it
@@ -329,25 +335,66 @@ def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e
         raise UsageError(f"no figure has data at profile {profile!r}")
 
 
+class ClaimFormat(str, Enum):
+    table = "table"
+    json = "json"
+    markdown = "markdown"
+
+
 @app.command()
 @guarded
-def verify(profile: str = typer.Option(DEFAULT_PROFILE),
-           from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database")):
-    """Evaluate every registered claim over stored numbers; exit 1 if one with data does not hold."""
-    from .claims import FAILS, HOLDS, evaluate
+def verify(names: Optional[list[str]] = typer.Argument(None, help="only the claims reading these experiments"),
+           chapter: Optional[int] = typer.Option(None, help="only the claims of this chapter"),
+           fig: Optional[str] = typer.Option(None, "--fig", help="only the claims of this figure"),
+           profile: str = typer.Option(DEFAULT_PROFILE),
+           from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database"),
+           format: ClaimFormat = typer.Option(ClaimFormat.table, "--format", help="table, json or markdown"),
+           allow_missing: bool = typer.Option(False, "--allow-missing",
+                                              help="claims without data or measured in part do not fail the exit code"),
+           into: Optional[Path] = typer.Option(None, "--into", help="with --format markdown: replace the claims "
+                                               "block of this profile in this file (README.md)")):
+    """Check the dissertation's claims over stored numbers.
+
+    Scope: the claims of NAMES, --chapter or --fig; by default those of every experiment with a run.
+    Exit 0 every claim in scope holds; 1 one does not hold, its positive control fails, or a check
+    broke; 3 claims without data or measured in part (unless --allow-missing), and always when
+    nothing in scope was measured.
+    """
+    from . import claims as cl
 
     results, profile = _results(profile, from_file)
-    verdicts = evaluate(results, profile)
-    table = Table(title=f"claims ({profile}) from {results.source}")
-    for col in ("claim", "fig", "measured", "status"):
-        table.add_column(col, overflow="fold")
-    colour = {HOLDS: "green", FAILS: "red"}
-    for v in verdicts:
-        table.add_row(f"{v.claim.id}: {v.claim.text} ({v.claim.source})", v.claim.figure, v.measured,
-                      f"[{colour.get(v.status, 'yellow')}]{v.status}[/]")
-    out.print(table)
-    if any(v.status == FAILS for v in verdicts):
-        raise typer.Exit(1)
+    cat = _catalog()
+    for n in names or []:
+        cat[n]  # an unknown experiment is exit 2, naming it
+    scope = cl.in_scope(results, profile, chapter, fig, names)
+    if not scope:
+        _fail(f"no claim in scope: {'nothing has run at profile ' + repr(profile) + ' in ' + results.source if not (names or chapter or fig) else 'no claim matches the scope given'}", 3)
+    verdicts = cl.evaluate(results, profile, scope)
+    summary = cl.Summary.of(verdicts)
+    if format == ClaimFormat.json:
+        doc = {"profile": profile, "source": results.source, "summary": summary.counts | {"controlled": summary.controlled},
+               "claims": [v.as_dict() for v in verdicts]}
+        sys.stdout.write(json.dumps(doc, indent=1) + "\n")
+    elif format == ClaimFormat.markdown:
+        text = cl.markdown(verdicts, profile, results.source)
+        if into is not None:
+            readme.replace_block(into, f"claims:{profile}", text)
+            err.print(f"wrote the {profile} claims table into {into}")
+        else:
+            sys.stdout.write(text)
+    else:
+        table = Table(title=f"claims ({profile}) from {results.source}")
+        for col in ("claim", "fig", "measured", "status"):
+            table.add_column(col, overflow="fold")
+        colour = {cl.HOLDS: "green", cl.FAILS: "red", cl.CONTROL_FAILS: "red", cl.ERROR: "magenta"}
+        for v in verdicts:
+            table.add_row(escape(f"{v.claim.id}: {v.claim.text} ({v.claim.source})"), v.claim.figure,
+                          escape(v.measured), f"[{colour.get(v.status, 'yellow')}]{v.status}[/]")
+        out.print(table)
+        out.print(summary.line(), highlight=False)
+    code = summary.exit_code(allow_missing)
+    if code:
+        raise typer.Exit(code)
 
 
 @app.command()

@@ -13,7 +13,18 @@ from typing import Protocol
 
 import numpy as np
 
+from .errors import CtlrlError
 from .store import Store
+
+
+class MissingRuns(CtlrlError):
+    """A figure or claim needs runs the results do not have; the message says how to make them."""
+
+    def __init__(self, experiments: list[str], profile: str, source: str):
+        self.experiments, self.profile = experiments, profile
+        cmds = "; ".join(f"ctlrl run {e} --profile {profile}" for e in experiments)
+        super().__init__(f"no finished runs of {', '.join(experiments)} at profile {profile!r} in {source}; "
+                         f"to make them: {cmds}")
 
 
 @dataclass
@@ -46,6 +57,9 @@ class Results(Protocol):
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         """Finished runs of one experiment at one profile, ordered by variant and seed."""
 
+    def experiments(self, profile: str) -> set[str]:
+        """The experiments with at least one finished run at ``profile``."""
+
 
 class StoreResults:
     """Finished runs in the database; with a catalog, only those whose config is the catalog's current one
@@ -61,6 +75,9 @@ class StoreResults:
         if row["variant"] not in exp.variant_names:
             return False
         return exp.runs(row["profile"], [row["seed"]], [row["variant"]])[0].id == row["id"]
+
+    def experiments(self, profile: str) -> set[str]:
+        return {row["experiment"] for row in self.store.runs(profile=profile, status="finished") if self._current(row)}
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         out = []
@@ -79,6 +96,9 @@ class ReferenceResults:
         self.source = str(path)
         self.data = json.loads(Path(path).read_text())
 
+    def experiments(self, profile: str) -> set[str]:
+        return {r["experiment"] for r in self.data["runs"]} if self.data.get("profile") == profile else set()
+
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         if self.data.get("profile") != profile:
             return []
@@ -90,6 +110,13 @@ class ReferenceResults:
             out.append(RunResult(r["experiment"], r["variant"], profile, r["seed"], r["run_id"], r["summary"],
                                  curves, r["evaluations"]["points"], r["evaluations"]["metrics"], r.get("system", {})))
         return sorted(out, key=lambda x: (x.variant, x.seed))
+
+
+def require(results: Results, experiment: str, profile: str) -> list[RunResult]:
+    runs = results.runs(experiment, profile)
+    if not runs:
+        raise MissingRuns([experiment], profile, results.source)
+    return runs
 
 
 def by_variant(runs: list[RunResult]) -> dict[str, list[RunResult]]:

@@ -12,17 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..errors import CtlrlError, UsageError  # noqa: E402
-from ..results import Results, RunResult  # noqa: E402
-
-
-class MissingRuns(CtlrlError):
-    """A figure or claim needs runs the store does not have; the message says how to make them."""
-
-    def __init__(self, experiments: list[str], profile: str, source: str):
-        self.experiments, self.profile = experiments, profile
-        cmds = "; ".join(f"ctlrl run {e} --profile {profile}" for e in experiments)
-        super().__init__(f"no finished runs of {', '.join(experiments)} at profile {profile!r} in {source}; "
-                         f"to make them: {cmds}")
+from ..results import MissingRuns, Results, RunResult, require  # noqa: E402,F401
 
 
 @dataclass(frozen=True)
@@ -41,13 +31,6 @@ def figure(number: str, title: str, experiments: tuple[str, ...]):
         FIGURES[number] = FigureDef(number, title, experiments, fn)
         return fn
     return register
-
-
-def require(results: Results, experiment: str, profile: str) -> list[RunResult]:
-    runs = results.runs(experiment, profile)
-    if not runs:
-        raise MissingRuns([experiment], profile, results.source)
-    return runs
 
 
 def lookup(number: str) -> FigureDef:

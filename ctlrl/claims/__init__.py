@@ -1,0 +1,205 @@
+"""Each dissertation claim as a check over stored numbers, registered per chapter like figures.
+
+A check reads a ``Results`` view (database or reference file) and returns a ``Measurement``:
+the measured values, the comparison with its threshold, the runs (seeds) counted and the parts
+of what the claim names that have no runs. The verdict and the text of the claims table are
+rendered from that data, never written by the check.
+
+Statuses: ``holds``; ``does not hold``; ``partial`` (measured on part of what the claim names:
+never ``holds``); ``no data``; ``control fails`` (a claim that something fails holds only when
+its positive control, a claim showing the same pipeline can succeed, holds); ``error`` (the
+check itself broke: a bug, never a scientific result).
+"""
+from __future__ import annotations
+
+import re
+import traceback
+from dataclasses import dataclass, field
+from typing import Callable
+
+from ..results import MissingRuns, Results
+
+HOLDS, FAILS, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR = (
+    "holds", "does not hold", "partial", "no data", "control fails", "error")
+STATUSES = (HOLDS, FAILS, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR)
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """What a check measured. ``values`` are the numbers named in ``comparison`` (which states the
+    threshold); ``seeds`` counts the runs each value is over; ``missing`` names the parts of the
+    claim without runs (then the verdict is ``partial``)."""
+
+    holds: bool
+    values: dict[str, float]
+    comparison: str
+    seeds: dict[str, int]
+    threshold: float | None = None
+    missing: tuple[str, ...] = ()
+
+    def as_dict(self) -> dict:
+        return {"holds": bool(self.holds), "values": dict(self.values),
+                "comparison": self.comparison, "threshold": self.threshold, "seeds": dict(self.seeds),
+                "missing": list(self.missing)}
+
+
+@dataclass(frozen=True)
+class Claim:
+    id: str
+    figure: str
+    text: str
+    source: str                    # a dissertation section, or 'beyond the dissertation'
+    experiments: tuple[str, ...]   # what it reads: its scope
+    check: Callable[[Results, str], Measurement]
+    control: str | None = None     # a claim that something fails: the claim showing the pipeline can succeed
+
+    @property
+    def chapter(self) -> int:
+        return int(re.match(r"chapter(\d+)", self.experiments[0]).group(1))
+
+
+@dataclass
+class Verdict:
+    claim: Claim
+    status: str
+    measurement: Measurement | None = None
+    message: str = ""              # no data: how to make the runs; error: the exception; control: its status
+
+    @property
+    def measured(self) -> str:
+        """The table's 'measured' cell, rendered from the measurement."""
+        if self.measurement is None:
+            return self.message
+        m = self.measurement
+        values = ", ".join(f"{k} {_fmt(v)}" for k, v in m.values.items())
+        seeds = ", ".join(f"{k}: {n}" for k, n in m.seeds.items())
+        out = f"{values} (test: {m.comparison}; runs counted: {seeds})"
+        if m.missing:
+            out += f"; no runs of {', '.join(m.missing)}"
+        if self.message:
+            out += f"; {self.message}"
+        return out
+
+    def as_dict(self) -> dict:
+        return {"id": self.claim.id, "figure": self.claim.figure, "chapter": self.claim.chapter,
+                "text": self.claim.text, "source": self.claim.source, "experiments": list(self.claim.experiments),
+                "control": self.claim.control, "status": self.status, "message": self.message,
+                "measurement": self.measurement.as_dict() if self.measurement else None}
+
+
+def _fmt(v: float) -> str:
+    if isinstance(v, int):
+        return str(v)
+    return f"{v:.0f}" if abs(v) >= 100 else f"{v:.3g}" if abs(v) < 0.01 and v != 0 else f"{v:.2f}"
+
+
+CLAIMS: dict[str, Claim] = {}
+
+
+def claim(id: str, figure: str, text: str, source: str, experiments: tuple[str, ...], control: str | None = None):
+    def register(fn):
+        if id in CLAIMS:
+            raise ValueError(f"claim {id!r} registered twice")
+        CLAIMS[id] = Claim(id, figure, text, source, tuple(experiments), fn, control)
+        return fn
+    return register
+
+
+def in_scope(results: Results, profile: str, chapter: int | None = None, figure: str | None = None,
+             experiments: list[str] | None = None) -> list[Claim]:
+    """The claims a verification covers: those of the chapter, the figure or the named experiments;
+    with none of these, those reading any experiment that has a run in ``results``."""
+    if chapter is None and figure is None and not experiments:
+        present = results.experiments(profile)
+        return [c for c in CLAIMS.values() if present & set(c.experiments)]
+    return [c for c in CLAIMS.values()
+            if (chapter is None or c.chapter == chapter) and (figure is None or c.figure == figure)
+            and (not experiments or set(experiments) & set(c.experiments))]
+
+
+def judge(claim_: Claim, results: Results, profile: str) -> Verdict:
+    try:
+        m = claim_.check(results, profile)
+    except MissingRuns as err:
+        return Verdict(claim_, NO_DATA, message="run: " + "; ".join(f"ctlrl run {e}" for e in err.experiments))
+    except Exception as err:  # a broken check is reported as broken, never as a result
+        where = traceback.extract_tb(err.__traceback__)[-1]
+        return Verdict(claim_, ERROR, message=f"{type(err).__name__}: {err} ({where.filename.split('/')[-1]}:"
+                                              f"{where.lineno})")
+    if m.missing:
+        return Verdict(claim_, PARTIAL, m)
+    return Verdict(claim_, HOLDS if m.holds else FAILS, m)
+
+
+def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) -> list[Verdict]:
+    """Verdicts of ``claims`` (default: all registered); a failure claim whose positive control does
+    not hold is ``control fails``."""
+    claims = list(CLAIMS.values()) if claims is None else claims
+    cache: dict[str, Verdict] = {}
+
+    def verdict(c: Claim) -> Verdict:
+        if c.id not in cache:
+            cache[c.id] = judge(c, results, profile)
+        return cache[c.id]
+
+    out = []
+    for c in claims:
+        v = verdict(c)
+        if c.control is not None and v.status == HOLDS:
+            control = verdict(CLAIMS[c.control])
+            if control.status != HOLDS:
+                v = Verdict(c, CONTROL_FAILS, v.measurement,
+                            f"its positive control {c.control} is '{control.status}'")
+            else:
+                v = Verdict(c, HOLDS, v.measurement, f"positive control {c.control} holds")
+        out.append(v)
+    return out
+
+
+@dataclass
+class Summary:
+    counts: dict[str, int] = field(default_factory=dict)
+    controlled: int = 0     # failure claims that hold with a holding control
+
+    @classmethod
+    def of(cls, verdicts: list[Verdict]) -> "Summary":
+        s = cls({st: sum(v.status == st for v in verdicts) for st in STATUSES})
+        s.controlled = sum(v.status == HOLDS and v.claim.control is not None for v in verdicts)
+        return s
+
+    @property
+    def total(self) -> int:
+        return sum(self.counts.values())
+
+    @property
+    def measured(self) -> int:
+        return self.total - self.counts[NO_DATA] - self.counts[ERROR]
+
+    def line(self) -> str:
+        rest = ", ".join(f"{n} {st}" for st, n in self.counts.items() if n and st != HOLDS)
+        return (f"{self.counts[HOLDS]} of {self.total} hold, {self.controlled} of them failure claims with a "
+                f"holding control" + (f"; {rest}" if rest else ""))
+
+    def exit_code(self, allow_missing: bool = False) -> int:
+        """0 every claim holds; 1 one does not hold, its control fails, or a check broke; 3 claims without
+        data or measured in part (0 with allow_missing), and always when nothing was measured."""
+        if self.measured == 0:
+            return 3 if not self.counts[ERROR] else 1
+        if self.counts[FAILS] or self.counts[CONTROL_FAILS] or self.counts[ERROR]:
+            return 1
+        if (self.counts[NO_DATA] or self.counts[PARTIAL]) and not allow_missing:
+            return 3
+        return 0
+
+
+def markdown(verdicts: list[Verdict], profile: str, source: str) -> str:
+    """The claims table as Markdown (README's tables are this output)."""
+    rows = [f"Claims at `{profile}`, from `{source}`: {Summary.of(verdicts).line()}.", "",
+            "| claim | fig | measured | status |", "|---|---|---|---|"]
+    for v in verdicts:
+        text = f"**{v.claim.id}**: {v.claim.text} ({v.claim.source})"
+        rows.append("| " + " | ".join(x.replace("|", "\\|") for x in (text, v.claim.figure, v.measured, v.status)) + " |")
+    return "\n".join(rows) + "\n"
+
+
+from . import chapter3, chapter5  # noqa: E402,F401  (registers the claims)

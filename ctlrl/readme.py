@@ -1,0 +1,24 @@
+"""Generated blocks of README.md: text between ``<!-- NAME -->`` and ``<!-- /NAME -->`` markers."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from .errors import UsageError
+
+
+def block(text: str, name: str) -> str | None:
+    m = re.search(rf"<!-- {re.escape(name)} -->\n(.*?)<!-- /{re.escape(name)} -->", text, re.S)
+    return None if m is None else m.group(1)
+
+
+def replace_block(path: Path, name: str, content: str) -> None:
+    """Replace the block ``name`` of the file with ``content`` (the markers stay); it must exist."""
+    text = path.read_text()
+    if block(text, name) is None:
+        raise UsageError(f"{path}: no block '<!-- {name} -->' ... '<!-- /{name} -->' to replace")
+    new = re.sub(rf"(<!-- {re.escape(name)} -->\n).*?(<!-- /{re.escape(name)} -->)",
+                 lambda m: m.group(1) + content + m.group(2), text, flags=re.S)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(new)
+    tmp.replace(path)

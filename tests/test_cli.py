@@ -97,7 +97,7 @@ def test_bench_json_records(cli, monkeypatch):
     names = {r["name"] for r in records}
     assert {"systems/xi-pendulum/k1", "systems/xi-pendulum/k450"} <= names
     assert {"systems/pendulum-rk4/k10", "systems/lorenz-rk4/k10", "systems/robot/k10"} <= names
-    assert all(r["value"] > 0 and r["baseline"] > 0 and r["ratio"] == r["value"] / r["baseline"] for r in records)
+    assert all(r["value"] > 0 and r["baseline"] > 0 and r["baseline_name"] and r["peak_rss_mb"] > 0 for r in records)
     assert cli("bench", "--only", "nothing").exit_code == 2
 
 

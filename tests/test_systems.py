@@ -63,8 +63,11 @@ def test_delay_repair_rules_on_hand_built_sequences():
     # hat tau_sc = 300 - (250 - 64) = 114; tau_ca = 192 < 320 - 114: repaired to 320 - 114 + 1
     sc, ca = repair_order(np.array([300]), np.array([192]), np.array([250]), np.array([320]), 64, first)
     assert (sc[0], ca[0]) == (300, 207)
-    # then the action arrives exactly one sub-step after the previous one
-    assert (1 * 64 + 300 + 207) - (0 * 64 + 250 + 320) == 1
+    # run through the process: the repaired action arrives exactly one sub-step after the previous one
+    d = Chapter4Delays(1)
+    a0 = d.arrival(np.array([0]), np.array([[250, 320]]))
+    a1 = d.arrival(np.array([1]), np.array([[300, 192]]))
+    assert a0[0] == 250 + 320 and a1[0] == a0[0] + 1
 
 
 def test_delay_process_never_reorders_and_stays_in_bounds():

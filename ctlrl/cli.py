@@ -132,6 +132,9 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         variant: Optional[list[str]] = typer.Option(None, help="only these variants (repeatable)"),
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (1: run in this process)"),
         device: str = typer.Option("cpu", help="cpu or cuda"),
+        threads: Optional[int] = typer.Option(None, "--threads", min=1,
+                                              help="torch threads per task (default: the cores other processes "
+                                                   "leave free, re-checked as it runs)"),
         force: bool = typer.Option(False, "--force", help="rerun finished and failed runs from scratch"),
         with_deps: bool = typer.Option(True, "--with-deps/--no-deps",
                                        help="also run the runs whose trained networks these load"),
@@ -176,7 +179,7 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
     outcome = runner.Outcome()
     signal.signal(signal.SIGTERM, _terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
     for specs in stages:  # an experiment that loads another's networks runs in a later stage
-        plan = runner.plan(store, specs, jobs=jobs, force=force, device=device)
+        plan = runner.plan(store, specs, jobs=jobs, force=force, device=device, threads=threads)
         for spec, why in plan.skipped:
             err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
         for c in plan.copies:
@@ -211,7 +214,8 @@ def status(name: Optional[str] = typer.Argument(None), profile: Optional[str] = 
     """Stored runs with their status, steps, wall time and provenance."""
     store = _store(create=False)
     table = Table(title=str(store.path))
-    for col in ("experiment", "variant", "profile", "seed", "status", "steps", "wall s", "commit", "id", "error"):
+    for col in ("experiment", "variant", "profile", "seed", "status", "steps", "wall s", "threads", "commit", "id",
+                "error"):
         table.add_column(col, overflow="fold")
     for r in store.runs(experiment=name, profile=profile):
         note = (r["error"] or "").splitlines()[0][:60] if r["error"] else ""
@@ -225,7 +229,8 @@ def status(name: Optional[str] = typer.Argument(None), profile: Optional[str] = 
         if status_ == "running" and now() - (r["heartbeat_at"] or 0) > runner.stale_after_s():
             status_ = "stale"  # its driver is gone; 'ctlrl run' resumes it
         table.add_row(r["experiment"], r["variant"], r["profile"], str(r["seed"]), status_,
-                      str(r["steps_done"]), f"{r['wall_s'] or 0:.1f}", (r["git_commit"] or "")[:10], r["id"], note)
+                      str(r["steps_done"]), f"{r['wall_s'] or 0:.1f}", r["threads"] or "", (r["git_commit"] or "")[:10],
+                      r["id"], note)
     out.print(table)
 
 
@@ -351,8 +356,8 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
            format: ClaimFormat = typer.Option(ClaimFormat.table, "--format", help="table, json or markdown"),
            allow_missing: bool = typer.Option(False, "--allow-missing",
                                               help="claims without data or measured in part do not fail the exit code"),
-           into: Optional[Path] = typer.Option(None, "--into", help="with --format markdown: replace the claims "
-                                               "block of this profile in this file (README.md)")):
+           into: Optional[Path] = typer.Option(None, "--into", help="with --format markdown: replace this source's "
+                                               "claims block in this file (README.md)")):
     """Check the dissertation's claims over stored numbers.
 
     Scope: the claims of NAMES, --chapter or --fig; by default those of every experiment with a run.
@@ -378,8 +383,9 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
     elif format == ClaimFormat.markdown:
         text = cl.markdown(verdicts, profile, results.source)
         if into is not None:
-            readme.replace_block(into, f"claims:{profile}", text)
-            err.print(f"wrote the {profile} claims table into {into}")
+            name = readme.claims_block(profile, from_file)
+            readme.replace_block(into, name, text)
+            err.print(f"wrote the claims table into {into}, block '{name}'")
         else:
             sys.stdout.write(text)
     else:

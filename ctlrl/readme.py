@@ -22,3 +22,8 @@ def replace_block(path: Path, name: str, content: str) -> None:
     tmp = path.with_suffix(path.suffix + ".tmp")
     tmp.write_text(new)
     tmp.replace(path)
+
+
+def claims_block(profile: str, from_file: Path | None) -> str:
+    """The name of the README block holding the claims table of a reference file (or of the database)."""
+    return f"claims:{from_file.as_posix()}" if from_file is not None else f"claims:database:{profile}"

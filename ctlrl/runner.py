@@ -25,6 +25,7 @@ from .executors import make_executor
 from .provenance import run_provenance
 from .spec import RunSpec
 from .store import Store, now
+from .threads import cores
 from .worker import Task
 
 STALE_ENV = "CTLRL_HEARTBEAT_STALE_S"
@@ -93,8 +94,9 @@ def core_sharing(store: Store, plan_: Plan, jobs: int) -> str | None:
         return None
     elsewhere = f" and {len(others)} training in other processes ({', '.join(sorted(set(others.values())))})" \
         if others else ""
-    return (f"{mine} worker process(es) of this command{elsewhere} on {cores} cores: they share the cores and "
-            f"finish later in all than {cores} at a time would; lower -j or wait for the others")
+    return (f"{mine} worker process(es) of this command{elsewhere} on {cores} cores: each task drops to one "
+            f"thread when the others keep the cores busy (threads.py), but more processes than cores still "
+            f"share them and finish later in all than {cores} at a time would; lower -j or wait for the others")
 
 
 def _split(runs: list[RunSpec], parts: int) -> list[list[RunSpec]]:
@@ -102,7 +104,8 @@ def _split(runs: list[RunSpec], parts: int) -> list[list[RunSpec]]:
     return [runs[i:i + size] for i in range(0, len(runs), size)]
 
 
-def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False, device: str = "cpu") -> Plan:
+def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False, device: str = "cpu",
+         threads: int | None = None) -> Plan:
     out = Plan()
     fresh: dict[tuple[str, str], list[RunSpec]] = {}  # (experiment, variant) -> runs
     resumable: dict[tuple[str, str], list[RunSpec]] = {}
@@ -158,9 +161,9 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
         groups[biggest:biggest + 1] = _split(groups[biggest], 2)
     for runs in groups:
         out.tasks.append(Task(task_id(runs), runs, str(store.checkpoint_dir), device=device))
-    threads = max(1, (os.cpu_count() or 1) // max(1, min(jobs, len(out.tasks)))) if jobs > 1 else 0
+    share = max(1, cores() // max(1, min(jobs, len(out.tasks))))  # at most: the free cores decide (threads.py)
     for t in out.tasks:
-        t.threads = threads
+        t.threads, t.fixed_threads = share, threads
         t.inputs = _inputs(store, t.runs[0])
     return out
 
@@ -239,6 +242,9 @@ class Driver:
         self._bars[task.id] = self.progress.add_task(task.label, total=None, info="")
         if resume_step is not None:
             self.progress.update(self._bars[task.id], completed=resume_step, info=f"resumed at {resume_step}")
+
+    def _on_threads(self, task: Task, used: list[int]) -> None:
+        self.store.record_threads(self._live_ids(task), used)
 
     def _on_progress(self, task: Task, step: int, total: int, fields: dict) -> None:
         self._steps[task.id] = step

@@ -20,7 +20,7 @@ import sqlite_utils
 
 from .errors import CtlrlError
 
-SCHEMA_VERSION = 2  # 2: runs.work_key and runs.copied_from (copies of identical computations)
+SCHEMA_VERSION = 3  # 2: runs.work_key and runs.copied_from (copies of identical computations); 3: runs.threads
 DEFAULT_DB = Path("results") / "ctlrl.db"
 STATUSES = ("running", "finished", "failed", "interrupted")
 
@@ -76,9 +76,11 @@ class Store:
                                  f"{SCHEMA_VERSION}: upgrade ctlrl, or use another --db")
             if found == SCHEMA_VERSION:
                 return
-            if found == 1:
+            if found in (1, 2):
                 with self.transaction():
-                    self._migrate_1_to_2()
+                    if found == 1:
+                        self._migrate_1_to_2()
+                    self._migrate_2_to_3()
                 return
         elif tables:
             raise StoreError(f"{self.path} is an SQLite database but not a ctlrl one (tables: {', '.join(sorted(tables))})")
@@ -93,7 +95,7 @@ class Store:
             "config": str, "status": str, "error": str, "task": str,
             "created_at": float, "started_at": float, "finished_at": float, "heartbeat_at": float,
             "wall_s": float, "steps_done": int, "git_commit": str, "versions": str, "host": str,
-            "work_key": str, "copied_from": str,
+            "work_key": str, "copied_from": str, "threads": str,
         }, pk="id", if_not_exists=True)
         db["curves"].create({"run_id": str, "step": int, "metric": str, "value": float},
                             pk=("run_id", "metric", "step"), foreign_keys=[("run_id", "runs", "id")],
@@ -122,6 +124,9 @@ class Store:
         for row in list(self.db.query("SELECT id, config FROM runs")):
             self.db["runs"].update(row["id"], {"work_key": work_key(json.loads(row["config"]))})
         self.db["runs"].create_index(["work_key", "status"], if_not_exists=True)
+
+    def _migrate_2_to_3(self) -> None:
+        self.db.execute("ALTER TABLE runs ADD COLUMN threads TEXT")
         self.db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     @contextmanager
@@ -214,6 +219,11 @@ class Store:
             wall = (row["wall_s"] or 0.0) + (t - row["started_at"] if row["started_at"] else 0.0)
             self.db["runs"].update(rid, {"status": status, "error": error, "heartbeat_at": t,
                                          "wall_s": wall, "started_at": None, **extra})
+
+    def record_threads(self, run_ids: Iterable[str], used: list[int]) -> None:
+        """Provenance: the torch thread counts a run's task used, in order ('2,1,2')."""
+        for rid in run_ids:
+            self.db["runs"].update(rid, {"threads": ",".join(map(str, used))})
 
     def heartbeat(self, run_ids: Iterable[str], steps_done: int | None = None) -> None:
         t = now()

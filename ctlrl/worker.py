@@ -27,7 +27,8 @@ class Task:
     checkpoint_dir: str
     resume_path: str | None = None
     device: str = "cpu"
-    threads: int = 1
+    threads: int = 1                  # at most this many torch threads (its share of the cores)
+    fixed_threads: int | None = None  # --threads N: exactly this many
     inputs: dict = field(default_factory=dict)  # "experiment/variant/seed" -> final checkpoint file
     seeds: list[int] = field(init=False)
 
@@ -50,7 +51,10 @@ class RunContext:
     """What a job reports through: progress, curves, evaluations, checkpoints, failed seeds."""
 
     def __init__(self, task: Task, send: Send):
+        from .threads import ThreadPolicy
+
         self.task, self._send = task, send
+        self.threads = ThreadPolicy(task.threads, task.fixed_threads)
         self._checkpoints = 0
         self.resume: dict | None = None
         self.resume_step = 0
@@ -64,6 +68,8 @@ class RunContext:
         self._send((kind, self.task.id, payload))
 
     def progress(self, step: int, total: int, **fields: float) -> None:
+        if self.threads.adjust() is not None:  # between updates: the free cores changed
+            self.send("threads", used=list(self.threads.used))
         self.send("progress", step=step, total=total, fields=fields)
 
     def curve(self, step: int, metrics: dict[str, list[float]]) -> None:
@@ -112,6 +118,8 @@ def execute_task(task: Task, send: Send) -> None:
     torch.set_flush_denormal(True)
     try:
         ctx = RunContext(task, send)
+        ctx.threads.start()
+        send(("threads", task.id, {"used": list(ctx.threads.used)}))
         job = ALGORITHMS[task.runs[0].algo]()
         summaries = job.run(task, ctx)
         send(("finished", task.id, {"summaries": summaries}))
@@ -140,5 +148,4 @@ def worker_main(task: Task, queue) -> None:
 
     _exit_with_parent(os.getppid())
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    torch.set_num_threads(max(1, task.threads))
     execute_task(task, queue.put)

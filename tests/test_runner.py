@@ -158,12 +158,14 @@ def test_schema_1_database_is_migrated_with_work_keys(tmp_path):
     store = Store(db)
     runner.execute(store, runner.plan(store, smoke_runs()), show_progress=False)
     for sql in ("DROP INDEX idx_runs_work_key_status", "ALTER TABLE runs DROP COLUMN work_key",
-                "ALTER TABLE runs DROP COLUMN copied_from", "UPDATE meta SET value = '1' WHERE key = 'schema_version'"):
+                "ALTER TABLE runs DROP COLUMN copied_from", "ALTER TABLE runs DROP COLUMN threads",
+                "UPDATE meta SET value = '1' WHERE key = 'schema_version'"):
         store.db.execute(sql)
     store.close()
     migrated = Store(db)
     assert {r["id"]: r["work_key"] for r in migrated.runs()} == {s.id: s.work_key for s in smoke_runs()}
     assert not runner.plan(migrated, smoke_runs()).tasks
+    assert all("threads" in r for r in migrated.runs())  # and on to schema 3
 
 
 def test_independent_experiments_share_a_stage():
@@ -204,3 +206,25 @@ def test_tasks_flush_subnormal_floats(tmp_path):
     store = Store(tmp_path / "r.db")
     runner.execute(store, runner.plan(store, smoke_runs()[:1]), show_progress=False)
     assert (tiny * 1.0).item() == 0.0
+
+
+def test_the_thread_policy_takes_the_cores_other_processes_leave_free():
+    from ctlrl.threads import ThreadPolicy, cores
+
+    policy = ThreadPolicy(limit=2)
+    n = cores()
+    # (time, busy ticks, total ticks, own ticks): others kept one core of n busy over the interval
+    before, after = (0.0, 0, 0, 0), (1.0, 100, 100 * n, 0)
+    assert abs(policy.free_cores(before, after) - (n - 1)) < 1e-9
+    assert policy.choose(n - 1) == min(2, max(1, n - 1))
+    mine = (1.0, 100, 100 * n, 100)  # the busy ticks were this process's own
+    assert policy.free_cores(before, mine) == n and policy.choose(n) == 2
+    assert policy.choose(0.2) == 1  # never fewer than one
+    assert ThreadPolicy(limit=4, fixed=3).start() == 3
+
+
+def test_a_run_records_the_threads_it_used(cli):
+    result = cli("run", "chapter3-lqr", "--profile", "smoke", "-q", "--variant", "nominal", "--threads", "1")
+    assert result.exit_code == 0, result.output
+    (row,) = Store(cli.db).runs()
+    assert row["threads"] == "1"

@@ -9,13 +9,19 @@ from __future__ import annotations
 import torch
 
 
-class BatchedAdam:
-    """torch's Adam (foreach form) over the stacked tensors; a per-member learning rate rescales each member's step.
+ALIGN = 64  # elements: a multiple of every SIMD width torch's fused kernels use for float32
 
-    Not the fused form: its vector and scalar code paths round differently, so a member's update
-    depended on how many members share the tensor (a SAC bias [K, 1, 4] drifted by one ulp after
-    175 updates at K = 2 against K = 1; measured). The foreach ops round each operation alike in
-    both paths, so member k of any batch gets the bits it gets alone (tests/test_agents.py).
+
+class BatchedAdam:
+    """torch's Adam over the stacked tensors; a per-member learning rate rescales each member's step.
+
+    The fused kernel rounds its vector body and its scalar tail differently, so on a tensor whose
+    members are not a whole number of vectors a member's update depended on how many members share
+    it (a SAC bias [K, 1, 4] drifted by one ulp after 175 updates at K = 2 against K = 1;
+    measured). Tensors whose per-member size is a multiple of ALIGN (every weight and hidden bias
+    here) keep the fused kernel, which is exact per member for any K and thread count (measured);
+    the few others (output biases) take the foreach form, which rounds alike in both paths. All
+    foreach cost 40% of TD3's K = 10 throughput (983 -> 586 seed-steps/s, measured).
     """
 
     def __init__(self, params, lr, betas=(0.9, 0.999), eps: float = 1e-8):
@@ -24,11 +30,15 @@ class BatchedAdam:
         self.lr = torch.as_tensor(lr, dtype=torch.float64).expand(K).clone()
         self.uniform = bool(torch.all(self.lr == self.lr[0]))
         top = float(self.lr.max())
-        self.inner = torch.optim.Adam(self.params, lr=top, betas=betas, eps=eps, foreach=True)
+        aligned = [p for p in self.params if (p.numel() // K) % ALIGN == 0]
+        rest = [p for p in self.params if (p.numel() // K) % ALIGN != 0]
+        self.inner = [torch.optim.Adam(group, lr=top, betas=betas, eps=eps, **kind)
+                      for group, kind in ((aligned, {"fused": True}), (rest, {"foreach": True})) if group]
         self._ratio = [(self.lr / top).to(p.dtype).view(-1, *[1] * (p.dim() - 1)) for p in self.params]
 
     def zero_grad(self) -> None:
-        self.inner.zero_grad(set_to_none=True)
+        for opt in self.inner:
+            opt.zero_grad(set_to_none=True)
 
     @torch.no_grad()
     def clip_grad_norm(self, max_norm: float) -> torch.Tensor:
@@ -43,15 +53,18 @@ class BatchedAdam:
     @torch.no_grad()
     def step(self) -> None:
         if self.uniform:
-            self.inner.step()
+            for opt in self.inner:
+                opt.step()
             return
         old = [p.clone() for p in self.params]
-        self.inner.step()
+        for opt in self.inner:
+            opt.step()
         for p, o, r in zip(self.params, old, self._ratio):  # p = o + (lr_k / lr_max) (p - o)
             p.sub_(o).mul_(r).add_(o)
 
     def state_dict(self) -> dict:
-        return self.inner.state_dict()
+        return {"groups": [opt.state_dict() for opt in self.inner]}
 
     def load_state_dict(self, state: dict) -> None:
-        self.inner.load_state_dict(state)
+        for opt, s in zip(self.inner, state["groups"], strict=True):
+            opt.load_state_dict(s)

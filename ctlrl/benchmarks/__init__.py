@@ -65,7 +65,7 @@ def record(name: str, value: float, unit: str, baseline: float | None, baseline_
 
 
 def run(only: str | None = None) -> list[Record]:
-    from . import agents, stl, systems  # noqa: F401  (registers)
+    from . import agents, stl, systems, threads  # noqa: F401  (registers)
 
     if only is not None and only not in BENCHES:
         raise UsageError(f"no benchmark group {only!r}; groups: {', '.join(sorted(BENCHES))}")

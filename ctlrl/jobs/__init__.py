@@ -19,7 +19,7 @@ class Job(ABC):
     """Base class of a runnable algorithm. Subclasses set the class attributes and ``run``."""
 
     name: str = ""
-    version: int = 2  # bump when a change moves the numbers: it is part of the config hash
+    version: int = 3  # bump when a change moves the numbers: it is part of the config hash
     deterministic: bool = False  # no randomness at all: takes exactly one seed (the spec refuses more)
     systems: tuple[str, ...] = ()
     params: Schema = {}

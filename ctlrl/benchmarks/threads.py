@@ -1,0 +1,40 @@
+"""The thread policy under a shared core: a training task alone and beside a busy process, in one run.
+
+Target (issue 18): beside one busy core a task keeps at least 0.5 of its alone speed. The
+policy's record sets the thread count as tasks do (threads.py); the fixed 2-thread record shows
+what the policy avoids (OpenMP's barrier waiting for the taken core).
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+
+from ..threads import ThreadPolicy, cores
+from . import bench, record
+from .agents import ctlrl_rate
+
+ALGO, K, BATCH = "td3", 10, 64
+
+
+def _rate(fixed: int | None) -> float:
+    ThreadPolicy(cores(), fixed).start()
+    return ctlrl_rate(ALGO, K, BATCH)
+
+
+@bench("threads")
+def shared_core() -> list:
+    alone = _rate(None)
+    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        time.sleep(0.5)
+        policy = _rate(None)
+        two = _rate(2) if cores() >= 2 else None
+    finally:
+        busy.kill()
+        busy.wait()
+    name = f"threads/{ALGO}-k{K}-b{BATCH}"
+    out = [record(f"{name}/beside-busy-core", policy, "seed-steps/s", alone, "the same task alone")]
+    if two is not None:
+        out.append(record(f"{name}/beside-busy-core/2-threads", two, "seed-steps/s", alone, "the same task alone"))
+    return out

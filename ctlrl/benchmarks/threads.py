@@ -17,24 +17,27 @@ from .agents import ctlrl_rate
 ALGO, K, BATCH = "td3", 10, 64
 
 
-def _rate(fixed: int | None) -> float:
-    ThreadPolicy(cores(), fixed).start()
-    return ctlrl_rate(ALGO, K, BATCH)
+def _rate(fixed: int | None) -> tuple[float, int]:
+    """Seed-steps/s with the threads the policy picks (or ``fixed``), and that count."""
+    n = ThreadPolicy(cores(), fixed).start()
+    return ctlrl_rate(ALGO, K, BATCH), n
 
 
 @bench("threads")
 def shared_core() -> list:
-    alone = _rate(None)
+    alone, n_alone = _rate(None)
     busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
     try:
         time.sleep(0.5)
-        policy = _rate(None)
-        two = _rate(2) if cores() >= 2 else None
+        policy, n_busy = _rate(None)
+        two = _rate(2)[0] if cores() >= 2 else None
     finally:
         busy.kill()
         busy.wait()
     name = f"threads/{ALGO}-k{K}-b{BATCH}"
-    out = [record(f"{name}/beside-busy-core", policy, "seed-steps/s", alone, "the same task alone")]
+    alone_name = f"the same task alone ({n_alone} thread{'s' if n_alone > 1 else ''})"
+    out = [record(f"{name}/beside-busy-core ({n_busy} thread{'s' if n_busy > 1 else ''})", policy, "seed-steps/s",
+                  alone, alone_name)]
     if two is not None:
-        out.append(record(f"{name}/beside-busy-core/2-threads", two, "seed-steps/s", alone, "the same task alone"))
+        out.append(record(f"{name}/beside-busy-core (2 threads fixed)", two, "seed-steps/s", alone, alone_name))
     return out

@@ -373,7 +373,9 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
         cat[n]  # an unknown experiment is exit 2, naming it
     scope = cl.in_scope(results, profile, chapter, fig, names)
     if not scope:
-        _fail(f"no claim in scope: {'nothing has run at profile ' + repr(profile) + ' in ' + results.source if not (names or chapter or fig) else 'no claim matches the scope given'}", 3)
+        why = ("no claim matches the scope given" if names or chapter or fig
+               else f"nothing has run at profile {profile!r} in {results.source}")
+        _fail(f"no claim in scope: {why}; nothing was verified", 3)
     verdicts = cl.evaluate(results, profile, scope)
     summary = cl.Summary.of(verdicts)
     if format == ClaimFormat.json:

@@ -221,9 +221,11 @@ class Store:
                                          "wall_s": wall, "started_at": None, **extra})
 
     def record_threads(self, run_ids: Iterable[str], used: list[int]) -> None:
-        """Provenance: the torch thread counts a run's task used, in order ('2,1,2')."""
+        """Provenance: the torch thread counts a run's task used, first used first, and how often it
+        switched ('2,1 (5 switches)'; '1' for a fixed count)."""
+        text = ",".join(dict.fromkeys(map(str, used))) + (f" ({len(used) - 1} switches)" if len(used) > 1 else "")
         for rid in run_ids:
-            self.db["runs"].update(rid, {"threads": ",".join(map(str, used))})
+            self.db["runs"].update(rid, {"threads": text})
 
     def heartbeat(self, run_ids: Iterable[str], steps_done: int | None = None) -> None:
         t = now()

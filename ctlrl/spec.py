@@ -144,7 +144,7 @@ def _deep_merge(base: dict, override: dict) -> dict:
 def _leaf_paths(d: dict, prefix: tuple = ()) -> list[tuple]:
     out = []
     for k, v in d.items():
-        if isinstance(v, dict) and v:
+        if isinstance(v, dict):  # an empty mapping overrides nothing
             out.extend(_leaf_paths(v, prefix + (k,)))
         else:
             out.append(prefix + (k,))

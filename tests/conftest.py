@@ -38,3 +38,40 @@ def cli(tmp_path, monkeypatch):
         return runner.invoke(app, pre + [str(a) for a in args], catch_exceptions=False)
     invoke.db = db
     return invoke
+
+
+# Jobs that no shipped experiment uses yet: a small experiment each (smoke-sized in its base).
+EXAMPLES = {
+    "ddpg": {
+        "description": "test only: DDPG on the Chapter 4 pendulum",
+        "system": {"name": "ncs-pendulum", "params": {"state": "extended", "tau": 4, "episode_steps": 50}},
+        "agent": {"algo": "ddpg", "params": {"hidden": [16, 16], "batch_size": 16, "replay_capacity": 1000}},
+        "protocol": {"steps": 300, "eval_every": 150, "eval_episodes": 2, "checkpoint_every": 100,
+                     "eval_x0": ["pi", 0]},
+        "seeds": [0],
+    },
+}
+
+
+def experiments_file(tmp_path):
+    data = copy.deepcopy(SHIPPED)
+    for job, body in EXAMPLES.items():
+        data["experiments"][f"example-{job}"] = body
+    path = tmp_path / "experiments.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.fixture(scope="session")
+def pretrained(tmp_path_factory):
+    """A directory whose store holds every chapter3-pretrain smoke run (the networks stage 2 loads)."""
+    base = tmp_path_factory.mktemp("pretrained")
+    path = experiments_file(base)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(base)
+        result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run",
+                                          "chapter3-pretrain", "--profile", "smoke", "-q"], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return base
+
+

@@ -12,11 +12,9 @@ yet, the small example below) at `smoke` and stores it twice:
 Both stores must hold identical numbers under identical run ids. A job registered without a
 shipped experiment and without an example here fails the test: no job is exempt.
 """
-import copy
 import shutil
 
 import pytest
-import yaml
 from typer.testing import CliRunner
 
 from ctlrl import reference, spec
@@ -24,20 +22,7 @@ from ctlrl.cli import app
 from ctlrl.jobs import ALGORITHMS
 from ctlrl.store import Store
 
-from conftest import SHIPPED
-
-# Jobs that no shipped experiment uses yet: a small experiment each (smoke-sized in its base).
-EXAMPLES = {
-    "ddpg": {
-        "description": "test only: DDPG on the Chapter 4 pendulum",
-        "system": {"name": "ncs-pendulum", "params": {"state": "extended", "tau": 4, "episode_steps": 50}},
-        "agent": {"algo": "ddpg", "params": {"hidden": [16, 16], "batch_size": 16, "replay_capacity": 1000}},
-        "protocol": {"steps": 300, "eval_every": 150, "eval_episodes": 2, "checkpoint_every": 100,
-                     "eval_x0": ["pi", 0]},
-        "seeds": [0],
-    },
-}
-
+from conftest import EXAMPLES, experiments_file as _experiments_file
 
 def _experiment_for(job: str) -> tuple[str, str]:
     """(experiment, variant) of the first shipped experiment that runs ``job`` at smoke."""
@@ -50,28 +35,6 @@ def _experiment_for(job: str) -> tuple[str, str]:
         return f"example-{job}", "default"
     pytest.fail(f"job {job!r} is registered but no shipped experiment uses it and tests/test_job_seeds.py "
                 "has no example for it: add one, so that its seeds and -j are tested")
-
-
-def _experiments_file(tmp_path):
-    data = copy.deepcopy(SHIPPED)
-    for job, body in EXAMPLES.items():
-        data["experiments"][f"example-{job}"] = body
-    path = tmp_path / "experiments.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
-
-
-@pytest.fixture(scope="module")
-def pretrained(tmp_path_factory):
-    """A directory whose store holds every chapter3-pretrain smoke run (the networks stage 2 loads)."""
-    base = tmp_path_factory.mktemp("pretrained")
-    path = _experiments_file(base)
-    with pytest.MonkeyPatch.context() as mp:
-        mp.chdir(base)
-        result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run",
-                                          "chapter3-pretrain", "--profile", "smoke", "-q"], catch_exceptions=False)
-    assert result.exit_code == 0, result.output
-    return base
 
 
 def _store_numbers(workdir, monkeypatch, experiment, variant, *args):

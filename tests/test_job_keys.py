@@ -1,0 +1,97 @@
+"""The Chapter 3 jobs' keys change the computation too (test_schema_keys.py covers the training algorithms,
+the systems and the shared protocol): each key of each job's params and protocol is changed in its
+first shipped experiment at smoke, and the stored numbers must move."""
+import copy
+import shutil
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from ctlrl import reference, spec
+from ctlrl.cli import app
+from ctlrl.jobs import ALGORITHMS
+
+# (job, block, key) -> (context: other keys of the same block, new value)
+CHANGES = {
+    ("linear-q", "agent", "basis"): ({}, ["v1", "v2"]), ("linear-q", "agent", "alpha"): ({}, 1e-3),
+    ("linear-q", "agent", "eta"): ({}, 1e-3), ("linear-q", "agent", "eps_w"): ({}, 0.1),
+    ("linear-q", "agent", "gamma"): ({}, 0.9), ("linear-q", "agent", "noise"): ({}, "gated"),
+    ("linear-q", "agent", "noise_scale"): ({}, 0.3), ("linear-q", "agent", "noise_until"): ({}, 100),
+    ("linear-q", "agent", "gate"): ({"noise": "gated"}, 5.0),
+    ("linear-q", "protocol", "steps"): ({}, 500), ("linear-q", "protocol", "trace"): ({}, True),
+    ("naf-online", "agent", "init_from"): ({}, "v1"), ("naf-online", "agent", "lr"): ({}, 1e-3),
+    ("naf-online", "agent", "batch_size"): ({}, 32), ("naf-online", "agent", "gamma"): ({}, 0.9),
+    ("naf-online", "agent", "tau"): ({}, 0.05), ("naf-online", "agent", "grad_clip"): ({}, 0.01),
+    ("naf-online", "agent", "hidden"): ({}, [32, 32]), ("naf-online", "agent", "noise"): ({}, "gated"),
+    ("naf-online", "agent", "noise_scale"): ({}, 0.3), ("naf-online", "agent", "noise_until"): ({}, 100),
+    ("naf-online", "agent", "gate"): ({"noise": "gated"}, 5.0),
+    ("naf-online", "protocol", "steps"): ({}, 500), ("naf-online", "protocol", "trace"): ({}, False),
+    ("naf-score", "agent", "basis"): ({}, ["v1", "v2"]), ("naf-score", "protocol", "steps"): ({}, 500),
+    ("naf-policy-map", "agent", "basis"): ({}, ["v1", "v2"]), ("naf-policy-map", "agent", "x2_max"): ({}, 4.0),
+    ("naf-policy-map", "agent", "resolution"): ({}, 7),
+    ("lqr", "agent", "design"): ({}, [0.3, 20.0]), ("lqr", "protocol", "steps"): ({}, 500),
+    ("lqr", "protocol", "checkpoint_every"): ({}, 50),
+}
+JOBS = ("linear-q", "naf-online", "naf-score", "naf-policy-map", "lqr")
+KEYS = [(job, block, key) for job in JOBS
+        for block, schema in (("agent", ALGORITHMS[job].params), ("protocol", ALGORITHMS[job].protocol))
+        for key in sorted(schema)]
+EXPERIMENT = {"linear-q": ("chapter3-case1", "default"), "naf-online": ("chapter3-plain-naf", "scratch"),
+              "naf-score": ("chapter3-grid", "default"), "naf-policy-map": ("chapter3-policy-maps", "default"),
+              "lqr": ("chapter3-lqr", "nominal")}
+
+
+def _numbers(pretrained, tmp_path, monkeypatch, name, experiment, variant, edit):
+    workdir = tmp_path / name
+    shutil.copytree(pretrained, workdir)
+    path = workdir / "experiments.yaml"
+    data = yaml.safe_load(path.read_text())
+    body = data["experiments"][experiment] = copy.deepcopy(data["experiments"][experiment])  # YAML merges share
+    edit(body)
+    path.write_text(yaml.safe_dump(data))
+    monkeypatch.chdir(workdir)
+    result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run", experiment,
+                                      "--variant", variant, "--profile", "smoke", "-q", "--no-deps"])
+    assert result.exit_code == 0, result.output
+    from ctlrl.store import Store
+    store = Store(workdir / "results" / "ctlrl.db")
+    runs = reference.build(store, spec.load(path), "smoke")["runs"]
+    store.close()
+    return [(r["summary"], r["curves"], r["evaluations"]) for r in runs if r["experiment"] == experiment]
+
+
+@pytest.mark.parametrize("job,block,key", KEYS)
+def test_every_chapter3_job_key_changes_what_is_stored(job, block, key, pretrained, tmp_path, monkeypatch):
+    assert (job, block, key) in CHANGES, f"{job}: no change for {block}.{key} in tests/test_job_keys.py; add one"
+    context, value = CHANGES[(job, block, key)]
+    experiment, variant = EXPERIMENT[job]
+
+    def section(body):
+        if block == "agent":
+            body["agent"] = copy.deepcopy(body["agent"])
+            return body["agent"].setdefault("params", {})
+        body["protocol"] = copy.deepcopy(body.get("protocol") or {})
+        return body["protocol"]
+
+    def overrides(body):
+        """The same block in the variants and profiles, which must not override what the test sets."""
+        for v in [*(body.get("variants") or {}).values(), *(body.get("profiles") or {}).values()]:
+            part = v.get(block, {}) or {}
+            yield part.get("params", {}) if block == "agent" else part
+
+    def base(body):
+        body["variants"] = copy.deepcopy(body.get("variants"))
+        body["profiles"] = copy.deepcopy(body.get("profiles"))
+        section(body).update(context)
+        for part in overrides(body):
+            for k in (key, *context):
+                part.pop(k, None)
+
+    def changed(body):
+        base(body)
+        section(body)[key] = value
+
+    before = _numbers(pretrained, tmp_path, monkeypatch, "before", experiment, variant, base)
+    after = _numbers(pretrained, tmp_path, monkeypatch, "after", experiment, variant, changed)
+    assert before and before != after, f"{job}: changing {block}.{key} to {value!r} changed nothing"

@@ -42,14 +42,20 @@ EXPERIMENT = {"linear-q": ("chapter3-case1", "default"), "naf-online": ("chapter
               "lqr": ("chapter3-lqr", "nominal")}
 
 
+_DONE: dict = {}  # experiment text -> numbers: an identical base is run once
+
+
 def _numbers(pretrained, tmp_path, monkeypatch, name, experiment, variant, edit):
+    data = yaml.safe_load((pretrained / "experiments.yaml").read_text())
+    body = data["experiments"][experiment] = copy.deepcopy(data["experiments"][experiment])  # YAML merges share
+    edit(body)
+    text = yaml.safe_dump(data)
+    if (experiment, variant, text) in _DONE:
+        return _DONE[(experiment, variant, text)]
     workdir = tmp_path / name
     shutil.copytree(pretrained, workdir)
     path = workdir / "experiments.yaml"
-    data = yaml.safe_load(path.read_text())
-    body = data["experiments"][experiment] = copy.deepcopy(data["experiments"][experiment])  # YAML merges share
-    edit(body)
-    path.write_text(yaml.safe_dump(data))
+    path.write_text(text)
     monkeypatch.chdir(workdir)
     result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run", experiment,
                                       "--variant", variant, "--profile", "smoke", "-q", "--no-deps"])
@@ -58,7 +64,9 @@ def _numbers(pretrained, tmp_path, monkeypatch, name, experiment, variant, edit)
     store = Store(workdir / "results" / "ctlrl.db")
     runs = reference.build(store, spec.load(path), "smoke")["runs"]
     store.close()
-    return [(r["summary"], r["curves"], r["evaluations"]) for r in runs if r["experiment"] == experiment]
+    out = [(r["summary"], r["curves"], r["evaluations"]) for r in runs if r["experiment"] == experiment]
+    _DONE[(experiment, variant, text)] = out
+    return out
 
 
 @pytest.mark.parametrize("job,block,key", KEYS)

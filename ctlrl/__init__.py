@@ -16,10 +16,4 @@ __version__ = "0.1.0"
 os.environ.setdefault("MKL_CBWR", "AUTO,STRICT")
 
 
-def _register_envs() -> None:
-    from .envs.gym import register
-
-    register()
-
-
-_register_envs()
+from . import envs  # noqa: E402,F401  (registers the systems, and each as a Gymnasium environment)

@@ -24,11 +24,13 @@ from rich.table import Table
 
 from . import readme
 from . import reference as ref
-from . import runner
 from .errors import CtlrlError, UsageError
 from .schema import FieldError
-from .spec import DEFAULT_PROFILE, PROFILES, RunSpec, load, parse_seeds
-from .store import Store, now
+from .spec import DEFAULT_PROFILE, PROFILES, load, parse_seeds
+from .store import Store, alive
+
+# ``runner`` (and with it torch) is imported by the commands that run something: ``ctlrl list``,
+# ``show``, ``status`` and ``--help`` load no torch (README: "Layout").
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Run, store, plot and verify the experiments of the dissertation.")
@@ -61,10 +63,24 @@ def _store(create: bool = True) -> Store:
     return Store(state.db, create=create)
 
 
-def _check_profile(profile: str) -> str:
-    if profile not in PROFILES:
-        raise UsageError(f"--profile: unknown profile {profile!r}; expected one of: {', '.join(PROFILES)}")
-    return profile
+Profile = Enum("Profile", {p: p for p in PROFILES}, type=str)
+"""smoke, quick or paper (spec.PROFILES): Typer checks the choice and lists them in --help."""
+
+
+class Device(str, Enum):
+    cpu = "cpu"
+    cuda = "cuda"
+
+
+class ExportFormat(str, Enum):
+    csv = "csv"
+    json = "json"
+
+
+class ClaimFormat(str, Enum):
+    table = "table"
+    json = "json"
+    markdown = "markdown"
 
 
 def _terminate(signum, frame):
@@ -108,11 +124,10 @@ def list_experiments():
 
 @app.command()
 @guarded
-def show(name: str, profile: str = typer.Option(DEFAULT_PROFILE, help="smoke, quick or paper"),
+def show(name: str, profile: Profile = typer.Option(DEFAULT_PROFILE),
          variant: Optional[str] = typer.Option(None, help="only this variant")):
     """The fully resolved config of an experiment, per variant, with its run ids."""
-    exp = _catalog()[name]
-    _check_profile(profile)
+    exp, profile = _catalog()[name], profile.value
     variants = [variant] if variant else exp.variant_names
     doc = {"experiment": exp.name, "description": exp.description, "figures": exp.figures,
            "profile": profile, "variants": {}}
@@ -127,11 +142,11 @@ def show(name: str, profile: str = typer.Option(DEFAULT_PROFILE, help="smoke, qu
 @app.command()
 @guarded
 def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlrl list')"),
-        profile: str = typer.Option(DEFAULT_PROFILE, help="smoke, quick or paper"),
+        profile: Profile = typer.Option(DEFAULT_PROFILE),
         seeds: Optional[str] = typer.Option(None, help="seeds to run instead of the spec's, e.g. '0,1' or '0-4'"),
         variant: Optional[list[str]] = typer.Option(None, help="only these variants (repeatable)"),
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (1: run in this process)"),
-        device: str = typer.Option("cpu", help="cpu or cuda"),
+        device: Device = typer.Option(Device.cpu),
         threads: Optional[int] = typer.Option(None, "--threads", min=1,
                                               help="torch threads per task (default: the cores other processes "
                                                    "leave free, re-checked as it runs)"),
@@ -140,9 +155,9 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
                                        help="also run the runs whose trained networks these load"),
         quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bars")):
     """Run experiments: skip finished runs, resume interrupted ones, store everything."""
-    _check_profile(profile)
-    if device not in ("cpu", "cuda"):
-        raise UsageError(f"--device: expected cpu or cuda, got {device!r}")
+    from . import runner
+
+    profile, device = profile.value, device.value
     if device == "cuda":
         import torch
         if not torch.cuda.is_available():
@@ -151,30 +166,7 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         seed_list = parse_seeds(seeds) if seeds is not None else None
     except FieldError as e:
         raise UsageError(f"--seeds: {e}") from None
-    cat = _catalog()
-    named = [cat[n] for n in dict.fromkeys(names)]
-    for v in variant or []:  # with several experiments, each takes the variants it has
-        if not any(v in exp.variant_names for exp in named):
-            raise UsageError(f"--variant: no experiment named here has a variant {v!r}")
-    wanted: dict[str, list[RunSpec]] = {}
-    for exp in named:
-        mine = [v for v in variant if v in exp.variant_names] if variant else None
-        if mine == []:
-            raise UsageError(f"--variant: none of {', '.join(variant)} is a variant of {exp.name} "
-                             f"({', '.join(exp.variant_names)})")
-        wanted[exp.name] = exp.runs(profile, seed_list, mine)
-    if with_deps:  # the runs whose trained networks these load, at the same profile, first
-        todo = [s for specs in wanted.values() for s in specs]
-        while todo:
-            spec = todo.pop()
-            for key in spec.config.get("inputs", {}):
-                e, v, seed = key.split("/")
-                dep = cat[e].runs(profile, [int(seed)], [v])
-                have = wanted.setdefault(e, [])
-                new = [d for d in dep if d.id not in {h.id for h in have}]
-                have.extend(new)
-                todo.extend(new)
-    stages = [[s for exp in stage for s in wanted[exp.name]] for stage in cat.stages(list(wanted))]
+    stages = _catalog().select(names, profile, seed_list, variant, with_deps)
     store = _store()
     outcome = runner.Outcome()
     signal.signal(signal.SIGTERM, _terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
@@ -210,14 +202,14 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
 
 @app.command()
 @guarded
-def status(name: Optional[str] = typer.Argument(None), profile: Optional[str] = typer.Option(None)):
+def status(name: Optional[str] = typer.Argument(None), profile: Optional[Profile] = typer.Option(None)):
     """Stored runs with their status, steps, wall time and provenance."""
     store = _store(create=False)
     table = Table(title=str(store.path))
     for col in ("experiment", "variant", "profile", "seed", "status", "steps", "wall s", "threads", "commit", "id",
                 "error"):
         table.add_column(col, overflow="fold")
-    for r in store.runs(experiment=name, profile=profile):
+    for r in store.runs(experiment=name, profile=profile.value if profile else None):
         note = (r["error"] or "").splitlines()[0][:60] if r["error"] else ""
         if r["copied_from"]:
             note = f"copy of {r['copied_from']} (the same computation)"
@@ -226,7 +218,7 @@ def status(name: Optional[str] = typer.Argument(None), profile: Optional[str] = 
             note = (note + "; " if note else "") + (f"stage-2 fallback to sum w_j mu_j: {summary['fallback_solves']:.0f} "
                                                     f"solves on {summary['fallback_systems']:.0f} systems")
         status_ = r["status"]
-        if status_ == "running" and now() - (r["heartbeat_at"] or 0) > runner.stale_after_s():
+        if status_ == "running" and not alive(r):
             status_ = "stale"  # its driver is gone; 'ctlrl run' resumes it
         table.add_row(r["experiment"], r["variant"], r["profile"], str(r["seed"]), status_,
                       str(r["steps_done"]), f"{r['wall_s'] or 0:.1f}", r["threads"] or "", (r["git_commit"] or "")[:10],
@@ -235,30 +227,15 @@ def status(name: Optional[str] = typer.Argument(None), profile: Optional[str] = 
 
 
 # -- export ------------------------------------------------------------------------------------
-def _long_rows(data: dict):
-    for r in data["runs"]:
-        base = {"experiment": r["experiment"], "variant": r["variant"], "seed": r["seed"], "run_id": r["run_id"]}
-        for m, v in sorted(r["summary"].items()):
-            yield {**base, "kind": "summary", "step": "", "point": "", "coords": "", "metric": m, "value": v}
-        for m, c in r["curves"].items():
-            for s, v in zip(c["step"], c["value"]):
-                yield {**base, "kind": "curve", "step": s, "point": "", "coords": "", "metric": m, "value": v}
-        pts = r["evaluations"]["points"]
-        for m, vals in sorted(r["evaluations"]["metrics"].items()):
-            for i, v in enumerate(vals):
-                coords = ";".join(f"{a}={pts[a][i]:g}" for a in sorted(pts))
-                yield {**base, "kind": "evaluation", "step": "", "point": i, "coords": coords, "metric": m, "value": v}
-
-
 @app.command()
 @guarded
 def export(name: Optional[str] = typer.Argument(None, help="experiment (all when omitted)"),
-           format: str = typer.Option("csv", "--format", help="csv or json"),
-           profile: str = typer.Option(DEFAULT_PROFILE),
+           format: ExportFormat = typer.Option(ExportFormat.csv, "--format"),
+           profile: Profile = typer.Option(DEFAULT_PROFILE),
            out_file: Optional[Path] = typer.Option(None, "--out", help="file to write (default: stdout)"),
            reference: bool = typer.Option(False, "--reference", help="write results/reference/PROFILE.json")):
     """Export stored results: summaries, curves and per-grid-point evaluations."""
-    _check_profile(profile)
+    profile = profile.value
     cat = _catalog()
     store = _store(create=False)
     data = ref.build(store, cat, profile)
@@ -267,21 +244,18 @@ def export(name: Optional[str] = typer.Argument(None, help="experiment (all when
         ref.write(data, path)
         err.print(f"wrote {len(data['runs'])} runs to {path}")
         return
-    if format not in ("csv", "json"):
-        raise UsageError(f"--format: expected csv or json, got {format!r}")
     if name is not None:
         cat[name]
         data["runs"] = [r for r in data["runs"] if r["experiment"] == name]
     if not data["runs"]:
         raise UsageError(f"no finished runs{' of ' + name if name else ''} at profile {profile!r} in {store.path}")
     buf = io.StringIO()
-    if format == "json":
+    if format == ExportFormat.json:
         json.dump(data, buf, indent=1, sort_keys=True)
     else:
-        fields = ["experiment", "variant", "seed", "run_id", "kind", "step", "point", "coords", "metric", "value"]
-        w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
+        w = csv.DictWriter(buf, fieldnames=ref.LONG_COLUMNS, lineterminator="\n")
         w.writeheader()
-        w.writerows(_long_rows(data))
+        w.writerows(ref.long_rows(data))
     if out_file:
         out_file.parent.mkdir(parents=True, exist_ok=True)
         tmp = out_file.with_suffix(out_file.suffix + ".tmp")
@@ -293,11 +267,11 @@ def export(name: Optional[str] = typer.Argument(None, help="experiment (all when
 
 
 # -- plot / verify / check ------------------------------------------------------------------------
-def _results(profile: str, from_file: Optional[Path]):
+def _results(profile: Profile, from_file: Optional[Path]):
     """The results to read, and their profile: the database's at ``profile``, or a reference file's own."""
     from .results import ReferenceResults, StoreResults
 
-    _check_profile(profile)
+    profile = profile.value
     if from_file is None:
         return StoreResults(_store(create=False), _catalog()), profile
     if not from_file.is_file():
@@ -313,7 +287,7 @@ def _results(profile: str, from_file: Optional[Path]):
 @guarded
 def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e.g. 3.4"),
          all_: bool = typer.Option(False, "--all", help="every figure that has data"),
-         profile: str = typer.Option(DEFAULT_PROFILE),
+         profile: Profile = typer.Option(DEFAULT_PROFILE),
          out_dir: Path = typer.Option(Path("plots"), "--out"),
          from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database")):
     """Draw figures from stored runs (PNG and PDF), or from a reference file's runs."""
@@ -340,20 +314,14 @@ def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e
         raise UsageError(f"no figure has data at profile {profile!r}")
 
 
-class ClaimFormat(str, Enum):
-    table = "table"
-    json = "json"
-    markdown = "markdown"
-
-
 @app.command()
 @guarded
 def verify(names: Optional[list[str]] = typer.Argument(None, help="only the claims reading these experiments"),
            chapter: Optional[int] = typer.Option(None, help="only the claims of this chapter"),
            fig: Optional[str] = typer.Option(None, "--fig", help="only the claims of this figure"),
-           profile: str = typer.Option(DEFAULT_PROFILE),
+           profile: Profile = typer.Option(DEFAULT_PROFILE),
            from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database"),
-           format: ClaimFormat = typer.Option(ClaimFormat.table, "--format", help="table, json or markdown"),
+           format: ClaimFormat = typer.Option(ClaimFormat.table, "--format"),
            allow_missing: bool = typer.Option(False, "--allow-missing",
                                               help="claims without data or measured in part do not fail the exit code"),
            into: Optional[Path] = typer.Option(None, "--into", help="with --format markdown: replace this source's "
@@ -408,11 +376,13 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
 @app.command()
 @guarded
 def check(names: Optional[list[str]] = typer.Argument(None, help="only these experiments (default: all)"),
-          profile: str = typer.Option("smoke"),
+          profile: Profile = typer.Option("smoke"),
           reference: Optional[Path] = typer.Option(None, help="reference file (default results/reference/PROFILE.json)")):
     """Rerun every experiment (or NAMES and what they load) at PROFILE into a temporary database and
     compare the named ones with the reference."""
-    _check_profile(profile)
+    from . import runner
+
+    profile = profile.value
     path = reference or ref.reference_path(profile)
     if not path.is_file():
         raise UsageError(f"no reference file {path}; write one with 'ctlrl export --reference --profile {profile}'")
@@ -424,8 +394,8 @@ def check(names: Optional[list[str]] = typer.Argument(None, help="only these exp
         stored["runs"] = [r for r in stored["runs"] if r["experiment"] in names]
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(Path(tmp) / "check.db")
-        for exp in cat.ordered(names or None, with_dependencies=True):  # failures are compared like results
-            runner.execute(store, runner.plan(store, exp.runs(profile)), show_progress=False)
+        for specs in cat.select(names or [e.name for e in cat], profile):  # failures are compared like results
+            runner.execute(store, runner.plan(store, specs), show_progress=False)
         fresh = ref.build(store, cat, profile)
         if names:
             fresh["runs"] = [r for r in fresh["runs"] if r["experiment"] in names]

@@ -8,7 +8,8 @@ experiments:
       Classical baseline for Chapter 3 (beyond the dissertation): LQR on (3.14) linearised at
       the origin with the weights of (3.2), saturated to [-1, 1], score (3.15) from (pi, 0) on
       every system of Xi_plot
-    figures: [lqr]
+    label: LQR
+    figures: [lqr, '3.4', '3.6', '3.9']
     system:
       name: xi-pendulum
       params: {x0: [pi, 0]}
@@ -21,8 +22,8 @@ experiments:
       xi2: {start: 5.5, stop: 49.5, num: 45}
     seeds: [0]
     variants:
-      nominal: {agent: {params: {design: [0.5, 27.5]}}}
-      matched: {agent: {params: {design: matched}}}
+      nominal: {label: "LQR designed on xi = (0.5, 27.5)", agent: {params: {design: [0.5, 27.5]}}}
+      matched: {label: "LQR designed on each system's xi", agent: {params: {design: matched}}}
     profiles:
       smoke:
         grid: {xi1: {num: 3}, xi2: {num: 10}}
@@ -34,7 +35,7 @@ experiments:
       of 300 steps from (pi, 0) that also end when |x2| > 15, gradients clipped at norm 1, the
       per-system learning rates of Sec. 3.3; later Chapter 3 experiments load the trained
       networks by variant name
-    figures: ['3.3', '3.4']
+    figures: ['3.3', '3.4']  # the panels name each basis by its virtual system's xi
     system:
       name: xi-pendulum
       params: {x0: [pi, 0], episode_steps: 300, x2_limit: 15.0}
@@ -84,38 +85,46 @@ experiments:
   chapter3-case1: &stage2
     <<: *xi_grid
     description: "Stage 2 (Algorithm 1) online on every system of Xi_plot, basis {Q1, Q2, Q3, Q4} (Table 3.1 case 1)"
+    label: case 1
     figures: ['3.6']
     agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4]}}
     protocol: {steps: 1000}
   chapter3-case2:
     <<: *stage2
     description: "Stage 2 on Xi_plot, basis {Q5, Q6, Q7, Q8} (Table 3.1 case 2)"
+    label: case 2
     agent: {algo: linear-q, params: {basis: [v5, v6, v7, v8]}}
   chapter3-case3:
     <<: *stage2
     description: "Stage 2 on Xi_plot, basis {Q1, Q6, Q7, Q8} (Table 3.1 case 3)"
+    label: case 3
     agent: {algo: linear-q, params: {basis: [v1, v6, v7, v8]}}
   chapter3-case4:
     <<: *stage2
     description: "Stage 2 on Xi_plot, basis {Q5, Q2, Q7, Q8} (Table 3.1 case 4)"
+    label: case 4
     agent: {algo: linear-q, params: {basis: [v5, v2, v7, v8]}}
   chapter3-case5:
     <<: *stage2
     description: "Stage 2 on Xi_plot, basis {Q1, Q2, Q7, Q8} (Table 3.1 case 5)"
+    label: case 5
     agent: {algo: linear-q, params: {basis: [v1, v2, v7, v8]}}
   chapter3-set-q12:
     <<: *stage2
     description: "Stage 2 on Xi_plot, basis {Q1, Q2} (Fig. 3.9a)"
+    label: "{Q1, Q2}"
     figures: ['3.9']
     agent: {algo: linear-q, params: {basis: [v1, v2]}}
   chapter3-set-q124:
     <<: *stage2
     description: "Stage 2 on Xi_plot, basis {Q1, Q2, Q4} (Fig. 3.9b)"
+    label: "{Q1, Q2, Q4}"
     figures: ['3.9']
     agent: {algo: linear-q, params: {basis: [v1, v2, v4]}}
   chapter3-set-all8:
     <<: *stage2
     description: "Stage 2 on Xi_plot, all 8 basis functions (Fig. 3.9c)"
+    label: all 8
     figures: ['3.9']
     agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4, v5, v6, v7, v8]}}
 
@@ -127,8 +136,8 @@ experiments:
     protocol: {steps: 1000, trace: true}
     seeds: [0]
     variants:
-      case1: {agent: {params: {basis: [v1, v2, v3, v4]}}}
-      case2: {agent: {params: {basis: [v5, v6, v7, v8]}}}
+      case1: {figures: ['3.7'], agent: {params: {basis: [v1, v2, v3, v4]}}}
+      case2: {figures: ['3.8'], agent: {params: {basis: [v5, v6, v7, v8]}}}
 
   chapter3-varying:
     description: >-
@@ -140,8 +149,8 @@ experiments:
     protocol: {steps: 1000, trace: true}
     seeds: [0]
     variants:
-      rising: {system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
-      falling: {system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      rising: {figures: ['3.10'], system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      falling: {figures: ['3.11'], system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
 
   chapter3-plain-naf:
     description: >-
@@ -154,11 +163,13 @@ experiments:
     protocol: {steps: 1000, trace: true}
     seeds: [0]
     variants:
-      scratch: {agent: {params: {init_from: "", noise: decay}}}
+      scratch: {figures: ['3.12'], agent: {params: {init_from: "", noise: decay}}}
       rising:
+        figures: ['3.13']
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
         agent: {params: {init_from: v2, noise: gated}}
       falling:
+        figures: ['3.14']
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated}}
 
@@ -166,6 +177,7 @@ experiments:
     description: >-
       Recurrence task (5.25) under constant unknown delays d_sc = 3, d_ca = 4 (d = 10), TD3:
       tau-MDP (no past actions in the state) vs tau-d-MDP (Def. 5.2), both pre-processed (Figs 5.12/5.13)
+    label: TD3
     figures: ['5.12', '5.13', '5.11']
     system:
       name: stl-robot
@@ -186,8 +198,8 @@ experiments:
                record_trajectories: 4}
     seeds: 10
     variants:
-      tau-mdp: {system: {params: {mdp: tau}}}
-      taud-mdp: {system: {params: {mdp: tau-d}}}
+      tau-mdp: {label: tau-MDP (no past actions), figures: ['5.12', '5.13'], system: {params: {mdp: tau}}}
+      taud-mdp: {label: tau-d-MDP, system: {params: {mdp: tau-d}}}
     profiles:
       smoke: {protocol: {steps: 3000, eval_every: 1500, eval_episodes: 4, checkpoint_every: 1000, record_trajectories: 1}, seeds: 1,
               agent: {params: {warmup_steps: 500}}}
@@ -195,6 +207,7 @@ experiments:
   chapter5-sac:
     <<: *ch5
     description: Same as chapter5-td3 with SAC (H0 = -2, alpha0 = 1) (Figs 5.12/5.13)
+    label: SAC
     agent:
       algo: sac
       params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
@@ -202,26 +215,29 @@ experiments:
   chapter5-preprocess-td3:
     <<: *ch5
     description: tau-d-MDP with TD3, with pre-processing (25 inputs) vs without (320 inputs) (Figs 5.14/5.15)
+    label: TD3
     figures: ['5.14', '5.15']
     variants:
-      with: {system: {params: {preprocess: true}}}
-      without: {system: {params: {preprocess: false}}}
+      with: {label: with pre-processing, system: {params: {preprocess: true}}}
+      without: {label: without pre-processing, system: {params: {preprocess: false}}}
   chapter5-preprocess-sac:
     <<: *ch5
     description: tau-d-MDP with SAC, with vs without pre-processing (Figs 5.14/5.15)
+    label: SAC
     figures: ['5.14', '5.15']
     agent:
       algo: sac
       params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
                alpha_lr: 3.0e-4, tau: 0.01, gamma: 0.99, target_entropy: -2.0, alpha0: 1.0, warmup_steps: 10000}
     variants:
-      with: {system: {params: {preprocess: true}}}
-      without: {system: {params: {preprocess: false}}}
+      with: {label: with pre-processing, system: {params: {preprocess: true}}}
+      without: {label: without pre-processing, system: {params: {preprocess: false}}}
   chapter5-random-delay:
     <<: *ch5
     description: >-
       Sec. 5.6: d_sc = 5 and a random controller-to-actuator delay, P(d_ca = 1..5) = 1/4, 1/2,
       1/8, 1/12, 1/24, stale actions dropped, the latest one held; SAC on the tau-d-MDP (Fig. 5.16)
+    label: SAC
     figures: ['5.16']
     system:
       name: stl-robot

@@ -37,8 +37,7 @@ def build(store, catalog, profile: str) -> dict:
     runs.sort(key=lambda r: (r["experiment"], r["variant"], r["seed"]))
     failed = [{"experiment": row["experiment"], "variant": row["variant"], "seed": row["seed"],
                "error": (row["error"] or "").splitlines()[0]}
-              for exp in catalog for row in store.runs(experiment=exp.name, profile=profile, status="failed")
-              if results._current(row)]
+              for exp in catalog for row in results.failures(exp.name, profile)]
     failed.sort(key=lambda r: (r["experiment"], r["variant"], r["seed"]))
     return {"profile": profile, "machine": machine_type(), "runs": runs, "failed": failed}
 
@@ -109,3 +108,23 @@ def compare(ref: dict, new: dict) -> tuple[bool, list[str]]:
             diffs.append(f"{k}: failed {ref_failed.get(k, '(not failed)')!r} in the reference, "
                          f"{new_failed.get(k, '(not failed)')!r} now")
     return exact, diffs
+
+
+LONG_COLUMNS = ["experiment", "variant", "seed", "run_id", "kind", "step", "point", "coords", "metric", "value"]
+
+
+def long_rows(data: dict):
+    """The runs of a built reference as long-format rows (LONG_COLUMNS): every summary value, curve point
+    and per-grid-point evaluation one row (``ctlrl export --format csv``)."""
+    for r in data["runs"]:
+        base = {"experiment": r["experiment"], "variant": r["variant"], "seed": r["seed"], "run_id": r["run_id"]}
+        for m, v in sorted(r["summary"].items()):
+            yield {**base, "kind": "summary", "step": "", "point": "", "coords": "", "metric": m, "value": v}
+        for m, c in r["curves"].items():
+            for s, v in zip(c["step"], c["value"]):
+                yield {**base, "kind": "curve", "step": s, "point": "", "coords": "", "metric": m, "value": v}
+        pts = r["evaluations"]["points"]
+        for m, vals in sorted(r["evaluations"]["metrics"].items()):
+            for i, v in enumerate(vals):
+                coords = ";".join(f"{a}={pts[a][i]:g}" for a in sorted(pts))
+                yield {**base, "kind": "evaluation", "step": "", "point": i, "coords": coords, "metric": m, "value": v}

@@ -9,12 +9,15 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from .errors import CtlrlError
 from .store import Store
+
+if TYPE_CHECKING:
+    from .spec import Catalog, Experiment
 
 
 class MissingRuns(CtlrlError):
@@ -53,6 +56,7 @@ class RunResult:
 
 class Results(Protocol):
     source: str
+    catalog: "Catalog"  # the experiments these results are read against: which figure draws which, labels
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         """Finished runs of one experiment at one profile, ordered by variant and seed."""
@@ -61,16 +65,23 @@ class Results(Protocol):
         """The experiments with at least one finished run at ``profile``."""
 
 
-class StoreResults:
-    """Finished runs in the database; with a catalog, only those whose config is the catalog's current one
-    (a run made before its experiment, or the code version, changed is kept in the store but not shown)."""
+def _default_catalog():
+    from .spec import load
 
-    def __init__(self, store: Store, catalog=None):
-        self.store, self.source, self.catalog = store, str(store.path), catalog
+    return load()
+
+
+class StoreResults:
+    """Finished runs in the database whose config is the catalog's current one (a run made before its
+    experiment, or the code version, changed is kept in the store but not shown)."""
+
+    def __init__(self, store: Store, catalog: "Catalog | None" = None):
+        self.store, self.source = store, str(store.path)
+        self.catalog = catalog if catalog is not None else _default_catalog()
 
     def _current(self, row: dict) -> bool:
-        if self.catalog is None or row["experiment"] not in self.catalog.experiments:
-            return self.catalog is None
+        if row["experiment"] not in self.catalog.experiments:
+            return False
         exp = self.catalog[row["experiment"]]
         if row["variant"] not in exp.variant_names:
             return False
@@ -78,6 +89,11 @@ class StoreResults:
 
     def experiments(self, profile: str) -> set[str]:
         return {row["experiment"] for row in self.store.runs(profile=profile, status="finished") if self._current(row)}
+
+    def failures(self, experiment: str, profile: str) -> list[dict]:
+        """The stored rows of the current runs of ``experiment`` that failed (a divergence is a result too)."""
+        return [row for row in self.store.runs(experiment=experiment, profile=profile, status="failed")
+                if self._current(row)]
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         out = []
@@ -92,9 +108,12 @@ class StoreResults:
 
 
 class ReferenceResults:
-    def __init__(self, path: str | Path):
+    """The runs of a committed reference file (reference.py), read against ``catalog`` (default: the shipped one)."""
+
+    def __init__(self, path: str | Path, catalog: "Catalog | None" = None):
         self.source = str(path)
         self.data = json.loads(Path(path).read_text())
+        self.catalog = catalog if catalog is not None else _default_catalog()
 
     def experiments(self, profile: str) -> set[str]:
         return {r["experiment"] for r in self.data["runs"]} if self.data.get("profile") == profile else set()
@@ -117,6 +136,23 @@ def require(results: Results, experiment: str, profile: str) -> list[RunResult]:
     if not runs:
         raise MissingRuns([experiment], profile, results.source)
     return runs
+
+
+def feeding(results: Results, figure: str, profile: str) -> list[tuple["Experiment", dict[str, list[RunResult]]]]:
+    """What figure ``figure`` draws, as experiments.yaml declares it (``figures:`` of an experiment or of
+    a variant): each experiment with the finished runs of its variants that feed the figure, by variant."""
+    out = []
+    for exp in results.catalog.feeding(figure):
+        runs = by_variant([r for r in results.runs(exp.name, profile) if r.variant in exp.feeds(figure)])
+        out.append((exp, {v: runs[v] for v in exp.feeds(figure) if v in runs}))
+    return out
+
+
+def variant_systems(results: Results, figure: str, profile: str, algo: str) -> dict[str, dict]:
+    """The resolved ``system.params`` of each variant of the experiments running ``algo`` that figure
+    ``figure`` declares (e.g. the xi of each pre-trained basis network: figure 3.4, algo naf)."""
+    return {v: exp.system_params(v, profile) for exp in results.catalog.feeding(figure) if exp.algo == algo
+            for v in exp.feeds(figure)}
 
 
 def by_variant(runs: list[RunResult]) -> dict[str, list[RunResult]]:

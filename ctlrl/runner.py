@@ -24,22 +24,12 @@ from .errors import CtlrlError
 from .executors import make_executor
 from .provenance import run_provenance
 from .spec import RunSpec
-from .store import Store, now
+from .store import HEARTBEAT_EVERY_S, Store, alive, now
 from .threads import cores
 from .worker import Task
 
-STALE_ENV = "CTLRL_HEARTBEAT_STALE_S"
-
-
 class MissingInputs(CtlrlError):
     """A run needs another experiment's trained networks first."""
-
-HEARTBEAT_EVERY_S = 5.0
-
-
-def stale_after_s() -> float:
-    return float(os.environ.get(STALE_ENV, "120"))
-
 
 @dataclass
 class Copy:
@@ -86,9 +76,8 @@ def core_sharing(store: Store, plan_: Plan, jobs: int) -> str | None:
     cores' throughput drops (context switches, cache), so the whole finishes later than with
     one process per core."""
     mine = min(jobs, len(plan_.tasks)) if plan_.tasks else 0
-    cutoff = now() - stale_after_s()
     others = {r["task"]: f"{r['experiment']}/{r['variant']}" for r in store.runs(status="running")
-              if (r["heartbeat_at"] or 0) > cutoff and r["task"] not in {t.id for t in plan_.tasks}}
+              if alive(r) and r["task"] not in {t.id for t in plan_.tasks}}
     cores = os.cpu_count() or 1
     if mine == 0 or mine + len(others) <= cores:
         return None
@@ -113,14 +102,14 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
     for spec in specs:
         row = store.run(spec.id)
         status = None if row is None or force else row["status"]
-        live = status == "running" and now() - (row["heartbeat_at"] or 0) < stale_after_s()
+        live = status == "running" and alive(row)
         if not force and status not in ("finished", "failed") and not live:
             twin = store.twin(spec)
             if twin is not None:
                 out.copies.append(Copy(spec, twin["id"], _label(twin), waits=False))
                 continue
             twin = store.twin(spec, "running")
-            if twin is not None and now() - (twin["heartbeat_at"] or 0) < stale_after_s():
+            if alive(twin):
                 out.skipped.append((spec, f"the same computation as {_label(twin)}, running in another process; "
                                           "run this again after it finishes to copy it"))
                 continue

@@ -9,8 +9,6 @@ config whose hash identifies it in the results database.
 from __future__ import annotations
 
 import copy
-import hashlib
-import json
 import re
 from dataclasses import dataclass, field
 from importlib import resources
@@ -21,14 +19,16 @@ import numpy as np
 import yaml
 
 from .errors import CtlrlError
+from .identity import config_hash, work_key
 from .jobs import ALGORITHMS
 from .schema import FieldError, resolve_params
-from .catalog import SYSTEMS
+from .envs import SYSTEMS
 
 PROFILES = ("smoke", "quick", "paper")
 DEFAULT_PROFILE = "quick"
 EXPERIMENT_KEYS = {
     "description": "a one-line description",
+    "label": "its short name in figure legends and panel titles, e.g. 'case 1' or 'TD3'",
     "figures": "the figure numbers this experiment feeds, e.g. ['3.4']",
     "system": "the plant: {name, params}",
     "agent": "the controller or learner: {algo, params}",
@@ -39,6 +39,8 @@ EXPERIMENT_KEYS = {
     "profiles": "size overrides for smoke / quick / paper",
 }
 METHOD_KEYS = ("system", "agent", "protocol", "grid", "seeds")
+VARIANT_LABEL_KEYS = {"label": "its short name in legends and panel titles",
+                      "figures": "the figures this variant feeds (default: all of its experiment's)"}
 
 
 class SpecError(CtlrlError):
@@ -83,10 +85,32 @@ class Experiment:
     variants: dict[str, dict]
     profiles: dict[str, dict]
     catalog: "Catalog"
+    label: str = ""
+    variant_labels: dict[str, str] = field(default_factory=dict)
+    variant_figures: dict[str, list[str]] = field(default_factory=dict)
 
     @property
     def variant_names(self) -> list[str]:
         return list(self.variants) or ["default"]
+
+    def variant_label(self, variant: str) -> str:
+        """The variant's ``label``; the experiment's for its only variant 'default'; else the variant's name."""
+        if variant in self.variant_labels:
+            return self.variant_labels[variant]
+        return self.label or variant if variant == "default" else variant
+
+    def feeds(self, figure: str) -> list[str]:
+        """The variants whose runs figure ``figure`` draws (none when it draws nothing of this experiment)."""
+        return [v for v in self.variant_names if figure in self.variant_figures.get(v, self.figures)]
+
+    @property
+    def algo(self) -> str:
+        """The algorithm of its first variant (every variant of a shipped experiment runs the same one)."""
+        return self.resolve(self.variant_names[0], "paper")["agent"]["algo"]
+
+    def system_params(self, variant: str, profile: str) -> dict:
+        """The resolved ``system.params`` of one variant (e.g. the xi of a virtual system)."""
+        return self.resolve(variant, profile)["system"]["params"]
 
     def resolve(self, variant: str, profile: str) -> dict:
         """The fully resolved config of one variant at one profile (seeds included, as a list)."""
@@ -111,24 +135,6 @@ class Experiment:
                                        for e, ev, s in job.requires(run_cfg)})
                 out.append(RunSpec(config_hash(run_cfg), self.name, v, profile, int(seed), run_cfg))
         return out
-
-
-def config_hash(config: dict) -> str:
-    """sha256 of the canonical JSON of a resolved run config (first 16 hex digits)."""
-    text = json.dumps(config, sort_keys=True, separators=(",", ":"), default=float)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-
-LABELS = ("experiment", "variant", "profile")
-
-
-def work_key(config: dict) -> str:
-    """The hash of what a run computes: its config without the labels naming it.
-
-    Two runs with the same work key (e.g. chapter5-td3/taud-mdp and chapter5-preprocess-td3/with,
-    or a profile that equals another) compute the same numbers; the runner copies the finished one.
-    """
-    return config_hash({k: v for k, v in config.items() if k not in LABELS})
 
 
 def _deep_merge(base: dict, override: dict) -> dict:
@@ -159,7 +165,7 @@ def _has_path(d: Any, path: tuple) -> bool:
     return True
 
 
-def _line_map(text: str) -> dict[tuple, int]:
+def _line_map(root: yaml.Node | None) -> dict[tuple, int]:
     """YAML path -> 1-based line, from the composed node tree (for error messages)."""
     lines: dict[tuple, int] = {}
 
@@ -177,10 +183,6 @@ def _line_map(text: str) -> dict[tuple, int]:
             for i, item in enumerate(node.value):
                 walk(item, path + (i,), seen)
 
-    try:
-        root = yaml.compose(text, Loader=_Loader)
-    except yaml.YAMLError:
-        return lines
     if root is not None:
         walk(root, ())
     return lines
@@ -299,16 +301,30 @@ class Catalog:
         figs = body.get("figures", [])
         if not isinstance(figs, list) or not all(isinstance(f, (str, int, float)) for f in figs):
             raise self._error(at + ("figures",), "expected a list of figure numbers such as ['3.4', '3.6']")
+        label = body.get("label", "")
+        if not isinstance(label, str):
+            raise self._error(at + ("label",), "expected a string")
         variants = body.get("variants") or {}
         if not isinstance(variants, dict):
             raise self._error(at + ("variants",), "expected a mapping of variant names to overrides")
+        labels, variant_figs, overrides = {}, {}, {}
         for v, over in variants.items():
             if not isinstance(over, dict):
                 raise self._error(at + ("variants", v), "expected a mapping of overrides")
             for key in over:
-                if key not in METHOD_KEYS:
-                    raise self._error(at + ("variants", v, key),
-                                      "a variant may override only: " + ", ".join(METHOD_KEYS))
+                if key not in METHOD_KEYS and key not in VARIANT_LABEL_KEYS:
+                    raise self._error(at + ("variants", v, key), "a variant may override only: "
+                                      + ", ".join(METHOD_KEYS) + "; and name its " + ", ".join(VARIANT_LABEL_KEYS))
+            if not isinstance(over.get("label", ""), str):
+                raise self._error(at + ("variants", v, "label"), "expected a string")
+            vf = over.get("figures", [])
+            if not isinstance(vf, list) or not all(isinstance(f, (str, int, float)) for f in vf):
+                raise self._error(at + ("variants", v, "figures"), "expected a list of figure numbers such as ['3.7']")
+            if "label" in over:
+                labels[v] = over["label"]
+            if "figures" in over:
+                variant_figs[v] = [str(f) for f in vf]
+            overrides[v] = {k: val for k, val in over.items() if k in METHOD_KEYS}  # a new mapping: YAML aliases share
         profiles = body.get("profiles") or {}
         if not isinstance(profiles, dict):
             raise self._error(at + ("profiles",), "expected a mapping of smoke / quick / paper overrides")
@@ -320,7 +336,7 @@ class Catalog:
             elif not isinstance(over, dict):
                 raise self._error(at + ("profiles", p), "expected a mapping of size overrides")
         base = {k: body[k] for k in METHOD_KEYS if k in body}
-        exp = Experiment(name, desc, [str(f) for f in figs], base, variants, profiles, self)
+        exp = Experiment(name, desc, [str(f) for f in figs], base, overrides, profiles, self, label, labels, variant_figs)
         for p, over in profiles.items():
             self._check_profile_sizes(exp, p, over)
         return exp
@@ -382,7 +398,7 @@ class Catalog:
             out[block] = {id_key: ident, "params": params}
         algo = ALGORITHMS[out["agent"]["algo"]]
         system = SYSTEMS[out["system"]["name"]]
-        if system.name not in algo.systems:
+        if algo.systems is not None and system.name not in algo.systems:
             raise fail(("agent", "algo"), f"algorithm {algo.name!r} runs on {', '.join(algo.systems)}, "
                                           f"not on system {system.name!r}")
         try:
@@ -427,6 +443,10 @@ class Catalog:
     def __iter__(self):
         return iter(self.experiments.values())
 
+    def feeding(self, figure: str) -> list[Experiment]:
+        """The experiments figure ``figure`` draws, in the order experiments.yaml lists them."""
+        return [exp for exp in self if exp.feeds(figure)]
+
     def dependencies(self, name: str) -> set[str]:
         """Experiments whose finished runs ``name`` loads (at any variant and profile)."""
         exp = self[name]
@@ -436,8 +456,8 @@ class Catalog:
             out |= {e for e, _, _ in ALGORITHMS[cfg["agent"]["algo"]].requires(cfg)}
         return out
 
-    def ordered(self, names: list[str] | None = None, with_dependencies: bool = False) -> list[Experiment]:
-        """The named experiments (all when None) in dependency order; with_dependencies adds what they load."""
+    def ordered(self, names: list[str] | None = None) -> list[Experiment]:
+        """The named experiments (all when None) in dependency order."""
         seen: list[str] = []
 
         def visit(n, path=()):
@@ -450,9 +470,35 @@ class Catalog:
 
         for n in names if names is not None else list(self.experiments):
             visit(n)
-        wanted = set(seen if with_dependencies else names) if names is not None else set(self.experiments)
+        wanted = set(names) if names is not None else set(self.experiments)
         return [self[n] for n in seen if n in wanted]
 
+
+    def select(self, names: list[str], profile: str, seeds: list[int] | None = None,
+               variants: list[str] | None = None, with_dependencies: bool = True) -> list[list[RunSpec]]:
+        """The runs of the named experiments (only ``seeds`` / ``variants`` when given; with several
+        experiments each takes the variants it has) and, ``with_dependencies``, the runs whose final
+        checkpoints they load, at the same profile; in stages, each loading only from earlier ones."""
+        named = [self[n] for n in dict.fromkeys(names)]
+        for v in variants or []:
+            if not any(v in exp.variant_names for exp in named):
+                raise SpecError(self.file, "", f"no experiment named here has a variant {v!r}")
+        wanted: dict[str, list[RunSpec]] = {}
+        for exp in named:
+            mine = [v for v in variants if v in exp.variant_names] if variants else None
+            if mine == []:
+                raise SpecError(self.file, f"experiments.{exp.name}", f"none of {', '.join(variants)} is a variant "
+                                f"of {exp.name} ({', '.join(exp.variant_names)})")
+            wanted[exp.name] = exp.runs(profile, seeds, mine)
+        todo = [s for specs in wanted.values() for s in specs] if with_dependencies else []
+        while todo:
+            spec = todo.pop()
+            for e, v, seed in spec.job.requires(spec.config):
+                have = wanted.setdefault(e, [])
+                new = [d for d in self[e].runs(profile, [seed], [v]) if d.id not in {h.id for h in have}]
+                have.extend(new)
+                todo.extend(new)
+        return [[s for exp in stage for s in wanted[exp.name]] for stage in self.stages(list(wanted))]
 
     def stages(self, names: list[str] | None = None) -> list[list[Experiment]]:
         """The named experiments in stages: each depends only on experiments of earlier stages
@@ -468,8 +514,9 @@ class Catalog:
         return out
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads 3e-4 as a float (YAML 1.2), not as the string '3e-4' (YAML 1.1)."""
+class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """SafeLoader (libyaml's when PyYAML has it: 3x faster) that also reads 3e-4 as a float (YAML 1.2),
+    not as the string '3e-4' (YAML 1.1)."""
 
 
 _Loader.add_implicit_resolver(
@@ -496,13 +543,17 @@ def load(path: str | Path | None = None) -> Catalog:
         text = file.read_text()
     except OSError as err:
         raise SpecError(file, "", f"cannot read experiments file: {err.strerror}") from None
-    try:
-        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+    loader = _Loader(text)
+    try:  # parsed once: the node tree gives the lines, the same tree the data
+        root = loader.get_single_node()
+        data = loader.construct_document(root) if root is not None else None
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         raise SpecError(file, "", f"not valid YAML: {getattr(err, 'problem', err)}",
                         mark.line + 1 if mark else None) from None
-    lines = _line_map(text)
+    finally:
+        loader.dispose()
+    lines = _line_map(root)
     loop = _cycle(data)
     if loop is not None:
         raise SpecError(file, ".".join(map(str, loop)), "an alias refers to a mapping that contains it (a loop)",

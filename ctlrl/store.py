@@ -37,6 +37,20 @@ def now() -> float:
     return time.time()
 
 
+STALE_ENV = "CTLRL_HEARTBEAT_STALE_S"
+HEARTBEAT_EVERY_S = 5.0  # how often a driver marks its running rows alive
+
+
+def stale_after_s() -> float:
+    """A 'running' row whose heartbeat is older than this belongs to a driver that is gone."""
+    return float(os.environ.get(STALE_ENV, "120"))
+
+
+def alive(row: dict | None) -> bool:
+    """Whether ``row`` is running in a driver that is still there (its heartbeat is recent)."""
+    return row is not None and row["status"] == "running" and now() - (row["heartbeat_at"] or 0) < stale_after_s()
+
+
 class Store:
     def __init__(self, path: str | Path | None = None, create: bool = True):
         self.path = Path(path) if path is not None else default_db_path()
@@ -117,7 +131,7 @@ class Store:
         db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     def _migrate_1_to_2(self) -> None:
-        from .spec import work_key
+        from .identity import work_key
 
         self.db.execute("ALTER TABLE runs ADD COLUMN work_key TEXT")
         self.db.execute("ALTER TABLE runs ADD COLUMN copied_from TEXT")

@@ -142,10 +142,10 @@ def _exit_with_parent(parent: int) -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
-def worker_main(task: Task, queue) -> None:
+def worker_main(task: Task, pipe) -> None:
     """Entry point of a pool process: Ctrl-C is the driver's to handle."""
     import signal
 
     _exit_with_parent(os.getppid())
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    execute_task(task, queue.put)
+    execute_task(task, pipe.send)

@@ -172,8 +172,10 @@ def test_independent_experiments_share_a_stage():
     stages = [{e.name for e in st} for st in spec.load().stages(
         ["chapter3-case1", "chapter3-lqr", "chapter3-pretrain", "chapter3-grid", "chapter5-td3"])]
     assert stages == [{"chapter3-lqr", "chapter3-pretrain", "chapter5-td3"}, {"chapter3-grid", "chapter3-case1"}]
-    with_deps = [e.name for e in spec.load().ordered(["chapter3-case1"], with_dependencies=True)]
-    assert with_deps == ["chapter3-pretrain", "chapter3-case1"]
+    with_deps = [sorted({r.experiment for r in st}) for st in spec.load().select(["chapter3-case1"], "smoke")]
+    assert with_deps == [["chapter3-pretrain"], ["chapter3-case1"]]
+    alone = spec.load().select(["chapter3-case1"], "smoke", with_dependencies=False)
+    assert [{r.experiment for r in st} for st in alone] == [{"chapter3-case1"}]
 
 
 def test_more_processes_than_cores_is_warned_about(tmp_path, monkeypatch):

@@ -9,8 +9,8 @@ import hashlib
 import numpy as np
 import pytest
 
-from ctlrl.catalog import SYSTEMS
-from ctlrl.envs.factory import make_env
+from ctlrl import envs
+from ctlrl.envs import SYSTEMS
 from ctlrl.jobs.train import ALGORITHM_JOBS, TrainJob
 from ctlrl.schema import resolve_params
 
@@ -61,7 +61,7 @@ def _digest(*arrays) -> str:
 
 
 def _env_numbers(name: str, params: dict) -> str:
-    env = make_env({"name": name, "params": resolve_params(SYSTEMS[name].params, params, "params")}, [0, 1])
+    env = envs.make({"name": name, "params": resolve_params(SYSTEMS[name].params, params, "params")}, [0, 1])
     rng = np.random.default_rng(0)
     out = [env.reset()]
     for _ in range(40):

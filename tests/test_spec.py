@@ -149,3 +149,14 @@ def test_config_hash_changes_with_config_not_with_description(experiments, shipp
 def test_seed_text():
     assert spec.parse_seeds("0-3,7") == [0, 1, 2, 3, 7]
     assert spec.parse_seeds(3) == [0, 1, 2]
+
+
+def test_loading_specs_and_the_cli_imports_no_torch_numba_or_matplotlib():
+    """Specs are data: `ctlrl list`, `show`, `status` and `--help` must not pay for the learners (issue 13)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, ctlrl.cli, ctlrl.spec; ctlrl.spec.load(); "
+            "print(sorted(m for m in ('torch', 'numba', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

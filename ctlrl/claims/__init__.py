@@ -49,13 +49,14 @@ class Claim:
     figure: str
     text: str
     source: str                    # a dissertation section, or 'beyond the dissertation'
-    experiments: tuple[str, ...]   # what it reads: its scope
+    experiments: tuple[str, ...]   # what it reads (its scope); empty: what its figure draws (experiments.yaml)
     check: Callable[[Results, str], Measurement]
     control: str | None = None     # a claim that something fails: the claim showing the pipeline can succeed
+    chapter: int = 0               # from its module, claims/chapterN.py
 
-    @property
-    def chapter(self) -> int:
-        return int(re.match(r"chapter(\d+)", self.experiments[0]).group(1))
+    def reads(self, catalog) -> tuple[str, ...]:
+        """The experiments this claim reads: those named at registration, else those its figure draws."""
+        return self.experiments or tuple(exp.name for exp in catalog.feeding(self.figure))
 
 
 @dataclass
@@ -64,6 +65,7 @@ class Verdict:
     status: str
     measurement: Measurement | None = None
     message: str = ""              # no data: how to make the runs; error: the exception; control: its status
+    experiments: tuple[str, ...] = ()  # what it read (Claim.reads)
 
     @property
     def measured(self) -> str:
@@ -82,7 +84,7 @@ class Verdict:
 
     def as_dict(self) -> dict:
         return {"id": self.claim.id, "figure": self.claim.figure, "chapter": self.claim.chapter,
-                "text": self.claim.text, "source": self.claim.source, "experiments": list(self.claim.experiments),
+                "text": self.claim.text, "source": self.claim.source, "experiments": list(self.experiments),
                 "control": self.claim.control, "status": self.status, "message": self.message,
                 "measurement": self.measurement.as_dict() if self.measurement else None}
 
@@ -96,11 +98,15 @@ def _fmt(v: float) -> str:
 CLAIMS: dict[str, Claim] = {}
 
 
-def claim(id: str, figure: str, text: str, source: str, experiments: tuple[str, ...], control: str | None = None):
+def claim(id: str, figure: str, text: str, source: str, experiments: tuple[str, ...] = (),
+          control: str | None = None, chapter: int | None = None):
+    """Register a claim; its chapter is its module's (claims/chapterN.py) unless given."""
     def register(fn):
         if id in CLAIMS:
             raise ValueError(f"claim {id!r} registered twice")
-        CLAIMS[id] = Claim(id, figure, text, source, tuple(experiments), fn, control)
+        found = re.search(r"chapter(\d+)$", fn.__module__)
+        ch = chapter if chapter is not None else int(found.group(1)) if found else 0
+        CLAIMS[id] = Claim(id, figure, text, source, tuple(experiments), fn, control, ch)
         return fn
     return register
 
@@ -111,24 +117,26 @@ def in_scope(results: Results, profile: str, chapter: int | None = None, figure:
     with none of these, those reading any experiment that has a run in ``results``."""
     if chapter is None and figure is None and not experiments:
         present = results.experiments(profile)
-        return [c for c in CLAIMS.values() if present & set(c.experiments)]
+        return [c for c in CLAIMS.values() if present & set(c.reads(results.catalog))]
     return [c for c in CLAIMS.values()
             if (chapter is None or c.chapter == chapter) and (figure is None or c.figure == figure)
-            and (not experiments or set(experiments) & set(c.experiments))]
+            and (not experiments or set(experiments) & set(c.reads(results.catalog)))]
 
 
 def judge(claim_: Claim, results: Results, profile: str) -> Verdict:
+    reads = claim_.reads(results.catalog)
     try:
         m = claim_.check(results, profile)
     except MissingRuns as err:
-        return Verdict(claim_, NO_DATA, message="run: " + "; ".join(f"ctlrl run {e}" for e in err.experiments))
+        return Verdict(claim_, NO_DATA, message="run: " + "; ".join(f"ctlrl run {e}" for e in err.experiments),
+                       experiments=reads)
     except Exception as err:  # a broken check is reported as broken, never as a result
         where = traceback.extract_tb(err.__traceback__)[-1]
         return Verdict(claim_, ERROR, message=f"{type(err).__name__}: {err} ({where.filename.split('/')[-1]}:"
-                                              f"{where.lineno})")
+                                              f"{where.lineno})", experiments=reads)
     if m.missing:
-        return Verdict(claim_, PARTIAL, m)
-    return Verdict(claim_, HOLDS if m.holds else FAILS, m)
+        return Verdict(claim_, PARTIAL, m, experiments=reads)
+    return Verdict(claim_, HOLDS if m.holds else FAILS, m, experiments=reads)
 
 
 def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) -> list[Verdict]:
@@ -149,9 +157,9 @@ def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) 
             control = verdict(CLAIMS[c.control])
             if control.status != HOLDS:
                 v = Verdict(c, CONTROL_FAILS, v.measurement,
-                            f"its positive control {c.control} is '{control.status}'")
+                            f"its positive control {c.control} is '{control.status}'", v.experiments)
             else:
-                v = Verdict(c, HOLDS, v.measurement, f"positive control {c.control} holds")
+                v = Verdict(c, HOLDS, v.measurement, f"positive control {c.control} holds", v.experiments)
         out.append(v)
     return out
 

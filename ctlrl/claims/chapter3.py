@@ -3,14 +3,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..results import MissingRuns, Results, by_variant, require
+from ..results import MissingRuns, Results, by_variant, require, variant_systems
 from ..systems.xi_pendulum import GOOD_SCORE
 from . import Measurement, claim
 
 GOOD = f"> {GOOD_SCORE:.0f}"
 SETTLED = 0.05  # ||x|| below which the state is at x* (Figs 3.7-3.14)
-VIRTUAL_XI = {"v1": (0.0, 5.0), "v2": (1.0, 5.0), "v3": (0.0, 50.0), "v4": (1.0, 50.0),
-              "v5": (0.4, 16.0), "v6": (0.6, 16.0), "v7": (0.4, 32.0), "v8": (0.6, 32.0)}
 
 
 def _one(results: Results, experiment: str, profile: str, variant: str | None = None):
@@ -94,7 +92,8 @@ def _c33(results, profile):
 def _c34a(results, profile):
     run = _one(results, "chapter3-grid", profile)
     xi1, xi2, values, ok = run.axis("xi1"), run.axis("xi2"), {}, True
-    for name, (a, b) in VIRTUAL_XI.items():
+    for name, p in variant_systems(results, "3.4", profile, "naf").items():  # each basis's own xi
+        a, b = p["xi1"], p["xi2"]
         s = run.evaluation(f"score_{name}")
         near = np.argmin((xi1 - a) ** 2 + ((xi2 - b) / 45) ** 2)
         frac = float(np.mean(s > GOOD_SCORE))

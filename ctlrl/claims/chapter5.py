@@ -7,8 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..figures.chapter5 import MDP, PRE
-from ..results import MissingRuns, by_variant, require
+from ..results import MissingRuns, feeding
 from . import Measurement, claim
 
 LAST = 5
@@ -25,26 +24,32 @@ def _final(runs, metric: str = "success_rate") -> float:
     return float(np.mean(vals))
 
 
-def _per_algorithm(results, profile, experiments: dict[str, str], *variants):
-    """{label: [runs of each variant]} for the experiments (name -> label) that have every variant, and
-    the labels of those that do not; MissingRuns when none has."""
-    found, missing = {}, []
-    for e, label in experiments.items():
-        runs = by_variant(results.runs(e, profile))
+def _per_algorithm(results, profile, figure: str, *variants):
+    """For each experiment figure ``figure`` draws (one per algorithm, experiments.yaml): {label: [runs of
+    each variant]} for those that have every variant, and the labels of those that do not; MissingRuns
+    when none has."""
+    found, missing, parts = {}, [], feeding(results, figure, profile)
+    for exp, runs in parts:
+        label = exp.label or exp.name
         if all(v in runs for v in variants):
             found[label] = [runs[v] for v in variants]
         else:
             missing.append(label)
     if not found:
-        raise MissingRuns(list(experiments), profile, results.source)
+        raise MissingRuns([exp.name for exp, _ in parts], profile, results.source)
     return found, tuple(missing)
+
+
+def _label(results, figure: str, algo: str) -> str:
+    """The label of the experiment running ``algo`` that ``figure`` draws."""
+    return next(exp.label or exp.name for exp in results.catalog.feeding(figure) if exp.algo == algo)
 
 
 @claim("5.13-taud-above-tau", "5.13", "With past actions in the state (tau-d-MDP) the success rate is much higher "
        "than without (tau-MDP), at least 0.2, for TD3 and for SAC (authors' stored runs: 0.80 +- 0.27 vs "
-       "0.055 +- 0.07)", "Sec. 5.5.1, Figs 5.12/5.13", tuple(MDP))
+       "0.055 +- 0.07)", "Sec. 5.5.1, Figs 5.12/5.13")
 def _c513(results, profile):
-    found, missing = _per_algorithm(results, profile, MDP, "tau-mdp", "taud-mdp")
+    found, missing = _per_algorithm(results, profile, "5.13", "tau-mdp", "taud-mdp")
     values, seeds, ok = {}, {}, True
     for label, (tau, taud) in found.items():
         a, b = _final(tau), _final(taud)
@@ -55,30 +60,32 @@ def _c513(results, profile):
 
 
 @claim("5.13-tau-flat", "5.13", "Without past actions the success rate stays flat (never above 0.4)",
-       "Sec. 5.5.1, Fig. 5.13", tuple(MDP), control="5.13-taud-above-tau")
+       "Sec. 5.5.1, Fig. 5.13", control="5.13-taud-above-tau")
 def _c513b(results, profile):
-    found, missing = _per_algorithm(results, profile, MDP, "tau-mdp")
+    found, missing = _per_algorithm(results, profile, "5.13", "tau-mdp")
     values = {f"{label} highest tau success": max(float(r.curve("success_rate")[1].max()) for r in tau)
               for label, (tau,) in found.items()}
     return Measurement(max(values.values()) <= 0.4, values, "every value <= 0.4 (any seed, any evaluation)",
                        {label: len(tau) for label, (tau,) in found.items()}, threshold=0.4, missing=missing)
 
 
-@claim("5.13-td3-at-or-above-sac", "5.13", "TD3 does at least as well as SAC on the tau-d-MDP", "Sec. 5.5.1", tuple(MDP))
+@claim("5.13-td3-at-or-above-sac", "5.13", "TD3 does at least as well as SAC on the tau-d-MDP", "Sec. 5.5.1")
 def _c513c(results, profile):
-    found, missing = _per_algorithm(results, profile, MDP, "taud-mdp")
+    found, missing = _per_algorithm(results, profile, "5.13", "taud-mdp")
     if missing:  # a comparison of the two needs both
-        raise MissingRuns([e for e, label in MDP.items() if label in missing], profile, results.source)
-    a, b = _final(found["TD3"][0]), _final(found["SAC"][0])
-    return Measurement(a >= b, {"TD3 success": a, "SAC success": b}, "TD3 >= SAC",
-                       {"TD3": len(found["TD3"][0]), "SAC": len(found["SAC"][0])})
+        raise MissingRuns([exp.name for exp in results.catalog.feeding("5.13") if (exp.label or exp.name) in missing],
+                          profile, results.source)
+    td3, sac = _label(results, "5.13", "td3"), _label(results, "5.13", "sac")
+    a, b = _final(found[td3][0]), _final(found[sac][0])
+    return Measurement(a >= b, {f"{td3} success": a, f"{sac} success": b}, f"{td3} >= {sac}",
+                       {td3: len(found[td3][0]), sac: len(found[sac][0])})
 
 
 @claim("5.15-preprocessing-needed", "5.15", "Without pre-processing (320 inputs) the success rate stays far below "
-       "the pre-processed one (25 inputs): at least 0.3 lower (authors: 0.12 +- 0.23 vs 0.80)", "Sec. 5.5.2", tuple(PRE),
+       "the pre-processed one (25 inputs): at least 0.3 lower (authors: 0.12 +- 0.23 vs 0.80)", "Sec. 5.5.2",
        control="5.13-taud-above-tau")
 def _c515(results, profile):
-    found, missing = _per_algorithm(results, profile, PRE, "with", "without")
+    found, missing = _per_algorithm(results, profile, "5.15", "with", "without")
     values, seeds, ok = {}, {}, True
     for label, (w, wo) in found.items():
         a, b = _final(w), _final(wo)
@@ -89,10 +96,13 @@ def _c515(results, profile):
 
 
 @claim("5.16-random-delay-learns", "5.16", "Under random delays SAC learns: the success rate rises by at least 0.3 "
-       "from its first evaluations", "Sec. 5.6, Fig. 5.16", ("chapter5-random-delay",))
+       "from its first evaluations", "Sec. 5.6, Fig. 5.16")
 def _c516(results, profile):
-    runs = require(results, "chapter5-random-delay", profile)
+    parts = feeding(results, "5.16", profile)
+    runs = [r for _, by_v in parts for rs in by_v.values() for r in rs]
+    if not runs:
+        raise MissingRuns([exp.name for exp, _ in parts], profile, results.source)
     first = float(np.mean([np.mean(r.curve("success_rate")[1][:3]) for r in runs]))
     last = _final(runs)
     return Measurement(last >= first + 0.3, {"first 3 evaluations": first, f"last {LAST}": last},
-                       "last >= first + 0.3", {"SAC": len(runs)}, threshold=0.3)
+                       "last >= first + 0.3", {parts[0][0].label or parts[0][0].name: len(runs)}, threshold=0.3)

@@ -11,18 +11,58 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
+from ..schema import Schema, resolve_params
+
 
 class BatchedEnv(ABC):
+    """What a run needs from an environment, declared on the class: ``params`` (experiments.yaml's
+    ``system.params``, with their defaults: the one home of each default), ``grid_axes`` (the parameters
+    a grid may sweep as one batch), ``from_params`` (the constructor from those parameters), and the
+    evaluation protocol: ``evaluation_metrics`` and ``discounted_metrics``. The trainer and the spec
+    loader name no environment (envs/registry.py)."""
+
     obs_dim: int
     act_dim: int
     action_low: np.ndarray
     action_high: np.ndarray
     episode_steps: int
+    params: Schema = {}
+    grid_axes: tuple[str, ...] = ()
 
     def __init__(self, seeds):
         self.seeds = [int(s) for s in seeds]
         self.batch = len(self.seeds)
         self.k = np.zeros(self.batch, dtype=np.int64)
+
+    @classmethod
+    def resolve(cls, params: dict) -> dict:
+        """``params`` checked against the schema, defaults filled; an unknown or ill-typed key raises
+        schema.FieldError naming it (as Gymnasium's ``make`` does with a bad kwarg)."""
+        return resolve_params(cls.params, params, cls.__name__)
+
+    @classmethod
+    def from_params(cls, seeds, **params) -> "BatchedEnv":
+        """The batch of environments of one resolved ``system.params`` (the default: keyword for keyword)."""
+        return cls(seeds, **params)
+
+    @classmethod
+    def episodes_end_together(cls, params: dict) -> bool:
+        """Whether a batch always ends its episodes at the same step (if not, each seed needs its own task)."""
+        return True
+
+    @classmethod
+    def constrained(cls, params: dict) -> bool:
+        """Whether these parameters make a constrained MDP (a second reward ``info['stl_reward']``, Sec. 6.4),
+        which the Lagrangian learners need."""
+        return False
+
+    def evaluation_metrics(self, info: dict) -> dict[str, np.ndarray]:
+        """Metrics [batch] read from the last step's ``info`` of an evaluation episode, beside the returns."""
+        return {}
+
+    def discounted_metrics(self) -> dict[str, str]:
+        """``{info key: metric}``: per-step ``info`` values whose discounted sum an evaluation reports."""
+        return {}
 
     def _mask(self, mask) -> np.ndarray:
         return np.ones(self.batch, bool) if mask is None else np.asarray(mask, bool)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..systems import continuous
+from ..schema import Field
 from ..systems.delays import Chapter4Delays
 from ..systems.rk4 import ActionQueue
 from . import rewards
@@ -20,14 +20,33 @@ from .streams import Stream
 STATES = ("latest", "extended", "output")
 
 
+PLANTS = ("pendulum", "lorenz")
+
+
 class NCSEnv(BatchedEnv):
-    def __init__(self, seeds, plant: str = "pendulum", state: str = "extended", tau: int = 10, s: int = 0,
-                 delays: bool = True, episode_steps: int = 400):
+    """``plant`` (pendulum (4.7) or lorenz (4.8)) over the network; ``params`` select the state (4.5)/(4.6).
+    Observation: the plant's encoding of the sensed state (or the outputs) then the past actions, newest
+    first; reward (4.11)-(4.19) by state kind; truncated after ``episode_steps``; never terminated."""
+
+    params = {
+        "state": Field("str", "extended", choices=STATES, doc="latest | extended (4.5) | output (4.6)"),
+        "tau": Field("int", 10, doc="past actions in the extended state"),
+        "s": Field("int", 0, doc="past outputs of the output-based state (4.6)"),
+        "delays": Field("bool", True, doc="Appendix C random delays; false: the no-delay baseline"),
+        "episode_steps": Field("int", 400, doc="t in [0, 25] at Delta = 2^-4"),
+    }
+
+    def __init__(self, seeds, plant: str, **params):
+        from ..systems import continuous  # here: its numba kernels cost 0.4 s to import (spec loading needs none)
+
         super().__init__(seeds)
-        if state not in STATES:
-            raise ValueError(f"state must be one of {STATES}, got {state!r}")
-        self.plant = {"pendulum": continuous.pendulum, "lorenz": continuous.lorenz}[plant]()
-        self.state_kind, self.tau, self.s, self.episode_steps = state, tau, s, episode_steps
+        if plant not in PLANTS:
+            raise ValueError(f"plant must be one of {PLANTS}, got {plant!r}")
+        cfg = self.resolve(params)
+        state, tau, s = cfg["state"], cfg["tau"], cfg["s"]
+        self.plant = getattr(continuous, plant)()
+        self._substeps, self._delta = continuous.SUBSTEPS, continuous.DELTA
+        self.state_kind, self.tau, self.s, self.episode_steps = state, tau, s, cfg["episode_steps"]
         p, K = self.plant, self.batch
         self.act_dim = p.n_u
         self.action_low, self.action_high = -p.u_max * np.ones(p.n_u), p.u_max * np.ones(p.n_u)
@@ -37,7 +56,7 @@ class NCSEnv(BatchedEnv):
         enc_dim = p.encode(np.zeros((1, p.n_x))).shape[1]
         self.obs_dim = (self.outputs.length * self.outputs.items.shape[2] if state == "output" else enc_dim) \
             + n_past * p.n_u
-        self.delays = Chapter4Delays(K, enabled=delays)
+        self.delays = Chapter4Delays(K, enabled=cfg["delays"])
         self.queue = ActionQueue(K, p.n_u)
         self.x = np.zeros((K, p.n_x))
         self.u = np.zeros((K, p.n_u))
@@ -79,8 +98,8 @@ class NCSEnv(BatchedEnv):
         arrival = self.delays.arrival(self.k, self._eps.draw())
         self.queue.push(arrival, a)
         q = self.queue
-        self.plant.period(self.x, self.u, self.k * continuous.SUBSTEPS, continuous.SUBSTEPS, continuous.DELTA,
-                          self.plant.params, q.time, q.action, q.head, q.count)
+        self.plant.period(self.x, self.u, self.k * self._substeps, self._substeps, self._delta, self.plant.params,
+                          q.time, q.action, q.head, q.count)
         self.actions.push(a)
         x_after = self.observed
         if self.outputs.length:

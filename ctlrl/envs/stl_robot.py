@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from .. import stl
+from ..schema import Field, FieldError
 from ..systems import robot
 from ..systems.delays import ActionDelay, sample_random_ca
 from . import rewards
@@ -29,25 +30,64 @@ SIGNALS = ("x", "y", "theta")  # the names a formula uses for the robot's state
 SHIFT = np.array([2.5, 2.5, 0.0])
 
 
+def _d_ca(value):
+    if value == "random" or (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
+        return value
+    raise FieldError(f"expected a non-negative integer or 'random' (Sec. 5.6), got {value!r}")
+
+
+def _formula(value):
+    """An STL formula over the robot's signals, parsed at load: a typo is exit 2 with its column."""
+    if not isinstance(value, str):
+        raise FieldError(f"expected an STL formula as a string, got {value!r}")
+    try:
+        stl.parse(value, signals=SIGNALS)
+    except stl.STLSyntaxError as err:
+        raise FieldError(f"not a valid STL formula: {err}") from None
+    return value
+
+
 class STLRobotEnv(BatchedEnv):
+    """The robot (5.24) under the task ``formula``.
+
+    ============  =====================================================================================
+    observation   the kept states (x - 2.5, y - 2.5, theta), oldest first: the whole window of tau states,
+                  or with ``preprocess`` the latest (and Table 5.1's extra past states); then with
+                  ``preprocess`` one flag per sub-formula (Algorithm 3); then, in the tau-d-MDP, the last
+                  d actions, oldest first
+    action        (u1, u2) in [-1, 1]^2
+    reward        tau / tau-d: the STL reward (5.16) (or Phi2's normalised form); tau-c: the control reward
+                  (6.24), with the STL reward in ``info['stl_reward']``
+    episode       T = Te + tau - 1 steps of the formula (or ``episode_steps``); truncated, never terminated
+    ============  =====================================================================================
+    """
+
     act_dim = 2
     action_low, action_high = -np.ones(2), np.ones(2)
+    params = {
+        "formula": Field("str", CH5_FORMULA, check=_formula, doc="the STL task Phi, over signals x, y, theta"),
+        "mdp": Field("str", "tau-d", choices=MDPS),
+        "preprocess": Field("bool", True, doc="flags instead of the window (Algorithm 3 / 6)"),
+        "beta": Field("float", 100.0, doc="the log-sum-exp sharpness of (5.13)/(5.14)"),
+        "d_sc": Field("int", 3, doc="sensor-to-controller delay"),
+        "d_ca": Field("d_ca", 4, check=_d_ca, doc="controller-to-actuator delay, or 'random' (Sec. 5.6)"),
+        "d": Field("int", 10, doc="past actions in the tau-d-MDP state"),
+        "x0_low": Field("list[angle]", [0.0, 0.0, -math.pi / 2], length=3),
+        "x0_high": Field("list[angle]", [2.5, 2.5, math.pi / 2], length=3),
+        "stl_reward": Field("str", "exp", choices=("exp", "normalised"), doc="(5.16), or Phi2's form of Ch. 6"),
+        "episode_steps": Field("int", 0, doc="0: T = Te + tau - 1 of the formula"),
+    }
 
-    def __init__(self, seeds, formula: str = CH5_FORMULA, mdp: str = "tau-d", preprocess: bool = True,
-                 beta: float = 100.0, d_sc: int = 3, d_ca: int | str = 4, d: int = 10,
-                 x0_low=(0.0, 0.0, -math.pi / 2), x0_high=(2.5, 2.5, math.pi / 2),
-                 stl_reward: str = "exp", episode_steps: int | None = None):
+    def __init__(self, seeds, **params):
         super().__init__(seeds)
-        if mdp not in MDPS:
-            raise ValueError(f"mdp must be one of {MDPS}, got {mdp!r}")
-        if stl_reward not in ("exp", "normalised"):
-            raise ValueError("stl_reward must be 'exp' (5.16) or 'normalised' (Phi2 of Ch. 6)")
-        self.phi = stl.parse(formula, signals=SIGNALS)
+        p = self.resolve(params)
+        mdp, preprocess, beta, d_sc, d_ca, d = p["mdp"], p["preprocess"], p["beta"], p["d_sc"], p["d_ca"], p["d"]
+        self.phi = stl.parse(p["formula"], signals=SIGNALS)
         self.task = stl.task(self.phi)
-        self.mdp, self.preprocess, self.beta, self.stl_reward_kind = mdp, preprocess, beta, stl_reward
+        self.mdp, self.preprocess, self.beta, self.stl_reward_kind = mdp, preprocess, beta, p["stl_reward"]
         self.tau = self.task.tau
-        self.episode_steps = self.task.T if episode_steps is None else episode_steps
-        self.x0_low, self.x0_high = np.array(x0_low, float), np.array(x0_high, float)
+        self.episode_steps = p["episode_steps"] or self.task.T
+        self.x0_low, self.x0_high = np.array(p["x0_low"], float), np.array(p["x0_high"], float)
         K = self.batch
         self.monitor = stl.STLMonitor(self.phi, K, beta)
         kept = max(1, self.task.extra_past_states) if preprocess else self.tau
@@ -64,8 +104,20 @@ class STLRobotEnv(BatchedEnv):
         self._ca = Stream(self.seeds, "robot-dca", "uniform", 1)
         self.window_min = np.zeros(K)  # running (5.7) over windows ending at t >= tau - 1
 
+    @classmethod
+    def constrained(cls, params):
+        return params["mdp"] == "tau-c"
+
     def streams(self) -> dict:
         return {"x0": self._x0, "noise": self._noise, "d_ca": self._ca}
+
+    def evaluation_metrics(self, info):
+        """The success rate: robustness of Phi on the whole trajectory >= 0."""
+        return {"success_rate": (info["task_robustness"] >= 0).astype(float)}
+
+    def discounted_metrics(self):
+        """In the tau-CMDP, the discounted STL-reward sum beside the control return (Sec. 6.4)."""
+        return {"stl_reward": "stl_return"} if self.mdp == "tau-c" else {}
 
     # -- observation --------------------------------------------------------------------------
     def observation(self) -> np.ndarray:

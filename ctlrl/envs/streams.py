@@ -10,7 +10,6 @@ from __future__ import annotations
 import hashlib
 
 import numpy as np
-import torch
 
 BLOCK = 1024
 
@@ -58,6 +57,8 @@ class Stream:
 
     def state(self) -> dict:
         """Everything needed to continue the stream exactly, as tensors and ints (checkpoints load weights_only)."""
+        import torch  # here, not at the top: environments load without torch (spec loading, ``ctlrl list``)
+
         return {"gens": [g.bit_generator.state for g in self.gens], "buf": torch.from_numpy(self._buf.copy()),
                 "pos": torch.from_numpy(self._pos.copy())}
 

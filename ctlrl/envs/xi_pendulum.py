@@ -9,14 +9,29 @@ import math
 
 import numpy as np
 
+from ..schema import Field
 from ..systems import xi_pendulum as plant
 from .base import BatchedEnv
 
 
 class XiPendulumEnv(BatchedEnv):
+    """Observation [sin x1, cos x1, x2] (the authors' NAF input); action a in [-1, 1]; reward (3.2) on
+    (x_k, a_k); truncated after ``episode_steps`` (or at |x2| > ``x2_limit``); never terminated."""
+
     act_dim = 1
     obs_dim = 3
     action_low, action_high = np.array([-1.0]), np.array([1.0])
+    params = {
+        "xi1": Field("float", 0.95, doc="damping xi1 in (3.14)"),
+        "xi2": Field("float", 5.5, doc="input gain xi2 in (3.14)"),
+        "x0": Field("list[angle]", [math.pi, 0.0], length=2, doc="initial state, (pi, 0) in the text"),
+        "g": Field("float", plant.G),
+        "dt": Field("float", plant.DT, doc="sampling period d = 2^-4"),
+        "episode_steps": Field("int", 1000),
+        "xi2_ramp": Field("list[float]", [], doc="[start, end, until_k]: xi2 moves linearly (Figs 3.10/3.11)"),
+        "x2_limit": Field("float", 0.0, doc="> 0: a training episode also ends when |x2| exceeds it"),
+    }
+    grid_axes = ("xi1", "xi2")
 
     def __init__(self, seeds, xi, x0=(math.pi, 0.0), episode_steps: int = 1000, xi_ramp=None,
                  x2_limit: float = 0.0, g: float = plant.G, dt: float = plant.DT):
@@ -26,6 +41,14 @@ class XiPendulumEnv(BatchedEnv):
         self.xi0 = np.broadcast_to(np.asarray(xi, float), (self.batch, 2)).copy()
         self.x0, self.episode_steps, self.ramp = np.asarray(x0, float), episode_steps, xi_ramp
         self.x = np.zeros((self.batch, 2))
+
+    @classmethod
+    def from_params(cls, seeds, xi1, xi2, xi2_ramp, **params):
+        return cls(seeds, xi=(xi1, xi2), xi_ramp=("xi2", *xi2_ramp) if xi2_ramp else None, **params)
+
+    @classmethod
+    def episodes_end_together(cls, params):
+        return not params["x2_limit"] > 0
 
     def xi(self) -> np.ndarray:
         """xi of every environment at its current step k."""

@@ -1,4 +1,8 @@
-"""The figure registry: one drawing function per figure number, reading stored results only."""
+"""The figure registry: one drawing function per figure number, reading stored results only.
+
+Which experiments (and variants) a figure draws, and their legend labels, is experiments.yaml's
+``figures:`` and ``label:`` keys (``results.feeding``); drawing code names no experiment.
+"""
 from __future__ import annotations
 
 import csv
@@ -12,25 +16,37 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..errors import CtlrlError, UsageError  # noqa: E402
-from ..results import MissingRuns, Results, RunResult, require  # noqa: E402,F401
+from ..results import MissingRuns, Results, RunResult, feeding  # noqa: E402,F401
 
 
 @dataclass(frozen=True)
 class FigureDef:
     number: str
     title: str
-    experiments: tuple[str, ...]
     draw: Callable[[Results, str], "plt.Figure"]
 
 
 FIGURES: dict[str, FigureDef] = {}
 
 
-def figure(number: str, title: str, experiments: tuple[str, ...]):
+def figure(number: str, title: str):
     def register(fn):
-        FIGURES[number] = FigureDef(number, title, experiments, fn)
+        if number in FIGURES:
+            raise ValueError(f"figure {number!r} registered twice")
+        FIGURES[number] = FigureDef(number, title, fn)
         return fn
     return register
+
+
+def drawn(results: Results, number: str, profile: str, algo: str | None = None):
+    """``feeding`` of figure ``number``, only the experiments running ``algo`` when given; MissingRuns when
+    none of them has a finished run (the message names them all)."""
+    parts = [(exp, runs) for exp, runs in feeding(results, number, profile)
+             if algo is None or exp.algo == algo]
+    if not any(runs for _, runs in parts):
+        raise MissingRuns([exp.name for exp, _ in parts] or [f"(no experiment declares figure {number})"],
+                          profile, results.source)
+    return parts
 
 
 def lookup(number: str) -> FigureDef:

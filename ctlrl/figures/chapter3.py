@@ -4,25 +4,30 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..results import RunResult, by_variant
+from ..results import RunResult, variant_systems
 from ..systems.xi_pendulum import GOOD_SCORE
-from . import MissingRuns, figure, require
+from . import drawn, feeding, figure
 from .grids import VMAX, VMIN, draw_score_grid
 
-LQR_TITLES = {"nominal": "LQR designed on xi = (0.5, 27.5)", "matched": "LQR designed on each system's xi"}
-CASES = {f"chapter3-case{i}": f"case {i}" for i in range(1, 6)}
-SETS = {"chapter3-set-q12": "{Q1, Q2}", "chapter3-set-q124": "{Q1, Q2, Q4}", "chapter3-set-all8": "all 8"}
-VIRTUAL = {"v1": (0.0, 5.0), "v2": (1.0, 5.0), "v3": (0.0, 50.0), "v4": (1.0, 50.0),
-           "v5": (0.4, 16.0), "v6": (0.6, 16.0), "v7": (0.4, 32.0), "v8": (0.6, 32.0)}
+
+def _lqr_runs(results, number: str, profile: str) -> list[tuple[str, RunResult]]:
+    """The LQR baseline panels a figure declares, when that experiment has been run (extra panels, never required)."""
+    return [(exp.variant_label(v), runs[0]) for exp, by_v in feeding(results, number, profile)
+            if exp.algo == "lqr" for v, runs in by_v.items()]
 
 
-def _lqr_runs(results, profile) -> list[tuple[str, RunResult]]:
-    """The LQR baseline panels, when that experiment has been run (an extra panel, never required)."""
-    try:
-        runs = by_variant(require(results, "chapter3-lqr", profile))
-    except MissingRuns:
-        return []
-    return [(LQR_TITLES.get(v, v), rs[0]) for v, rs in sorted(runs.items(), reverse=True)]
+def _bases(results, number: str, profile: str) -> dict[str, tuple[float, float]]:
+    """The xi of each pre-trained network a figure draws: the variants of its NAF pre-training experiment."""
+    return {v: (p["xi1"], p["xi2"]) for v, p in variant_systems(results, number, profile, "naf").items()}
+
+
+def _basis_title(name: str, xi: dict) -> str:
+    return f"mu_{name[1:]}*  (xi = {xi[name]})" if name in xi else f"mu_{name}*"
+
+
+def _first(results, number: str, profile: str, algo: str | None = None) -> RunResult:
+    """The first finished run a figure draws (of ``algo``)."""
+    return next(runs[0] for _, by_v in drawn(results, number, profile, algo) for runs in by_v.values())
 
 
 def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, cols: int = 4):
@@ -44,28 +49,28 @@ def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, co
     return fig
 
 
-@figure("lqr", "Saturated LQR on (3.14) linearised at 0: score (3.15) over Xi_plot", ("chapter3-lqr",))
+@figure("lqr", "Saturated LQR on (3.14) linearised at 0: score (3.15) over Xi_plot")
 def lqr_grid(results, profile):
-    runs = _lqr_runs(results, profile)
-    if not runs:
-        raise MissingRuns(["chapter3-lqr"], profile, results.source)
-    return _grid_figure([(t, r, "score") for t, r in runs], f"Classical baseline ({profile})", cols=2)
+    drawn(results, "lqr", profile)
+    return _grid_figure([(t, r, "score") for t, r in _lqr_runs(results, "lqr", profile)],
+                        f"Classical baseline ({profile})", cols=2)
 
 
-@figure("3.3", "Policies mu_j* learned on the virtual systems, over the state plane", ("chapter3-policy-maps",))
+@figure("3.3", "Policies mu_j* learned on the virtual systems, over the state plane")
 def policy_maps(results, profile):
-    run = require(results, "chapter3-policy-maps", profile)[0]
+    run, xi = _first(results, "3.3", profile, "naf-policy-map"), _bases(results, "3.3", profile)
+    names = [m[3:] for m in run.metrics if m.startswith("mu_")]
     x1, x2 = run.axis("x1"), run.axis("x2")
     u1, u2 = np.unique(x1), np.unique(x2)
     fig, axes = plt.subplots(2, 4, figsize=(16, 6.5), squeeze=False)
     im = None
-    for ax, name in zip(axes.flat, VIRTUAL):
+    for ax, name in zip(axes.flat, names):
         mu = run.evaluation(f"mu_{name}")
         grid = np.full((len(u1), len(u2)), np.nan)
         grid[np.searchsorted(u1, x1), np.searchsorted(u2, x2)] = mu
         im = ax.pcolormesh(u1, u2, grid.T, vmin=-1, vmax=1, cmap="coolwarm", shading="nearest")
         ax.plot([-np.pi, 0, np.pi], [0, 0, 0], "kx", ms=8)  # fixed points of (3.14)
-        ax.set_title(f"mu_{name[1:]}*  (xi = {VIRTUAL[name]})", fontsize=9)
+        ax.set_title(_basis_title(name, xi), fontsize=9)
         ax.set_xlabel("x1")
         ax.set_ylabel("x2")
     fig.colorbar(im, ax=axes.ravel().tolist(), label="action")
@@ -73,56 +78,56 @@ def policy_maps(results, profile):
     return fig
 
 
-@figure("3.4", "Scores of the pre-trained policies over Xi_plot (+ LQR baseline panels)", ("chapter3-grid",))
+@figure("3.4", "Scores of the pre-trained policies over Xi_plot (+ LQR baseline panels)")
 def pretrained_scores(results, profile):
-    run = require(results, "chapter3-grid", profile)[0]
-    panels = [(f"mu_{n[1:]}* (xi = {VIRTUAL[n]})", run, f"score_{n}") for n in VIRTUAL if f"score_{n}" in run.metrics]
-    panels += [(t, r, "score") for t, r in _lqr_runs(results, profile)]
+    run, xi = _first(results, "3.4", profile, "naf-score"), _bases(results, "3.4", profile)
+    panels = [(_basis_title(m[6:], xi), run, m) for m in run.metrics if m.startswith("score_")]
+    panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.4", profile)]
     return _grid_figure(panels, f"Fig. 3.4: G(mu_j* | xi) over Xi_plot ({profile})")
 
 
-def _experiment_panels(results, profile, names: dict[str, str]) -> list[tuple[str, RunResult, str]]:
-    """One panel per experiment; one without a finished run is a panel saying so (None), unless all are."""
-    runs = {e: results.runs(e, profile) for e in names}
-    if not any(runs.values()):
-        raise MissingRuns(list(names), profile, results.source)
-    return [(label, runs[e][0] if runs[e] else None, "score") for e, label in names.items()]
+def _stage2_panels(results, number: str, profile: str) -> list[tuple[str, RunResult | None, str]]:
+    """One panel per stage-2 experiment of the figure; one without a finished run is a panel saying so
+    (None), unless all are (MissingRuns)."""
+    return [(exp.label or exp.name, next(iter(by_v.values()))[0] if by_v else None, "score")
+            for exp, by_v in drawn(results, number, profile, "linear-q")]
+
+
+def _row(method: str, experiment: str, s: np.ndarray) -> dict:
+    return {"method": method, "experiment": experiment, "good_fraction": float(np.mean(s > GOOD_SCORE)),
+            "worst_score": float(s.min()), "points": len(s)}
 
 
 def coverage_rows(results, profile) -> list[dict]:
-    """For every method with grid scores: the fraction of Xi_plot with G > -2000 and the worst score."""
+    """For every method with grid scores (Figs 3.4, 3.6, 3.9): the fraction of Xi_plot with G > -2000 and
+    the worst score."""
     rows = []
-    for e, label in {**CASES, **SETS}.items():
-        for r in results.runs(e, profile):
-            s = r.evaluation("score")
-            rows.append({"method": f"stage 2, {label}", "experiment": e, "good_fraction": float(np.mean(s > GOOD_SCORE)),
-                         "worst_score": float(s.min()), "points": len(s)})
-    for r in results.runs("chapter3-grid", profile):
-        for m in sorted(k for k in r.metrics if k.startswith("score_")):
-            s = r.evaluation(m)
-            rows.append({"method": f"pre-trained mu_{m[7:]}*", "experiment": "chapter3-grid",
-                         "good_fraction": float(np.mean(s > GOOD_SCORE)), "worst_score": float(s.min()), "points": len(s)})
-    for title, r in _lqr_runs(results, profile):
-        s = r.evaluation("score")
-        rows.append({"method": title, "experiment": "chapter3-lqr", "good_fraction": float(np.mean(s > GOOD_SCORE)),
-                     "worst_score": float(s.min()), "points": len(s)})
+    for number in ("3.6", "3.9"):
+        for exp, by_v in feeding(results, number, profile):
+            if exp.algo == "linear-q":
+                rows += [_row(f"stage 2, {exp.label or exp.name}", exp.name, r.evaluation("score"))
+                         for runs in by_v.values() for r in runs]
+    for exp, by_v in feeding(results, "3.4", profile):
+        if exp.algo == "naf-score":
+            rows += [_row(f"pre-trained mu_{m[7:]}*", exp.name, r.evaluation(m)) for runs in by_v.values()
+                     for r in runs for m in sorted(k for k in r.metrics if k.startswith("score_"))]
+    rows += [_row(title, r.experiment, r.evaluation("score")) for title, r in _lqr_runs(results, "3.6", profile)]
     return rows
 
 
-@figure("3.6", "Stage-2 scores over Xi_plot for the cases of Table 3.1 (+ LQR); also writes the coverage table",
-        tuple(CASES))
+@figure("3.6", "Stage-2 scores over Xi_plot for the cases of Table 3.1 (+ LQR); also writes the coverage table")
 def stage2_cases(results, profile):
-    panels = _experiment_panels(results, profile, CASES)
-    panels += [(t, r, "score") for t, r in _lqr_runs(results, profile)]
+    panels = _stage2_panels(results, "3.6", profile)
+    panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.6", profile)]
     fig = _grid_figure(panels, f"Fig. 3.6: stage-2 scores, Table 3.1 cases ({profile})")
     fig._ctlrl_tables = {"coverage": coverage_rows(results, profile)}
     return fig
 
 
-@figure("3.9", "Stage-2 scores over Xi_plot for {Q1,Q2}, {Q1,Q2,Q4} and all 8 (+ LQR)", tuple(SETS))
+@figure("3.9", "Stage-2 scores over Xi_plot for {Q1,Q2}, {Q1,Q2,Q4} and all 8 (+ LQR)")
 def stage2_sets(results, profile):
-    panels = _experiment_panels(results, profile, SETS)
-    panels += [(t, r, "score") for t, r in _lqr_runs(results, profile)]
+    panels = _stage2_panels(results, "3.9", profile)
+    panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.9", profile)]
     return _grid_figure(panels, f"Fig. 3.9: choice of basis functions ({profile})", cols=3)
 
 
@@ -146,48 +151,41 @@ def _response(run: RunResult, title: str, weights: bool = True):
     return fig
 
 
-def _variant(results, experiment, profile, variant) -> RunResult:
-    runs = by_variant(require(results, experiment, profile))
-    if variant not in runs:
-        raise MissingRuns([experiment], profile, results.source)
-    return runs[variant][0]
-
-
-@figure("3.7", "Time response at xi = (0.95, 5.5), case 1, with w_j(k)", ("chapter3-response",))
+@figure("3.7", "Time response at xi = (0.95, 5.5), case 1, with w_j(k)")
 def response_case1(results, profile):
-    return _response(_variant(results, "chapter3-response", profile, "case1"),
+    return _response(_first(results, "3.7", profile),
                      f"Fig. 3.7: {{Q1..Q4}} at xi = (0.95, 5.5) ({profile})")
 
 
-@figure("3.8", "Time response at xi = (0.95, 5.5), case 2, with w_j(k)", ("chapter3-response",))
+@figure("3.8", "Time response at xi = (0.95, 5.5), case 2, with w_j(k)")
 def response_case2(results, profile):
-    return _response(_variant(results, "chapter3-response", profile, "case2"),
+    return _response(_first(results, "3.8", profile),
                      f"Fig. 3.8: {{Q5..Q8}} at xi = (0.95, 5.5) ({profile})")
 
 
-@figure("3.10", "Stage 2 with {Q1,Q2,Q4}, xi2 rising 5 -> 50 until k = 200", ("chapter3-varying",))
+@figure("3.10", "Stage 2 with {Q1,Q2,Q4}, xi2 rising 5 -> 50 until k = 200")
 def varying_rising(results, profile):
-    return _response(_variant(results, "chapter3-varying", profile, "rising"), f"Fig. 3.10: xi2 rising ({profile})")
+    return _response(_first(results, "3.10", profile), f"Fig. 3.10: xi2 rising ({profile})")
 
 
-@figure("3.11", "Stage 2 with {Q1,Q2,Q4}, xi2 falling 50 -> 5 until k = 200", ("chapter3-varying",))
+@figure("3.11", "Stage 2 with {Q1,Q2,Q4}, xi2 falling 50 -> 5 until k = 200")
 def varying_falling(results, profile):
-    return _response(_variant(results, "chapter3-varying", profile, "falling"), f"Fig. 3.11: xi2 falling ({profile})")
+    return _response(_first(results, "3.11", profile), f"Fig. 3.11: xi2 falling ({profile})")
 
 
-@figure("3.12", "Plain NAF without pre-training at xi = (0.95, 5.5)", ("chapter3-plain-naf",))
+@figure("3.12", "Plain NAF without pre-training at xi = (0.95, 5.5)")
 def plain_scratch(results, profile):
-    return _response(_variant(results, "chapter3-plain-naf", profile, "scratch"),
+    return _response(_first(results, "3.12", profile),
                      f"Fig. 3.12: NAF from random weights ({profile})", weights=False)
 
 
-@figure("3.13", "Plain NAF from theta_Q2, xi2 rising", ("chapter3-plain-naf",))
+@figure("3.13", "Plain NAF from theta_Q2, xi2 rising")
 def plain_rising(results, profile):
-    return _response(_variant(results, "chapter3-plain-naf", profile, "rising"),
+    return _response(_first(results, "3.13", profile),
                      f"Fig. 3.13: NAF from theta_Q2, xi2 rising ({profile})", weights=False)
 
 
-@figure("3.14", "Plain NAF from theta_Q4, xi2 falling", ("chapter3-plain-naf",))
+@figure("3.14", "Plain NAF from theta_Q4, xi2 falling")
 def plain_falling(results, profile):
-    return _response(_variant(results, "chapter3-plain-naf", profile, "falling"),
+    return _response(_first(results, "3.14", profile),
                      f"Fig. 3.14: NAF from theta_Q4, xi2 falling ({profile})", weights=False)

@@ -4,11 +4,8 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..results import RunResult, by_variant
-from . import MissingRuns, figure, require
-
-LABELS = {"tau-mdp": "tau-MDP (no past actions)", "taud-mdp": "tau-d-MDP", "with": "with pre-processing",
-          "without": "without pre-processing", "default": "random delays"}
+from ..results import RunResult
+from . import MissingRuns, drawn, figure
 
 
 def mean_std(runs: list[RunResult], metric: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -19,10 +16,11 @@ def mean_std(runs: list[RunResult], metric: str) -> tuple[np.ndarray, np.ndarray
     return np.array(common), values.mean(0), values.std(0)
 
 
-def _panel(ax, runs_by_variant: dict, metric: str, title: str, ylabel: str):
+def _panel(ax, exp, runs_by_variant: dict, metric: str, title: str, ylabel: str):
     for variant, runs in runs_by_variant.items():
         steps, m, s = mean_std(runs, metric)
-        line, = ax.plot(steps, m, label=f"{LABELS.get(variant, variant)} ({len(runs)} seed{'' if len(runs) == 1 else 's'})")
+        seeds = f"{len(runs)} seed{'' if len(runs) == 1 else 's'}"
+        line, = ax.plot(steps, m, label=f"{exp.variant_label(variant)} ({seeds})")
         ax.fill_between(steps, m - s, m + s, color=line.get_color(), alpha=0.2)
     ax.set_title(title, fontsize=10)
     ax.set_xlabel("steps")
@@ -30,54 +28,47 @@ def _panel(ax, runs_by_variant: dict, metric: str, title: str, ylabel: str):
     ax.legend(fontsize=8)
 
 
-def _curves(results, profile, experiments: dict[str, str], metric: str, ylabel: str, title: str):
-    have = {e: t for e, t in experiments.items() if results.runs(e, profile)}
-    if not have:
-        raise MissingRuns(list(experiments), profile, results.source)
+def _curves(results, profile, number: str, metric: str, ylabel: str):
+    """One panel per experiment the figure draws (titled by its label), one curve per variant."""
+    have = [(exp, by_v) for exp, by_v in drawn(results, number, profile) if by_v]
     fig, axes = plt.subplots(1, len(have), figsize=(6 * len(have), 4), squeeze=False)
-    for ax, (e, t) in zip(axes[0], have.items()):
-        _panel(ax, by_variant(results.runs(e, profile)), metric, t, ylabel)
-    fig.suptitle(f"{title} ({profile})")
+    for ax, (exp, by_v) in zip(axes[0], have):
+        _panel(ax, exp, by_v, metric, exp.label or exp.name, ylabel)
+    fig.suptitle(f"Fig. {number} ({profile})")
     return fig
 
 
-MDP = {"chapter5-td3": "TD3", "chapter5-sac": "SAC"}
-PRE = {"chapter5-preprocess-td3": "TD3", "chapter5-preprocess-sac": "SAC"}
-
-
-@figure("5.12", "Learning curves (discounted return over 100 fixed initial states), tau-MDP vs tau-d-MDP",
-        tuple(MDP))
+@figure("5.12", "Learning curves (discounted return over 100 fixed initial states), tau-MDP vs tau-d-MDP")
 def returns_mdp(results, profile):
-    return _curves(results, profile, MDP, "return", "mean discounted return", "Fig. 5.12")
+    return _curves(results, profile, "5.12", "return", "mean discounted return")
 
 
-@figure("5.13", "Success rates, tau-MDP vs tau-d-MDP", tuple(MDP))
+@figure("5.13", "Success rates, tau-MDP vs tau-d-MDP")
 def success_mdp(results, profile):
-    return _curves(results, profile, MDP, "success_rate", "success rate", "Fig. 5.13")
+    return _curves(results, profile, "5.13", "success_rate", "success rate")
 
 
-@figure("5.14", "Learning curves with vs without pre-processing", tuple(PRE))
+@figure("5.14", "Learning curves with vs without pre-processing")
 def returns_pre(results, profile):
-    return _curves(results, profile, PRE, "return", "mean discounted return", "Fig. 5.14")
+    return _curves(results, profile, "5.14", "return", "mean discounted return")
 
 
-@figure("5.15", "Success rates with vs without pre-processing", tuple(PRE))
+@figure("5.15", "Success rates with vs without pre-processing")
 def success_pre(results, profile):
-    return _curves(results, profile, PRE, "success_rate", "success rate", "Fig. 5.15")
+    return _curves(results, profile, "5.15", "success_rate", "success rate")
 
 
-@figure("5.16", "Random delays (Sec. 5.6), SAC: learning curve and success rate", ("chapter5-random-delay",))
+@figure("5.16", "Random delays (Sec. 5.6), SAC: learning curve and success rate")
 def random_delay(results, profile):
-    runs = {"default": require(results, "chapter5-random-delay", profile)}
+    exp, by_v = next((exp, by_v) for exp, by_v in drawn(results, "5.16", profile) if by_v)
     fig, axes = plt.subplots(1, 2, figsize=(12, 4))
-    _panel(axes[0], runs, "return", "(a) learning curve", "mean discounted return")
-    _panel(axes[1], runs, "success_rate", "(b) success rate", "success rate")
+    _panel(axes[0], exp, by_v, "return", "(a) learning curve", "mean discounted return")
+    _panel(axes[1], exp, by_v, "success_rate", "(b) success rate", "success rate")
     fig.suptitle(f"Fig. 5.16 ({profile})")
     return fig
 
 
-@figure("5.11", "Trajectories of the learned tau-d-MDP policy over the regions of its task (beyond the dissertation)",
-        ("chapter5-td3", "chapter5-sac"))
+@figure("5.11", "Trajectories of the learned tau-d-MDP policy over the regions of its task (beyond the dissertation)")
 def trajectories(results, profile):
     """The stored final-policy trajectories of the first tau-d-MDP run, coloured per step by whether the
     window of the task's inner formula ending there is satisfied (robustness >= 0, as in (5.7));
@@ -86,13 +77,13 @@ def trajectories(results, profile):
     from .. import stl
     from ..envs.stl_robot import SIGNALS
 
-    runs = [r for e in ("chapter5-td3", "chapter5-sac") for r in results.runs(e, profile)
-            if r.variant == "taud-mdp" and "state0" in r.metrics]
+    parts = drawn(results, "5.11", profile)
+    runs = [r for _, by_v in parts for rs in by_v.values() for r in rs if "state0" in r.metrics]
     if not runs:
-        raise MissingRuns(["chapter5-td3"], profile, results.source)
+        raise MissingRuns([exp.name for exp, _ in parts], profile, f"{results.source} (no stored trajectories)")
     run = runs[0]
     if "formula" not in run.system.get("params", {}):
-        raise MissingRuns(["chapter5-td3"], profile, f"{results.source} (made before runs kept their formula)")
+        raise MissingRuns([run.experiment], profile, f"{results.source} (made before runs kept their formula)")
     task = stl.task(stl.parse(run.system["params"]["formula"], signals=SIGNALS))
     ep = run.axis("episode")
     states = np.stack([run.evaluation(f"state{j}") for j in range(len(SIGNALS))], -1)

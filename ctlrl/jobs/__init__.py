@@ -1,5 +1,8 @@
 """What each algorithm does with a run: the registry the spec validates 'agent.algo' against.
 
+A job class is data the spec loader reads (name, schemas, systems, dependencies) and imports no
+learner at module level, so specs load without torch; ``run`` imports what it needs.
+
 A job turns a task (one or more seeds of one variant, run together as a batch) into curves,
 per-grid-point evaluations, checkpoints and a summary per seed, reported through a
 ``RunContext``; it never touches the database.
@@ -21,7 +24,7 @@ class Job(ABC):
     name: str = ""
     version: int = 3  # bump when a change moves the numbers: it is part of the config hash
     deterministic: bool = False  # no randomness at all: takes exactly one seed (the spec refuses more)
-    systems: tuple[str, ...] = ()
+    systems: tuple[str, ...] | None = ()  # the systems it runs on; None: every registered one (envs/registry.py)
     params: Schema = {}
     protocol: Schema = {}
 

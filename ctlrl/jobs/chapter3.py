@@ -6,19 +6,14 @@
 - ``naf-online``: plain NAF learning online on the real system, from scratch or from one
   pre-trained network (Figs 3.12-3.14).
 The pre-trained networks arrive as the final checkpoints of the chapter3-pretrain runs.
+The learners (torch) are imported inside ``run``: the spec loader imports this module for the schemas.
 """
 from __future__ import annotations
 
 import itertools
 
 import numpy as np
-import torch
 
-from ..agents.base import HyperParams
-from ..agents.naf import NAF
-from ..agents.noise import stage2_scale
-from ..agents.replay import Replay
-from ..agents.stage2 import LinearQ
 from ..envs.streams import Stream
 from ..envs.xi_pendulum import XiPendulumEnv
 from ..schema import Field, FieldError
@@ -35,8 +30,13 @@ def _names(value):
     raise FieldError(f"expected a non-empty list of {PRETRAIN} variant names such as [v1, v2], got {value!r}")
 
 
-def load_basis(task, names: list[str], source: str = PRETRAIN) -> NAF:
+def load_basis(task, names: list[str], source: str = PRETRAIN):
     """The pre-trained NAF networks as one NAF whose N members are the named virtual systems."""
+    import torch
+
+    from ..agents.base import HyperParams
+    from ..agents.naf import NAF
+
     states = [torch.load(task.inputs[f"{source}/{n}/0"], weights_only=True)["job"]["agent"]["net/net"] for n in names]
     weights = [k for k in states[0] if k.endswith("weight")]
     sizes = [states[0][weights[0]].shape[1]] + [states[0][w].shape[2] for w in weights]
@@ -50,7 +50,7 @@ def points(xi: np.ndarray) -> dict[str, list[float]]:
     return {"xi1": xi[:, 0].tolist(), "xi2": xi[:, 1].tolist()}
 
 
-def greedy_policies(basis: NAF, systems: int):
+def greedy_policies(basis, systems: int):
     """All K policies mu_j*(x) of the basis at once as one numpy policy on states x [K * systems, 2],
     block j (rows j*systems .. (j+1)*systems - 1) following mu_j*."""
     def policy(x):
@@ -134,6 +134,8 @@ def _noise_params():
 
 def exploration(p: dict, k: int, x: np.ndarray, normal: np.ndarray) -> np.ndarray:
     """The stage-2 / online exploration noise at step k for states x [G, 2] (Sec. 3.3.1 / 3.3.2)."""
+    from ..agents.noise import stage2_scale
+
     if p["noise"] == "decay":
         return stage2_scale(k, p["noise_scale"], p["noise_until"]) * normal
     return np.where(np.linalg.norm(x, axis=1) >= p["gate"], p["noise_scale"], 0.0) * normal
@@ -160,6 +162,8 @@ class LinearQJob(_Basis):
                 "trace": Field("bool", False, doc="store x, a and w_j at every step (single-system runs)")}
 
     def run(self, task, ctx):
+        from ..agents.stage2 import LinearQ
+
         cfg, p = task.config, task.config["agent"]["params"]
         sp, steps, seeds = cfg["system"]["params"], cfg["protocol"]["steps"], task.seeds
         basis, xi = load_basis(task, p["basis"]), grid_points(cfg)[1]
@@ -204,7 +208,7 @@ class LinearQJob(_Basis):
         return out
 
     @staticmethod
-    def _final_score(learner: LinearQ, xi, sp, steps) -> np.ndarray:
+    def _final_score(learner, xi, sp, steps) -> np.ndarray:
         """G of the greedy policy with the final w, rerun from x0 without learning (3.15)."""
         counted = learner.fallbacks.copy()  # the rerun's solves are not learning steps
 
@@ -234,6 +238,12 @@ class NAFOnlineJob(_Basis):
     protocol = {"steps": Field("int", 1000, size=True), "trace": Field("bool", True)}
 
     def run(self, task, ctx):
+        import torch
+
+        from ..agents.base import HyperParams
+        from ..agents.naf import NAF
+        from ..agents.replay import Replay
+
         cfg, p = task.config, task.config["agent"]["params"]
         sp, steps, seeds = cfg["system"]["params"], cfg["protocol"]["steps"], task.seeds
         ramp = ("xi2", *sp["xi2_ramp"]) if sp["xi2_ramp"] else None

@@ -12,8 +12,8 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-import torch
 
+from .. import envs
 from ..agents.lqr import lqr_gain
 from ..schema import Field, FieldError
 from ..systems import xi_pendulum as plant
@@ -30,10 +30,11 @@ def _design(value):
 
 
 def grid_points(config: dict) -> tuple[list[str], np.ndarray]:
-    """Cartesian product of the grid axes (xi1 outermost); an axis not swept takes the system's xi."""
+    """Cartesian product of the system's grid axes (the first outermost); an axis not swept takes its value."""
     params, grid = config["system"]["params"], config["grid"]
-    values = [grid.get(axis, [params[axis]]) for axis in plant.GRID_AXES]
-    return list(plant.GRID_AXES), np.array(list(itertools.product(*values)), dtype=float)
+    axes = envs.lookup(config["system"]["name"]).grid_axes
+    values = [grid.get(axis, [params[axis]]) for axis in axes]
+    return list(axes), np.array(list(itertools.product(*values)), dtype=float)
 
 
 class LQRGridJob(Job):
@@ -81,6 +82,8 @@ class LQRGridJob(Job):
                 raise Diverged(f"state became non-finite at step {step}")
             ctx.curve(step, {"settled_fraction": [settled] * n_seeds,
                              "mean_partial_score": [float(score.mean())] * n_seeds})
+            import torch  # checkpoints are torch files (weights_only); the spec loader imports this module without it
+
             ctx.checkpoint(step, {"x": torch.from_numpy(x), "score": torch.from_numpy(score)})
             ctx.progress(step, proto["steps"], settled=settled)
         final = score + plant.terminal_reward(policy, x)

@@ -4,24 +4,21 @@ The seeds of a task train as one batch (agents/loop.py). Evaluation follows the 
 ``eval_every`` steps the deterministic policy runs ``eval_episodes`` episodes from initial
 states drawn once from p0 with ``eval_seed`` (or from the fixed ``eval_x0``), in one batched
 environment of K x episodes; it reports the discounted return, the average reward, and where
-the system has an STL task the success rate (robustness of Phi on the whole trajectory >= 0)
-and the discounted STL-reward sum.
+the environment declares more, the metrics it reports (envs/base.py: the success rate of an STL
+task, the discounted STL-reward sum of a tau-CMDP). The trainer names no environment.
+
+The learners (torch) are imported when a run is built, not here: the spec loader reads these
+classes for their schemas only.
 """
 from __future__ import annotations
 
-import numpy as np
-import torch
+import importlib
 
-from ..agents.actor_critic import DeterministicActorCritic
-from ..agents.base import HyperParams, Lagrangian
-from ..agents.loop import LoopConfig, Trainer
-from ..agents.naf import NAF
-from ..agents.sac import SAC
-from ..envs.factory import episodes_end_together, make_env
+import numpy as np
+
+from .. import envs
 from ..schema import Field, FieldError
 from . import Job
-
-ENV_SYSTEMS = ("xi-pendulum", "ncs-pendulum", "ncs-lorenz", "stl-robot")
 
 
 def _rates(value):
@@ -79,9 +76,12 @@ def evaluator(system: dict, seeds: list[int], protocol: dict, gamma: float):
 
     def evaluate(agent, record: int = 0) -> dict[str, np.ndarray]:
         """The metrics [K]; with ``record`` > 0 also 'trajectories' [K, record, T + 1, n] of the first episodes."""
-        env = make_env(system, eval_seeds)
+        import torch
+
+        env = envs.make(system, eval_seeds)
         obs = env.reset(x0=None if x0 is None else np.array(x0, float))
-        ret, stl_ret, total = np.zeros(K * E), np.zeros(K * E), np.zeros(K * E)
+        ret, total = np.zeros(K * E), np.zeros(K * E)
+        extra = {metric: np.zeros(K * E) for metric in env.discounted_metrics().values()}
         disc, info = 1.0, {}
         keep = min(record, E)
         traj = [env.x.reshape(K, E, -1)[:, :keep].copy()] if keep else []
@@ -92,15 +92,12 @@ def evaluator(system: dict, seeds: list[int], protocol: dict, gamma: float):
                 traj.append(env.x.reshape(K, E, -1)[:, :keep].copy())
             ret += disc * r
             total += r
-            if "stl_reward" in info:
-                stl_ret += disc * info["stl_reward"]
+            for key, metric in env.discounted_metrics().items():
+                extra[metric] += disc * info[key]
             disc *= gamma
-        out = {"return": ret.reshape(K, E).mean(1), "total_reward": total.reshape(K, E).mean(1),
-               "average_reward": (total / env.episode_steps).reshape(K, E).mean(1)}
-        if "task_robustness" in info:
-            out["success_rate"] = (info["task_robustness"] >= 0).reshape(K, E).mean(1)
-            if getattr(env, "mdp", "") == "tau-c":
-                out["stl_return"] = stl_ret.reshape(K, E).mean(1)
+        per_episode = {"return": ret, "total_reward": total, "average_reward": total / env.episode_steps,
+                       **extra, **env.evaluation_metrics(info)}
+        out = {name: np.asarray(v, float).reshape(K, E).mean(1) for name, v in per_episode.items()}
         if keep:
             out["trajectories"] = np.stack(traj, axis=2)
         for name in ("kappa", "alpha"):
@@ -117,14 +114,20 @@ class TrainJob(Job):
     """An off-policy learner on an environment system. ``params`` holds exactly what the agent and the
     loop read, with their defaults; ``fixed`` holds the hyper-parameters that define the algorithm."""
 
-    systems = ENV_SYSTEMS
+    systems = None  # every registered system
     protocol = PROTOCOL
-    agent_cls: type = None
+    agent: str = ""  # the learner, "module:Class" under ctlrl.agents (imported when a run is built)
     fixed: dict = {}
 
     @classmethod
+    def agent_class(cls) -> type:
+        module, _, name = cls.agent.partition(":")
+        return getattr(importlib.import_module(f"ctlrl.agents.{module}"), name)
+
+    @classmethod
     def batches_seeds(cls, config):
-        return episodes_end_together(config["system"])
+        system = config["system"]
+        return envs.lookup(system["name"]).entry.episodes_end_together(system["params"])
 
     @classmethod
     def check_config(cls, config):
@@ -132,22 +135,24 @@ class TrainJob(Job):
         for key in ("steps", "eval_every", "checkpoint_every", "eval_episodes"):
             if proto[key] < 1:
                 raise FieldError(f"protocol.{key}: must be at least 1, got {proto[key]}")
-        if p.get("l_stl") is not None:
-            if config["system"]["name"] != "stl-robot" or config["system"]["params"]["mdp"] != "tau-c":
-                raise FieldError("agent.params.l_stl: the Lagrangian form needs system stl-robot with mdp tau-c")
+        system = config["system"]
+        if p.get("l_stl") is not None and not envs.lookup(system["name"]).entry.constrained(system["params"]):
+            raise FieldError(f"agent.params.l_stl: the Lagrangian form needs a constrained MDP (a second reward, "
+                             f"Sec. 6.4); system {system['name']!r} with these params is not one")
 
     @classmethod
     def make_config(cls, system: str, system_params: dict, params: dict, protocol: dict) -> dict:
         """A resolved run config from partial parameters, defaults filled from the schemas (for code and benches)."""
-        from ..catalog import SYSTEMS
         from ..schema import resolve_params
 
-        return {"system": {"name": system, "params": resolve_params(SYSTEMS[system].params, system_params, "params")},
+        return {"system": {"name": system, "params": envs.lookup(system).entry.resolve(system_params)},
                 "agent": {"algo": cls.name, "params": resolve_params(cls.params, params, "params")},
                 "protocol": resolve_params(cls.protocol, protocol, "protocol"), "grid": {}}
 
     @classmethod
-    def hyperparams(cls, params: dict, act_scale: float) -> HyperParams:
+    def hyperparams(cls, params: dict, act_scale: float):
+        from ..agents.base import HyperParams, Lagrangian
+
         known = HyperParams.__dataclass_fields__
         hp = {k: v for k, v in params.items() if k in known and v is not None}
         if isinstance(hp.get("lr"), list):
@@ -157,11 +162,13 @@ class TrainJob(Job):
             lag = Lagrangian(**{k: params[k] for k in LAGRANGIAN_PARAMS})
         return HyperParams(**hp, **cls.fixed, act_scale=act_scale, lagrangian=lag)
 
-    def build(self, config: dict, seeds: list[int], device: str = "cpu") -> Trainer:
+    def build(self, config: dict, seeds: list[int], device: str = "cpu"):
+        from ..agents.loop import LoopConfig, Trainer
+
         p = config["agent"]["params"]
-        env = make_env(config["system"], seeds)
+        env = envs.make(config["system"], seeds)
         hp = self.hyperparams(p, float(env.action_high[0]))
-        agent = self.agent_cls(seeds, env.obs_dim, env.act_dim, hp, device)
+        agent = self.agent_class()(seeds, env.obs_dim, env.act_dim, hp, device)
         loop = LoopConfig(steps=config["protocol"]["steps"], eval_every=config["protocol"]["eval_every"],
                           checkpoint_every=config["protocol"]["checkpoint_every"],
                           record_trajectories=config["protocol"]["record_trajectories"],
@@ -176,7 +183,7 @@ class NAFJob(TrainJob):
     """NAF (2.19)-(2.22): one network with the heads V, mu and L."""
 
     name = "naf"
-    agent_cls = NAF
+    agent = "naf:NAF"
     params = {"hidden": Field("list[int]", [128, 128, 128, 128], doc="hidden layer sizes"),
               "lr": Field("rates", 1e-4, check=_rates, doc="one rate, or one per seed"),
               "gamma": Field("float", 0.99), "tau": Field("float", 0.005, doc="soft target update rate (2.18)"),
@@ -188,7 +195,7 @@ class DDPGJob(TrainJob):
     """DDPG (Algorithm 2): one critic, no target smoothing, the actor updated every step."""
 
     name = "ddpg"
-    agent_cls = DeterministicActorCritic
+    agent = "actor_critic:DeterministicActorCritic"
     params = {**_actor_critic(1e-4, 1e-3, 0.001), **LOOP_PARAMS, **LAGRANGIAN_PARAMS}
     fixed = {"twin": False, "smoothing_sigma": 0.0, "policy_delay": 1}
 
@@ -197,7 +204,7 @@ class TD3Job(TrainJob):
     """TD3 (2.24)-(2.27): double Q (``twin: false`` for Fig. 6.15), target smoothing, delayed actor."""
 
     name = "td3"
-    agent_cls = DeterministicActorCritic
+    agent = "actor_critic:DeterministicActorCritic"
     params = {**_actor_critic(3e-4, 3e-4, 0.01), "twin": Field("bool", True, doc="double Q"),
               "smoothing_sigma": Field("float", 0.2, doc="target smoothing (2.26)"),
               "smoothing_clip": Field("float", 0.5), "policy_delay": Field("int", 2),
@@ -208,7 +215,7 @@ class SACJob(TrainJob):
     """SAC (2.28)-(2.31) with the temperature learned towards H0; explores by itself (noise 'none')."""
 
     name = "sac"
-    agent_cls = SAC
+    agent = "sac:SAC"
     params = {**_actor_critic(3e-4, 3e-4, 0.01), "twin": Field("bool", True, doc="double Q"),
               "alpha0": Field("float", 1.0), "alpha_lr": Field("float", 3e-4),
               "target_entropy": Field("float", None, doc="H0; none: minus the action dimension"),

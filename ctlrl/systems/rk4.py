@@ -7,7 +7,6 @@ overhead dominates), so the loop over sub-steps and environments runs compiled.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 
 def make_period_kernel(deriv):
@@ -18,6 +17,7 @@ def make_period_kernel(deriv):
     sub-step t0[i] + s every action whose arrival is <= that sub-step becomes the held input
     before the RK4 step from it, so the switch happens exactly at the arrival sub-step.
     """
+    from numba import njit  # here: numba costs 0.4 s to import, and only the Chapter 4 plants need it
 
     @njit(cache=True)
     def period(x, u, t0, substeps, delta, params, q_time, q_action, q_head, q_count):

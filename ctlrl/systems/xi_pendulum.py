@@ -9,22 +9,12 @@ import math
 
 import numpy as np
 
-from ..schema import Field
-
 G = 9.81
 DT = 2.0**-4
 R1 = np.diag([1.0, 0.1])  # reward weights of (3.2), Sec. 3.3
 R2 = 10.0
 GOOD_SCORE = -2000.0  # "performs well" iff G > -2000 (Sec. 3.3)
 
-PARAMS = {
-    "xi1": Field("float", 0.95, doc="damping xi1 in (3.14)"),
-    "xi2": Field("float", 5.5, doc="input gain xi2 in (3.14)"),
-    "x0": Field("list[angle]", [math.pi, 0.0], length=2, doc="initial state, (pi, 0) in the text"),
-    "g": Field("float", G),
-    "dt": Field("float", DT, doc="sampling period d = 2^-4"),
-}
-GRID_AXES = ("xi1", "xi2")
 
 
 def wrap_angle(theta: np.ndarray) -> np.ndarray:

@@ -1,0 +1,65 @@
+"""The systems experiments.yaml can name: register once, make with params (as Gymnasium's registry).
+
+    register("ncs-pendulum", NCSEnv, "Chapter 4 pendulum (4.7) over a network", kwargs={"plant": "pendulum"},
+             gym_id="ctlrl/NCSPendulum-v0")
+
+A system is an environment class (its parameter schema, constructor and evaluation protocol are
+declared on the class, envs/base.py) with fixed constructor ``kwargs``; ``make`` builds a batch from
+a resolved ``system`` block. A new plant is one class and one ``register`` call.
+"""
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+
+from ..schema import Schema
+from .base import BatchedEnv
+
+
+@dataclass(frozen=True)
+class System:
+    name: str
+    entry: type[BatchedEnv]
+    description: str
+    kwargs: dict = field(default_factory=dict)
+    gym_id: str | None = None
+
+    @property
+    def params(self) -> Schema:
+        return self.entry.params
+
+    @property
+    def grid_axes(self) -> tuple[str, ...]:
+        return self.entry.grid_axes
+
+    def make(self, seeds, params: dict) -> BatchedEnv:
+        """K = len(seeds) environments of this system at resolved ``params``."""
+        return self.entry.from_params(seeds, **self.kwargs, **params)
+
+
+SYSTEMS: dict[str, System] = {}
+
+
+def register(name: str, entry: type[BatchedEnv], description: str, kwargs: dict | None = None,
+             gym_id: str | None = None) -> System:
+    if name in SYSTEMS:
+        raise ValueError(f"system {name!r} is registered already")
+    SYSTEMS[name] = system = System(name, entry, description, dict(kwargs or {}), gym_id)
+    if gym_id:
+        from .gym import register as register_gym
+
+        register_gym(system)
+    return system
+
+
+def lookup(name: str) -> System:
+    if name not in SYSTEMS:
+        close = difflib.get_close_matches(name, SYSTEMS, n=3)
+        hint = f"; did you mean: {', '.join(close)}?" if close else ""
+        raise KeyError(f"no system {name!r}{hint} (known: {', '.join(sorted(SYSTEMS))})")
+    return SYSTEMS[name]
+
+
+def make(system: dict, seeds) -> BatchedEnv:
+    """The environments of a resolved ``{name, params}`` block, one per seed."""
+    return lookup(system["name"]).make(seeds, system["params"])

@@ -98,7 +98,7 @@ def test_stage2_keeps_w_on_the_simplex_and_acts_greedily():
 
 
 def test_lagrangian_sac_pretrains_on_the_stl_reward_then_moves_kappa():
-    hp = HyperParams(hidden=[16, 16], lagrangian=Lagrangian(l_stl=-40.0, kappa_lr=0.1, pretrain_updates=3))
+    hp = HyperParams(hidden=[16, 16], lagrangian=Lagrangian(l_stl=-40.0, kappa_lr=0.1, kappa0=1.0, pretrain_updates=3, handover_updates=0))
     agent = SAC([0, 1], obs_dim=5, act_dim=2, hp=hp)
     batch = {"obs": torch.randn(2, 8, 5), "action": torch.rand(2, 8, 2) * 2 - 1, "reward": torch.randn(2, 8, 1),
              "stl_reward": -torch.ones(2, 8, 1), "next_obs": torch.randn(2, 8, 5), "done": torch.zeros(2, 8, 1),
@@ -109,7 +109,7 @@ def test_lagrangian_sac_pretrains_on_the_stl_reward_then_moves_kappa():
         kappas.append(agent.kappa.clone())
     assert torch.equal(kappas[0], kappas[2]) and not torch.equal(kappas[2], kappas[5])  # fixed while pre-training
     assert "kappa_loss" in out and torch.all(agent.kappa > 0)
-    ddpg = DeterministicActorCritic([0], 5, 2, HyperParams(hidden=[16], twin=False, lagrangian=Lagrangian(-1.0)))
+    ddpg = DeterministicActorCritic([0], 5, 2, HyperParams(hidden=[16], twin=False, lagrangian=Lagrangian(-1.0, 1e-5, 1.0, 0, 0)))
     assert ddpg.critics.heads == 2 and ddpg.critics.copies == 1
 
 

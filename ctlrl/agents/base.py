@@ -11,17 +11,23 @@ import torch
 
 @dataclass
 class Lagrangian:
-    """The tau-CMDP part of an agent (Sec. 6.4): STL critics, kappa, and the two-phase schedule."""
+    """The tau-CMDP part of an agent (Sec. 6.4): STL critics, kappa, and the two-phase schedule. No
+    defaults here: they live in the algorithms' schema (jobs/train.py ``LAGRANGIAN_PARAMS``)."""
 
     l_stl: float
-    kappa_lr: float = 1e-5
-    kappa0: float = 1.0
-    pretrain_updates: int = 0      # K_pre of Algorithms 5, 7, 8
-    handover_updates: int = 0      # > 0: blend the actor objective from pre-training to fine-tuning (Remark of 6.4.3)
+    kappa_lr: float
+    kappa0: float
+    pretrain_updates: int          # K_pre of Algorithms 5, 7, 8
+    handover_updates: int          # > 0: blend the actor objective from pre-training to fine-tuning (Remark of 6.4.3)
 
 
 @dataclass
 class HyperParams:
+    """Every hyper-parameter an agent reads. An experiment's values, defaults included, come from its
+    algorithm's schema (jobs/train.py, one per algorithm: the one home of an experiment's defaults),
+    which sets every field it names; the defaults below serve code that builds an agent directly
+    (tests, benchmarks, the stage-2 basis)."""
+
     hidden: list[int] = field(default_factory=lambda: [256, 256])
     actor_lr: float = 3e-4
     critic_lr: float = 3e-4

@@ -59,6 +59,27 @@ experiments:
       smoke: {protocol: {steps: 600, eval_every: 300, checkpoint_every: 300}}
       quick: {protocol: {steps: 30000}}
 
+  chapter3-authors:
+    description: >-
+      Stage 1 from the authors' published networks theta_Q1..Q8 (pondbooks/CDQL_with_Sim,
+      weight_DNN/, MIT licence; ctlrl/data/authors_ch3/SOURCE.md), SHA-256 checked, converted into
+      the project's NAF layout and scored (3.15) on their own virtual system; no training
+    label: authors' networks
+    figures: ['3.3', '3.4']  # the panels name each basis by its virtual system's xi
+    system: {name: xi-pendulum, params: {x0: [pi, 0]}}
+    agent: {algo: naf-published, params: {file: weight_1.pth}}
+    protocol: {steps: 1000}
+    seeds: [0]
+    variants:
+      v1: {system: {params: {xi1: 0.0, xi2: 5.0}}, agent: {params: {file: weight_1.pth}}}
+      v2: {system: {params: {xi1: 1.0, xi2: 5.0}}, agent: {params: {file: weight_2.pth}}}
+      v3: {system: {params: {xi1: 0.0, xi2: 50.0}}, agent: {params: {file: weight_3.pth}}}
+      v4: {system: {params: {xi1: 1.0, xi2: 50.0}}, agent: {params: {file: weight_4.pth}}}
+      v5: {system: {params: {xi1: 0.4, xi2: 16.0}}, agent: {params: {file: weight_5.pth}}}
+      v6: {system: {params: {xi1: 0.6, xi2: 16.0}}, agent: {params: {file: weight_6.pth}}}
+      v7: {system: {params: {xi1: 0.4, xi2: 32.0}}, agent: {params: {file: weight_7.pth}}}
+      v8: {system: {params: {xi1: 0.6, xi2: 32.0}}, agent: {params: {file: weight_8.pth}}}
+
   chapter3-policy-maps:
     description: The 8 pre-trained greedy policies mu_j*(x) over the state plane (Fig. 3.3)
     figures: ['3.3']
@@ -66,6 +87,9 @@ experiments:
     agent: {algo: naf-policy-map, params: {basis: [v1, v2, v3, v4, v5, v6, v7, v8]}}
     protocol: {}
     seeds: [0]
+    variants: &stage1
+      reproduced: {label: project's stage 1, agent: {params: {stage1: reproduced}}}
+      authors: {label: authors' networks, agent: {params: {stage1: authors}}}
     profiles:
       smoke: {agent: {params: {resolution: 11}}}
 
@@ -79,6 +103,7 @@ experiments:
       xi1: {start: 0.05, stop: 0.95, num: 10}
       xi2: {start: 5.5, stop: 49.5, num: 45}
     seeds: [0]
+    variants: *stage1
     profiles:
       smoke: {grid: {xi1: {num: 3}, xi2: {num: 5}}}
 
@@ -136,21 +161,30 @@ experiments:
     protocol: {steps: 1000, trace: true}
     seeds: [0]
     variants:
-      case1: {figures: ['3.7'], agent: {params: {basis: [v1, v2, v3, v4]}}}
-      case2: {figures: ['3.8'], agent: {params: {basis: [v5, v6, v7, v8]}}}
+      case1: {figures: ['3.7'], label: project's stage 1, agent: {params: {basis: [v1, v2, v3, v4]}}}
+      case2: {figures: ['3.8'], label: project's stage 1, agent: {params: {basis: [v5, v6, v7, v8]}}}
+      case1-authors: {figures: ['3.7'], label: authors' networks,
+                      agent: {params: {basis: [v1, v2, v3, v4], stage1: authors}}}
+      case2-authors: {figures: ['3.8'], label: authors' networks,
+                      agent: {params: {basis: [v5, v6, v7, v8], stage1: authors}}}
 
   chapter3-varying:
     description: >-
       Stage 2 with {Q1, Q2, Q4} on a system whose xi2 moves linearly until k = 200 (xi1 = 1),
-      noise 0.1 N(0, 1) only while ||x|| >= 0.05: rising 5 -> 50 (Fig. 3.10), falling 50 -> 5 (Fig. 3.11)
+      noise 0.1 N(0, 1) redrawn only while ||x|| >= 0.05 and held below (the authors' code):
+      rising 5 -> 50 (Fig. 3.10), falling 50 -> 5 (Fig. 3.11), 10 noise seeds
     figures: ['3.10', '3.11']
     system: {name: xi-pendulum, params: {xi1: 1.0, xi2: 5.0, x0: [pi, 0], xi2_ramp: [5.0, 50.0, 200]}}
-    agent: {algo: linear-q, params: {basis: [v1, v2, v4], noise: gated}}
+    agent: {algo: linear-q, params: {basis: [v1, v2, v4], noise: gated-hold}}
     protocol: {steps: 1000, trace: true}
-    seeds: [0]
+    seeds: 10  # noise seeds: the claims of Figs 3.10/3.11 are shares of them
     variants:
-      rising: {figures: ['3.10'], system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
-      falling: {figures: ['3.11'], system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      rising: {figures: ['3.10'], label: project's stage 1, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      falling: {figures: ['3.11'], label: project's stage 1, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      rising-authors: {figures: ['3.10'], label: authors' networks, agent: {params: {stage1: authors}},
+                       system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      falling-authors: {figures: ['3.11'], label: authors' networks, agent: {params: {stage1: authors}},
+                        system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
 
   chapter3-plain-naf:
     description: >-
@@ -166,12 +200,24 @@ experiments:
       scratch: {figures: ['3.12'], agent: {params: {init_from: "", noise: decay}}}
       rising:
         figures: ['3.13']
+        label: project's stage 1
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
         agent: {params: {init_from: v2, noise: gated}}
       falling:
         figures: ['3.14']
+        label: project's stage 1
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated}}
+      rising-authors:
+        figures: ['3.13']
+        label: authors' networks
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1: authors}}
+      falling-authors:
+        figures: ['3.14']
+        label: authors' networks
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1: authors}}
 
   chapter5-td3: &ch5
     description: >-

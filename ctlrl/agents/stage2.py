@@ -22,6 +22,7 @@ class LinearQ:
             torch.as_tensor(w0, dtype=torch.float64).expand(systems, self.N).clone()
         self._cached = None  # (obs, heads) of the last state asked for
         self.fallbacks = np.zeros(systems, dtype=np.int64)  # greedy solves that fell back to sum_j w_j mu_j
+        self.kept = np.zeros(systems, dtype=np.int64)       # TD steps with no positive, finite step: w kept
 
     @torch.no_grad()
     def _heads(self, obs: np.ndarray):
@@ -77,12 +78,14 @@ class LinearQ:
         step = torch.full((self.G, 1), self.alpha, dtype=torch.float64)
         new = self.w - step * grad
         for _ in range(self.max_halvings):                                             # lines 12-18: halve until all > 0
-            bad = (new <= 0).any(1)
+            bad = (new <= 0).any(1) | ~torch.isfinite(new).all(1)                     # a non-finite step is no step
             if not bad.any():
                 break
             step[bad] *= 0.5
             new = torch.where(bad[:, None], self.w - step * grad, new)
         else:
-            new = torch.where((new <= 0).any(1, keepdim=True), self.w, new)            # no positive step found: keep w
+            bad = (new <= 0).any(1) | ~torch.isfinite(new).all(1)
+            new = torch.where(bad[:, None], self.w, new)                               # none found: keep w (counted)
+            self.kept += bad.numpy()
         self.w = new / new.sum(1, keepdim=True)                                        # line 19
         return delta.numpy()

@@ -1,5 +1,12 @@
-"""Chapter 3 claims (and the LQR baseline's): pre-trained policies, stage 2 on Xi_plot, time responses."""
+"""Chapter 3 claims (and the LQR baseline's): pre-trained policies, stage 2 on Xi_plot, time responses.
+
+Every claim that reads basis networks is checked twice, once per stage-1 source: on the project's
+own pre-training (id as is; variants ``reproduced``, ``case1``, ...) and on the authors' published
+networks (id + ``/authors``; variants ``authors``, ``case1-authors``, ...), see experiments.yaml.
+"""
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 
@@ -9,16 +16,43 @@ from . import Measurement, claim
 
 GOOD = f"> {GOOD_SCORE:.0f}"
 SETTLED = 0.05  # ||x|| below which the state is at x* (Figs 3.7-3.14)
+SHARE = 0.8  # Figs 3.10/3.11 show one run; the claims ask this share of the noise seeds (fixed before the runs)
+SOURCES = {"reproduced": "the project's pre-training", "authors": "the authors' published networks"}
 
 
-def _one(results: Results, experiment: str, profile: str, variant: str | None = None):
-    """The (single-seed) run of an experiment or of one of its variants; MissingRuns if absent."""
+def _v(stage1: str, base: str | None = None) -> str:
+    """The variant of a stage-1 source: ``reproduced`` / ``authors``, or ``case1`` / ``case1-authors``."""
+    if base is None:
+        return stage1
+    return base if stage1 == "reproduced" else f"{base}-authors"
+
+
+def stage1_claim(id: str, figure: str, text: str, source: str, experiments: tuple[str, ...], control: str | None = None):
+    """Register ``fn(results, profile, stage1)`` as two claims, one per stage-1 source; the control of
+    each is the control's claim on the same source."""
+    def register(fn):
+        for stage1, what in SOURCES.items():
+            suffix = "" if stage1 == "reproduced" else "/" + stage1
+            claim(id + suffix, figure, f"{text} [stage 1: {what}]", source, experiments,
+                  control=None if control is None else control + suffix, chapter=3)(
+                functools.partial(fn, stage1=stage1))
+        return fn
+    return register
+
+
+def _all(results: Results, experiment: str, profile: str, variant: str | None = None):
+    """The runs (seeds) of an experiment or of one of its variants; MissingRuns if absent."""
     runs = require(results, experiment, profile)
     if variant is not None:
         runs = by_variant(runs).get(variant)
         if not runs:
             raise MissingRuns([experiment], profile, results.source)
-    return runs[0]
+    return runs
+
+
+def _one(results: Results, experiment: str, profile: str, variant: str | None = None):
+    """The (single-seed) run of an experiment or of one of its variants; MissingRuns if absent."""
+    return _all(results, experiment, profile, variant)[0]
 
 
 def _some(results: Results, profile: str, parts: dict[str, tuple[str, str | None]]):
@@ -77,22 +111,23 @@ def _lqr_not_everywhere(results, profile):
 
 
 # -- stage 1: the pre-trained networks -------------------------------------------------------------
-@claim("3.3-actions-near-zero", "3.3", "All 8 pre-trained policies give actions near 0 at the target x* = 0 "
-       "(|mu_j*(0)| < 0.1)", "Sec. 3.3", ("chapter3-policy-maps",))
-def _c33(results, profile):
-    run = _one(results, "chapter3-policy-maps", profile)
+@stage1_claim("3.3-actions-near-zero", "3.3", "All 8 pre-trained policies give actions near 0 at the target x* = 0 "
+              "(|mu_j*(0)| < 0.1)", "Sec. 3.3", ("chapter3-policy-maps",))
+def _c33(results, profile, stage1):
+    run = _one(results, "chapter3-policy-maps", profile, _v(stage1))
     mu0 = {k.split("/")[0]: v for k, v in run.summary.items() if k.endswith("mu_at_origin")}
     worst = max(mu0, key=lambda k: abs(mu0[k]))
     return Measurement(all(abs(v) < 0.1 for v in mu0.values()), {f"max |mu_j*(0)| ({worst})": abs(mu0[worst])},
                        "max |mu_j*(0)| < 0.1", {"policy maps": 1}, threshold=0.1)
 
 
-@claim("3.4-near-own-system", "3.4", "Each pre-trained policy mu_j* does well (G > -2000) on the grid system "
-       "nearest its own xi(j), and not everywhere", "Sec. 3.3, Fig. 3.4", ("chapter3-grid",))
-def _c34a(results, profile):
-    run = _one(results, "chapter3-grid", profile)
+@stage1_claim("3.4-near-own-system", "3.4", "Each pre-trained policy mu_j* does well (G > -2000) on the grid "
+              "system nearest its own xi(j), and not everywhere", "Sec. 3.3, Fig. 3.4", ("chapter3-grid",))
+def _c34a(results, profile, stage1):
+    run = _one(results, "chapter3-grid", profile, _v(stage1))
     xi1, xi2, values, ok = run.axis("xi1"), run.axis("xi2"), {}, True
-    for name, p in variant_systems(results, "3.4", profile, "naf").items():  # each basis's own xi
+    stage1_algo = {"reproduced": "naf", "authors": "naf-published"}[stage1]
+    for name, p in variant_systems(results, "3.4", profile, stage1_algo).items():  # each basis's own xi
         a, b = p["xi1"], p["xi2"]
         s = run.evaluation(f"score_{name}")
         near = np.argmin((xi1 - a) ** 2 + ((xi2 - b) / 45) ** 2)
@@ -103,80 +138,80 @@ def _c34a(results, profile):
                        {"grid": 1}, threshold=GOOD_SCORE)
 
 
-@claim("3.4-large-xi2", "3.4", "mu_3* .. mu_8* do well where xi2 > 35 (at least 90% of those systems)",
-       "Sec. 3.3.1, Fig. 3.4", ("chapter3-grid",))
-def _c34b(results, profile):
-    run = _one(results, "chapter3-grid", profile)
+@stage1_claim("3.4-large-xi2", "3.4", "mu_3* .. mu_8* do well where xi2 > 35 (at least 90% of those systems)",
+              "Sec. 3.3.1, Fig. 3.4", ("chapter3-grid",))
+def _c34b(results, profile, stage1):
+    run = _one(results, "chapter3-grid", profile, _v(stage1))
     fr = {f"{n} good where xi2 > 35": _good(run, f"score_{n}", lambda a, b: b > 35)[0]
           for n in ("v3", "v4", "v5", "v6", "v7", "v8")}
     return Measurement(all(v >= 0.9 for v in fr.values()), fr, "every value >= 0.9", {"grid": 1}, threshold=0.9)
 
 
 # -- stage 2 on Xi_plot ----------------------------------------------------------------------------
-def _fractions(results, profile, cases: dict[str, str], where=None, label="good fraction"):
-    runs, missing = _some(results, profile, {n: (e, None) for n, e in cases.items()})
+def _fractions(results, profile, stage1: str, cases: dict[str, str], where=None, label="good fraction"):
+    runs, missing = _some(results, profile, {n: (e, _v(stage1)) for n, e in cases.items()})
     values = {f"{n} {label}": _good(r, where=where)[0] for n, r in runs.items()}
-    return values, {n: len(results.runs(cases[n], profile)) for n in runs}, missing
+    return values, {n: 1 for n in runs}, missing
 
 
-@claim("3.6-cases-1-5-everywhere", "3.6", "Cases 1 and 5 do well on every system of Xi_plot", "Sec. 3.3.1, Fig. 3.6",
-       ("chapter3-case1", "chapter3-case5"))
-def _c36a(results, profile):
-    values, seeds, missing = _fractions(results, profile, {"case 1": "chapter3-case1", "case 5": "chapter3-case5"})
+@stage1_claim("3.6-cases-1-5-everywhere", "3.6", "Cases 1 and 5 do well on every system of Xi_plot",
+              "Sec. 3.3.1, Fig. 3.6", ("chapter3-case1", "chapter3-case5"))
+def _c36a(results, profile, stage1):
+    values, seeds, missing = _fractions(results, profile, stage1, {"case 1": "chapter3-case1", "case 5": "chapter3-case5"})
     return Measurement(all(v == 1.0 for v in values.values()), values, "every good fraction == 1", seeds,
                        threshold=1.0, missing=missing)
 
 
-@claim("3.6-case2-small-xi2", "3.6", "Case 2 ({Q5..Q8}) fails where xi2 < 10 (at most 20% good there) and does "
-       "well elsewhere (at least 90%)", "Sec. 3.3.1, Fig. 3.6", ("chapter3-case2",))
-def _c36b(results, profile):
-    run = _one(results, "chapter3-case2", profile)
+@stage1_claim("3.6-case2-small-xi2", "3.6", "Case 2 ({Q5..Q8}) fails where xi2 < 10 (at most 20% good there) and "
+              "does well elsewhere (at least 90%)", "Sec. 3.3.1, Fig. 3.6", ("chapter3-case2",))
+def _c36b(results, profile, stage1):
+    run = _one(results, "chapter3-case2", profile, _v(stage1))
     lo, _ = _good(run, where=lambda a, b: b < 10)
     hi, _ = _good(run, where=lambda a, b: b >= 10)
     return Measurement(lo <= 0.2 and hi >= 0.9, {"good where xi2 < 10": lo, "good where xi2 >= 10": hi},
                        "xi2 < 10: <= 0.2; xi2 >= 10: >= 0.9", {"case 2": 1})
 
 
-@claim("3.6-cases-3-4-fail-somewhere", "3.6", "Cases 3 and 4 fail on some systems (good fraction < 1)",
-       "Sec. 3.3.1, Fig. 3.6", ("chapter3-case3", "chapter3-case4"), control="3.6-cases-1-5-everywhere")
-def _c36c(results, profile):
-    values, seeds, missing = _fractions(results, profile, {"case 3": "chapter3-case3", "case 4": "chapter3-case4"})
+@stage1_claim("3.6-cases-3-4-fail-somewhere", "3.6", "Cases 3 and 4 fail on some systems (good fraction < 1)",
+              "Sec. 3.3.1, Fig. 3.6", ("chapter3-case3", "chapter3-case4"), control="3.6-cases-1-5-everywhere")
+def _c36c(results, profile, stage1):
+    values, seeds, missing = _fractions(results, profile, stage1, {"case 3": "chapter3-case3", "case 4": "chapter3-case4"})
     return Measurement(all(v < 1.0 for v in values.values()), values, "every good fraction < 1", seeds,
                        threshold=1.0, missing=missing)
 
 
-@claim("3.7-case1-stabilises", "3.7", "Case 1 stabilises xi = (0.95, 5.5) at x* (||x_1000|| < 0.05)", "Fig. 3.7",
-       ("chapter3-response",))
-def _c37(results, profile):
-    end = _end(_one(results, "chapter3-response", profile, "case1"))
+@stage1_claim("3.7-case1-stabilises", "3.7", "Case 1 stabilises xi = (0.95, 5.5) at x* (||x_1000|| < 0.05)",
+              "Fig. 3.7", ("chapter3-response",))
+def _c37(results, profile, stage1):
+    end = _end(_one(results, "chapter3-response", profile, _v(stage1, "case1")))
     return Measurement(end < SETTLED, {"||x|| at the end": end}, "< 0.05", {"case 1": 1}, threshold=SETTLED)
 
 
-@claim("3.8-case2-does-not", "3.8", "Case 2 does not stabilise xi = (0.95, 5.5) (||x_1000|| >= 0.05)", "Fig. 3.8",
-       ("chapter3-response",), control="3.7-case1-stabilises")
-def _c38(results, profile):
-    end = _end(_one(results, "chapter3-response", profile, "case2"))
+@stage1_claim("3.8-case2-does-not", "3.8", "Case 2 does not stabilise xi = (0.95, 5.5) (||x_1000|| >= 0.05)",
+              "Fig. 3.8", ("chapter3-response",), control="3.7-case1-stabilises")
+def _c38(results, profile, stage1):
+    end = _end(_one(results, "chapter3-response", profile, _v(stage1, "case2")))
     return Measurement(end >= SETTLED, {"||x|| at the end": end}, ">= 0.05", {"case 2": 1}, threshold=SETTLED)
 
 
-@claim("3.9-q12-fails-large-xi2", "3.9", "{Q1, Q2} fails where xi2 > 35 (at most 20% good there)", "Fig. 3.9a",
-       ("chapter3-set-q12",), control="3.9-q124-everywhere")
-def _c39a(results, profile):
-    f, _ = _good(_one(results, "chapter3-set-q12", profile), where=lambda a, b: b > 35)
+@stage1_claim("3.9-q12-fails-large-xi2", "3.9", "{Q1, Q2} fails where xi2 > 35 (at most 20% good there)",
+              "Fig. 3.9a", ("chapter3-set-q12",), control="3.9-q124-everywhere")
+def _c39a(results, profile, stage1):
+    f, _ = _good(_one(results, "chapter3-set-q12", profile, _v(stage1)), where=lambda a, b: b > 35)
     return Measurement(f <= 0.2, {"good where xi2 > 35": f}, "<= 0.2", {"{Q1, Q2}": 1}, threshold=0.2)
 
 
-@claim("3.9-q124-everywhere", "3.9", "{Q1, Q2, Q4} does well on every system of Xi_plot", "Fig. 3.9b",
-       ("chapter3-set-q124",))
-def _c39b(results, profile):
-    f, _ = _good(_one(results, "chapter3-set-q124", profile))
+@stage1_claim("3.9-q124-everywhere", "3.9", "{Q1, Q2, Q4} does well on every system of Xi_plot", "Fig. 3.9b",
+              ("chapter3-set-q124",))
+def _c39b(results, profile, stage1):
+    f, _ = _good(_one(results, "chapter3-set-q124", profile, _v(stage1)))
     return Measurement(f == 1.0, {"good fraction": f}, "== 1", {"{Q1, Q2, Q4}": 1}, threshold=1.0)
 
 
-@claim("3.9-all8-except-one", "3.9", "All 8 basis functions do well everywhere except at (0.95, 5.5)", "Fig. 3.9c",
-       ("chapter3-set-all8",))
-def _c39c(results, profile):
-    run = _one(results, "chapter3-set-all8", profile)
+@stage1_claim("3.9-all8-except-one", "3.9", "All 8 basis functions do well everywhere except at (0.95, 5.5)",
+              "Fig. 3.9c", ("chapter3-set-all8",))
+def _c39c(results, profile, stage1):
+    run = _one(results, "chapter3-set-all8", profile, _v(stage1))
     s, xi1, xi2 = run.evaluation("score"), run.axis("xi1"), run.axis("xi2")
     bad = s <= GOOD_SCORE
     at = np.isclose(xi1, 0.95) & np.isclose(xi2, 5.5)
@@ -186,24 +221,33 @@ def _c39c(results, profile):
 
 
 # -- time-varying systems and plain NAF ------------------------------------------------------------
-@claim("3.10-adapts-rising", "3.10", "With xi2 rising 5 -> 50, stage 2 ends stabilised (||x_1000|| < 0.05)",
-       "Sec. 3.3.2, Fig. 3.10", ("chapter3-varying",))
-def _c310(results, profile):
-    end = _end(_one(results, "chapter3-varying", profile, "rising"))
-    return Measurement(end < SETTLED, {"||x|| at the end": end}, "< 0.05", {"rising": 1}, threshold=SETTLED)
+def _share(runs, passes) -> tuple[float, int]:
+    """The share of the runs (noise seeds) for which ``passes(steps, norms)`` holds, and how many there are."""
+    return float(np.mean([bool(passes(*r.curve("norm"))) for r in runs])), len(runs)
 
 
-@claim("3.11-leaves-and-returns", "3.11", "With xi2 falling 50 -> 5, ||x|| exceeds 0.05 between k = 200 and 700, "
-       "then returns below it", "Sec. 3.3.2, Fig. 3.11", ("chapter3-varying",))
-def _c311(results, profile):
-    run = _one(results, "chapter3-varying", profile, "falling")
-    k, norm = run.curve("norm")
+@stage1_claim("3.10-adapts-rising", "3.10", f"With xi2 rising 5 -> 50, stage 2 ends stabilised (||x_1000|| < 0.05) "
+              f"on at least {SHARE:.0%} of the noise seeds", "Sec. 3.3.2, Fig. 3.10", ("chapter3-varying",))
+def _c310(results, profile, stage1):
+    share, n = _share(_all(results, "chapter3-varying", profile, _v(stage1, "rising")), lambda k, norm: norm[-1] < SETTLED)
+    return Measurement(share >= SHARE, {"share of seeds ending below 0.05": share}, f">= {SHARE}", {"rising": n},
+                       threshold=SHARE)
+
+
+def _leaves_and_returns(k, norm) -> bool:
     mid = norm[(k >= 200) & (k <= 700)]
     if not len(mid):
         raise ValueError("the 'norm' curve has no step in [200, 700]")
-    return Measurement(bool(mid.max() >= SETTLED and norm[-1] < SETTLED),
-                       {"max ||x|| in [200, 700]": float(mid.max()), "||x|| at the end": float(norm[-1])},
-                       "max in [200, 700] >= 0.05 and end < 0.05", {"falling": 1}, threshold=SETTLED)
+    return mid.max() >= SETTLED and norm[-1] < SETTLED
+
+
+@stage1_claim("3.11-leaves-and-returns", "3.11", f"With xi2 falling 50 -> 5, ||x|| exceeds 0.05 between k = 200 and "
+              f"700, then returns below it, on at least {SHARE:.0%} of the noise seeds", "Sec. 3.3.2, Fig. 3.11",
+              ("chapter3-varying",))
+def _c311(results, profile, stage1):
+    share, n = _share(_all(results, "chapter3-varying", profile, _v(stage1, "falling")), _leaves_and_returns)
+    return Measurement(share >= SHARE, {"share of seeds leaving and returning": share}, f">= {SHARE}", {"falling": n},
+                       threshold=SHARE)
 
 
 @claim("3.12-plain-naf-fails", "3.12", "Plain NAF without pre-training does not stabilise (0.95, 5.5) within 1000 "
@@ -213,11 +257,11 @@ def _c312(results, profile):
     return Measurement(end >= SETTLED, {"||x|| at the end": end}, ">= 0.05", {"scratch": 1}, threshold=SETTLED)
 
 
-@claim("3.13-3.14-plain-naf-does-not-adapt", "3.13", "Plain NAF started from theta_Q2 (xi2 rising) and from theta_Q4 "
-       "(xi2 falling) does not adapt: not stabilised at k = 1000", "Sec. 3.3.3, Figs 3.13/3.14",
-       ("chapter3-plain-naf",), control="3.4-near-own-system")
-def _c313(results, profile):
-    runs, missing = _some(results, profile, {v: ("chapter3-plain-naf", v) for v in ("rising", "falling")})
+@stage1_claim("3.13-3.14-plain-naf-does-not-adapt", "3.13", "Plain NAF started from theta_Q2 (xi2 rising) and "
+              "from theta_Q4 (xi2 falling) does not adapt: not stabilised at k = 1000", "Sec. 3.3.3, Figs 3.13/3.14",
+              ("chapter3-plain-naf",), control="3.4-near-own-system")
+def _c313(results, profile, stage1):
+    runs, missing = _some(results, profile, {v: ("chapter3-plain-naf", _v(stage1, v)) for v in ("rising", "falling")})
     values = {f"{v}: ||x|| at the end": _end(r) for v, r in runs.items()}
     return Measurement(all(e >= SETTLED for e in values.values()), values, "every value >= 0.05",
                        {v: 1 for v in runs}, threshold=SETTLED, missing=missing)

@@ -17,17 +17,22 @@ def _lqr_runs(results, number: str, profile: str) -> list[tuple[str, RunResult]]
 
 
 def _bases(results, number: str, profile: str) -> dict[str, tuple[float, float]]:
-    """The xi of each pre-trained network a figure draws: the variants of its NAF pre-training experiment."""
-    return {v: (p["xi1"], p["xi2"]) for v, p in variant_systems(results, number, profile, "naf").items()}
+    """The xi of each stage-1 network a figure draws: the variants of its stage-1 experiments."""
+    return {v: (p["xi1"], p["xi2"]) for algo in ("naf", "naf-published")
+            for v, p in variant_systems(results, number, profile, algo).items()}
 
 
 def _basis_title(name: str, xi: dict) -> str:
     return f"mu_{name[1:]}*  (xi = {xi[name]})" if name in xi else f"mu_{name}*"
 
 
-def _first(results, number: str, profile: str, algo: str | None = None) -> RunResult:
-    """The first finished run a figure draws (of ``algo``)."""
-    return next(runs[0] for _, by_v in drawn(results, number, profile, algo) for runs in by_v.values())
+def _by_source(results, number: str, profile: str, algo: str) -> list[tuple[str, RunResult | None, object]]:
+    """(variant label, first run or None, experiment) of every variant the figure draws of ``algo``, variant-major
+    (the stage-1 sources in rows), experiments in their experiments.yaml order; MissingRuns if none ran."""
+    parts = drawn(results, number, profile, algo)
+    variants = list(dict.fromkeys(v for exp, _ in parts for v in exp.feeds(number)))
+    return [(exp.variant_label(v), by_v[v][0] if v in by_v else None, exp)
+            for v in variants for exp, by_v in parts if v in exp.feeds(number)]
 
 
 def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, cols: int = 4):
@@ -56,41 +61,48 @@ def lqr_grid(results, profile):
                         f"Classical baseline ({profile})", cols=2)
 
 
-@figure("3.3", "Policies mu_j* learned on the virtual systems, over the state plane")
+@figure("3.3", "Policies mu_j* learned on the virtual systems, over the state plane, per stage-1 source")
 def policy_maps(results, profile):
-    run, xi = _first(results, "3.3", profile, "naf-policy-map"), _bases(results, "3.3", profile)
-    names = [m[3:] for m in run.metrics if m.startswith("mu_")]
-    x1, x2 = run.axis("x1"), run.axis("x2")
-    u1, u2 = np.unique(x1), np.unique(x2)
-    fig, axes = plt.subplots(2, 4, figsize=(16, 6.5), squeeze=False)
+    xi = _bases(results, "3.3", profile)
+    sources = [(label, run) for label, run, _ in _by_source(results, "3.3", profile, "naf-policy-map")]
+    panels = [(label, run, name[3:]) for label, run in sources if run is not None
+              for name in run.metrics if name.startswith("mu_")]
+    rows = -(-len(panels) // 4)
+    fig, axes = plt.subplots(rows, 4, figsize=(16, 3.3 * rows), squeeze=False)
+    fig.subplots_adjust(hspace=0.6)
     im = None
-    for ax, name in zip(axes.flat, names):
-        mu = run.evaluation(f"mu_{name}")
+    for ax, (label, run, name) in zip(axes.flat, panels):
+        x1, x2 = run.axis("x1"), run.axis("x2")
+        u1, u2 = np.unique(x1), np.unique(x2)
         grid = np.full((len(u1), len(u2)), np.nan)
-        grid[np.searchsorted(u1, x1), np.searchsorted(u2, x2)] = mu
+        grid[np.searchsorted(u1, x1), np.searchsorted(u2, x2)] = run.evaluation(f"mu_{name}")
         im = ax.pcolormesh(u1, u2, grid.T, vmin=-1, vmax=1, cmap="coolwarm", shading="nearest")
         ax.plot([-np.pi, 0, np.pi], [0, 0, 0], "kx", ms=8)  # fixed points of (3.14)
-        ax.set_title(_basis_title(name, xi), fontsize=9)
+        ax.set_title(f"{label}: {_basis_title(name, xi)}", fontsize=8)
         ax.set_xlabel("x1")
         ax.set_ylabel("x2")
+    for ax in list(axes.flat)[len(panels):]:
+        ax.axis("off")
     fig.colorbar(im, ax=axes.ravel().tolist(), label="action")
     fig.suptitle(f"Fig. 3.3: pre-trained policies ({profile})")
     return fig
 
 
-@figure("3.4", "Scores of the pre-trained policies over Xi_plot (+ LQR baseline panels)")
+@figure("3.4", "Scores of the pre-trained policies over Xi_plot, per stage-1 source (+ LQR baseline panels)")
 def pretrained_scores(results, profile):
-    run, xi = _first(results, "3.4", profile, "naf-score"), _bases(results, "3.4", profile)
-    panels = [(_basis_title(m[6:], xi), run, m) for m in run.metrics if m.startswith("score_")]
+    xi = _bases(results, "3.4", profile)
+    panels = [(f"{label}: {_basis_title(m[6:], xi)}", run, m)
+              for label, run, _ in _by_source(results, "3.4", profile, "naf-score") if run is not None
+              for m in run.metrics if m.startswith("score_")]
     panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.4", profile)]
     return _grid_figure(panels, f"Fig. 3.4: G(mu_j* | xi) over Xi_plot ({profile})")
 
 
 def _stage2_panels(results, number: str, profile: str) -> list[tuple[str, RunResult | None, str]]:
-    """One panel per stage-2 experiment of the figure; one without a finished run is a panel saying so
-    (None), unless all are (MissingRuns)."""
-    return [(exp.label or exp.name, next(iter(by_v.values()))[0] if by_v else None, "score")
-            for exp, by_v in drawn(results, number, profile, "linear-q")]
+    """One panel per stage-2 experiment and stage-1 source of the figure (a row per source); one without
+    a finished run is a panel saying so (None), unless all are (MissingRuns)."""
+    return [(f"{exp.label or exp.name}, {label}", run, "score")
+            for label, run, exp in _by_source(results, number, profile, "linear-q")]
 
 
 def _row(method: str, experiment: str, s: np.ndarray) -> dict:
@@ -105,12 +117,13 @@ def coverage_rows(results, profile) -> list[dict]:
     for number in ("3.6", "3.9"):
         for exp, by_v in feeding(results, number, profile):
             if exp.algo == "linear-q":
-                rows += [_row(f"stage 2, {exp.label or exp.name}", exp.name, r.evaluation("score"))
-                         for runs in by_v.values() for r in runs]
+                rows += [_row(f"stage 2, {exp.label or exp.name}, {exp.variant_label(v)}", exp.name,
+                              r.evaluation("score")) for v, runs in by_v.items() for r in runs]
     for exp, by_v in feeding(results, "3.4", profile):
         if exp.algo == "naf-score":
-            rows += [_row(f"pre-trained mu_{m[7:]}*", exp.name, r.evaluation(m)) for runs in by_v.values()
-                     for r in runs for m in sorted(k for k in r.metrics if k.startswith("score_"))]
+            rows += [_row(f"pre-trained mu_{m[7:]}*, {exp.variant_label(v)}", exp.name, r.evaluation(m))
+                     for v, runs in by_v.items() for r in runs
+                     for m in sorted(k for k in r.metrics if k.startswith("score_"))]
     rows += [_row(title, r.experiment, r.evaluation("score")) for title, r in _lqr_runs(results, "3.6", profile)]
     return rows
 
@@ -119,7 +132,7 @@ def coverage_rows(results, profile) -> list[dict]:
 def stage2_cases(results, profile):
     panels = _stage2_panels(results, "3.6", profile)
     panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.6", profile)]
-    fig = _grid_figure(panels, f"Fig. 3.6: stage-2 scores, Table 3.1 cases ({profile})")
+    fig = _grid_figure(panels, f"Fig. 3.6: stage-2 scores, Table 3.1 cases ({profile})", cols=5)
     fig._ctlrl_tables = {"coverage": coverage_rows(results, profile)}
     return fig
 
@@ -131,61 +144,70 @@ def stage2_sets(results, profile):
     return _grid_figure(panels, f"Fig. 3.9: choice of basis functions ({profile})", cols=3)
 
 
-def _response(run: RunResult, title: str, weights: bool = True):
-    fig, axes = plt.subplots(3 if weights else 2, 1, figsize=(8, 7 if weights else 5), sharex=True)
-    k, x1 = run.curve("x1")
-    axes[0].plot(k, x1, label="x1")
-    axes[0].plot(*run.curve("x2"), label="x2")
-    axes[0].axhline(0, color="k", lw=0.5)
-    axes[0].legend(loc="upper right")
-    axes[0].set_ylabel("state")
-    axes[1].plot(*run.curve("a"), color="tab:red")
-    axes[1].set_ylabel("action a_k")
-    if weights:
-        for m in sorted(m for m in run.curves if m.startswith("w_")):
-            axes[2].plot(*run.curve(m), label=f"w_{m[3:]}")
-        axes[2].set_ylabel("w_j(k)")
-        axes[2].legend(loc="upper right", ncol=4, fontsize=8)
-    axes[-1].set_xlabel("k")
+def _response(results, number: str, profile: str, title: str, weights: bool = True):
+    """x, a (and w_j) over k of the first seed of every variant the figure draws, one column each (the
+    stage-1 sources side by side)."""
+    cols = [(exp.variant_label(v), runs) for exp, by_v in drawn(results, number, profile) for v, runs in by_v.items()]
+    seeds_row = any(len(runs) > 1 for _, runs in cols)  # several noise seeds: ||x|| of every one, with the 0.05 line
+    rows = (3 if weights else 2) + seeds_row
+    fig, axes = plt.subplots(rows, len(cols), figsize=(7 * len(cols), 2.4 * rows + 0.8), sharex=True, squeeze=False)
+    for col, (label, runs) in zip(axes.T, cols):
+        run = runs[0]
+        k, x1 = run.curve("x1")
+        col[0].plot(k, x1, label="x1")
+        col[0].plot(*run.curve("x2"), label="x2")
+        col[0].axhline(0, color="k", lw=0.5)
+        col[0].legend(loc="upper right")
+        col[0].set_ylabel("state")
+        seeds = f"seed {run.seed} of {len(runs)}" if len(runs) > 1 else f"seed {run.seed}"
+        col[0].set_title(f"{label} ({seeds})", fontsize=10)
+        col[1].plot(*run.curve("a"), color="tab:red")
+        col[1].set_ylabel("action a_k")
+        if weights:
+            for m in sorted(m for m in run.curves if m.startswith("w_")):
+                col[2].plot(*run.curve(m), label=f"w_{m[3:]}")
+            col[2].set_ylabel("w_j(k)")
+            col[2].legend(loc="upper right", ncol=4, fontsize=8)
+        if seeds_row:
+            for r in runs:
+                col[-1].semilogy(*r.curve("norm"), lw=0.7)
+            col[-1].axhline(0.05, color="k", ls="--", lw=0.7)
+            col[-1].set_ylabel(f"||x||, {len(runs)} seeds")
+        col[-1].set_xlabel("k")
     fig.suptitle(title)
     return fig
 
 
 @figure("3.7", "Time response at xi = (0.95, 5.5), case 1, with w_j(k)")
 def response_case1(results, profile):
-    return _response(_first(results, "3.7", profile),
-                     f"Fig. 3.7: {{Q1..Q4}} at xi = (0.95, 5.5) ({profile})")
+    return _response(results, "3.7", profile, f"Fig. 3.7: {{Q1..Q4}} at xi = (0.95, 5.5) ({profile})")
 
 
 @figure("3.8", "Time response at xi = (0.95, 5.5), case 2, with w_j(k)")
 def response_case2(results, profile):
-    return _response(_first(results, "3.8", profile),
-                     f"Fig. 3.8: {{Q5..Q8}} at xi = (0.95, 5.5) ({profile})")
+    return _response(results, "3.8", profile, f"Fig. 3.8: {{Q5..Q8}} at xi = (0.95, 5.5) ({profile})")
 
 
 @figure("3.10", "Stage 2 with {Q1,Q2,Q4}, xi2 rising 5 -> 50 until k = 200")
 def varying_rising(results, profile):
-    return _response(_first(results, "3.10", profile), f"Fig. 3.10: xi2 rising ({profile})")
+    return _response(results, "3.10", profile, f"Fig. 3.10: xi2 rising ({profile})")
 
 
 @figure("3.11", "Stage 2 with {Q1,Q2,Q4}, xi2 falling 50 -> 5 until k = 200")
 def varying_falling(results, profile):
-    return _response(_first(results, "3.11", profile), f"Fig. 3.11: xi2 falling ({profile})")
+    return _response(results, "3.11", profile, f"Fig. 3.11: xi2 falling ({profile})")
 
 
 @figure("3.12", "Plain NAF without pre-training at xi = (0.95, 5.5)")
 def plain_scratch(results, profile):
-    return _response(_first(results, "3.12", profile),
-                     f"Fig. 3.12: NAF from random weights ({profile})", weights=False)
+    return _response(results, "3.12", profile, f"Fig. 3.12: NAF from random weights ({profile})", weights=False)
 
 
 @figure("3.13", "Plain NAF from theta_Q2, xi2 rising")
 def plain_rising(results, profile):
-    return _response(_first(results, "3.13", profile),
-                     f"Fig. 3.13: NAF from theta_Q2, xi2 rising ({profile})", weights=False)
+    return _response(results, "3.13", profile, f"Fig. 3.13: NAF from theta_Q2, xi2 rising ({profile})", weights=False)
 
 
 @figure("3.14", "Plain NAF from theta_Q4, xi2 falling")
 def plain_falling(results, profile):
-    return _response(_first(results, "3.14", profile),
-                     f"Fig. 3.14: NAF from theta_Q4, xi2 falling ({profile})", weights=False)
+    return _response(results, "3.14", profile, f"Fig. 3.14: NAF from theta_Q4, xi2 falling ({profile})", weights=False)

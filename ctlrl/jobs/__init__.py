@@ -49,11 +49,11 @@ class Job(ABC):
 
 
 def _registry() -> dict[str, type[Job]]:
-    from .chapter3 import LinearQJob, NAFOnlineJob, NAFPolicyMapJob, NAFScoreJob
+    from .chapter3 import LinearQJob, NAFOnlineJob, NAFPolicyMapJob, NAFScoreJob, PublishedNAFJob
     from .lqr_grid import LQRGridJob
     from .train import ALGORITHM_JOBS
 
-    jobs = (LQRGridJob, NAFScoreJob, NAFPolicyMapJob, LinearQJob, NAFOnlineJob)
+    jobs = (LQRGridJob, PublishedNAFJob, NAFScoreJob, NAFPolicyMapJob, LinearQJob, NAFOnlineJob)
     return {**{job.name: job for job in jobs}, **ALGORITHM_JOBS}
 
 

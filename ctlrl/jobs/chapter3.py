@@ -1,5 +1,6 @@
 """Chapter 3 jobs that use the NAF networks pre-trained on virtual systems (experiment chapter3-pretrain).
 
+- ``naf-published``: stage 1 from the authors' published networks (ctlrl/data/authors_ch3/SOURCE.md).
 - ``naf-score``: the score (3.15) of each pre-trained greedy policy mu_j* on every grid system (Fig. 3.4).
 - ``naf-policy-map``: mu_j*(x) over the state plane (Fig. 3.3).
 - ``linear-q``: stage 2, Algorithm 1, online on every grid system at once (Figs 3.6-3.11).
@@ -10,7 +11,10 @@ The learners (torch) are imported inside ``run``: the spec loader imports this m
 """
 from __future__ import annotations
 
+import hashlib
 import itertools
+from importlib import resources
+from pathlib import Path
 
 import numpy as np
 
@@ -21,22 +25,30 @@ from ..systems import xi_pendulum as plant
 from . import Diverged, Job
 from .lqr_grid import grid_points
 
-PRETRAIN = "chapter3-pretrain"
+STAGE1 = {"reproduced": "chapter3-pretrain", "authors": "chapter3-authors"}
+"""Where the basis networks come from: the project's own NAF pre-training, or the authors' published networks."""
 
 
 def _names(value):
     if isinstance(value, list) and value and all(isinstance(v, str) for v in value):
         return value
-    raise FieldError(f"expected a non-empty list of {PRETRAIN} variant names such as [v1, v2], got {value!r}")
+    raise FieldError(f"expected a non-empty list of stage-1 variant names such as [v1, v2], got {value!r}")
 
 
-def load_basis(task, names: list[str], source: str = PRETRAIN):
-    """The pre-trained NAF networks as one NAF whose N members are the named virtual systems."""
+def _stage1_field():
+    return Field("str", "reproduced", choices=tuple(STAGE1),
+                 doc=f"the basis networks: {STAGE1['reproduced']} (the project's pre-training) or "
+                     f"{STAGE1['authors']} (the authors' published networks)")
+
+
+def load_basis(task, names: list[str]):
+    """The stage-1 NAF networks as one NAF whose N members are the named virtual systems."""
     import torch
 
     from ..agents.base import HyperParams
     from ..agents.naf import NAF
 
+    source = STAGE1[task.config["agent"]["params"]["stage1"]]
     states = [torch.load(task.inputs[f"{source}/{n}/0"], weights_only=True)["job"]["agent"]["net/net"] for n in names]
     weights = [k for k in states[0] if k.endswith("weight")]
     sizes = [states[0][weights[0]].shape[1]] + [states[0][w].shape[2] for w in weights]
@@ -44,6 +56,38 @@ def load_basis(task, names: list[str], source: str = PRETRAIN):
     basis = NAF(list(range(len(names))), sizes[0], act_dim, HyperParams(hidden=sizes[1:-1], act_scale=1.0))
     basis.net.load_state_dict({k: torch.cat([s[k] for s in states]) for k in states[0]})
     return basis
+
+
+AUTHORS_DIR = Path(str(resources.files("ctlrl") / "data" / "authors_ch3"))
+AUTHORS_FILES = tuple(f"weight_{j}.pth" for j in range(1, 9))  # weight_j is theta_Qj of Table 3.1 (SOURCE.md)
+
+
+def published_network(file: str, directory: Path = AUTHORS_DIR) -> dict:
+    """One of the authors' networks in the project's NAF layout: a BatchedMLP of one member.
+
+    The file's SHA-256 must match SHA256SUMS beside it (the copy is byte-identical to the authors'
+    commit); it is read with ``weights_only=True``. Their layout (Control_Policy_Plot/network.py):
+    linear1..linear4 (ReLU), then the heads V, mu, L, each Linear(128, 1); the project's NAF reads one
+    last layer whose outputs are [V, mu, L] (agents/naf.py: mu = tanh, L's diagonal exponentiated, as
+    theirs). Hidden weights are transposed into [1, in, out]; the heads are stacked side by side.
+    """
+    import torch
+
+    path = directory / file
+    sums = dict(reversed(line.split()) for line in (directory / "SHA256SUMS").read_text().splitlines() if line.strip())
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    if sums.get(file) != digest:
+        raise ValueError(f"{path}: SHA-256 {digest} does not match SHA256SUMS ({sums.get(file)}); "
+                         f"restore the authors' file (SOURCE.md)")
+    theirs = torch.load(path, weights_only=True)
+    layers = [(theirs[f"linear{i}.weight"], theirs[f"linear{i}.bias"]) for i in range(1, 5)]
+    layers.append((torch.cat([theirs[h + ".weight"] for h in ("V", "mu", "L")]),
+                   torch.cat([theirs[h + ".bias"] for h in ("V", "mu", "L")])))
+    out = {}
+    for i, (w, b) in enumerate(layers):
+        out[f"layers.{i}.weight"] = w.T.contiguous()[None].float()
+        out[f"layers.{i}.bias"] = b[None, None].float()
+    return out
 
 
 def points(xi: np.ndarray) -> dict[str, list[float]]:
@@ -70,15 +114,16 @@ class _Basis(Job):
 
     @classmethod
     def requires(cls, config):
-        names = config["agent"]["params"][cls.basis_key]
-        names = [names] if isinstance(names, str) else names
-        return [(PRETRAIN, n, 0) for n in names if n]
+        p = config["agent"]["params"]
+        names = [p[cls.basis_key]] if isinstance(p[cls.basis_key], str) else p[cls.basis_key]
+        return [(STAGE1[p["stage1"]], n, 0) for n in names if n]
 
 
 class NAFScoreJob(_Basis):
     name = "naf-score"
     deterministic = True
-    params = {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names)}
+    params = {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
+              "stage1": _stage1_field()}
     protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15)")}
 
     def run(self, task, ctx):
@@ -104,7 +149,7 @@ class NAFPolicyMapJob(_Basis):
     name = "naf-policy-map"
     deterministic = True
     params = {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
-              "x2_max": Field("float", 8.0), "resolution": Field("int", 61, size=True)}
+              "stage1": _stage1_field(), "x2_max": Field("float", 8.0), "resolution": Field("int", 61, size=True)}
     protocol = {}
 
     def run(self, task, ctx):
@@ -122,23 +167,73 @@ class NAFPolicyMapJob(_Basis):
         return {seed: {f"{n}/mu_at_origin": float(at_origin[j]) for j, n in enumerate(p["basis"])}}
 
 
+class PublishedNAFJob(Job):
+    """Stage 1 from the authors' published networks: one network per variant, checked, converted and
+    scored (3.15) on its own virtual system from x0; its checkpoint is what the stage-2 jobs load."""
+
+    name = "naf-published"
+    deterministic = True
+    systems = ("xi-pendulum",)
+    params = {"file": Field("str", required=True, choices=AUTHORS_FILES, doc="weight_j.pth is theta_Qj")}
+    protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15) on its own system")}
+
+    def run(self, task, ctx):
+        from ..agents.base import HyperParams
+        from ..agents.naf import NAF
+
+        state = published_network(task.config["agent"]["params"]["file"])
+        net = NAF([0], 3, 1, HyperParams(hidden=[128] * 4, act_scale=1.0))
+        net.net.load_state_dict(state)
+        sp, steps = task.config["system"]["params"], task.config["protocol"]["steps"]
+        policy = greedy_policies(net, 1)
+        x, total = plant.rollout_score(policy, np.array([[sp["xi1"], sp["xi2"]]]), np.array([sp["x0"]]), steps,
+                                       sp["g"], sp["dt"])
+        score = float((total + plant.terminal_reward(policy, x))[0])
+        (seed,) = task.seeds
+        ctx.curve(steps, {"return": [score]})
+        ctx.checkpoint(steps, {"agent": {"net/net": state}})
+        ctx.progress(1, 1)
+        return {seed: {"own_system_score": score, "final_norm": float(np.linalg.norm(x[0]))}}
+
+
+NOISES = ("decay", "gated", "gated-hold")
+
+
 def _noise_params():
     return {
-        "noise": Field("str", "decay", choices=("decay", "gated"),
-                       doc="decay: (3.17) 0.1 N(0,1) scaled to 0 over 400 steps; gated: 0.1 N(0,1) while ||x|| >= 0.05"),
+        "noise": Field("str", "decay", choices=NOISES,
+                       doc="decay: (3.17) 0.1 N(0,1) scaled to 0 over 400 steps; gated: 0.1 N(0,1) while ||x|| >= 0.05, "
+                           "0 below (the text); gated-hold: below 0.05 the last sample is kept (the authors' code)"),
         "noise_scale": Field("float", 0.1),
         "noise_until": Field("int", 400),
         "gate": Field("float", 0.05),
     }
 
 
-def exploration(p: dict, k: int, x: np.ndarray, normal: np.ndarray) -> np.ndarray:
-    """The stage-2 / online exploration noise at step k for states x [G, 2] (Sec. 3.3.1 / 3.3.2)."""
-    from ..agents.noise import stage2_scale
+class Exploration:
+    """The stage-2 / online exploration noise (Sec. 3.3.1 / 3.3.2) of B systems, one N(0, 1) stream each.
 
-    if p["noise"] == "decay":
-        return stage2_scale(k, p["noise_scale"], p["noise_until"]) * normal
-    return np.where(np.linalg.norm(x, axis=1) >= p["gate"], p["noise_scale"], 0.0) * normal
+    A draw is taken every step whatever the kind, so the kinds see the same normals. ``gated-hold``
+    follows the authors' scripts (Variation_5_50/environment.py: ``noise`` is redrawn only while
+    ||x|| >= 0.05 and added as it is below); ``gated`` is the text's reading (no noise below 0.05).
+    """
+
+    def __init__(self, p: dict, streams: list[int], purpose: str):
+        self.p, self.stream = p, Stream(streams, purpose, "normal", 1)
+        self.held = np.zeros(len(streams))
+
+    def __call__(self, k: int, x: np.ndarray) -> np.ndarray:
+        """The noise at step k for states x [B, 2]."""
+        from ..agents.noise import stage2_scale
+
+        p, normal = self.p, self.stream.draw()[:, 0]
+        if p["noise"] == "decay":
+            return stage2_scale(k, p["noise_scale"], p["noise_until"]) * normal
+        outside = np.linalg.norm(x, axis=1) >= p["gate"]
+        if p["noise"] == "gated":
+            return np.where(outside, p["noise_scale"] * normal, 0.0)
+        self.held = np.where(outside, p["noise_scale"] * normal, self.held)
+        return self.held
 
 
 def _trace(ctx, k: int, x: np.ndarray, a: np.ndarray, extra: dict | None = None) -> None:
@@ -157,7 +252,7 @@ class LinearQJob(_Basis):
     name = "linear-q"
     params = {"basis": Field("names", ["v1", "v2", "v3", "v4"], check=_names),
               "alpha": Field("float", 5e-5), "eta": Field("float", 1e-7), "eps_w": Field("float", 1e-9),
-              "gamma": Field("float", 0.99), **_noise_params()}
+              "gamma": Field("float", 0.99), "stage1": _stage1_field(), **_noise_params()}
     protocol = {"steps": Field("int", 1000, size=True, doc="K of Algorithm 1"),
                 "trace": Field("bool", False, doc="store x, a and w_j at every step (single-system runs)")}
 
@@ -173,12 +268,12 @@ class LinearQJob(_Basis):
         env = XiPendulumEnv(streams, xi=np.tile(xi, (S, 1)), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp,
                             g=sp["g"], dt=sp["dt"])
         learner = LinearQ(basis, S * G, alpha=p["alpha"], gamma=p["gamma"], eta=p["eta"], eps_w=p["eps_w"])
-        noise = Stream(streams, "stage2-noise", "normal", 1)
+        noise = Exploration(p, streams, "stage2-noise")
         obs = env.reset()
         online = np.zeros(S * G)
         for k in range(steps + 1):                       # Algorithm 1: k = 0..K
             x = env.x.copy()
-            a = np.clip(learner.greedy(obs)[:, 0] + exploration(p, k, x, noise.draw()[:, 0]), -1, 1)
+            a = np.clip(learner.greedy(obs)[:, 0] + noise(k, x), -1, 1)
             if cfg["protocol"]["trace"]:
                 w = learner.w.numpy()[::G]
                 _trace(ctx, k, x[::G], a[::G], {f"w_{n}": w[:, j] for j, n in enumerate(p["basis"])})
@@ -200,11 +295,13 @@ class LinearQJob(_Basis):
             ctx.evaluations(seed, points(xi), {
                 "score": online[mine].tolist(), "final_policy_score": final[mine].tolist(),
                 "final_norm": norm[mine].tolist(), "fallback_solves": fallbacks.astype(float).tolist(),
+                "kept_steps": learner.kept[mine].astype(float).tolist(),
                 **{f"w_{n}": w[mine, j].tolist() for j, n in enumerate(p["basis"])}})
             out[seed] = {**score_summary(online[mine]), **score_summary(final[mine], "final_policy/"),
                          "settled_fraction": float(np.mean(norm[mine] < 0.05)),
                          "fallback_solves": float(fallbacks.sum()),
-                         "fallback_systems": float(np.count_nonzero(fallbacks))}
+                         "fallback_systems": float(np.count_nonzero(fallbacks)),
+                         "kept_steps": float(learner.kept[mine].sum())}
         return out
 
     @staticmethod
@@ -234,7 +331,7 @@ class NAFOnlineJob(_Basis):
     params = {"init_from": Field("str", "", doc="a chapter3-pretrain variant to start from; empty: random"),
               "lr": Field("float", 5e-5), "batch_size": Field("int", 128), "gamma": Field("float", 0.99),
               "tau": Field("float", 0.005), "grad_clip": Field("float", 1.0), "hidden": Field("list[int]", [128] * 4),
-              **_noise_params()}
+              "stage1": _stage1_field(), **_noise_params()}
     protocol = {"steps": Field("int", 1000, size=True), "trace": Field("bool", True)}
 
     def run(self, task, ctx):
@@ -256,11 +353,11 @@ class NAFOnlineJob(_Basis):
             agent.net.load_state_dict({k: v.repeat(len(seeds), *[1] * (v.dim() - 1)) for k, v in state.items()})
             agent.target.load_state_dict(agent.net.state_dict())
         replay = Replay(seeds, steps + 1, {"obs": 3, "action": 1, "reward": 1, "next_obs": 3, "done": 1}, task.device)
-        noise = Stream(seeds, "naf-online-noise", "normal", 1)
+        noise = Exploration(p, seeds, "naf-online-noise")
         obs, online = env.reset(), np.zeros(len(seeds))
         for k in range(steps + 1):
             x = env.x.copy()
-            raw = agent.act(obs, explore=False)[:, 0] + exploration(p, k, x, noise.draw()[:, 0])
+            raw = agent.act(obs, explore=False)[:, 0] + noise(k, x)
             if cfg["protocol"]["trace"]:
                 _trace(ctx, k, x, np.clip(raw, -1, 1))
             nxt, r, *_ = env.step(raw[:, None])

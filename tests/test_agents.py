@@ -194,3 +194,31 @@ def test_stage2_reusing_the_heads_of_x_prime_changes_nothing():
         np.testing.assert_array_equal(a, b)
         obs = nxt
     assert torch.equal(cached.w, fresh.w) and not torch.equal(cached.w, torch.full_like(cached.w, 0.5))
+
+
+def test_a_stage2_step_that_is_not_finite_keeps_the_weights_and_is_counted(monkeypatch):
+    basis = NAF([3, 4], obs_dim=3, act_dim=1, hp=HyperParams(hidden=[16, 16]))
+    learner = LinearQ(basis, systems=3, alpha=0.05)
+    rng = np.random.default_rng(2)
+    obs, nxt = rng.normal(size=(3, 3)), rng.normal(size=(3, 3))
+    q = learner.q_values(obs, learner.greedy(obs))
+    q[1, 0] = np.inf  # a basis Q that overflowed on system 1 only
+    monkeypatch.setattr(learner, "q_values", lambda o, a: q)
+    before = learner.w.clone()
+    learner.update(obs, learner.greedy(obs), np.array([-1.0, -1.0, -1.0]), nxt)
+    assert torch.isfinite(learner.w).all()
+    assert torch.equal(learner.w[1], before[1]) and not torch.equal(learner.w[0], before[0])
+    assert learner.kept.tolist() == [0, 1, 0]
+
+
+def test_gated_hold_noise_keeps_its_last_sample_inside_the_gate_and_gated_is_zero_there():
+    from ctlrl.jobs.chapter3 import Exploration
+
+    p = {"noise_scale": 0.1, "noise_until": 400, "gate": 0.05}
+    hold, gated = Exploration({**p, "noise": "gated-hold"}, [0, 1], "t"), Exploration({**p, "noise": "gated"}, [0, 1], "t")
+    far, near = np.array([[1.0, 0.0], [1.0, 0.0]]), np.array([[0.01, 0.0], [1.0, 0.0]])
+    first_hold, first_gated = hold(0, far), gated(0, far)
+    np.testing.assert_array_equal(first_hold, first_gated)  # the same normals outside the gate
+    second_hold, second_gated = hold(1, near), gated(1, near)
+    assert second_hold[0] == first_hold[0] and second_gated[0] == 0.0  # inside: held vs none
+    assert second_hold[1] == second_gated[1] != first_hold[1]          # outside: a fresh draw for both

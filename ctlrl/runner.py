@@ -119,7 +119,7 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
                 continue
             computing[spec.work_key] = spec
         if status is None:
-            fresh.setdefault((spec.experiment, spec.variant), []).append(spec)
+            fresh.setdefault(_batch(spec), []).append(spec)
             continue
         if status == "finished":
             out.skipped.append((spec, "finished"))
@@ -132,16 +132,16 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
             if ckpt is not None and Path(ckpt["path"]).is_file():
                 resumable.setdefault((row["task"], ckpt["path"]), []).append(spec)
             else:
-                fresh.setdefault((spec.experiment, spec.variant), []).append(spec)
+                fresh.setdefault(_batch(spec), []).append(spec)
     for (old_task, path), runs in resumable.items():
-        ckpt_seeds = {r["seed"] for r in store.db.query("SELECT seed FROM runs WHERE task = ?", [old_task])}
-        if {r.seed for r in runs} == ckpt_seeds:
+        ckpt_runs = {r["id"] for r in store.db.query("SELECT id FROM runs WHERE task = ?", [old_task])}
+        if {r.id for r in runs} == ckpt_runs:
             t = Task(old_task, runs, str(store.checkpoint_dir), resume_path=path, device=device)
             out.tasks.append(t)
             out.resumed[t.id] = store.latest_checkpoint(runs[0].id)["step"]
-        else:  # the checkpoint covers other seeds too: start these again
+        else:  # the checkpoint covers other runs too: start these again
             for r in runs:
-                fresh.setdefault((r.experiment, r.variant), []).append(r)
+                fresh.setdefault(_batch(r), []).append(r)
     groups = []
     for runs in fresh.values():  # a job that cannot batch its seeds gets one task per seed
         groups.extend([runs] if runs[0].job.batches_seeds(runs[0].config) else [[r] for r in runs])
@@ -157,12 +157,19 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
     return out
 
 
+def _batch(spec: RunSpec) -> tuple[str, str]:
+    """The runs that may share a task: one experiment's runs with the same ``Job.batch_key``."""
+    return spec.experiment, spec.job.batch_key(spec.config)
+
+
 def _label(run: dict) -> str:
     return f"{run['experiment']}/{run['variant']} seed {run['seed']}"
 
 
-def _inputs(store: Store, spec: RunSpec) -> dict[str, str]:
-    """The final checkpoints of the runs this run loads; a missing one is an error naming the command."""
+def _inputs(store: Store, spec: RunSpec) -> dict[str, dict]:
+    """The final checkpoints of the runs this run loads, {key: {path, run}}, ``run`` being the id the
+    checkpoint knows the network by (a copy's source: its checkpoint is the source task's); a missing
+    one is an error naming the command."""
     out = {}
     for key, run_id in spec.config.get("inputs", {}).items():
         row = store.run(run_id)
@@ -174,7 +181,9 @@ def _inputs(store: Store, spec: RunSpec) -> dict[str, str]:
                 (" --force" if row and row["status"] == "failed" else "")
             raise MissingInputs(f"{spec.experiment}/{spec.variant} loads the trained networks of {experiment}/{variant} "
                                 f"({spec.profile}), which {state} in {store.path}; run first: {fix}")
-        out[key] = ckpt["path"]
+        while row["copied_from"]:
+            row = store.run(row["copied_from"])
+        out[key] = {"path": ckpt["path"], "run": row["id"]}
     return out
 
 
@@ -186,7 +195,7 @@ class Driver:
         self.tasks = {t.id: t for t in plan_.tasks}
         self.console = console or Console(stderr=True)
         self.outcome = Outcome(skipped=list(plan_.skipped))
-        self.failed_seeds: dict[str, set[int]] = {}
+        self.failed: dict[str, set[int]] = {}  # task id -> indices into task.runs that diverged
         self.active: set[str] = set()
         self._last_beat = 0.0
         self._steps: dict[str, int] = {}
@@ -204,12 +213,9 @@ class Driver:
         self.store.copy_run(c.source_id, c.spec, run_provenance())
         self.outcome.copied.append(c.spec.id)
 
-    def _run_id(self, task: Task, seed: int) -> str:
-        return next(r.id for r in task.runs if r.seed == seed)
-
     def _live_ids(self, task: Task) -> list[str]:
-        failed = self.failed_seeds.get(task.id, set())
-        return [r.id for r in task.runs if r.seed not in failed]
+        failed = self.failed.get(task.id, set())
+        return [r.id for i, r in enumerate(task.runs) if i not in failed]
 
     # -- messages -----------------------------------------------------------------------
     def handle(self, msg: tuple) -> None:
@@ -244,11 +250,11 @@ class Driver:
     def _on_curve(self, task: Task, step: int, metrics: dict) -> None:
         rows = [{"run_id": r.id, "step": step, "metric": m, "value": vals[i]}
                 for m, vals in metrics.items() for i, r in enumerate(task.runs)
-                if r.seed not in self.failed_seeds.get(task.id, set())]
+                if i not in self.failed.get(task.id, set())]
         self.store.add_curve_points(rows)
 
-    def _on_evaluations(self, task: Task, seed: int, points: dict, metrics: dict) -> None:
-        self.store.add_evaluations(self._run_id(task, seed), points, metrics)
+    def _on_evaluations(self, task: Task, member: int, points: dict, metrics: dict) -> None:
+        self.store.add_evaluations(task.runs[member].id, points, metrics)
 
     def _on_checkpoint(self, task: Task, step: int, path: str, bytes: int) -> None:
         old_paths = set()
@@ -259,15 +265,15 @@ class Driver:
         for p in old_paths - {path}:  # keep only the latest checkpoint of a task
             Path(p).unlink(missing_ok=True)
 
-    def _on_seed_failed(self, task: Task, seed: int, error: str) -> None:
-        self.failed_seeds.setdefault(task.id, set()).add(seed)
-        self.store.set_status([self._run_id(task, seed)], "failed", error)
-        self.outcome.failed.append(self._run_id(task, seed))
+    def _on_member_failed(self, task: Task, member: int, error: str) -> None:
+        self.failed.setdefault(task.id, set()).add(member)
+        self.store.set_status([task.runs[member].id], "failed", error)
+        self.outcome.failed.append(task.runs[member].id)
 
     def _on_finished(self, task: Task, summaries: dict) -> None:
-        for seed, summary in summaries.items():
-            rid = self._run_id(task, int(seed))
-            if int(seed) in self.failed_seeds.get(task.id, set()):
+        for member, summary in summaries.items():
+            rid = task.runs[int(member)].id
+            if int(member) in self.failed.get(task.id, set()):
                 continue
             self.store.set_summary(rid, summary)
             self.store.set_status([rid], "finished")

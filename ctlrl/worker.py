@@ -29,7 +29,7 @@ class Task:
     device: str = "cpu"
     threads: int = 1                  # at most this many torch threads (its share of the cores)
     fixed_threads: int | None = None  # --threads N: exactly this many
-    inputs: dict = field(default_factory=dict)  # "experiment/variant/seed" -> final checkpoint file
+    inputs: dict = field(default_factory=dict)  # "experiment/variant/seed" -> {path: final checkpoint, run: its id there}
     seeds: list[int] = field(init=False)
 
     def __post_init__(self):
@@ -43,12 +43,13 @@ class Task:
     @property
     def label(self) -> str:
         r = self.runs[0]
-        seeds = ",".join(map(str, self.seeds))
-        return f"{r.experiment}/{r.variant} ({r.profile}) seeds {seeds}"
+        variants = ",".join(dict.fromkeys(x.variant for x in self.runs))
+        seeds = ",".join(map(str, dict.fromkeys(self.seeds)))
+        return f"{r.experiment}/{variants} ({r.profile}) seeds {seeds}"
 
 
 class RunContext:
-    """What a job reports through: progress, curves, evaluations, checkpoints, failed seeds."""
+    """What a job reports through: progress, curves, evaluations, checkpoints, failed members."""
 
     def __init__(self, task: Task, send: Send):
         from .threads import ThreadPolicy
@@ -60,8 +61,10 @@ class RunContext:
         self.resume_step = 0
         if task.resume_path:
             state = torch.load(task.resume_path, weights_only=True)
-            if state.get("seeds") != task.seeds:
-                raise RuntimeError(f"checkpoint {task.resume_path} is for seeds {state.get('seeds')}, not {task.seeds}")
+            ids = [r.id for r in task.runs]
+            if state.get("seeds") != task.seeds or state.get("runs", ids) != ids:
+                raise RuntimeError(f"checkpoint {task.resume_path} is for runs {state.get('runs')} (seeds "
+                                   f"{state.get('seeds')}), not {ids} (seeds {task.seeds})")
             self.resume, self.resume_step = state["job"], int(state["step"])
 
     def send(self, kind: str, **payload) -> None:
@@ -73,15 +76,16 @@ class RunContext:
         self.send("progress", step=step, total=total, fields=fields)
 
     def curve(self, step: int, metrics: dict[str, list[float]]) -> None:
-        """One point per seed of each metric at ``step``: metrics[name][i] belongs to task.seeds[i]."""
+        """One point per member of each metric at ``step``: metrics[name][i] belongs to task.runs[i]."""
         self.send("curve", step=step, metrics={k: [float(v) for v in vals] for k, vals in metrics.items()})
 
-    def evaluations(self, seed: int, points: dict[str, list[float]], metrics: dict[str, list[float]]) -> None:
-        """Per-grid-point results of one seed: points[axis][p], metrics[name][p]."""
-        self.send("evaluations", seed=seed, points=points, metrics=metrics)
+    def evaluations(self, member: int, points: dict[str, list[float]], metrics: dict[str, list[float]]) -> None:
+        """Per-grid-point results of one member (task.runs[member]): points[axis][p], metrics[name][p]."""
+        self.send("evaluations", member=member, points=points, metrics=metrics)
 
-    def fail_seed(self, seed: int, error: str) -> None:
-        self.send("seed_failed", seed=seed, error=error)
+    def fail_member(self, member: int, error: str) -> None:
+        """task.runs[member] diverged: it is stored as failed; the others go on."""
+        self.send("member_failed", member=member, error=error)
 
     def checkpoint(self, step: int, state: dict) -> None:
         """Write ``state`` (tensors, numbers, lists, dicts only) atomically, then tell the driver."""
@@ -89,7 +93,7 @@ class RunContext:
         directory.mkdir(parents=True, exist_ok=True)
         path = directory / f"step-{step:09d}.pt"
         tmp = path.with_suffix(".tmp")
-        torch.save({"seeds": self.task.seeds, "step": step, "job": state}, tmp)
+        torch.save({"seeds": self.task.seeds, "runs": [r.id for r in self.task.runs], "step": step, "job": state}, tmp)
         os.replace(tmp, path)
         self.send("checkpoint", step=step, path=str(path), bytes=path.stat().st_size)
         self._checkpoints += 1

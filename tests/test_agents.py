@@ -57,7 +57,7 @@ def test_seed_in_a_batch_of_three_matches_the_seed_alone(job):
             def curve(self, *a): pass
             def progress(self, *a, **k): pass
             def checkpoint(self, *a): pass
-            def fail_seed(self, *a): raise AssertionError(a)
+            def fail_member(self, *a): raise AssertionError(a)
         trainer.run(Ctx())
         assert trainer.agent.updates == 200
         trained[len(seeds)] = trainer.agent

@@ -78,3 +78,27 @@ def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pret
     if len(alone) == 2:  # two seeds computed two different things
         (s0, *first), (s1, *second) = alone.values()
         assert s0 != s1 and first != second
+
+
+def test_variants_batched_as_members_compute_what_each_computes_alone(tmp_path, monkeypatch):
+    """chapter3-pretrain's v2, v5, v6 share a learning rate and differ in xi only: one task of three
+    members (their episodes end apart, at |x2| > 15) stores what each variant run alone stores."""
+    together, alone = tmp_path / "together", tmp_path / "alone"
+    for workdir in (together, alone):
+        workdir.mkdir()
+        _experiments_file(workdir)
+    batched = {}
+    for v in ("v2", "v5", "v6"):
+        batched.update(_store_numbers(alone, monkeypatch, "chapter3-pretrain", v, "-j", "1"))
+    monkeypatch.chdir(together)
+    result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(together / "experiments.yaml"),
+                                      "run", "chapter3-pretrain", "--variant", "v2", "--variant", "v5", "--variant", "v6",
+                                      "--profile", "smoke"], catch_exceptions=False)
+    assert result.exit_code == 0 and "chapter3-pretrain/v2,v5,v6 (smoke)" in result.output, result.output
+    store = Store(together / "results" / "ctlrl.db")
+    data = reference.build(store, spec.load(together / "experiments.yaml"), "smoke")
+    store.close()
+    members = {r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"]) for r in data["runs"]}
+    assert members.keys() == batched.keys() and len(members) == 3
+    for run_id in members:
+        assert members[run_id] == batched[run_id], f"run {run_id} differs batched with other variants"

@@ -110,7 +110,7 @@ class _Record:
     def progress(self, *a, **k):
         pass
 
-    def fail_seed(self, *a):
+    def fail_member(self, *a):
         pass
 
 

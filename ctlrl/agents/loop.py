@@ -1,9 +1,10 @@
-"""One training loop for every off-policy agent, K seeds at once.
+"""One training loop for every off-policy agent, K members (seeds, or variants of one shape) at once.
 
-Act (batched over seeds), step the batched environment, store, update every step, evaluate on
+Act (batched over members), step the batched environment, store, update every step, evaluate on
 the protocol's schedule with a fixed evaluation set and the deterministic policy, report curves,
 and checkpoint at episode boundaries (weights, optimisers, replay, random streams, counters) so
-that a resumed run continues exactly. A member whose loss becomes NaN or infinite is reported as
+that a resumed run continues exactly. A member whose episode ends before the others' begins its
+next one at once (only a step at which every member is at a boundary may checkpoint). A member whose loss becomes NaN or infinite is reported as
 failed; the others go on (members share no parameters).
 """
 from __future__ import annotations
@@ -91,6 +92,15 @@ class Trainer:
             self.init_states.add(obs=self.obs)
         self.episode += 1
 
+    def _restart(self, mask: np.ndarray) -> None:
+        """Begin new episodes for the members in ``mask`` only (their episodes ended apart from the
+        others', e.g. at |x2| > x2_limit): member i then does exactly what it does alone."""
+        if self.init_states:
+            raise RuntimeError("a Lagrangian learner's initial-state buffer needs the episodes of a batch to end together")
+        self.obs = self.env.reset(mask)
+        if self.noise:
+            self.noise.reset(mask)
+
     def _action(self) -> np.ndarray:
         env = self.env
         if self.step < self.cfg.warmup_steps:
@@ -107,18 +117,18 @@ class Trainer:
             self._losses.setdefault(name, []).append(v.mean(1))
             bad = ~np.isfinite(v).all(1)
             for i in np.flatnonzero(bad):
-                if self.seeds[i] not in self.failed:
-                    self.failed.add(self.seeds[i])
-                    ctx.fail_seed(self.seeds[i], f"Diverged: {name} became non-finite at step {self.step}")
+                if i not in self.failed:
+                    self.failed.add(int(i))
+                    ctx.fail_member(int(i), f"Diverged: {name} became non-finite at step {self.step}")
 
     def _record(self, ctx, traj: np.ndarray) -> None:
         """Trajectories of the final deterministic policy, as evaluations over (episode, t) points (Fig. 5.11)."""
         _, n_ep, n_t, n_x = traj.shape
         episode, t = np.meshgrid(np.arange(n_ep), np.arange(n_t), indexing="ij")
         pts = {"episode": episode.ravel().astype(float).tolist(), "t": t.ravel().astype(float).tolist()}
-        for i, seed in enumerate(self.seeds):
-            if seed not in self.failed:
-                ctx.evaluations(seed, pts, {f"state{j}": traj[i, :, :, j].ravel().tolist() for j in range(n_x)})
+        for i in range(len(self.seeds)):
+            if i not in self.failed:
+                ctx.evaluations(i, pts, {f"state{j}": traj[i, :, :, j].ravel().tolist() for j in range(n_x)})
 
     def run(self, ctx) -> dict[int, dict[str, float]]:
         """Train to cfg.steps; returns the last evaluation per surviving seed."""
@@ -142,9 +152,9 @@ class Trainer:
             self.obs = nxt
             self.step += 1
             done = terminated | truncated
-            if done.any() and not done.all():
-                raise RuntimeError("the environments of a batch must end their episodes together")
-            episode_over = bool(done.all())
+            episode_over = bool(done.all())  # every member at a boundary: the next step begins episodes (and may checkpoint)
+            if done.any() and not episode_over:
+                self._restart(done)
             if self.step >= cfg.learning_starts and self.replay.size >= cfg.batch_size:
                 for _ in range(cfg.updates_per_step):
                     batch = self.replay.sample(cfg.batch_size)
@@ -167,5 +177,5 @@ class Trainer:
         if self.cfg.record_trajectories:
             self._record(ctx, self.evaluate(self.agent, record=self.cfg.record_trajectories)["trajectories"])
         ctx.checkpoint(self.step, self.state())  # the trained networks, for experiments that load them
-        return {s: {k: float(np.asarray(v)[i]) for k, v in last_eval.items()}
-                for i, s in enumerate(self.seeds) if s not in self.failed}
+        return {i: {k: float(np.asarray(v)[i]) for k, v in last_eval.items()}
+                for i in range(len(self.seeds)) if i not in self.failed}

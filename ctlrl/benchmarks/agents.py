@@ -24,7 +24,7 @@ class _Quiet:
     def checkpoint(self, *a):
         pass
 
-    def fail_seed(self, *a):
+    def fail_member(self, *a):
         pass
 
 

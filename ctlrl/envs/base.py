@@ -45,10 +45,15 @@ class BatchedEnv(ABC):
         """The batch of environments of one resolved ``system.params`` (the default: keyword for keyword)."""
         return cls(seeds, **params)
 
+    member_params: tuple[str, ...] = ()  # params that may differ between the members of one batch
+
     @classmethod
-    def episodes_end_together(cls, params: dict) -> bool:
-        """Whether a batch always ends its episodes at the same step (if not, each seed needs its own task)."""
-        return True
+    def from_members(cls, seeds, members: list[dict]) -> "BatchedEnv":
+        """One environment per seed, member i at resolved params ``members[i]``, which may differ only in
+        ``member_params`` (a batch of variants, e.g. the 8 virtual systems of Chapter 3)."""
+        if any(m != members[0] for m in members):
+            raise ValueError(f"{cls.__name__} cannot batch members whose params differ")
+        return cls.from_params(seeds, **members[0])
 
     @classmethod
     def constrained(cls, params: dict) -> bool:

@@ -60,6 +60,10 @@ def lookup(name: str) -> System:
     return SYSTEMS[name]
 
 
-def make(system: dict, seeds) -> BatchedEnv:
-    """The environments of a resolved ``{name, params}`` block, one per seed."""
-    return lookup(system["name"]).make(seeds, system["params"])
+def make(system: dict | list[dict], seeds) -> BatchedEnv:
+    """The environments of a resolved ``{name, params}`` block, one per seed; or of one block per seed
+    (members of one system whose params differ in the entry's ``member_params`` only)."""
+    if isinstance(system, dict):
+        return lookup(system["name"]).make(seeds, system["params"])
+    entry = lookup(system[0]["name"])
+    return entry.entry.from_members(seeds, [{**entry.kwargs, **s["params"]} for s in system])

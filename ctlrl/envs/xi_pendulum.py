@@ -46,9 +46,16 @@ class XiPendulumEnv(BatchedEnv):
     def from_params(cls, seeds, xi1, xi2, xi2_ramp, **params):
         return cls(seeds, xi=(xi1, xi2), xi_ramp=("xi2", *xi2_ramp) if xi2_ramp else None, **params)
 
+    member_params = ("xi1", "xi2")
+
     @classmethod
-    def episodes_end_together(cls, params):
-        return not params["x2_limit"] > 0
+    def from_members(cls, seeds, members):
+        rest = [{k: v for k, v in m.items() if k not in cls.member_params} for m in members]
+        if any(r != rest[0] for r in rest):
+            raise ValueError("XiPendulumEnv batches members that differ in xi1 and xi2 only")
+        env = cls.from_params(seeds, **members[0])
+        env.xi0 = np.array([[m["xi1"], m["xi2"]] for m in members], float)
+        return env
 
     def xi(self) -> np.ndarray:
         """xi of every environment at its current step k."""

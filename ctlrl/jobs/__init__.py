@@ -40,12 +40,20 @@ class Job(ABC):
         return True
 
     @classmethod
+    def batch_key(cls, config: dict) -> str:
+        """Runs of one experiment with equal keys may run as one task (their seeds batched as members):
+        by default the runs of one variant. A job that batches variants (TrainJob) guarantees that each
+        member computes exactly what it computes alone."""
+        return config["variant"]
+
+    @classmethod
     def check_config(cls, config: dict) -> None:
         """Cross-field checks on a resolved config; raise schema.FieldError('path: message')."""
 
     @abstractmethod
     def run(self, task, ctx) -> dict[int, dict[str, float]]:
-        """Run the task; return {seed: {summary metric: value}}."""
+        """Run the task; return {member: {summary metric: value}}, a member being the index of a run in
+        ``task.runs`` (several runs may share a seed when a task batches variants)."""
 
 
 def _registry() -> dict[str, type[Job]]:

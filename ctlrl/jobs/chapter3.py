@@ -49,7 +49,7 @@ def load_basis(task, names: list[str]):
     from ..agents.naf import NAF
 
     source = STAGE1[task.config["agent"]["params"]["stage1"]]
-    states = [torch.load(task.inputs[f"{source}/{n}/0"], weights_only=True)["job"]["agent"]["net/net"] for n in names]
+    states = [_member_network(task, f"{source}/{n}/0") for n in names]
     weights = [k for k in states[0] if k.endswith("weight")]
     sizes = [states[0][weights[0]].shape[1]] + [states[0][w].shape[2] for w in weights]
     act_dim = 1
@@ -88,6 +88,17 @@ def published_network(file: str, directory: Path = AUTHORS_DIR) -> dict:
         out[f"layers.{i}.weight"] = w.T.contiguous()[None].float()
         out[f"layers.{i}.bias"] = b[None, None].float()
     return out
+
+
+def _member_network(task, key: str) -> dict:
+    """The trained network of the input run ``key`` ("experiment/variant/seed"): its member's slice of the
+    final checkpoint of its task (which holds several members when variants trained as one batch)."""
+    import torch
+
+    found = task.inputs[key]
+    state = torch.load(found["path"], weights_only=True)
+    member = state["runs"].index(found["run"]) if "runs" in state else state["seeds"].index(int(key.rsplit("/", 1)[1]))
+    return {k: v[member:member + 1] for k, v in state["job"]["agent"]["net/net"].items()}
 
 
 def points(xi: np.ndarray) -> dict[str, list[float]]:
@@ -140,9 +151,8 @@ class NAFScoreJob(_Basis):
             metrics[f"score_{name}"] = scores[j].tolist()
             summary.update(score_summary(scores[j], f"{name}/"))
         ctx.progress(1, 1)
-        (seed,) = task.seeds
-        ctx.evaluations(seed, points(xi), metrics)
-        return {seed: summary}
+        ctx.evaluations(0, points(xi), metrics)
+        return {0: summary}
 
 
 class NAFPolicyMapJob(_Basis):
@@ -162,9 +172,8 @@ class NAFPolicyMapJob(_Basis):
         mu = basis.act(np.repeat(obs[None], basis.K, 0), explore=False)[..., 0]
         at_origin = basis.act(np.repeat(np.array([[[0.0, 1.0, 0.0]]]), basis.K, 0), explore=False)[:, 0, 0]
         metrics = {f"mu_{n}": mu[j].tolist() for j, n in enumerate(p["basis"])}
-        (seed,) = task.seeds
-        ctx.evaluations(seed, {"x1": grid[:, 0].tolist(), "x2": grid[:, 1].tolist()}, metrics)
-        return {seed: {f"{n}/mu_at_origin": float(at_origin[j]) for j, n in enumerate(p["basis"])}}
+        ctx.evaluations(0, {"x1": grid[:, 0].tolist(), "x2": grid[:, 1].tolist()}, metrics)
+        return {0: {f"{n}/mu_at_origin": float(at_origin[j]) for j, n in enumerate(p["basis"])}}
 
 
 class PublishedNAFJob(Job):
@@ -189,11 +198,10 @@ class PublishedNAFJob(Job):
         x, total = plant.rollout_score(policy, np.array([[sp["xi1"], sp["xi2"]]]), np.array([sp["x0"]]), steps,
                                        sp["g"], sp["dt"])
         score = float((total + plant.terminal_reward(policy, x))[0])
-        (seed,) = task.seeds
         ctx.curve(steps, {"return": [score]})
         ctx.checkpoint(steps, {"agent": {"net/net": state}})
         ctx.progress(1, 1)
-        return {seed: {"own_system_score": score, "final_norm": float(np.linalg.norm(x[0]))}}
+        return {0: {"own_system_score": score, "final_norm": float(np.linalg.norm(x[0]))}}
 
 
 NOISES = ("decay", "gated", "gated-hold")
@@ -289,19 +297,19 @@ class LinearQJob(_Basis):
         norm = np.linalg.norm(env.x, axis=1)
         w = learner.w.numpy()
         out = {}
-        for i, seed in enumerate(seeds):
+        for i in range(S):
             mine = slice(i * G, (i + 1) * G)
             fallbacks = learner.fallbacks[mine]
-            ctx.evaluations(seed, points(xi), {
+            ctx.evaluations(i, points(xi), {
                 "score": online[mine].tolist(), "final_policy_score": final[mine].tolist(),
                 "final_norm": norm[mine].tolist(), "fallback_solves": fallbacks.astype(float).tolist(),
                 "kept_steps": learner.kept[mine].astype(float).tolist(),
                 **{f"w_{n}": w[mine, j].tolist() for j, n in enumerate(p["basis"])}})
-            out[seed] = {**score_summary(online[mine]), **score_summary(final[mine], "final_policy/"),
-                         "settled_fraction": float(np.mean(norm[mine] < 0.05)),
-                         "fallback_solves": float(fallbacks.sum()),
-                         "fallback_systems": float(np.count_nonzero(fallbacks)),
-                         "kept_steps": float(learner.kept[mine].sum())}
+            out[i] = {**score_summary(online[mine]), **score_summary(final[mine], "final_policy/"),
+                      "settled_fraction": float(np.mean(norm[mine] < 0.05)),
+                      "fallback_solves": float(fallbacks.sum()),
+                      "fallback_systems": float(np.count_nonzero(fallbacks)),
+                      "kept_steps": float(learner.kept[mine].sum())}
         return out
 
     @staticmethod
@@ -372,4 +380,4 @@ class NAFOnlineJob(_Basis):
             if k % 100 == 0:
                 ctx.progress(k, steps)
         norm = np.linalg.norm(env.x, axis=1)
-        return {s: {"score": float(online[i]), "final_norm": float(norm[i])} for i, s in enumerate(seeds)}
+        return {i: {"score": float(online[i]), "final_norm": float(norm[i])} for i in range(len(seeds))}

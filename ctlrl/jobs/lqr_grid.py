@@ -97,7 +97,7 @@ class LQRGridJob(Job):
             "settled_fraction": float(np.mean(norm < 0.05)),
             "points": float(len(xi)),
         }
-        for seed in task.seeds:
-            ctx.evaluations(seed, points, {"score": final.tolist(), "final_norm": norm.tolist(),
+        for member in range(len(task.runs)):
+            ctx.evaluations(member, points, {"score": final.tolist(), "final_norm": norm.tolist(),
                                            "gain_k1": K[:, 0].tolist(), "gain_k2": K[:, 1].tolist()})
-        return {seed: dict(summary) for seed in task.seeds}
+        return {member: dict(summary) for member in range(len(task.runs))}

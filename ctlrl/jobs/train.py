@@ -66,13 +66,15 @@ PROTOCOL = {
 }
 
 
-def evaluator(system: dict, seeds: list[int], protocol: dict, gamma: float):
-    """A function agent -> {metric: [K]} running the fixed evaluation set with the deterministic policy."""
+def evaluator(systems: list[dict], seeds: list[int], protocol: dict, gamma: float):
+    """A function agent -> {metric: [K]} running the fixed evaluation set with the deterministic policy;
+    ``systems[i]`` is member i's resolved system block."""
     K, E = len(seeds), protocol["eval_episodes"]
     eval_seeds = [protocol["eval_seed"] * 1000 + e for _ in seeds for e in range(E)]
     x0 = protocol["eval_x0"] or None
     if protocol["eval_steps"]:
-        system = {**system, "params": {**system["params"], "episode_steps": protocol["eval_steps"]}}
+        systems = [{**s, "params": {**s["params"], "episode_steps": protocol["eval_steps"]}} for s in systems]
+    system = [s for s in systems for _ in range(E)]  # member i's E evaluation episodes on its own system
 
     def evaluate(agent, record: int = 0) -> dict[str, np.ndarray]:
         """The metrics [K]; with ``record`` > 0 also 'trajectories' [K, record, T + 1, n] of the first episodes."""
@@ -124,10 +126,26 @@ class TrainJob(Job):
         module, _, name = cls.agent.partition(":")
         return getattr(importlib.import_module(f"ctlrl.agents.{module}"), name)
 
+    member_params: tuple[str, ...] = ()  # agent params that may differ between the members of one task
+
     @classmethod
-    def batches_seeds(cls, config):
-        system = config["system"]
-        return envs.lookup(system["name"]).entry.episodes_end_together(system["params"])
+    def batch_key(cls, config):
+        """Variants that differ only in the system's ``member_params`` (xi of the xi-pendulum) and the
+        algorithm's train as one task: the virtual systems of Chapter 3 that share a learning rate as
+        one batch (v3, v4, v7, v8; v2, v5, v6; v1). Otherwise the runs of one variant. Learning rates
+        stay in the key: BatchedAdam steps members of different rates with the largest and rescales,
+        which rounds otherwise than the member's own rate alone (measured), so they would not be exact."""
+        from ..identity import work_key
+
+        free_system = envs.lookup(config["system"]["name"]).entry.member_params
+        p = config["agent"]["params"]
+        if not free_system or any(isinstance(p[k], list) and len(p[k]) != 1 for k in cls.member_params):
+            return super().batch_key(config)
+        shared = {**config, "seed": None, "inputs": None,
+                  "system": {**config["system"], "params": {k: v for k, v in config["system"]["params"].items()
+                                                            if k not in free_system}},
+                  "agent": {**config["agent"], "params": {k: v for k, v in p.items() if k not in cls.member_params}}}
+        return "members:" + work_key(shared)
 
     @classmethod
     def check_config(cls, config):
@@ -162,21 +180,28 @@ class TrainJob(Job):
             lag = Lagrangian(**{k: params[k] for k in LAGRANGIAN_PARAMS})
         return HyperParams(**hp, **cls.fixed, act_scale=act_scale, lagrangian=lag)
 
-    def build(self, config: dict, seeds: list[int], device: str = "cpu"):
+    def build(self, config: dict, seeds: list[int], device: str = "cpu", members: list[dict] | None = None):
+        """The trainer of K = len(seeds) members; ``members[i]`` is member i's config when they differ
+        (a batch of variants, ``batch_key``), else every member runs ``config``."""
         from ..agents.loop import LoopConfig, Trainer
 
-        p = config["agent"]["params"]
-        env = envs.make(config["system"], seeds)
+        members = members or [config] * len(seeds)
+        p = {**config["agent"]["params"]}
+        for k in self.member_params:
+            if any(m["agent"]["params"][k] != p[k] for m in members):  # a batch of variants: one value each
+                p[k] = [v for m in members for v in m["agent"]["params"][k]]
+        systems = [m["system"] for m in members]
+        env = envs.make(systems, seeds)
         hp = self.hyperparams(p, float(env.action_high[0]))
         agent = self.agent_class()(seeds, env.obs_dim, env.act_dim, hp, device)
         loop = LoopConfig(steps=config["protocol"]["steps"], eval_every=config["protocol"]["eval_every"],
                           checkpoint_every=config["protocol"]["checkpoint_every"],
                           record_trajectories=config["protocol"]["record_trajectories"],
                           **{k: p[k] for k in LOOP_PARAMS})
-        return Trainer(agent, env, loop, evaluator(config["system"], seeds, config["protocol"], hp.gamma), seeds, device)
+        return Trainer(agent, env, loop, evaluator(systems, seeds, config["protocol"], hp.gamma), seeds, device)
 
     def run(self, task, ctx):
-        return self.build(task.config, task.seeds, task.device).run(ctx)
+        return self.build(task.config, task.seeds, task.device, [r.config for r in task.runs]).run(ctx)
 
 
 class NAFJob(TrainJob):

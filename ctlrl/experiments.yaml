@@ -88,7 +88,7 @@ experiments:
     protocol: {}
     seeds: [0]
     variants: &stage1
-      reproduced: {label: project's stage 1, agent: {params: {stage1: reproduced}}}
+      reproduced: {label: project's stage 1}  # stage1 defaults to reproduced
       authors: {label: authors' networks, agent: {params: {stage1: authors}}}
     profiles:
       smoke: {agent: {params: {resolution: 11}}}

@@ -64,13 +64,14 @@ def experiments_file(tmp_path):
 
 @pytest.fixture(scope="session")
 def pretrained(tmp_path_factory):
-    """A directory whose store holds every chapter3-pretrain smoke run (the networks stage 2 loads)."""
+    """A directory whose store holds every stage-1 smoke run of both sources (the networks stage 2 loads)."""
     base = tmp_path_factory.mktemp("pretrained")
     path = experiments_file(base)
     with pytest.MonkeyPatch.context() as mp:
         mp.chdir(base)
         result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run",
-                                          "chapter3-pretrain", "--profile", "smoke", "-q"], catch_exceptions=False)
+                                          "chapter3-pretrain", "chapter3-authors", "--profile", "smoke", "-q"],
+                                    catch_exceptions=False)
     assert result.exit_code == 0, result.output
     return base
 

@@ -32,13 +32,15 @@ CHANGES = {
     ("naf-policy-map", "agent", "resolution"): ({}, 7),
     ("lqr", "agent", "design"): ({}, [0.3, 20.0]), ("lqr", "protocol", "steps"): ({}, 500),
     ("lqr", "protocol", "checkpoint_every"): ({}, 50),
+    ("linear-q", "agent", "stage1"): ({}, "authors"), ("naf-online", "agent", "stage1"): ({"init_from": "v1"}, "authors"),
+    ("naf-score", "agent", "stage1"): ({}, "authors"), ("naf-policy-map", "agent", "stage1"): ({}, "authors"),
 }
 JOBS = ("linear-q", "naf-online", "naf-score", "naf-policy-map", "lqr")
 KEYS = [(job, block, key) for job in JOBS
         for block, schema in (("agent", ALGORITHMS[job].params), ("protocol", ALGORITHMS[job].protocol))
         for key in sorted(schema)]
-EXPERIMENT = {"linear-q": ("chapter3-case1", "default"), "naf-online": ("chapter3-plain-naf", "scratch"),
-              "naf-score": ("chapter3-grid", "default"), "naf-policy-map": ("chapter3-policy-maps", "default"),
+EXPERIMENT = {"linear-q": ("chapter3-case1", "reproduced"), "naf-online": ("chapter3-plain-naf", "scratch"),
+              "naf-score": ("chapter3-grid", "reproduced"), "naf-policy-map": ("chapter3-policy-maps", "reproduced"),
               "lqr": ("chapter3-lqr", "nominal")}
 
 

@@ -1,12 +1,9 @@
 """Batched agents: per-seed independence, Adam, NAF and stage-2 greedy actions, learning, resume."""
-import copy
-
 import numpy as np
 import pytest
 import torch
-import yaml
 
-from ctlrl import reference, runner, spec
+from ctlrl import runner, spec
 from ctlrl.agents.base import HyperParams, Lagrangian
 from ctlrl.agents.actor_critic import DeterministicActorCritic
 from ctlrl.agents.naf import NAF

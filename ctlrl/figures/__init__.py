@@ -15,8 +15,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ..errors import CtlrlError, UsageError  # noqa: E402
-from ..results import MissingRuns, Results, RunResult, feeding  # noqa: E402,F401
+from ..errors import UsageError  # noqa: E402
+from ..results import MissingRuns, Results, feeding  # noqa: E402  (MissingRuns: what figures raise)
 
 
 @dataclass(frozen=True)

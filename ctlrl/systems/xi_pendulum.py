@@ -5,8 +5,6 @@ xi, steps in one call. The 450 systems of Xi_plot are one batch.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 G = 9.81

@@ -55,8 +55,8 @@ def _store_numbers(workdir, monkeypatch, experiment, variant, *args):
 def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pretrained, tmp_path, monkeypatch):
     experiment, variant = _experiment_for(job)
     one, two = tmp_path / "j1", tmp_path / "j2"
-    for workdir in (one, two):  # the pre-training runs themselves are computed, not found
-        if experiment == "chapter3-pretrain":
+    for workdir in (one, two):  # the stage-1 runs themselves are computed, not found
+        if experiment in ("chapter3-pretrain", "chapter3-authors"):
             workdir.mkdir()
             _experiments_file(workdir)
         else:

@@ -219,6 +219,154 @@ experiments:
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated, stage1: authors}}
 
+  # Chapter 4: DDPG (Algorithm 2) controlling a plant over a network with random delays. Episodes of
+  # 400 steps (t in [0, 25], Delta = 2^-4) from random initial states; after every episode the learning
+  # curve point: the average reward of the deterministic policy from [pi, 0] / [9, -9, 18] under the same
+  # delay process. The text gives no episode count: 1000 episodes (4e5 steps) for every experiment, at
+  # every profile but smoke (the noise schedules (4.9)/(4.10) count episodes), updates from the first
+  # full mini-batch on, one per step, no random warm-up (README: reading the text).
+  chapter4-pendulum-latest: &ch4p
+    description: >-
+      Pendulum (4.7) over the network, the latest observed state x_k only, reward (4.11): no delays vs
+      random delays tau_sc, tau_ca ~ U(3 Delta, 5 Delta) (Fig. 4.6)
+    label: latest state x_k
+    figures: ['4.6']
+    system:
+      name: ncs-pendulum
+      params: {state: latest, tau: 10, s: 0, delays: true, episode_steps: 400}
+    agent:
+      algo: ddpg
+      params: {hidden: [128, 128], batch_size: 128, replay_capacity: 1000000, actor_lr: 1.0e-4, critic_lr: 1.0e-3,
+               tau: 0.001, gamma: 0.99, noise: ou-4.9, noise_theta: 0.15, noise_sigma: 0.3}
+    protocol: {steps: 400000, eval_every: 400, eval_episodes: 1, eval_x0: [pi, 0], checkpoint_every: 20000,
+               record_trajectories: 1}
+    seeds: 10
+    variants:
+      no-delay: {label: no delays, system: {params: {delays: false}}}
+      delays: {label: random delays, system: {params: {delays: true}}}
+    profiles:
+      smoke: {protocol: {steps: 800, eval_every: 400, checkpoint_every: 400}, seeds: 1}
+      quick: {seeds: 3}
+  chapter4-pendulum-extended:
+    <<: *ch4p
+    description: >-
+      Pendulum under random delays with the extended state (4.5) z_k = [x_k, a_{k-1}..a_{k-10}], reward
+      (4.12); learning curve and the time response of the learned policy from [pi, 0] (Figs 4.7, 4.8)
+    label: extended state z_k, tau = 10
+    figures: ['4.7', '4.8']
+    system:
+      name: ncs-pendulum
+      params: {state: extended, tau: 10, s: 0, delays: true, episode_steps: 400}
+    variants: {}
+  chapter4-pendulum-tau:
+    <<: *ch4p
+    description: >-
+      Pendulum under random delays, extended state with tau = 4, 6, 8, 16 past actions, reward (4.15);
+      tau = 10 is chapter4-pendulum-extended's run, copied (Fig. 4.12)
+    label: DDPG
+    figures: ['4.12', '4.12-algorithms']
+    system:
+      name: ncs-pendulum
+      params: {state: extended, tau: 10, s: 0, delays: true, episode_steps: 400}
+    variants: &ch4tau
+      tau4: {label: tau = 4, system: {params: {tau: 4}}}
+      tau6: {label: tau = 6, system: {params: {tau: 6}}}
+      tau8: {label: tau = 8, system: {params: {tau: 8}}}
+      tau10: {label: tau = 10, system: {params: {tau: 10}}}
+      tau16: {label: tau = 16, system: {params: {tau: 16}}}
+  chapter4-pendulum-output:
+    <<: *ch4p
+    description: >-
+      Pendulum under random delays, output-based state (4.6) with y = x1 (4.16): s = 0 vs s = 2 past
+      outputs, tau = 10, reward (4.17), 2 x 256 networks; time response for s = 2 (Figs 4.13, 4.14)
+    label: output y = x1
+    figures: ['4.13']
+    system:
+      name: ncs-pendulum
+      params: {state: output, tau: 10, s: 0, delays: true, episode_steps: 400}
+    agent:
+      algo: ddpg
+      params: {hidden: [256, 256], batch_size: 128, replay_capacity: 1000000, actor_lr: 1.0e-4, critic_lr: 1.0e-3,
+               tau: 0.001, gamma: 0.99, noise: ou-4.9, noise_theta: 0.15, noise_sigma: 0.3}
+    variants:
+      s0: {label: s = 0, system: {params: {s: 0}}}
+      s2: {label: s = 2, figures: ['4.13', '4.14'], system: {params: {s: 2}}}
+  chapter4-lorenz-latest: &ch4l
+    <<: *ch4p
+    description: >-
+      Lorenz (4.8) over the network, the latest observed state [x1, x2, 0.1 x3] only, reward (4.13):
+      no delays vs random delays (Fig. 4.9)
+    label: latest state x_k
+    figures: ['4.9']
+    system:
+      name: ncs-lorenz
+      params: {state: latest, tau: 10, s: 0, delays: true, episode_steps: 400}
+    agent:
+      algo: ddpg
+      params: {hidden: [128, 128], batch_size: 128, replay_capacity: 1000000, actor_lr: 1.0e-5, critic_lr: 1.0e-4,
+               tau: 0.001, gamma: 0.99, noise: ou-4.10, noise_theta: 0.15, noise_sigma: 0.3}
+    protocol: {steps: 400000, eval_every: 400, eval_episodes: 1, eval_x0: [9, -9, 18], checkpoint_every: 20000,
+               record_trajectories: 1}
+    variants:
+      no-delay: {label: no delays, system: {params: {delays: false}}}
+      delays: {label: random delays, system: {params: {delays: true}}}
+  chapter4-lorenz-extended:
+    <<: *ch4l
+    description: >-
+      Lorenz under random delays with the extended state z_k = [x_k, a_{k-1}..a_{k-10}], reward (4.14);
+      learning curve and the time response from [9, -9, 18] (Figs 4.10, 4.11)
+    label: extended state z_k, tau = 10
+    figures: ['4.10', '4.11']
+    system:
+      name: ncs-lorenz
+      params: {state: extended, tau: 10, s: 0, delays: true, episode_steps: 400}
+    variants: {}
+  chapter4-lorenz-output:
+    <<: *ch4l
+    description: >-
+      Lorenz under random delays, output-based state with y = [x1, 0.1 x3] (4.18): s = 0 vs s = 3,
+      tau = 10, reward (4.19); time response for s = 3 (Figs 4.15, 4.16)
+    label: output y = [x1, 0.1 x3]
+    figures: ['4.15']
+    system:
+      name: ncs-lorenz
+      params: {state: output, tau: 10, s: 0, delays: true, episode_steps: 400}
+    variants:
+      s0: {label: s = 0, system: {params: {s: 0}}}
+      s3: {label: s = 3, figures: ['4.15', '4.16'], system: {params: {s: 3}}}
+  chapter4-tau-td3:
+    <<: *ch4p
+    description: >-
+      Beyond the dissertation (Remark of Sec. 4.2.3: any off-policy learner fits): the tau study of Fig. 4.12
+      with TD3, DDPG's networks, rates, batch, soft update and (4.9) noise, TD3's double Q, target
+      smoothing and delayed actor (Fig. 4.12-algorithms)
+    label: TD3
+    figures: ['4.12-algorithms']
+    system:
+      name: ncs-pendulum
+      params: {state: extended, tau: 10, s: 0, delays: true, episode_steps: 400}
+    agent:
+      algo: td3
+      params: {hidden: [128, 128], batch_size: 128, replay_capacity: 1000000, actor_lr: 1.0e-4, critic_lr: 1.0e-3,
+               tau: 0.001, gamma: 0.99, noise: ou-4.9, noise_theta: 0.15, noise_sigma: 0.3, smoothing_sigma: 0.2,
+               smoothing_clip: 0.5, policy_delay: 2}
+    variants: *ch4tau
+  chapter4-tau-sac:
+    <<: *ch4p
+    description: >-
+      Beyond the dissertation: the tau study of Fig. 4.12 with SAC (its own exploration, temperature learned
+      towards H0 = -1), DDPG's networks, rates, batch and soft update (Fig. 4.12-algorithms)
+    label: SAC
+    figures: ['4.12-algorithms']
+    system:
+      name: ncs-pendulum
+      params: {state: extended, tau: 10, s: 0, delays: true, episode_steps: 400}
+    agent:
+      algo: sac
+      params: {hidden: [128, 128], batch_size: 128, replay_capacity: 1000000, actor_lr: 1.0e-4, critic_lr: 1.0e-3,
+               alpha_lr: 3.0e-4, tau: 0.001, gamma: 0.99, target_entropy: -1.0, alpha0: 1.0}
+    variants: *ch4tau
+
   chapter5-td3: &ch5
     description: >-
       Recurrence task (5.25) under constant unknown delays d_sc = 3, d_ca = 4 (d = 10), TD3:

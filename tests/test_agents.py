@@ -219,3 +219,44 @@ def test_gated_hold_noise_keeps_its_last_sample_inside_the_gate_and_gated_is_zer
     second_hold, second_gated = hold(1, near), gated(1, near)
     assert second_hold[0] == first_hold[0] and second_gated[0] == 0.0  # inside: held vs none
     assert second_hold[1] == second_gated[1] != first_hold[1]          # outside: a fresh draw for both
+
+
+def test_chapter4_noise_schedules_follow_4_9_and_4_10():
+    from ctlrl.agents.noise import lorenz_schedule, pendulum_schedule
+
+    assert pendulum_schedule(1, 0.3) == (0.3, 1.0) and pendulum_schedule(400, 0.3) == (0.3, 1.0)
+    assert pendulum_schedule(800, 0.3) == (0.3, 0.5)
+    assert lorenz_schedule(49, 0.3) == (0.5, 2.0) and lorenz_schedule(50, 0.3) == (0.3, 2.0)
+    assert lorenz_schedule(400, 0.3) == (0.3, 2.0) and lorenz_schedule(1600, 0.3) == (0.3, 0.5)
+
+
+def test_the_loop_weights_the_generated_noise_by_the_episode_schedule():
+    """With no updates the policy is fixed and the noise draws are the same, so the explored action is
+    mu + w(ep) eps: equal to plain OU up to episode 400, then (400 / ep) times its deviation (4.9)."""
+    from ctlrl.jobs.train import DDPGJob
+
+    def explored(noise):
+        cfg = DDPGJob.make_config("xi-pendulum", {"episode_steps": 1},
+                                  {"hidden": [8], "batch_size": 8, "replay_capacity": 1000, "learning_starts": 10_000,
+                                   "noise": noise, "noise_sigma": 0.01},
+                                  {"steps": 420, "eval_every": 420, "eval_episodes": 1, "checkpoint_every": 420})
+        trainer = DDPGJob().build(cfg, [0])
+
+        class Ctx:
+            resume = None
+
+            def __getattr__(self, name):
+                return lambda *a, **k: None
+
+        trainer.run(Ctx())
+        a, b = trainer.replay.fields["action"]
+        return trainer.replay.storage[0, :420, a:b].double().numpy()[:, 0], trainer
+
+    plain, trainer = explored("ou")
+    scheduled, _ = explored("ou-4.9")
+    o, p = trainer.replay.fields["obs"]
+    mu = trainer.agent.act(trainer.replay.storage[None, 0, :420, o:p].numpy(), explore=False)[0, :, 0]
+    assert np.array_equal(plain[:400], scheduled[:400])
+    episodes = np.arange(401, 421)
+    assert np.allclose(scheduled[400:] - mu[400:], 400.0 / episodes * (plain[400:] - mu[400:]), atol=1e-6)
+    assert not np.allclose(scheduled[400:], plain[400:])

@@ -15,7 +15,7 @@ from typing import Callable
 import numpy as np
 import torch
 from ..envs.streams import Stream
-from .noise import GaussianNoise, OUNoise
+from .noise import SCHEDULES, GaussianNoise, OUNoise
 from .replay import Replay
 
 
@@ -29,7 +29,7 @@ class LoopConfig:
     updates_per_step: int = 1
     eval_every: int = 10_000
     checkpoint_every: int = 10_000
-    noise: str = "ou"                # ou | gaussian | none (SAC explores by itself)
+    noise: str = "ou"                # ou | ou-4.9 | ou-4.10 | gaussian | none (SAC explores by itself)
     noise_sigma: float = 0.3
     noise_theta: float = 0.15
     init_states: int = 2000          # tau-CMDP: initial states kept for the kappa loss (6.11)/(6.17)
@@ -45,10 +45,11 @@ class Trainer:
         fields = {"obs": env.obs_dim, "action": env.act_dim, "reward": 1, "next_obs": env.obs_dim, "done": 1}
         if self.lagrangian:
             fields["stl_reward"] = 1
-        self.replay = Replay(seeds, cfg.replay_capacity, fields, device, purpose="replay")
+        # a buffer larger than the run never wraps: hold only what the run can fill (same numbers, less memory)
+        self.replay = Replay(seeds, min(cfg.replay_capacity, cfg.steps), fields, device, purpose="replay")
         self.init_states = Replay(seeds, cfg.init_states, {"obs": env.obs_dim}, device,
                                   purpose="initial-states") if self.lagrangian else None
-        if cfg.noise == "ou":
+        if cfg.noise.startswith("ou"):
             self.noise = OUNoise(seeds, env.act_dim, cfg.noise_theta, 0.0, cfg.noise_sigma)
         elif cfg.noise == "gaussian":
             self.noise = GaussianNoise(seeds, env.act_dim, cfg.noise_sigma)
@@ -108,7 +109,8 @@ class Trainer:
             return env.action_low + (env.action_high - env.action_low) * u
         a = self.agent.act(self.obs, explore=True)
         if self.noise is not None:
-            a = a + self.noise.sample()
+            sigma, weight = SCHEDULES[self.cfg.noise](self.episode, self.cfg.noise_sigma)  # (4.9)/(4.10)
+            a = a + weight * self.noise.sample(sigma)
         return np.clip(a, env.action_low, env.action_high)
 
     def _check(self, losses: dict, ctx) -> None:
@@ -121,14 +123,16 @@ class Trainer:
                     self.failed.add(int(i))
                     ctx.fail_member(int(i), f"Diverged: {name} became non-finite at step {self.step}")
 
-    def _record(self, ctx, traj: np.ndarray) -> None:
-        """Trajectories of the final deterministic policy, as evaluations over (episode, t) points (Fig. 5.11)."""
-        _, n_ep, n_t, n_x = traj.shape
+    def _record(self, ctx, traj: dict[str, np.ndarray]) -> None:
+        """Trajectories of the final deterministic policy, as evaluations over (episode, t) points (Figs 4.8, 5.11):
+        ``traj[name]`` [K, episodes, T + 1, n] is stored as the metrics name0 .. name{n-1}."""
+        _, n_ep, n_t, _ = traj["state"].shape
         episode, t = np.meshgrid(np.arange(n_ep), np.arange(n_t), indexing="ij")
         pts = {"episode": episode.ravel().astype(float).tolist(), "t": t.ravel().astype(float).tolist()}
         for i in range(len(self.seeds)):
             if i not in self.failed:
-                ctx.evaluations(i, pts, {f"state{j}": traj[i, :, :, j].ravel().tolist() for j in range(n_x)})
+                ctx.evaluations(i, pts, {f"{name}{j}": v[i, :, :, j].ravel().tolist()
+                                         for name, v in traj.items() for j in range(v.shape[3])})
 
     def run(self, ctx) -> dict[int, dict[str, float]]:
         """Train to cfg.steps; returns the last evaluation per surviving seed."""

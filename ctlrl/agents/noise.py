@@ -1,8 +1,8 @@
-"""Exploration noise: the discrete Ornstein-Uhlenbeck forms and schedules of the text, Gaussian."""
+"""Exploration noise: the discrete Ornstein-Uhlenbeck process (Secs. 3.3, 4.3, 5.5) with the Chapter 4
+schedules (4.9)/(4.10), and Gaussian noise."""
 from __future__ import annotations
 
 import numpy as np
-import torch
 
 from ..envs.streams import Stream
 
@@ -24,6 +24,8 @@ class OUNoise:
         return self.eps.copy()
 
     def state(self) -> dict:
+        import torch  # here, not at the top: the spec loader reads NOISES without torch
+
         return {"eps": torch.from_numpy(self.eps.copy()), "stream": self.stream.state()}
 
     def load(self, state: dict) -> None:
@@ -53,13 +55,25 @@ def stage2_scale(k: int, start: float = 0.1, until: int = 400) -> float:
     return start * max(until - k, 0) / until
 
 
-def pendulum_episode_weight(episode: int) -> float:
-    """(4.9): after 400 episodes the OU noise is weighted by 400 / ep."""
-    return 1.0 if episode <= 400 else 400.0 / episode
+def pendulum_schedule(episode: int, sigma: float) -> tuple[float, float]:
+    """(4.9): p_N = sigma (0.3) throughout; from episode 400 on the generated noise is weighted by 400 / ep."""
+    return sigma, 1.0 if episode <= 400 else 400.0 / episode
 
 
-def lorenz_noise(episode: int) -> tuple[float, float]:
-    """(4.10) and the text around it: (p_N, weight) for the Lorenz OU noise at an episode."""
-    p_n = 0.5 if episode < 50 else 0.3
-    weight = 2.0 if episode < 400 else 800.0 / episode
-    return p_n, weight
+def lorenz_schedule(episode: int, sigma: float) -> tuple[float, float]:
+    """(4.10) and the text around it: p_N = 0.5 before the 50th episode, then sigma (0.3); the generated
+    noise doubled before the 400th episode, then weighted by 800 / ep (2 at ep = 400: continuous)."""
+    p_n = 0.5 if episode < 50 else sigma
+    return p_n, 2.0 if episode < 400 else 800.0 / episode
+
+
+def constant_schedule(episode: int, sigma: float) -> tuple[float, float]:
+    return sigma, 1.0
+
+
+# The ``noise`` choices of the training loop: the process and, for Chapter 4, its schedule over episodes
+# (1-based, as the text counts them). "Weight the generated noise" is read as scaling the OU process's
+# output eps'_k = w eps_k, not its state: the process itself runs with p_N alone (README notes).
+SCHEDULES = {"ou": constant_schedule, "ou-4.9": pendulum_schedule, "ou-4.10": lorenz_schedule,
+             "gaussian": constant_schedule}
+NOISES = (*SCHEDULES, "none")

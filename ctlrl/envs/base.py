@@ -18,7 +18,7 @@ class BatchedEnv(ABC):
     """What a run needs from an environment, declared on the class: ``params`` (experiments.yaml's
     ``system.params``, with their defaults: the one home of each default), ``grid_axes`` (the parameters
     a grid may sweep as one batch), ``from_params`` (the constructor from those parameters), and the
-    evaluation protocol: ``evaluation_metrics`` and ``discounted_metrics``. The trainer and the spec
+    evaluation protocol: ``evaluation_metrics``, ``discounted_metrics`` and ``averaged_metrics``. The trainer and the spec
     loader name no environment (envs/registry.py)."""
 
     obs_dim: int
@@ -68,6 +68,14 @@ class BatchedEnv(ABC):
     def discounted_metrics(self) -> dict[str, str]:
         """``{info key: metric}``: per-step ``info`` values whose discounted sum an evaluation reports."""
         return {}
+
+    def averaged_metrics(self) -> dict[str, str]:
+        """``{info key: metric}``: per-step ``info`` values whose average over the episode an evaluation reports."""
+        return {}
+
+    def recorded(self) -> dict[str, np.ndarray]:
+        """What a stored trajectory keeps at each step (``record_trajectories``): {name: [batch, n]}."""
+        return {"state": self.x}
 
     def _mask(self, mask) -> np.ndarray:
         return np.ones(self.batch, bool) if mask is None else np.asarray(mask, bool)

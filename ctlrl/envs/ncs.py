@@ -108,10 +108,29 @@ class NCSEnv(BatchedEnv):
         self.k += 1
         truncated = self.k >= self.episode_steps
         terminated = np.zeros(self.batch, bool)
-        return self.observation(), reward, terminated, truncated, {"x": x_after, "u": self.u.copy()}
+        info = {"x": x_after, "u": self.u.copy(), "latest_reward": self._latest_reward(x_before, a, x_after)}
+        return self.observation(), reward, terminated, truncated, info
+
+    def recorded(self) -> dict[str, np.ndarray]:
+        """The sensed state (angle wrapped) and the input held at the actuator (Figs 4.8, 4.11, 4.14, 4.16)."""
+        return {"state": self.observed, "input": self.u.copy()}
+
+    def averaged_metrics(self) -> dict[str, str]:
+        """The latest-state reward (4.11)/(4.13) of the same rollout, whatever the state kind or tau:
+        the one scale on which Figs 4.6-4.16 compare (4.12)/(4.15)/(4.17) depend on tau and s)."""
+        return {"latest_reward": "average_latest_reward"}
+
+    def _latest_reward(self, x, a, x_next) -> np.ndarray:
+        if self.plant.name == "pendulum":
+            return rewards.pendulum_latest(x, a)                                   # (4.11)
+        return rewards.lorenz_latest(self.plant.encode(x), a, self.plant.encode(x_next))  # (4.13)
 
     def _reward(self, x, past, outputs, a, x_next) -> np.ndarray:
+        """The reward of the state kind. Lorenz rewards weigh x_k = [x1, x2, 0.1 x3] as the text defines
+        x_k (Sec. 4.3.1), the same scale as the output (4.18) of (4.19) (README: reading the text)."""
         kind, plant = self.state_kind, self.plant.name
+        if plant == "lorenz":
+            x, x_next = self.plant.encode(x), self.plant.encode(x_next)
         if plant == "pendulum":
             if kind == "latest":
                 return rewards.pendulum_latest(x, a)                           # (4.11)

@@ -36,7 +36,8 @@ def _lorenz_action(a: np.ndarray) -> np.ndarray:
 
 
 def lorenz_latest(x: np.ndarray, a: np.ndarray, x_next: np.ndarray) -> np.ndarray:
-    """(4.13): -(m(dx1) + m(dx2) + 8 m(dx3)) - (1.5 m(a1) + 2.5 m(a2)), d = x' - x."""
+    """(4.13): -(m(dx1) + m(dx2) + 8 m(dx3)) - (1.5 m(a1) + 2.5 m(a2)), d = x' - x, on the x_k the caller
+    passes (NCSEnv passes the text's x_k = [x1, x2, 0.1 x3])."""
     d = x_next - x
     return -(m(d[:, 0]) + m(d[:, 1]) + 8.0 * m(d[:, 2])) - _lorenz_action(a)
 

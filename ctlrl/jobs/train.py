@@ -17,6 +17,7 @@ import importlib
 import numpy as np
 
 from .. import envs
+from ..agents.noise import NOISES
 from ..schema import Field, FieldError
 from . import Job
 
@@ -35,7 +36,7 @@ LOOP_PARAMS = {  # what the training loop reads, for every algorithm (agents/loo
     "warmup_steps": Field("int", 0, size=True, doc="uniformly random actions first"),
     "learning_starts": Field("int", 0, size=True),
     "updates_per_step": Field("int", 1),
-    "noise": Field("str", "ou", choices=("ou", "gaussian", "none")),
+    "noise": Field("str", "ou", choices=NOISES, doc="ou | ou-4.9 | ou-4.10 (OU with the Chapter 4 schedules) | gaussian | none"),
     "noise_sigma": Field("float", 0.3),
     "noise_theta": Field("float", 0.15, doc="OU only"),
 }
@@ -77,7 +78,8 @@ def evaluator(systems: list[dict], seeds: list[int], protocol: dict, gamma: floa
     system = [s for s in systems for _ in range(E)]  # member i's E evaluation episodes on its own system
 
     def evaluate(agent, record: int = 0) -> dict[str, np.ndarray]:
-        """The metrics [K]; with ``record`` > 0 also 'trajectories' [K, record, T + 1, n] of the first episodes."""
+        """The metrics [K]; with ``record`` > 0 also 'trajectories' {name: [K, record, T + 1, n]} of the first
+        episodes (envs/base.py ``recorded``: the state, and where the environment has one, the held input)."""
         import torch
 
         env = envs.make(system, eval_seeds)
@@ -86,22 +88,26 @@ def evaluator(systems: list[dict], seeds: list[int], protocol: dict, gamma: floa
         extra = {metric: np.zeros(K * E) for metric in env.discounted_metrics().values()}
         disc, info = 1.0, {}
         keep = min(record, E)
-        traj = [env.x.reshape(K, E, -1)[:, :keep].copy()] if keep else []
+        averaged = {metric: np.zeros(K * E) for metric in env.averaged_metrics().values()}
+        traj = [{k: v.reshape(K, E, -1)[:, :keep].copy() for k, v in env.recorded().items()}] if keep else []
         for _ in range(env.episode_steps):
             a = agent.act(obs.reshape(K, E, -1), explore=False).reshape(K * E, -1)
             obs, r, term, trunc, info = env.step(a)
             if keep:
-                traj.append(env.x.reshape(K, E, -1)[:, :keep].copy())
+                traj.append({k: v.reshape(K, E, -1)[:, :keep].copy() for k, v in env.recorded().items()})
             ret += disc * r
             total += r
             for key, metric in env.discounted_metrics().items():
                 extra[metric] += disc * info[key]
+            for key, metric in env.averaged_metrics().items():
+                averaged[metric] += info[key]
             disc *= gamma
         per_episode = {"return": ret, "total_reward": total, "average_reward": total / env.episode_steps,
-                       **extra, **env.evaluation_metrics(info)}
+                       **extra, **{m: v / env.episode_steps for m, v in averaged.items()},
+                       **env.evaluation_metrics(info)}
         out = {name: np.asarray(v, float).reshape(K, E).mean(1) for name, v in per_episode.items()}
-        if keep:
-            out["trajectories"] = np.stack(traj, axis=2)
+        if keep:  # {"state": [K, record, T + 1, n], ...}: what the environment records per step
+            out["trajectories"] = {k: np.stack([t[k] for t in traj], axis=2) for k in traj[0]}
         for name in ("kappa", "alpha"):
             if getattr(agent, "lag", None) is not None or name == "alpha":
                 value = getattr(agent, name, None)
@@ -244,7 +250,7 @@ class SACJob(TrainJob):
     params = {**_actor_critic(3e-4, 3e-4, 0.01), "twin": Field("bool", True, doc="double Q"),
               "alpha0": Field("float", 1.0), "alpha_lr": Field("float", 3e-4),
               "target_entropy": Field("float", None, doc="H0; none: minus the action dimension"),
-              **LOOP_PARAMS, "noise": Field("str", "none", choices=("ou", "gaussian", "none")),
+              **LOOP_PARAMS, "noise": Field("str", "none", choices=NOISES),
               **LAGRANGIAN_PARAMS}
 
 

@@ -446,3 +446,130 @@ experiments:
       params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
                alpha_lr: 3.0e-4, tau: 0.01, gamma: 0.99, target_entropy: -2.0, alpha0: 1.0, warmup_steps: 10000}
     variants: {}
+
+  # Chapter 6: the tau-CMDP (Def. 6.1) of the robot (6.21) under Phi1 / Phi2, learned with Lagrangian DRL in
+  # two phases (Algorithms 5, 7, 8): K_pre steps on the STL reward alone, then fine-tuning with kappa.
+  # K_pre counts environment steps and updates begin after the 1e4 uniformly random steps, so pre-training
+  # is K_pre - 1e4 updates (authors' code). Evaluation every 1e4 steps on the same 100 initial states.
+  # `quick` halves the steps (3e5) and K_pre with them (1.5e5 steps: 1.4e5 updates).
+  chapter6-phi1: &ch6
+    description: >-
+      Phi1 = G[0,900](F[0,99] phi1 & F[0,99] phi2), l_STL = -40, SAC-Lagrangian (6.14)-(6.18): Case 1 (no
+      pre-training) vs Case 2 (K_pre = 3e5 steps): reward, STL reward, kappa, success rate (Figs 6.5-6.8)
+    label: SAC-Lagrangian
+    figures: ['6.5', '6.6', '6.7', '6.8', '6.5-pid']
+    system:
+      name: stl-robot
+      params:
+        formula: "G[0,900] (F[0,99] (3.5 <= x <= 4.5 & 3.5 <= y <= 4.5) & F[0,99] (3.5 <= x <= 4.5 & 1.5 <= y <= 2.5))"
+        mdp: tau-c
+        preprocess: true
+        beta: 100.0
+        x0_low: [0.5, 0.5, -pi/2]
+        x0_high: [2.5, 2.5, pi/2]
+        stl_reward: exp
+        episode_steps: 1000
+    agent:
+      algo: sac
+      params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
+               alpha_lr: 3.0e-4, tau: 0.01, gamma: 0.99, target_entropy: -2.0, alpha0: 1.0, warmup_steps: 10000,
+               learning_starts: 10000, l_stl: -40.0, kappa_lr: 1.0e-5, kappa0: 1.0, pretrain_updates: 290000}
+    protocol: {steps: 600000, eval_every: 10000, eval_episodes: 100, eval_seed: 2023, checkpoint_every: 50000}
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    variants:
+      case1: {label: Case 1 (no pre-training), agent: {params: {pretrain_updates: 0}}}
+      case2: {label: Case 2 (pre-trained to K_pre), figures: ['6.5', '6.6', '6.7', '6.8', '6.13', '6.14', '6.5-pid'],
+              agent: {params: {pretrain_updates: 290000}}, profiles: &kpre {smoke: {agent: {params: {pretrain_updates: 250}}},
+                                                                      quick: {agent: {params: {pretrain_updates: 140000}}}}}
+    profiles:
+      smoke: {protocol: {steps: 2000, eval_every: 1000, eval_episodes: 2, checkpoint_every: 1000}, seeds: [0],
+              agent: {params: {warmup_steps: 1000, learning_starts: 1500}}}
+      quick: {protocol: {steps: 300000}, seeds: [0, 1, 2]}
+  chapter6-phi2:
+    <<: *ch6
+    description: >-
+      Phi2 = F[0,450](G[0,49] phi1 | G[0,49] phi2), episodes of 500 steps, the normalised STL reward
+      exp(beta 1(rho)) / exp(beta), l_STL = 35, SAC-Lagrangian Case 1 vs Case 2 (Figs 6.9-6.11)
+    figures: ['6.9', '6.10', '6.11']
+    system:
+      name: stl-robot
+      params:
+        formula: "F[0,450] (G[0,49] (3.5 <= x <= 4.5 & 3.5 <= y <= 4.5) | G[0,49] (3.5 <= x <= 4.5 & 1.5 <= y <= 2.5))"
+        mdp: tau-c
+        preprocess: true
+        beta: 100.0
+        x0_low: [0.5, 0.5, -pi/2]
+        x0_high: [2.5, 2.5, pi/2]
+        stl_reward: normalised
+        episode_steps: 500
+    agent:
+      algo: sac
+      params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
+               alpha_lr: 3.0e-4, tau: 0.01, gamma: 0.99, target_entropy: -2.0, alpha0: 1.0, warmup_steps: 10000,
+               learning_starts: 10000, l_stl: 35.0, kappa_lr: 1.0e-5, kappa0: 1.0, pretrain_updates: 290000}
+    seeds: [5, 6, 7, 8, 9, 10, 11, 12, 13, 14]
+    variants:
+      case1: {label: Case 1 (no pre-training), agent: {params: {pretrain_updates: 0}}}
+      case2: {label: Case 2 (pre-trained to K_pre), agent: {params: {pretrain_updates: 290000}}, profiles: *kpre}
+    profiles:
+      smoke: {protocol: {steps: 2000, eval_every: 1000, eval_episodes: 2, checkpoint_every: 1000}, seeds: [5],
+              agent: {params: {warmup_steps: 1000, learning_starts: 1500}}}
+      quick: {protocol: {steps: 300000}, seeds: [5, 6, 7]}
+  chapter6-preprocess:
+    <<: *ch6
+    description: >-
+      Phi1 Case 2, SAC-Lagrangian with pre-processing (5 inputs: the state and 2 flags) vs without (the window
+      of 100 states, 300 inputs) (Fig. 6.12); `with` is chapter6-phi1's case2 run, copied
+    figures: ['6.12']
+    variants:
+      with: {label: with pre-processing (5 inputs), system: {params: {preprocess: true}}, profiles: *kpre}
+      without: {label: without pre-processing (300 inputs), system: {params: {preprocess: false}}, profiles: *kpre}
+  chapter6-ddpg:
+    <<: *ch6
+    description: >-
+      Phi1 Case 2 with DDPG-Lagrangian (6.7)-(6.11): OU noise (0.15, 0.3), actions clipped to [-1, 1]
+      (Figs 6.13, 6.14)
+    label: DDPG-Lagrangian
+    figures: ['6.13', '6.14']
+    agent:
+      algo: ddpg
+      params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
+               tau: 0.01, gamma: 0.99, noise: ou, noise_theta: 0.15, noise_sigma: 0.3, warmup_steps: 10000,
+               learning_starts: 10000, l_stl: -40.0, kappa_lr: 1.0e-5, kappa0: 1.0, pretrain_updates: 290000}
+    variants:
+      case2: {label: Case 2 (pre-trained to K_pre), profiles: *kpre}
+  chapter6-td3:
+    <<: *ch6
+    description: >-
+      Phi1 Case 2 with TD3-Lagrangian: twin critics of both rewards, min(Q1, Q2) for the actor and kappa,
+      target smoothing (0.2, 0.5) and actor delay 2 as Chapter 5 (Figs 6.13, 6.14)
+    label: TD3-Lagrangian
+    figures: ['6.13', '6.14']
+    agent:
+      algo: td3
+      params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
+               tau: 0.01, gamma: 0.99, noise: ou, noise_theta: 0.15, noise_sigma: 0.3, smoothing_sigma: 0.2,
+               smoothing_clip: 0.5, policy_delay: 2, warmup_steps: 10000, learning_starts: 10000, l_stl: -40.0,
+               kappa_lr: 1.0e-5, kappa0: 1.0, pretrain_updates: 290000}
+    variants:
+      case2: {label: Case 2 (pre-trained to K_pre), profiles: *kpre}
+  chapter6-double-q:
+    <<: *ch6
+    description: >-
+      Phi1 Case 2, SAC-Lagrangian with double Q (chapter6-phi1's case2, copied) vs a single critic per
+      reward (Fig. 6.15)
+    figures: ['6.15']
+    variants:
+      double-q: {label: double Q, agent: {params: {twin: true}}, profiles: *kpre}
+      single-q: {label: without double Q, agent: {params: {twin: false}}, profiles: *kpre}
+  chapter6-pid:
+    <<: *ch6
+    description: >-
+      Beyond the dissertation: Phi1 Case 1 and Case 2 with kappa from the PID Lagrangian (Stooke, Achiam and
+      Abbeel 2020): K_P = 0.05, K_I = 5e-6 per update, K_D = 0, beside the gradient update (Fig. 6.5-pid)
+    label: SAC-Lagrangian, PID kappa
+    figures: ['6.5-pid']
+    variants:
+      case1: {label: Case 1 (no pre-training), agent: {params: {pretrain_updates: 0, multiplier: pid}}}
+      case2: {label: Case 2 (pre-trained to K_pre), agent: {params: {pretrain_updates: 290000, multiplier: pid}},
+              profiles: *kpre}

@@ -5,9 +5,24 @@ import hashlib
 import json
 
 
+def _without_added_defaults(config: dict) -> dict:
+    """The config less the agent parameters declared ``added`` (schema.Field) that hold their default: a key
+    added to an algorithm after runs were stored leaves those runs' ids (and work keys) as they were."""
+    agent = config.get("agent")
+    if not isinstance(agent, dict) or not isinstance(agent.get("params"), dict):
+        return config
+    from .jobs import ALGORITHMS  # here: jobs import identity
+
+    job = ALGORITHMS.get(agent.get("algo"))
+    schema = getattr(job, "params", {}) or {}
+    params = {k: v for k, v in agent["params"].items()
+              if not (k in schema and schema[k].added and v == schema[k].default)}
+    return {**config, "agent": {**agent, "params": params}} if len(params) != len(agent["params"]) else config
+
+
 def config_hash(config: dict) -> str:
     """sha256 of the canonical JSON of a resolved run config (first 16 hex digits)."""
-    text = json.dumps(config, sort_keys=True, separators=(",", ":"), default=float)
+    text = json.dumps(_without_added_defaults(config), sort_keys=True, separators=(",", ":"), default=float)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

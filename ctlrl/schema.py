@@ -78,6 +78,7 @@ class Field:
     length: int | None = None
     check: Callable[[Any], Any] | None = None
     doc: str = ""
+    added: bool = False  # added to a schema after runs were stored: left out of the run id at its default
 
     def validate(self, value: Any) -> Any:
         if self.check is not None:

@@ -40,7 +40,8 @@ EXPERIMENT_KEYS = {
 }
 METHOD_KEYS = ("system", "agent", "protocol", "grid", "seeds")
 VARIANT_LABEL_KEYS = {"label": "its short name in legends and panel titles",
-                      "figures": "the figures this variant feeds (default: all of its experiment's)"}
+                      "figures": "the figures this variant feeds (default: all of its experiment's)",
+                      "profiles": "this variant's own size overrides, applied after the experiment's"}
 
 
 class SpecError(CtlrlError):
@@ -88,6 +89,7 @@ class Experiment:
     label: str = ""
     variant_labels: dict[str, str] = field(default_factory=dict)
     variant_figures: dict[str, list[str]] = field(default_factory=dict)
+    variant_profiles: dict[str, dict[str, dict]] = field(default_factory=dict)
 
     @property
     def variant_names(self) -> list[str]:
@@ -307,7 +309,7 @@ class Catalog:
         variants = body.get("variants") or {}
         if not isinstance(variants, dict):
             raise self._error(at + ("variants",), "expected a mapping of variant names to overrides")
-        labels, variant_figs, overrides = {}, {}, {}
+        labels, variant_figs, overrides, variant_profiles = {}, {}, {}, {}
         for v, over in variants.items():
             if not isinstance(over, dict):
                 raise self._error(at + ("variants", v), "expected a mapping of overrides")
@@ -324,6 +326,12 @@ class Catalog:
                 labels[v] = over["label"]
             if "figures" in over:
                 variant_figs[v] = [str(f) for f in vf]
+            vp = over.get("profiles") or {}
+            if not isinstance(vp, dict) or not all(p in PROFILES and isinstance(o, dict) for p, o in vp.items()):
+                raise self._error(at + ("variants", v, "profiles"),
+                                  f"expected a mapping of {' / '.join(PROFILES)} to size overrides")
+            if vp:
+                variant_profiles[v] = vp
             overrides[v] = {k: val for k, val in over.items() if k in METHOD_KEYS}  # a new mapping: YAML aliases share
         profiles = body.get("profiles") or {}
         if not isinstance(profiles, dict):
@@ -336,9 +344,13 @@ class Catalog:
             elif not isinstance(over, dict):
                 raise self._error(at + ("profiles", p), "expected a mapping of size overrides")
         base = {k: body[k] for k in METHOD_KEYS if k in body}
-        exp = Experiment(name, desc, [str(f) for f in figs], base, overrides, profiles, self, label, labels, variant_figs)
+        exp = Experiment(name, desc, [str(f) for f in figs], base, overrides, profiles, self, label, labels, variant_figs,
+                         variant_profiles)
         for p, over in profiles.items():
             self._check_profile_sizes(exp, p, over)
+        for v, vp in variant_profiles.items():
+            for p, over in vp.items():
+                self._check_profile_sizes(exp, p, over, ("variants", v))
         return exp
 
     def _size_paths(self, merged: dict) -> set[tuple]:
@@ -352,17 +364,19 @@ class Catalog:
         sizes |= {("grid", axis, "num") for axis in (merged.get("grid") or {})}
         return sizes
 
-    def _check_profile_sizes(self, exp: Experiment, profile: str, override: dict) -> None:
+    def _check_profile_sizes(self, exp: Experiment, profile: str, override: dict, under: tuple = ()) -> None:
         sizes = self._size_paths(exp.base)
         for path in _leaf_paths(override):
             if path not in sizes:
                 allowed = ", ".join(".".join(s) for s in sorted(sizes))
-                raise self._error(("experiments", exp.name, "profiles", profile) + path,
+                raise self._error(("experiments", exp.name) + under + ("profiles", profile) + path,
                                   f"a profile may change only sizes ({allowed}); "
                                   f"'{'.'.join(path)}' would change the method")
 
     def _origin(self, exp: Experiment, variant: str, profile: str, rel: tuple) -> tuple:
         at = ("experiments", exp.name)
+        if _has_path(exp.variant_profiles.get(variant, {}).get(profile, {}), rel):
+            return at + ("variants", variant, "profiles", profile) + rel
         if _has_path(exp.profiles.get(profile, {}), rel):
             return at + ("profiles", profile) + rel
         if _has_path(exp.variants.get(variant, {}), rel):
@@ -374,6 +388,7 @@ class Catalog:
             raise SpecError(self.file, "", f"unknown profile {profile!r}; expected one of: {', '.join(PROFILES)}")
         merged = _deep_merge(exp.base, exp.variants.get(variant, {}))
         merged = _deep_merge(merged, exp.profiles.get(profile, {}))
+        merged = _deep_merge(merged, exp.variant_profiles.get(variant, {}).get(profile, {}))
 
         def fail(rel: tuple, msg: str):
             return self._error(self._origin(exp, variant, profile, rel), msg)

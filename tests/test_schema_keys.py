@@ -29,9 +29,12 @@ ALGO_CONTEXT = {
     "noise_theta": ({"noise": "ou"}, 0.5), "noise_sigma": ({"noise": "gaussian"}, 0.6),
     "smoothing_clip": ({"smoothing_sigma": 3.0}, 0.1), "learning_starts": ({}, 30), "warmup_steps": ({}, 15),
     "replay_capacity": ({}, 12), "l_stl": ({}, 0.5),
-    "noise": ({}, "gaussian"),  # the Chapter 4 schedules first differ from 'ou' at episode 50 / 401 (test_agents.py)
+    "noise": ({}, "gaussian"),
+    "kappa_kp": ({"multiplier": "pid"}, 0.5), "kappa_ki": ({"multiplier": "pid"}, 1e-3),
+    "kappa_kd": ({"multiplier": "pid"}, 0.5),  # the Chapter 4 schedules first differ from 'ou' at episode 50 / 401 (test_agents.py)
 }
-LAGRANGIAN = {"kappa_lr", "kappa0", "pretrain_updates", "handover_updates", "l_stl"}
+LAGRANGIAN = {"kappa_lr", "kappa0", "pretrain_updates", "handover_updates", "l_stl", "multiplier", "kappa_kp",
+              "kappa_ki", "kappa_kd"}
 
 
 def _changed(field, value, key):

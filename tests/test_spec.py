@@ -81,6 +81,20 @@ def test_profile_that_changes_the_method(experiments, shipped):
     assert "only sizes" in e.message and "would change the method" in e.message
 
 
+def test_a_variant_profile_applies_after_the_experiments_and_changes_sizes_only(experiments, shipped):
+    cat = spec.load()
+    resolve = cat["chapter6-phi1"].resolve
+    assert resolve("case2", "quick")["agent"]["params"]["pretrain_updates"] == 140000   # K_pre halved with the steps
+    assert resolve("case2", "paper")["agent"]["params"]["pretrain_updates"] == 290000
+    assert resolve("case1", "quick")["agent"]["params"]["pretrain_updates"] == 0
+    assert resolve("case2", "quick")["protocol"]["steps"] == 300000                     # the experiment's profile too
+    exp = shipped["experiments"]["chapter6-phi1"] = copy.deepcopy(shipped["experiments"]["chapter6-phi1"])
+    exp["variants"]["case2"]["profiles"] = {"quick": {"agent": {"params": {"actor_lr": 1e-3}}}}
+    e = error_of(experiments, shipped)
+    assert e.path == "experiments.chapter6-phi1.variants.case2.profiles.quick.agent.params.actor_lr"
+    assert "would change the method" in e.message
+
+
 def test_profile_may_change_sizes(experiments, shipped):
     shipped["experiments"]["chapter3-case1"] = copy.deepcopy(shipped["experiments"]["chapter3-case1"])  # YAML merges share
     shipped["experiments"]["chapter3-case1"]["profiles"]["quick"] = {"protocol": {"steps": 10}, "seeds": 2,

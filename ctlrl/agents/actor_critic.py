@@ -4,7 +4,8 @@ TD3 is DDPG with twin critics, target policy smoothing and delayed actor/target 
 switches live in HyperParams. With ``hp.lagrangian`` the critic ensemble has a second head
 (the STL-reward critic, (6.8)); the actor maximises Q_s only for the first K_pre updates
 (6.19) and Q_r + kappa Q_s afterwards (6.10); kappa = exp(log kappa) >= 0 follows (6.11) on
-initial states.
+initial states (agents/multiplier.py, or its PID form). The Lagrangian actor and kappa read
+min(Q1, Q2) of a twin critic (TD3-Lagrangian, the authors' code).
 """
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ import numpy as np
 import torch
 
 from .base import Agent, HyperParams, flat, per_member_mse
+from .multiplier import Multiplier
 from .nets import make_mlp, member_seed, soft_update
 from .optim import BatchedAdam
 
@@ -72,12 +74,10 @@ class DeterministicActorCritic(Agent):
         self.critics = Critics(seeds, obs_dim, act_dim, hp.hidden, 2 if self.lag else 1, 2 if hp.twin else 1, device)
         self.actor_opt = BatchedAdam(self.actor.parameters(), hp.actor_lr)
         self.critic_opt = BatchedAdam(self.critics.net.parameters(), hp.critic_lr)
-        self.log_kappa = torch.full((self.K,), float(np.log(self.lag.kappa0)) if self.lag else 0.0,
-                                    device=device, requires_grad=True)
-        self.kappa_opt = BatchedAdam([self.log_kappa], self.lag.kappa_lr if self.lag else 0.0)
+        self.multiplier = Multiplier(self.K, self.lag, device)
         self.generators = [torch.Generator(device=device).manual_seed(member_seed(s, "target-smoothing"))
                            for s in seeds]
-        self.state_tensors = ("log_kappa",)
+        self.state_tensors = self.multiplier.attach(self)
         self.updates = 0
 
     def modules(self):
@@ -124,7 +124,9 @@ class DeterministicActorCritic(Agent):
         self.updates += 1
         if self.updates % hp.policy_delay == 0:
             with self.critics.frozen():
-                q_pi = self.critics(obs, self.policy(obs))[:, :, 0]                     # Q1 of each head (2.27)
+                q_all = self.critics(obs, self.policy(obs))
+            # Q1 of each head (2.27); the Lagrangian forms take min(Q1, Q2) of both heads (authors' TD3-Lagrangian)
+            q_pi = q_all.min(dim=2).values if self.lag else q_all[:, :, 0]
             w = phase_weight(self.updates - 1, self.lag)
             if self.lag:
                 objective = (1 - w) * q_pi[:, 1] + w * (q_pi[:, 0] + self.kappa[:, None] * q_pi[:, 1])  # (6.19)/(6.10)
@@ -142,11 +144,7 @@ class DeterministicActorCritic(Agent):
         return out
 
     def update_kappa(self, init_obs: torch.Tensor) -> torch.Tensor:
-        """(6.11): kappa (Q_s(z0, mu(z0)) - l_STL), descended in log kappa."""
+        """(6.11): kappa (min_c Q_s,c(z0, mu(z0)) - l_STL) over the initial-state batch (agents/multiplier.py)."""
         with torch.no_grad():
-            q_s = self.critics(init_obs, self.policy(init_obs))[:, 1, 0].mean(1)
-        loss = self.log_kappa.exp() * (q_s - self.lag.l_stl)
-        self.kappa_opt.zero_grad()
-        loss.sum().backward()
-        self.kappa_opt.step()
-        return loss.detach()
+            q_s = self.critics(init_obs, self.policy(init_obs))[:, 1].min(dim=1).values.mean(1)
+        return self.multiplier.update(q_s)

@@ -19,6 +19,10 @@ class Lagrangian:
     kappa0: float
     pretrain_updates: int          # K_pre of Algorithms 5, 7, 8
     handover_updates: int          # > 0: blend the actor objective from pre-training to fine-tuning (Remark of 6.4.3)
+    multiplier: str                # gradient ((6.11)/(6.17)) | pid (agents/multiplier.py)
+    kappa_kp: float                # PID gains (pid only)
+    kappa_ki: float
+    kappa_kd: float
 
 
 @dataclass

@@ -32,14 +32,15 @@ class LoopConfig:
     noise: str = "ou"                # ou | ou-4.9 | ou-4.10 | gaussian | none (SAC explores by itself)
     noise_sigma: float = 0.3
     noise_theta: float = 0.15
-    init_states: int = 2000          # tau-CMDP: initial states kept for the kappa loss (6.11)/(6.17)
+    init_states: int = 2000          # tau-CMDP: initial states drawn for the kappa loss (6.11)/(6.17) before training
     record_trajectories: int = 0     # final policy: store this many evaluation trajectories
 
 
 class Trainer:
     """The loop's state; ``run`` drives it to cfg.steps, reporting through a RunContext."""
 
-    def __init__(self, agent, env, cfg: LoopConfig, evaluate: Callable, seeds: list[int], device: str = "cpu"):
+    def __init__(self, agent, env, cfg: LoopConfig, evaluate: Callable, seeds: list[int], device: str = "cpu",
+                 initial: Callable[[int], np.ndarray] | None = None):
         self.agent, self.env, self.cfg, self.evaluate, self.seeds = agent, env, cfg, evaluate, seeds
         self.lagrangian = getattr(agent, "lag", None) is not None
         fields = {"obs": env.obs_dim, "action": env.act_dim, "reward": 1, "next_obs": env.obs_dim, "done": 1}
@@ -47,8 +48,13 @@ class Trainer:
             fields["stl_reward"] = 1
         # a buffer larger than the run never wraps: hold only what the run can fill (same numbers, less memory)
         self.replay = Replay(seeds, min(cfg.replay_capacity, cfg.steps), fields, device, purpose="replay")
-        self.init_states = Replay(seeds, cfg.init_states, {"obs": env.obs_dim}, device,
-                                  purpose="initial-states") if self.lagrangian else None
+        self.init_states = None
+        if self.lagrangian:  # (6.11)/(6.17)'s initial states: cfg.init_states draws of p0, then each episode's start
+            episodes = cfg.steps // env.episode_steps + 1
+            self.init_states = Replay(seeds, cfg.init_states + episodes, {"obs": env.obs_dim}, device,
+                                      purpose="initial-states")
+            if initial is not None:
+                self.init_states.extend(obs=initial(cfg.init_states))
         if cfg.noise.startswith("ou"):
             self.noise = OUNoise(seeds, env.act_dim, cfg.noise_theta, 0.0, cfg.noise_sigma)
         elif cfg.noise == "gaussian":
@@ -173,7 +179,8 @@ class Trainer:
                     curve[f"train/{name}"] = np.ascontiguousarray(np.stack(vals).T).mean(1).tolist()
                 self._losses = {}
                 ctx.curve(self.step, curve)
-                ctx.progress(self.step, cfg.steps, **{k: float(np.nanmean(v)) for k, v in last_eval.items()})
+                ctx.progress(self.step, cfg.steps, **{k: float(np.nanmean(v)) for k, v in last_eval.items()
+                                                      if np.isfinite(np.asarray(v, float)).any()})
             elif self.step % 500 == 0:
                 ctx.progress(self.step, cfg.steps)
         if not last_eval:  # resumed from the final checkpoint of a run that died before it was recorded

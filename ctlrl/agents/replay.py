@@ -30,6 +30,17 @@ class Replay:
         self.ptr = (self.ptr + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
+    def extend(self, **values: np.ndarray) -> None:
+        """n transitions per seed at once: each value [K, n, width] (n within the free capacity)."""
+        rows = np.concatenate([np.asarray(values[name], np.float32).reshape(self.K, -1, b - a)
+                               for name, (a, b) in self.fields.items()], axis=2)
+        n = rows.shape[1]
+        if self.ptr + n > self.capacity:
+            raise ValueError(f"{n} rows do not fit: {self.capacity - self.ptr} free")
+        self.storage[:, self.ptr:self.ptr + n] = torch.from_numpy(rows).to(self.device)
+        self.ptr = (self.ptr + n) % self.capacity
+        self.size = min(self.size + n, self.capacity)
+
     def sample(self, batch: int) -> dict[str, torch.Tensor]:
         """batch transitions per seed, each seed drawing its own indices from its own stream: [K, batch, width]."""
         if batch not in self._streams:

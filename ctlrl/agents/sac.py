@@ -15,6 +15,7 @@ import torch.nn.functional as F
 
 from .actor_critic import Critics, phase_weight
 from .base import Agent, HyperParams, flat, per_member_mse
+from .multiplier import Multiplier
 from .nets import make_mlp, member_seed, soft_update
 from .optim import BatchedAdam
 
@@ -33,13 +34,11 @@ class SAC(Agent):
         self.critic_opt = BatchedAdam(self.critics.net.parameters(), hp.critic_lr)
         self.log_alpha = torch.full((self.K,), math.log(hp.alpha0), device=device, requires_grad=True)
         self.alpha_opt = BatchedAdam([self.log_alpha], hp.alpha_lr)
-        self.log_kappa = torch.full((self.K,), math.log(self.lag.kappa0) if self.lag else 0.0, device=device,
-                                    requires_grad=True)
-        self.kappa_opt = BatchedAdam([self.log_kappa], self.lag.kappa_lr if self.lag else 0.0)
+        self.multiplier = Multiplier(self.K, self.lag, device)
         self.target_entropy = -float(act_dim) if hp.target_entropy is None else hp.target_entropy
         self.generators = [torch.Generator(device=device).manual_seed(member_seed(s, "policy-sampling"))
                            for s in seeds]
-        self.state_tensors = ("log_alpha", "log_kappa")
+        self.state_tensors = ("log_alpha", *self.multiplier.attach(self))
         self.updates = 0
 
     def modules(self):
@@ -122,12 +121,8 @@ class SAC(Agent):
         return out
 
     def update_kappa(self, init_obs: torch.Tensor) -> torch.Tensor:
-        """(6.17): kappa (Q_s(z0, a ~ pi) - l_STL), descended in log kappa."""
+        """(6.17): kappa (min_c Q_s,c(z0, a ~ pi) - l_STL) over the initial-state batch (agents/multiplier.py)."""
         with torch.no_grad():
             a, _ = self.sample(init_obs)
             q_s = self.critics(init_obs, a)[:, 1].min(dim=1).values.mean(1)
-        loss = self.log_kappa.exp() * (q_s - self.lag.l_stl)
-        self.kappa_opt.zero_grad()
-        loss.sum().backward()
-        self.kappa_opt.step()
-        return loss.detach()
+        return self.multiplier.update(q_s)

@@ -210,4 +210,4 @@ def markdown(verdicts: list[Verdict], profile: str, source: str) -> str:
     return "\n".join(rows) + "\n"
 
 
-from . import chapter3, chapter4, chapter5  # noqa: E402,F401  (registers the claims)
+from . import chapter3, chapter4, chapter5, chapter6  # noqa: E402,F401  (registers the claims)

@@ -74,4 +74,4 @@ def render(fig_def: FigureDef, results: Results, profile: str, out_dir: Path) ->
     return paths
 
 
-from . import chapter3, chapter5  # noqa: E402,F401  (registers the figures)
+from . import chapter3, chapter4, chapter5, chapter6  # noqa: E402,F401  (registers the figures)

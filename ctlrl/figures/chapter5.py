@@ -4,24 +4,13 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..results import RunResult
 from . import MissingRuns, drawn, figure
-
-
-def mean_std(runs: list[RunResult], metric: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Curves of one metric across seeds, on the steps every seed has: (steps, mean, std)."""
-    curves = [r.curve(metric) for r in runs]
-    common = sorted(set.intersection(*(set(s.tolist()) for s, _ in curves)))
-    values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves])
-    return np.array(common), values.mean(0), values.std(0)
+from .curves import shaded
 
 
 def _panel(ax, exp, runs_by_variant: dict, metric: str, title: str, ylabel: str):
     for variant, runs in runs_by_variant.items():
-        steps, m, s = mean_std(runs, metric)
-        seeds = f"{len(runs)} seed{'' if len(runs) == 1 else 's'}"
-        line, = ax.plot(steps, m, label=f"{exp.variant_label(variant)} ({seeds})")
-        ax.fill_between(steps, m - s, m + s, color=line.get_color(), alpha=0.2)
+        shaded(ax, runs, metric, exp.variant_label(variant))
     ax.set_title(title, fontsize=10)
     ax.set_xlabel("steps")
     ax.set_ylabel(ylabel)

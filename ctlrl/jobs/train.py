@@ -46,6 +46,11 @@ LAGRANGIAN_PARAMS = {  # the tau-CMDP form (Sec. 6.4), read when l_stl is set
     "kappa0": Field("float", 1.0),
     "pretrain_updates": Field("int", 0, size=True, doc="K_pre: updates on the STL reward only"),
     "handover_updates": Field("int", 0, size=True, doc="updates over which the objective moves smoothly"),
+    "multiplier": Field("str", "gradient", choices=("gradient", "pid"), added=True,
+                        doc="kappa's update: gradient (6.11)/(6.17), or PID (Stooke et al. 2020; agents/multiplier.py)"),
+    "kappa_kp": Field("float", 0.05, added=True, doc="PID: proportional gain on l_STL - Q_s"),
+    "kappa_ki": Field("float", 5e-6, added=True, doc="PID: integral gain (per update)"),
+    "kappa_kd": Field("float", 0.0, added=True, doc="PID: gain on the rise of the violation"),
 }
 
 
@@ -69,7 +74,9 @@ PROTOCOL = {
 
 def evaluator(systems: list[dict], seeds: list[int], protocol: dict, gamma: float):
     """A function agent -> {metric: [K]} running the fixed evaluation set with the deterministic policy;
-    ``systems[i]`` is member i's resolved system block."""
+    ``systems[i]`` is member i's resolved system block. On a constrained task (a tau-CMDP) it also reports
+    the share of the evaluation trajectories that violate the formula and the mean discounted reward of
+    those that satisfy it (NaN when none does)."""
     K, E = len(seeds), protocol["eval_episodes"]
     eval_seeds = [protocol["eval_seed"] * 1000 + e for _ in seeds for e in range(E)]
     x0 = protocol["eval_x0"] or None
@@ -106,6 +113,11 @@ def evaluator(systems: list[dict], seeds: list[int], protocol: dict, gamma: floa
                        **extra, **{m: v / env.episode_steps for m, v in averaged.items()},
                        **env.evaluation_metrics(info)}
         out = {name: np.asarray(v, float).reshape(K, E).mean(1) for name, v in per_episode.items()}
+        if env.discounted_metrics() and "success_rate" in per_episode:  # a constrained task (Sec. 6.4): the trade-off
+            met = np.asarray(per_episode["success_rate"]).reshape(K, E) > 0.5
+            ret = per_episode["return"].reshape(K, E)
+            out["violation_share"] = 1.0 - met.mean(1)
+            out["return_satisfying"] = np.where(met.any(1), (ret * met).sum(1) / np.maximum(met.sum(1), 1), np.nan)
         if keep:  # {"state": [K, record, T + 1, n], ...}: what the environment records per step
             out["trajectories"] = {k: np.stack([t[k] for t in traj], axis=2) for k in traj[0]}
         for name in ("kappa", "alpha"):
@@ -116,6 +128,18 @@ def evaluator(systems: list[dict], seeds: list[int], protocol: dict, gamma: floa
         return out
 
     return evaluate
+
+
+def initial_observations(systems: list[dict], seeds: list[int], n: int) -> np.ndarray:
+    """n observations of each member's reset distribution p0 [K, n, obs_dim], drawn from environments seeded
+    from the member's seed alone (sha256 of seed and index): the kappa loss's initial states (Sec. 6.4)."""
+    import hashlib
+
+    def seed(s: int, j: int) -> int:
+        return int.from_bytes(hashlib.sha256(f"{s}/initial-states/{j}".encode()).digest()[:4], "little")
+
+    env = envs.make([sys for sys in systems for _ in range(n)], [seed(s, j) for s in seeds for j in range(n)])
+    return env.reset().reshape(len(seeds), n, -1)
 
 
 class TrainJob(Job):
@@ -204,7 +228,8 @@ class TrainJob(Job):
                           checkpoint_every=config["protocol"]["checkpoint_every"],
                           record_trajectories=config["protocol"]["record_trajectories"],
                           **{k: p[k] for k in LOOP_PARAMS})
-        return Trainer(agent, env, loop, evaluator(systems, seeds, config["protocol"], hp.gamma), seeds, device)
+        return Trainer(agent, env, loop, evaluator(systems, seeds, config["protocol"], hp.gamma), seeds, device,
+                       initial=lambda n: initial_observations(systems, seeds, n))
 
     def run(self, task, ctx):
         return self.build(task.config, task.seeds, task.device, [r.config for r in task.runs]).run(ctx)

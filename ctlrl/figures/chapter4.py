@@ -1,0 +1,83 @@
+"""Chapter 4 figures: learning curves per episode (mean +- std over seeds) and time responses of the learned policy.
+
+A learning-curve figure has one row per experiment it draws and two panels: (a) the average reward the
+experiment trains on ((4.11)-(4.19), as the dissertation plots it) and (b) the latest-state reward
+(4.11)/(4.13) of the same rollouts, the one scale on which every state kind, tau and s compare (the
+claims read (b)). A time response draws each seed's stored rollout of its final policy from the
+evaluation initial state: the sensed state and the input held at the actuator against t.
+"""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..systems.continuous import PERIOD
+from . import MissingRuns, drawn, figure
+from .curves import shaded
+
+METRICS = (("average_reward", "(a) average reward it learns on"),
+           ("average_latest_reward", "(b) average latest-state reward (4.11)/(4.13)"))
+
+
+def _episode_steps(runs) -> int:
+    return int(runs[0].system.get("params", {}).get("episode_steps", 400))
+
+
+def _learning(results, profile, number: str):
+    rows = [(exp, by_v) for exp, by_v in drawn(results, number, profile) if by_v]
+    fig, axes = plt.subplots(len(rows), 2, figsize=(12, 3.6 * len(rows)), squeeze=False)
+    for (exp, by_v), pair in zip(rows, axes):
+        for ax, (metric, title) in zip(pair, METRICS):
+            for variant, runs in by_v.items():
+                shaded(ax, runs, metric, exp.variant_label(variant), 1.0 / _episode_steps(runs))
+            ax.set_title(f"{exp.label or exp.name}: {title}", fontsize=9)
+            ax.set_xlabel("episode")
+            ax.set_ylabel("average reward")
+            ax.legend(fontsize=7)
+    fig.suptitle(f"Fig. {number} ({profile})")
+    fig.tight_layout()
+    return fig
+
+
+def _response(results, profile, number: str):
+    runs = [r for _, by_v in drawn(results, number, profile) for rs in by_v.values() for r in rs
+            if "state0" in r.metrics]
+    if not runs:
+        raise MissingRuns([exp.name for exp, _ in drawn(results, number, profile)], profile,
+                          f"{results.source} (no stored time response)")
+    names = [k for k in ("state0", "state1", "state2", "input0", "input1") if k in runs[0].metrics]
+    fig, axes = plt.subplots(len(names), 1, figsize=(7, 1.9 * len(names)), sharex=True, squeeze=False)
+    for run in runs:
+        first = run.axis("episode") == 0
+        t = run.axis("t")[first] * PERIOD
+        for ax, name in zip(axes[:, 0], names):
+            y = run.evaluation(name)[first]
+            if name == "state0" and run.system.get("name") == "ncs-pendulum":  # wrapped angle: no line across +-pi
+                y = np.where(np.abs(np.diff(y, prepend=y[0])) > np.pi, np.nan, y)
+            ax.plot(t, y, lw=1, label=f"seed {run.seed}")
+    for ax, name in zip(axes[:, 0], names):
+        ax.set_ylabel(f"x{int(name[-1]) + 1}" if name.startswith("state") else f"u{int(name[-1]) + 1}")
+        ax.axhline(0.0, color="0.6", lw=0.5)
+    axes[-1, 0].set_xlabel("t [s]")
+    axes[0, 0].legend(fontsize=7, ncol=4)
+    first_run = runs[0]
+    fig.suptitle(f"Fig. {number}: {first_run.experiment}/{first_run.variant}, final policy from the evaluation "
+                 f"initial state ({profile})", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+for _number, _title in (("4.6", "Pendulum, latest state only: no delays vs random delays"),
+                        ("4.7", "Pendulum, extended state (tau = 10) under random delays"),
+                        ("4.9", "Lorenz, latest state only: no delays vs random delays"),
+                        ("4.10", "Lorenz, extended state (tau = 10) under random delays"),
+                        ("4.12", "Pendulum, extended state with tau = 4, 6, 8, 10, 16"),
+                        ("4.13", "Pendulum, output-based state y = x1: s = 0 vs s = 2"),
+                        ("4.15", "Lorenz, output-based state y = [x1, 0.1 x3]: s = 0 vs s = 3"),
+                        ("4.12-algorithms", "The tau study with DDPG, TD3 and SAC (beyond the dissertation)")):
+    figure(_number, f"Learning curves: {_title}")(lambda results, profile, n=_number: _learning(results, profile, n))
+
+for _number, _title in (("4.8", "pendulum, extended state"), ("4.11", "Lorenz, extended state"),
+                        ("4.14", "pendulum, output-based, s = 2"), ("4.16", "Lorenz, output-based, s = 3")):
+    figure(_number, f"Time response of the learned policy: {_title}")(
+        lambda results, profile, n=_number: _response(results, profile, n))

@@ -1,0 +1,23 @@
+"""Learning curves across seeds: mean and standard deviation on the steps every seed has, drawn shaded."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..results import RunResult
+
+
+def mean_std(runs: list[RunResult], metric: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Curves of one metric across seeds, on the steps every seed has: (steps, mean, std)."""
+    curves = [r.curve(metric) for r in runs]
+    common = sorted(set.intersection(*(set(s.tolist()) for s, _ in curves)))
+    values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves])
+    return np.array(common), values.mean(0), values.std(0)
+
+
+def shaded(ax, runs: list[RunResult], metric: str, label: str, x_per_step: float = 1.0):
+    """One curve: the mean over ``runs`` with +- one standard deviation shaded; x = step * ``x_per_step``."""
+    steps, m, s = mean_std(runs, metric)
+    seeds = f"{len(runs)} seed{'' if len(runs) == 1 else 's'}"
+    line, = ax.plot(steps * x_per_step, m, label=f"{label} ({seeds})")
+    ax.fill_between(steps * x_per_step, m - s, m + s, color=line.get_color(), alpha=0.2)
+    return line

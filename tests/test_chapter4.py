@@ -1,0 +1,126 @@
+"""Chapter 4: the rewards as the text reads (x_k = [x1, x2, 0.1 x3] for Lorenz), the latest-state reward every
+rollout reports, and the claims judged in the right direction on synthetic curves."""
+import math
+
+import numpy as np
+import pytest
+
+from ctlrl import spec
+from ctlrl.claims import CLAIMS, chapter4
+from ctlrl.envs import NCSEnv, rewards
+from ctlrl.results import RunResult
+
+
+def _step(env, a):
+    x_before = env.observed.copy()
+    past = env.actions.items.copy()
+    _, r, _, _, info = env.step(np.full((env.batch, env.act_dim), a))
+    return x_before, past, r, info
+
+
+def test_lorenz_rewards_weigh_x3_as_the_text_defines_x_k():
+    env = NCSEnv([0], plant="lorenz", state="latest", delays=False)
+    env.reset(x0=np.array([9.0, -9.0, 18.0]))
+    x, _, r, info = _step(env, 1.0)
+    scale = np.array([1.0, 1.0, 0.1])
+    expected = rewards.lorenz_latest(x * scale, np.ones((1, 2)), info["x"] * scale)   # (4.13) on [x1, x2, 0.1 x3]
+    raw = rewards.lorenz_latest(x, np.ones((1, 2)), info["x"])
+    assert np.allclose(r, expected) and not np.allclose(r, raw)
+    assert np.array_equal(info["latest_reward"], r)
+
+
+def test_the_extended_reward_is_the_latest_reward_less_the_past_action_terms():
+    env = NCSEnv([0], plant="pendulum", state="extended", tau=4, delays=True)
+    env.reset(x0=np.array([math.pi, 0.0]))
+    for a in (0.5, -1.0, 2.0, 0.3, -0.7):
+        x, past, r, info = _step(env, a)
+        assert np.allclose(info["latest_reward"], rewards.pendulum_latest(x, np.array([[a]])))        # (4.11)
+        assert np.allclose(r, info["latest_reward"] - 0.05 * rewards.m(past).sum(axis=(1, 2)))        # (4.15)
+
+
+def test_a_recorded_response_holds_the_wrapped_state_and_the_held_input():
+    env = NCSEnv([0], plant="pendulum", state="latest", delays=True)
+    env.reset(x0=np.array([math.pi, 0.0]))
+    rec = env.recorded()
+    assert set(rec) == {"state", "input"} and -math.pi <= rec["state"][0, 0] < math.pi
+    assert rec["input"][0, 0] == 0.0                 # u = 0 until the first action arrives (4.3)
+
+
+# -- claims on synthetic curves ------------------------------------------------------------------------------
+
+class Synthetic:
+    """A Results view over hand-made runs: {(experiment, variant): [final level per seed]}."""
+
+    source = "synthetic"
+
+    def __init__(self, levels: dict, responses: dict | None = None):
+        self.catalog = spec.load()
+        self.levels, self.responses = levels, responses or {}
+
+    def experiments(self, profile):
+        return {e for e, _ in self.levels}
+
+    def runs(self, experiment, profile):
+        out = []
+        for (e, v), finals in self.levels.items():
+            if e != experiment:
+                continue
+            system = self.catalog[e].resolve(v, profile)["system"]
+            for seed, level in enumerate(finals):
+                steps = np.arange(1, 101) * 400
+                curve = [(int(s), float(level - 5.0 * math.exp(-s / 8000))) for s in steps]
+                points, metrics = self.responses.get((e, v), ({}, {}))
+                out.append(RunResult(e, v, profile, seed, f"{e}-{v}-{seed}", {}, {chapter4.METRIC: curve},
+                                     points, metrics, system))
+        return out
+
+
+def _judge(claim_id, results):
+    return CLAIMS[claim_id].check(results, "quick")
+
+
+def test_latest_state_claims_judge_both_directions():
+    learns = Synthetic({("chapter4-pendulum-latest", "no-delay"): [-2.0, -2.2, -1.9],
+                        ("chapter4-pendulum-latest", "delays"): [-9.0, -8.5, -9.4]})
+    assert _judge("4.6-no-delay-learns", learns).holds and _judge("4.6-delays-fail", learns).holds
+    close = Synthetic({("chapter4-pendulum-latest", "no-delay"): [-2.0, -5.0, -3.0],
+                       ("chapter4-pendulum-latest", "delays"): [-3.5, -2.5, -6.0]})
+    assert not _judge("4.6-delays-fail", close).holds          # within the spreads: not "clearly below"
+    never = Synthetic({("chapter4-pendulum-latest", "no-delay"): [-6.0, -6.5, -7.0]})
+    assert not _judge("4.6-no-delay-learns", never).holds
+
+
+def test_the_tau_claims_need_short_tau_below_every_long_tau():
+    good = {f"tau{t}": [v - 0.1, v, v + 0.1] for t, v in (("4", -9.0), ("6", -8.0), ("8", -2.3), ("10", -2.0),
+                                                         ("16", -2.6))}
+    results = Synthetic({("chapter4-pendulum-tau", k): v for k, v in good.items()})
+    assert _judge("4.12-long-tau-learns", results).holds and _judge("4.12-short-tau-fails", results).holds
+    bad = {**good, "tau6": [-2.1, -2.2, -2.0]}                   # tau = 6 learning as well: the claim fails
+    assert not _judge("4.12-short-tau-fails", Synthetic({("chapter4-pendulum-tau", k): v for k, v in bad.items()})).holds
+    lagging = {**good, "tau16": [-3.5, -3.6, -3.4]}              # more than MARGIN below tau = 10
+    assert not _judge("4.12-long-tau-learns", Synthetic({("chapter4-pendulum-tau", k): v
+                                                         for k, v in lagging.items()})).holds
+
+
+def _response(x_of_t):
+    t = np.arange(401, dtype=float)
+    x = np.array([x_of_t(k * 2.0**-4) for k in t])
+    points = {"episode": [0.0] * len(t), "t": t.tolist()}
+    return points, {f"state{j}": x[:, j].tolist() for j in range(x.shape[1])}
+
+
+@pytest.mark.parametrize("settles", [True, False])
+def test_a_response_claim_reads_the_last_five_seconds(settles):
+    decay = (lambda t: [math.pi * math.exp(-t), 0.0]) if settles else (lambda t: [0.3 * math.sin(t), 0.0])
+    results = Synthetic({("chapter4-pendulum-extended", "default"): [-2.0, -2.0, -2.0]},
+                        {("chapter4-pendulum-extended", "default"): _response(decay)})
+    assert _judge("4.8-response-settles", results).holds is settles
+
+
+def test_a_lorenz_response_settles_at_any_point_not_only_the_origin():
+    still = _response(lambda t: [8.0 + 10 * math.exp(-t), 8.0, 27.0])
+    chaotic = _response(lambda t: [10 * math.sin(3 * t), 10 * math.cos(2 * t), 25 + 8 * math.sin(t)])
+    for response, expected in ((still, True), (chaotic, False)):
+        results = Synthetic({("chapter4-lorenz-extended", "default"): [-3.0, -3.0, -3.0]},
+                            {("chapter4-lorenz-extended", "default"): response})
+        assert _judge("4.11-response-settles", results).holds is expected

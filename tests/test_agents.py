@@ -94,20 +94,12 @@ def test_stage2_keeps_w_on_the_simplex_and_acts_greedily():
     np.testing.assert_allclose(a[:, 0], grid[q.argmax(1)], atol=2e-3)
 
 
-def test_lagrangian_sac_pretrains_on_the_stl_reward_then_moves_kappa():
-    hp = HyperParams(hidden=[16, 16], lagrangian=Lagrangian(l_stl=-40.0, kappa_lr=0.1, kappa0=1.0, pretrain_updates=3, handover_updates=0))
-    agent = SAC([0, 1], obs_dim=5, act_dim=2, hp=hp)
-    batch = {"obs": torch.randn(2, 8, 5), "action": torch.rand(2, 8, 2) * 2 - 1, "reward": torch.randn(2, 8, 1),
-             "stl_reward": -torch.ones(2, 8, 1), "next_obs": torch.randn(2, 8, 5), "done": torch.zeros(2, 8, 1),
-             "init_obs": torch.randn(2, 8, 5)}
-    kappas = []
-    for _ in range(6):
-        out = agent.update(batch)
-        kappas.append(agent.kappa.clone())
-    assert torch.equal(kappas[0], kappas[2]) and not torch.equal(kappas[2], kappas[5])  # fixed while pre-training
-    assert "kappa_loss" in out and torch.all(agent.kappa > 0)
-    ddpg = DeterministicActorCritic([0], 5, 2, HyperParams(hidden=[16], twin=False, lagrangian=Lagrangian(-1.0, 1e-5, 1.0, 0, 0)))
-    assert ddpg.critics.heads == 2 and ddpg.critics.copies == 1
+def test_a_lagrangian_agent_has_a_reward_and_an_stl_critic_head():
+    """(6.7)/(6.8): two heads; the direction of kappa and pre-training are tested in tests/test_lagrangian.py."""
+    lag = Lagrangian(-1.0, 1e-5, 1.0, 0, 0, "gradient", 0.05, 5e-6, 0.0)
+    ddpg = DeterministicActorCritic([0], 5, 2, HyperParams(hidden=[16], twin=False, lagrangian=lag))
+    sac = SAC([0, 1], obs_dim=5, act_dim=2, hp=HyperParams(hidden=[16], lagrangian=lag))
+    assert (ddpg.critics.heads, ddpg.critics.copies) == (2, 1) and (sac.critics.heads, sac.critics.copies) == (2, 2)
 
 
 LEARN = """

@@ -72,6 +72,11 @@ class Device(str, Enum):
     cuda = "cuda"
 
 
+class ExecutorKind(str, Enum):
+    process = "process"
+    ray = "ray"
+
+
 class ExportFormat(str, Enum):
     csv = "csv"
     json = "json"
@@ -88,7 +93,7 @@ def _terminate(signum, frame):
 
 
 def _fail(message: str, code: int = 2):
-    err.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
 
 
@@ -153,11 +158,26 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         force: bool = typer.Option(False, "--force", help="rerun finished and failed runs from scratch"),
         with_deps: bool = typer.Option(True, "--with-deps/--no-deps",
                                        help="also run the runs whose trained networks these load"),
+        executor: ExecutorKind = typer.Option(ExecutorKind.process, "--executor",
+                                              help="process: this machine (-j workers); ray: a Ray cluster"),
+        address: Optional[str] = typer.Option(None, "--address",
+                                              help="ray: the cluster (auto or HOST:PORT); default a local Ray"),
+        artifacts: Optional[Path] = typer.Option(None, "--artifacts",
+                                                 help="ray: a directory every node reaches, for checkpoints "
+                                                      "(default: they travel as bytes)"),
         quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bars")):
     """Run experiments: skip finished runs, resume interrupted ones, store everything."""
     from . import runner
 
     profile, device = profile.value, device.value
+    pool = None
+    if executor == ExecutorKind.ray:
+        from .ray_executor import RayExecutor, import_ray
+
+        import_ray()  # exit 2 with the install command when it is missing
+        pool = RayExecutor(jobs, address, str(artifacts.resolve()) if artifacts else None)
+    elif address or artifacts:
+        raise UsageError("--address and --artifacts are options of --executor ray")
     if device == "cuda":
         import torch
         if not torch.cuda.is_available():
@@ -172,6 +192,9 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
     signal.signal(signal.SIGTERM, _terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
     for specs in stages:  # an experiment that loads another's networks runs in a later stage
         plan = runner.plan(store, specs, jobs=jobs, force=force, device=device, threads=threads)
+        if artifacts:  # checkpoints go where every node reads and writes them
+            for task in plan.tasks:
+                task.checkpoint_dir = str(artifacts.resolve())
         for spec, why in plan.skipped:
             err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
         for c in plan.copies:
@@ -181,7 +204,7 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         if crowded:
             err.print(f"[yellow]warning:[/] {crowded}", highlight=False)
         try:
-            done = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet)
+            done = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet, executor=pool)
         except KeyboardInterrupt:
             err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
             raise typer.Exit(130)
@@ -377,7 +400,8 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
 @guarded
 def check(names: Optional[list[str]] = typer.Argument(None, help="only these experiments (default: all)"),
           profile: Profile = typer.Option("smoke"),
-          reference: Optional[Path] = typer.Option(None, help="reference file (default results/reference/PROFILE.json)")):
+          reference: Optional[Path] = typer.Option(None, help="reference file (default results/reference/PROFILE.json)"),
+          jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (the numbers do not depend on it)")):
     """Rerun every experiment (or NAMES and what they load) at PROFILE into a temporary database and
     compare the named ones with the reference."""
     from . import runner
@@ -395,7 +419,7 @@ def check(names: Optional[list[str]] = typer.Argument(None, help="only these exp
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(Path(tmp) / "check.db")
         for specs in cat.select(names or [e.name for e in cat], profile):  # failures are compared like results
-            runner.execute(store, runner.plan(store, specs), show_progress=False)
+            runner.execute(store, runner.plan(store, specs, jobs=jobs), jobs=jobs, show_progress=False)
         fresh = ref.build(store, cat, profile)
         if names:
             fresh["runs"] = [r for r in fresh["runs"] if r["experiment"] in names]

@@ -319,8 +319,9 @@ class Driver:
 
 
 def execute(store: Store, plan_: Plan, jobs: int = 1, console: Console | None = None,
-            show_progress: bool = True) -> Outcome:
-    """Run the plan; on Ctrl-C mark active runs interrupted and re-raise KeyboardInterrupt."""
+            show_progress: bool = True, executor=None) -> Outcome:
+    """Run the plan (on ``executor``, default this machine's with ``jobs`` workers); on Ctrl-C mark active
+    runs interrupted and re-raise KeyboardInterrupt."""
     driver = Driver(store, plan_, console, show_progress)
     with store.transaction():
         for c in plan_.copies:
@@ -329,7 +330,7 @@ def execute(store: Store, plan_: Plan, jobs: int = 1, console: Console | None = 
     if plan_.tasks:
         with driver.progress:
             try:
-                make_executor(jobs).run(plan_.tasks, driver.handle, driver.tick)
+                (executor or make_executor(jobs)).run(plan_.tasks, driver.handle, driver.tick)
             except KeyboardInterrupt:
                 driver.interrupt()
                 raise

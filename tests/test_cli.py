@@ -121,3 +121,18 @@ def test_every_figure_is_drawn_from_the_committed_smoke_reference(cli, tmp_path)
     bad.write_text("{}")
     result = cli("plot", "--all", "--from", bad)
     assert result.exit_code == 2 and "bad.json" in result.output and "not a ctlrl reference" in result.output
+
+
+def test_without_ray_the_executor_is_a_usage_error(cli, monkeypatch):
+    import builtins
+
+    real = builtins.__import__
+
+    def no_ray(name, *a, **k):
+        if name == "ray" or name.startswith("ray."):
+            raise ImportError(name)
+        return real(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", no_ray)
+    result = cli("run", "chapter3-lqr", "--profile", "smoke", "--executor", "ray")
+    assert result.exit_code == 2 and "pip install -e '.[ray]'" in result.output

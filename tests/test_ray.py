@@ -66,3 +66,17 @@ def test_a_killed_ray_worker_leaves_its_run_resumable_to_the_same_numbers(local_
     assert result.exit_code == 0, result.output
     got, want = _numbers(cli.db, {"chapter5-td3"}), _reference({"chapter5-td3"})
     assert len(got) == 1 and all(got[k] == want[k] for k in got)
+
+
+def test_with_a_shared_artifacts_directory_checkpoints_are_written_there(local_ray, cli, tmp_path):
+    shared = tmp_path / "shared"
+    result = cli("run", "chapter4-pendulum-latest", "--variant", "no-delay", "--profile", "smoke", "--executor", "ray",
+                 "--artifacts", shared, "-q")
+    assert result.exit_code == 0, result.output
+    got, want = _numbers(cli.db, {"chapter4-pendulum-latest"}), _reference({"chapter4-pendulum-latest"})
+    assert len(got) == 1 and all(got[k] == want[k] for k in got)
+    store = Store(cli.db)
+    (row,) = store.runs(experiment="chapter4-pendulum-latest", profile="smoke")
+    path = Path(store.latest_checkpoint(row["id"])["path"])
+    store.close()
+    assert path.is_file() and path.is_relative_to(shared)

@@ -185,6 +185,8 @@ experiments:
                        system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling-authors: {figures: ['3.11'], label: authors' networks, agent: {params: {stage1: authors}},
                         system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+    profiles:
+      smoke: {seeds: 2, protocol: {steps: 300}}  # 40 runs of 1000 steps were a third of `ctlrl check`
 
   chapter3-plain-naf:
     description: >-

@@ -62,6 +62,12 @@ def write(data: dict, path: Path) -> None:
     tmp.replace(path)
 
 
+def _num(x) -> float:
+    """A stored value; None is a NaN that went through SQLite or JSON (e.g. the reward of the satisfying
+    trajectories when none satisfies the formula)."""
+    return math.nan if x is None else float(x)
+
+
 def _close(a: float, b: float, exact: bool) -> bool:
     if exact:
         return a == b or (math.isnan(a) and math.isnan(b))
@@ -82,12 +88,12 @@ def _walk(prefix: str, ref, new, exact: bool, out: list[str]) -> None:
         if len(ref) != len(new):
             out.append(f"{prefix}: {len(ref)} values in the reference, {len(new)} now")
             return
-        bad = [i for i, (a, b) in enumerate(zip(ref, new)) if not _close(float(a), float(b), exact)]
+        bad = [i for i, (a, b) in enumerate(zip(ref, new)) if not _close(_num(a), _num(b), exact)]
         if bad:
             i = bad[0]
             out.append(f"{prefix}: {len(bad)} of {len(ref)} values differ, first [{i}]: {ref[i]!r} -> {new[i]!r}")
-    elif isinstance(ref, (int, float)) and isinstance(new, (int, float)):
-        if not _close(float(ref), float(new), exact):
+    elif isinstance(ref, (int, float, type(None))) and isinstance(new, (int, float, type(None))):
+        if not _close(_num(ref), _num(new), exact):
             out.append(f"{prefix}: {ref!r} -> {new!r}")
     elif ref != new:
         out.append(f"{prefix}: {ref!r} -> {new!r}")

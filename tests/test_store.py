@@ -57,3 +57,18 @@ def test_foreign_database_is_refused(tmp_path):
 def test_missing_database_when_reading(tmp_path):
     with pytest.raises(StoreError, match="no results database"):
         Store(tmp_path / "none.db", create=False)
+
+
+def test_the_regression_check_reads_a_stored_nan_as_nan():
+    """A NaN goes through SQLite and JSON as None (Chapter 6's reward of the satisfying trajectories when none
+    satisfies the formula): None against None is equal, None against a number is a difference."""
+    from ctlrl import reference
+
+    def doc(values):
+        return {"machine": "m", "runs": [{"experiment": "e", "variant": "v", "seed": 0, "summary": {},
+                                          "curves": {"return_satisfying": {"step": [1, 2], "value": values}},
+                                          "evaluations": {}}]}
+
+    assert reference.compare(doc([None, -3.0]), doc([None, -3.0])) == (True, [])
+    exact, diffs = reference.compare(doc([None, -3.0]), doc([-2.0, -3.0]))
+    assert len(diffs) == 1 and "return_satisfying" in diffs[0]

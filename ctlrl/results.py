@@ -47,6 +47,14 @@ class RunResult:
         rows = self.curves.get(metric, [])
         return np.array([s for s, _ in rows], dtype=int), np.array([v for _, v in rows], dtype=float)
 
+    def values(self, metric: str) -> np.ndarray:
+        """The curve's values in step order; a ValueError naming the run and the metric when it has none (a
+        claim's check then reads 'error', not a result)."""
+        v = self.curve(metric)[1]
+        if not len(v):
+            raise ValueError(f"{self.experiment}/{self.variant} seed {self.seed} has no {metric!r} curve")
+        return v
+
     def evaluation(self, metric: str) -> np.ndarray:
         return np.asarray(self.metrics.get(metric, []), dtype=float)
 
@@ -153,6 +161,24 @@ def variant_systems(results: Results, figure: str, profile: str, algo: str) -> d
     ``figure`` declares (e.g. the xi of each pre-trained basis network: figure 3.4, algo naf)."""
     return {v: exp.system_params(v, profile) for exp in results.catalog.feeding(figure) if exp.algo == algo
             for v in exp.feeds(figure)}
+
+
+def mean_std(runs: list[RunResult], metric: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Curves of one metric across seeds, on the steps every seed has: (steps, mean, std)."""
+    curves = [r.curve(metric) for r in runs]
+    common = sorted(set.intersection(*(set(s.tolist()) for s, _ in curves)))
+    values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves])
+    return np.array(common), values.mean(0), values.std(0)
+
+
+def last_means(runs: list[RunResult], metric: str, n: int) -> np.ndarray:
+    """Each run's mean of ``metric`` over its last ``n`` evaluations: the per-seed 'final value' of a claim."""
+    return np.array([float(np.mean(r.values(metric)[-n:])) for r in runs])
+
+
+def first_means(runs: list[RunResult], metric: str, n: int) -> np.ndarray:
+    """Each run's mean of ``metric`` over its first ``n`` evaluations."""
+    return np.array([float(np.mean(r.values(metric)[:n])) for r in runs])
 
 
 def by_variant(runs: list[RunResult]) -> dict[str, list[RunResult]]:

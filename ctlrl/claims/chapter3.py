@@ -77,10 +77,7 @@ def _good(run, metric="score", where=None) -> tuple[float, int]:
 
 def _end(run) -> float:
     """||x|| at the last step of a traced run."""
-    k, norm = run.curve("norm")
-    if not len(norm):
-        raise ValueError(f"{run.experiment}/{run.variant} has no 'norm' curve")
-    return float(norm[-1])
+    return float(run.values("norm")[-1])
 
 
 # -- the classical baseline (beyond the dissertation) ------------------------------------------------

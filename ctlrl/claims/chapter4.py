@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..results import MissingRuns, feeding
+from ..results import MissingRuns, feeding, last_means
 from . import Measurement, claim
 
 LAST = 50                     # episodes at the end of a run that make its final value
@@ -36,12 +36,7 @@ def _plant(runs) -> str:
 
 def final(runs) -> tuple[float, float]:
     """(mean, std) over seeds of each run's mean ``METRIC`` over its last LAST evaluations."""
-    vals = []
-    for r in runs:
-        v = r.curve(METRIC)[1]
-        if not len(v):
-            raise ValueError(f"{r.experiment}/{r.variant} seed {r.seed} has no {METRIC!r} curve")
-        vals.append(float(np.mean(v[-LAST:])))
+    vals = last_means(runs, METRIC, LAST)
     return float(np.mean(vals)), float(np.std(vals))
 
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..results import MissingRuns, feeding
+from ..results import MissingRuns, feeding, first_means, last_means
 from . import Measurement, claim
 
 LAST = 5
@@ -15,13 +15,7 @@ LAST = 5
 
 def _final(runs, metric: str = "success_rate") -> float:
     """Mean over seeds of a metric averaged over its last LAST evaluations."""
-    vals = []
-    for r in runs:
-        v = r.curve(metric)[1]
-        if not len(v):
-            raise ValueError(f"{r.experiment}/{r.variant} seed {r.seed} has no {metric!r} curve")
-        vals.append(float(np.mean(v[-LAST:])))
-    return float(np.mean(vals))
+    return float(np.mean(last_means(runs, metric, LAST)))
 
 
 def _per_algorithm(results, profile, figure: str, *variants):
@@ -63,7 +57,7 @@ def _c513(results, profile):
        "Sec. 5.5.1, Fig. 5.13", control="5.13-taud-above-tau")
 def _c513b(results, profile):
     found, missing = _per_algorithm(results, profile, "5.13", "tau-mdp")
-    values = {f"{label} highest tau success": max(float(r.curve("success_rate")[1].max()) for r in tau)
+    values = {f"{label} highest tau success": max(float(r.values("success_rate").max()) for r in tau)
               for label, (tau,) in found.items()}
     return Measurement(max(values.values()) <= 0.4, values, "every value <= 0.4 (any seed, any evaluation)",
                        {label: len(tau) for label, (tau,) in found.items()}, threshold=0.4, missing=missing)
@@ -102,7 +96,7 @@ def _c516(results, profile):
     runs = [r for _, by_v in parts for rs in by_v.values() for r in rs]
     if not runs:
         raise MissingRuns([exp.name for exp, _ in parts], profile, results.source)
-    first = float(np.mean([np.mean(r.curve("success_rate")[1][:3]) for r in runs]))
+    first = float(np.mean(first_means(runs, "success_rate", 3)))
     last = _final(runs)
     return Measurement(last >= first + 0.3, {"first 3 evaluations": first, f"last {LAST}": last},
                        "last >= first + 0.3", {parts[0][0].label or parts[0][0].name: len(runs)}, threshold=0.3)

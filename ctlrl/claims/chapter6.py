@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..results import MissingRuns
+from ..results import MissingRuns, first_means, last_means, mean_std
 from . import Measurement, claim
 
 LAST = 5
@@ -33,36 +33,29 @@ def _runs(results, profile, experiment: str, *variants):
     return out
 
 
-def _curve(run, metric):
-    steps, v = run.curve(metric)
-    if not len(v):
-        raise ValueError(f"{run.experiment}/{run.variant} seed {run.seed} has no {metric!r} curve")
-    return steps, v
-
-
 def final(runs, metric: str) -> float:
-    return float(np.mean([np.mean(_curve(r, metric)[1][-LAST:]) for r in runs]))
+    return float(np.mean(last_means(runs, metric, LAST)))
 
 
 def first(runs, metric: str) -> float:
-    return float(np.mean([np.mean(_curve(r, metric)[1][:FIRST]) for r in runs]))
+    return float(np.mean(first_means(runs, metric, FIRST)))
 
 
 def spread(runs, metric: str) -> float:
-    return float(np.std([np.mean(_curve(r, metric)[1][-LAST:]) for r in runs]))
+    return float(np.std(last_means(runs, metric, LAST)))
 
 
 def trade_off(name: str, runs) -> dict[str, float]:
     """The final share violating the formula and the final reward of the satisfying trajectories (NaN: none)."""
     sat = [np.nanmean(v[-LAST:]) if np.isfinite(v[-LAST:]).any() else np.nan
-           for v in (_curve(r, "return_satisfying")[1] for r in runs)]
+           for v in (r.values("return_satisfying") for r in runs)]
     return {f"{name} violating": final(runs, "violation_share"),
             f"{name} reward if satisfied": float(np.nanmean(sat)) if np.isfinite(sat).any() else float("nan")}
 
 
 def first_reach(run, level: float) -> float:
     """The first evaluation step whose STL return is at least ``level`` (inf: never)."""
-    steps, v = _curve(run, "stl_return")
+    v, steps = run.values("stl_return"), run.curve("stl_return")[0]   # no curve: an error, not "never"
     hit = np.flatnonzero(v >= level)
     return float(steps[hit[0]]) if len(hit) else float("inf")
 
@@ -106,8 +99,8 @@ for _fig, _exp, _phi in (("6.6", "chapter6-phi1", "Phi1"), ("6.10", "chapter6-ph
        f"value (its peak at least {KAPPA_RATIO:g}x Case 2's)", "Sec. 6.5.1, Fig. 6.7", experiments=("chapter6-phi1",))
 def _c67(results, profile):
     c1, c2 = _runs(results, profile, "chapter6-phi1", "case1", "case2")
-    peak1 = float(np.mean([_curve(r, "kappa")[1].max() for r in c1]))
-    peak2 = float(np.mean([_curve(r, "kappa")[1].max() for r in c2]))
+    peak1 = float(np.mean([r.values("kappa").max() for r in c1]))
+    peak2 = float(np.mean([r.values("kappa").max() for r in c2]))
     return Measurement(peak1 >= KAPPA_RATIO * peak2, {"Case 1 peak kappa": peak1, "Case 2 peak kappa": peak2}
                        | trade_off("Case 1", c1) | trade_off("Case 2", c2),
                        f"Case 1 >= {KAPPA_RATIO:g} x Case 2", {"Case 1": len(c1), "Case 2": len(c2)},
@@ -126,8 +119,8 @@ def _c65(results, profile):
 def _follows(experiment):
     def check(results, profile):
         runs = [r for group in _runs(results, profile, experiment, "case1", "case2") for r in group]
-        s = np.concatenate([_curve(r, "stl_return")[1] for r in runs])
-        p = np.concatenate([_curve(r, "success_rate")[1] for r in runs])
+        s = np.concatenate([r.values("stl_return") for r in runs])
+        p = np.concatenate([r.values("success_rate") for r in runs])
         r = float(np.corrcoef(s, p)[0, 1]) if s.std() > 0 and p.std() > 0 else float("nan")
         return Measurement(bool(r >= FOLLOWS), {"Pearson r (success, STL return)": r, "evaluations": float(len(s))},
                            f"r >= {FOLLOWS}", {experiment: len(runs)}, threshold=FOLLOWS)
@@ -155,9 +148,7 @@ def _c610_near(results, profile):
        "evaluation, mean over seeds)", "Sec. 6.5.1, Fig. 6.10", experiments=("chapter6-phi2",), control="6.10-case2-near")
 def _c610_below(results, profile):
     (c1,) = _runs(results, profile, "chapter6-phi2", "case1")
-    common = sorted(set.intersection(*(set(_curve(r, "stl_return")[0].tolist()) for r in c1)))
-    mean_curve = np.mean([[dict(zip(*map(list, _curve(r, "stl_return"))))[s] for s in common] for r in c1], 0)
-    peak = float(mean_curve.max())
+    peak = float(mean_std(c1, "stl_return")[1].max())
     return Measurement(peak <= PHI2_FAR_BELOW, {"Case 1 highest mean STL return": peak} | trade_off("Case 1", c1),
                        f"highest <= {PHI2_FAR_BELOW:g}", {"Case 1": len(c1)}, threshold=PHI2_FAR_BELOW)
 
@@ -237,7 +228,7 @@ def _c613(results, profile):
     values, ok = {}, True
     for name, (exp, runs) in found.items():
         k_pre = _k_pre(results, profile, exp, "case2")
-        at = float(np.mean([np.interp(k_pre, *_curve(r, "return")) for r in runs]))
+        at = float(np.mean([np.interp(k_pre, r.curve("return")[0], r.values("return")) for r in runs]))
         end = final(runs, "return")
         ok &= end > at
         values |= {f"{name} reward at K_pre": at, f"{name} final reward": end} | trade_off(name, runs)
@@ -270,7 +261,7 @@ def _c65_pid(results, profile):
         (pid,) = _runs(results, profile, "chapter6-pid", case)
         level = _l_stl(results, profile, "chapter6-pid", case)
         reach = {k: float(np.mean([first_reach(r, level) for r in g])) for k, g in (("gradient", grad), ("PID", pid))}
-        peak = {k: float(np.mean([_curve(r, "kappa")[1].max() for r in g])) for k, g in (("gradient", grad), ("PID", pid))}
+        peak = {k: float(np.mean([r.values("kappa").max() for r in g])) for k, g in (("gradient", grad), ("PID", pid))}
         ok &= reach["PID"] <= reach["gradient"] and peak["PID"] < peak["gradient"]
         for k in reach:
             values[f"{case} {k} first step"] = reach[k]

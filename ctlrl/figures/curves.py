@@ -1,17 +1,7 @@
 """Learning curves across seeds: mean and standard deviation on the steps every seed has, drawn shaded."""
 from __future__ import annotations
 
-import numpy as np
-
-from ..results import RunResult
-
-
-def mean_std(runs: list[RunResult], metric: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Curves of one metric across seeds, on the steps every seed has: (steps, mean, std)."""
-    curves = [r.curve(metric) for r in runs]
-    common = sorted(set.intersection(*(set(s.tolist()) for s, _ in curves)))
-    values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves])
-    return np.array(common), values.mean(0), values.std(0)
+from ..results import RunResult, mean_std
 
 
 def shaded(ax, runs: list[RunResult], metric: str, label: str, x_per_step: float = 1.0):

@@ -232,6 +232,7 @@ def test_incremental_flags_equal_flags_recomputed_from_the_window(parts, seed):
             expect = stl.transform_flags(stl.flag_values(s, sat))
             np.testing.assert_allclose(mon.fhat[:, i], expect, atol=1e-12)
         np.testing.assert_array_equal(mon.robustness(), t.inner.robustness(window))
+        np.testing.assert_array_equal(mon.reward(), stl.stl_reward(t.inner.robustness(window), "G", mon.beta))
 
 
 def test_extra_past_states_of_table_5_1():

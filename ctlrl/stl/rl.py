@@ -187,10 +187,17 @@ class STLMonitor:
     """The last tau states of B environments, with the STL reward and the flags kept incrementally.
 
     Every pushed state is reduced at once to the robustness and the satisfaction of each
-    sub-formula body varphi_i ([B, M]); these are kept for the last tau states in buffers of
-    length 2 tau (each state written at i and i + tau, so the window, oldest first, is always
-    the contiguous slice [i+1, i+1+tau): no copy per step). ``reset`` fills the window with x0
-    (the Remark of Sec. 5.3: x_{<0} = x_0).
+    sub-formula body varphi_i ([B, M]); these are kept for the last tau states in buffers
+    [B, M, 2 tau] (each state written at i and i + tau, so the window, oldest first, is always
+    the contiguous slice [i+1, i+1+tau) of the last axis: no copy per step, and the window
+    reductions run along contiguous memory). ``reset`` fills the window with x0 (the Remark of
+    Sec. 5.3: x_{<0} = x_0).
+
+    Per step the cost is a handful of numpy calls: bodies that are conjunctions of predicates are
+    one product and one ``minimum.reduceat``, sub-formulae with the same interval and operator are
+    reduced together, the window's robustness is kept until the next push or reset, the
+    satisfaction of closed bodies is read off the robustness (no second buffer), and when every
+    sub-formula ends at tau - 1 the state entering its window is the pushed one (no gather).
     """
 
     def __init__(self, phi: Formula, batch: int, beta: float = 100.0):
@@ -201,32 +208,43 @@ class STLMonitor:
         index = {p: i for i, p in enumerate(preds)}
         self._coef = np.array([p.coef for p in preds]).T
         self._const = np.array([p.const for p in preds])
-        self._signs = np.array([-1.0 if p.upper else 1.0 for p in preds])
-        self._box = None  # every body a conjunction of predicates: one masked min gives all of them
-        if all(isinstance(n, (And, Predicate)) for s in subs for n in s.body.walk()):
-            self._box = np.full((len(subs), len(preds)), np.inf)
-            for j, s in enumerate(subs):
-                for p in s.body.predicates():
-                    self._box[j, index[p]] = 0.0
         rob_fns = [_state_fn(s.body, index, False) for s in subs]
         sat_fns = [None if _closed(s.body) else _state_fn(s.body, index, True) for s in subs]
         self._bodies = list(zip(rob_fns, sat_fns))
         self._all_closed = all(g is None for g in sat_fns)
+        self._box = None  # every body a conjunction of predicates: rob = min over its predicates' robustness
+        if all(isinstance(n, (And, Predicate)) for s in subs for n in s.body.walk()):
+            cols = [[index[p] for p in s.body.predicates()] for s in subs]
+            flat_cols = [c for group in cols for c in group]
+            signs = np.array([-1.0 if preds[c].upper else 1.0 for c in flat_cols])
+            offsets = np.cumsum([0] + [len(group) for group in cols[:-1]])
+            self._box = (self._coef[:, flat_cols] * signs, self._const[flat_cols] * signs, offsets)
         self._combine = _combine_fn(self.task.inner, subs)
-        self._reduce = [(s.ts, s.te + 1, np.min if s.op == "G" else np.max) for s in subs]
+        groups: dict = {}
+        for j, s in enumerate(subs):
+            groups.setdefault((s.ts, s.te + 1, np.minimum if s.op == "G" else np.maximum), []).append(j)
+        self._groups = [(a, b, red, slice(None) if cols == list(range(len(subs))) else np.array(cols))
+                        for (a, b, red), cols in groups.items()]
         self._te = np.array([s.te for s in subs])
         self._cols = np.arange(len(subs))
+        self._newest = bool(np.all(self._te == self.tau - 1))
         self._step = np.array([1.0 / (s.te - s.ts + 1) for s in subs])
         self._is_g = np.array([s.op == "G" for s in subs])
-        self.rob = np.zeros((batch, 2 * self.tau, len(subs)))
-        self.sat = np.zeros((batch, 2 * self.tau, len(subs)), dtype=bool)
+        self._ops = "G" if self._is_g.all() else "F" if not self._is_g.any() else "GF"
+        self._signed_step = np.where(self._is_g, self._step, -self._step)
+        self._rewards = stl_reward(np.array([-1.0, 1.0]), self.task.outer, self.beta)  # (unsat, sat)
+        self.rob = np.zeros((batch, len(subs), 2 * self.tau))
+        self.sat = None if self._all_closed else np.zeros((batch, len(subs), 2 * self.tau), dtype=bool)
         self.i = self.tau - 1
         self.fhat = np.zeros((batch, len(subs)))
+        self._rho = None
 
     def _body_values(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        m = np.asarray(x, dtype=float) @ self._coef + self._const
+        x = np.asarray(x, dtype=float)
+        m = None if self._box is not None and self._all_closed else x @ self._coef + self._const
         if self._box is not None:
-            rob = ((m * self._signs)[:, None, :] + self._box).min(axis=-1)
+            coef, const, offsets = self._box
+            rob = np.minimum.reduceat(x @ coef + const, offsets, axis=1)
         else:
             rob = np.stack([f(m) for f, _ in self._bodies], -1)
         if self._all_closed:
@@ -235,41 +253,66 @@ class STLMonitor:
         return rob, sat
 
     def _window(self, buf: np.ndarray) -> np.ndarray:
-        return buf[:, self.i + 1:self.i + 1 + self.tau]
+        return buf[:, :, self.i + 1:self.i + 1 + self.tau]
+
+    def _window_sat(self) -> np.ndarray:
+        return self._window(self.rob) >= 0 if self.sat is None else self._window(self.sat)
 
     def reset(self, x0: np.ndarray, mask: np.ndarray | None = None) -> np.ndarray:
         """Fill the window of every environment (or those where ``mask``) with x0 [B, n]; returns fhat."""
         sel = slice(None) if mask is None else np.asarray(mask, bool)
         rob, sat = self._body_values(x0)
-        self.rob[sel] = rob[sel][:, None, :]
-        self.sat[sel] = sat[sel][:, None, :]
-        window = self._window(self.sat)[sel]
-        f = np.stack([flag_values(s, window[..., j]) for j, s in enumerate(self.task.subformulae)], -1)
+        self.rob[sel] = rob[sel][:, :, None]
+        if self.sat is not None:
+            self.sat[sel] = sat[sel][:, :, None]
+        window = self._window_sat()[sel]
+        f = np.stack([flag_values(s, window[:, j]) for j, s in enumerate(self.task.subformulae)], -1)
         self.fhat[sel] = transform_flags(f)
+        self._rho = None
         return self.fhat
 
     def robustness(self) -> np.ndarray:
-        """rho(x^tau, phi) of the current window for every environment: [B]."""
-        window = self._window(self.rob)
-        values = np.stack([red(window[:, a:b, j], axis=1) for j, (a, b, red) in enumerate(self._reduce)], -1)
-        return self._combine(values)
+        """rho(x^tau, phi) of the current window for every environment: [B] (do not write to it)."""
+        if self._rho is None:
+            lo = self.i + 1
+            if len(self._groups) == 1:
+                a, b, red, _ = self._groups[0]
+                values = red.reduce(self.rob[:, :, lo + a:lo + b], axis=-1)
+            else:
+                values = np.empty(self.fhat.shape)
+                for a, b, red, cols in self._groups:
+                    values[:, cols] = red.reduce(self.rob[:, cols, lo + a:lo + b], axis=-1)
+            self._rho = self._combine(values)
+        return self._rho
 
     def reward(self) -> np.ndarray:
         """R_STL (5.16) of the current window: [B]."""
-        return stl_reward(self.robustness(), self.task.outer, self.beta)
+        return np.where(self.robustness() >= 0, self._rewards[1], self._rewards[0])
 
     def push(self, x: np.ndarray) -> np.ndarray:
         """Shift every window by one state x [B, n] (Def. 5.1's transition); returns the new fhat."""
         rob, sat = self._body_values(x)
         self.i = (self.i + 1) % self.tau
-        for buf, v in ((self.rob, rob), (self.sat, sat)):
-            buf[:, self.i] = v
-            buf[:, self.i + self.tau] = v
+        self.rob[:, :, self.i] = rob
+        self.rob[:, :, self.i + self.tau] = rob
+        if self.sat is not None:
+            self.sat[:, :, self.i] = sat
+            self.sat[:, :, self.i + self.tau] = sat
+        self._rho = None
         # the state entering phi_i's window [ts, te] is the new window's index te: (5.20)-(5.23)
-        entering = self._window(self.sat)[:, self._te, self._cols]
-        g_next = np.where(entering, np.minimum(self.fhat + self._step, 0.5), -0.5)
-        f_next = np.where(entering, 0.5, np.maximum(self.fhat - self._step, -0.5))
-        self.fhat = np.where(self._is_g, g_next, f_next)
+        if self._newest:
+            entering = sat
+        elif self.sat is None:
+            entering = self.rob[:, self._cols, self.i + 1 + self._te] >= 0
+        else:
+            entering = self.sat[:, self._cols, self.i + 1 + self._te]
+        if self._ops == "F":    # (5.21)/(5.23)
+            self.fhat = np.where(entering, 0.5, np.maximum(self.fhat - self._step, -0.5))
+        elif self._ops == "G":  # (5.20)/(5.22)
+            self.fhat = np.where(entering, np.minimum(self.fhat + self._step, 0.5), -0.5)
+        else:  # G steps up while satisfied, F down while not; otherwise each restarts at entering - 1/2
+            moved = np.minimum(np.maximum(self.fhat + self._signed_step, -0.5), 0.5)
+            self.fhat = np.where(entering == self._is_g, moved, entering - 0.5)
         return self.fhat
 
     def step(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -29,14 +29,18 @@ class InlineExecutor:
 
 
 class ProcessExecutor:
-    """Up to ``jobs`` tasks at once, each in a fresh spawned process reporting over its own pipe.
+    """Up to ``jobs`` tasks at once in a pool of spawned processes, each reporting over its own pipe.
 
-    The driver blocks in ``multiprocessing.connection.wait`` on the pipes and the processes'
-    sentinels (at most ``tick_s`` between ticks), so a message or an exit wakes it at once. A
-    process that exits without saying 'finished' or 'error' (killed, out of memory, a crash in
-    native code) is reported as ('crashed', task id, {'exitcode': n}) after what it sent is read;
-    its runs resume later. ``Connection.send`` writes to the pipe before it returns, so nothing a
-    worker reported is lost when it is killed right after.
+    A pool process takes one task after another (starting one costs ~2.5 s of imports: torch,
+    and torch's compiler stack on the first Adam, which short tasks paid again each time), so
+    what a process ran before must not change a number: the same holds in-process (-j 1), and
+    the tests compare the two. The driver blocks in ``multiprocessing.connection.wait`` on the
+    pipes and the processes' sentinels (at most ``tick_s`` between ticks), so a message or an
+    exit wakes it at once. A process that exits without saying 'finished' or 'error' for its
+    task (killed, out of memory, a crash in native code) is reported as ('crashed', task id,
+    {'exitcode': n}) after what it sent is read, and a fresh process takes the next task; the
+    crashed runs resume later. ``Connection.send`` writes to the pipe before it returns, so
+    nothing a worker reported is lost when it is killed right after.
     """
 
     def __init__(self, jobs: int, tick_s: float = 0.25):
@@ -44,51 +48,66 @@ class ProcessExecutor:
 
     def run(self, tasks, handle, tick):
         ctx = mp.get_context("spawn")
-        pending, live = list(tasks), {}  # task id -> (process, reading end)
-        done: set[str] = set()           # tasks that said 'finished' or 'error'
+        pending = list(tasks)
+        pool: list[_PoolProcess] = []
         try:
-            while pending or live:
-                while pending and len(live) < self.jobs:
-                    task = pending.pop(0)
-                    reader, writer = ctx.Pipe(duplex=False)
-                    proc = ctx.Process(target=worker_main, args=(task, writer), daemon=True)
-                    handle(("started", task.id, {}))
-                    proc.start()
-                    writer.close()  # the child holds its copy: the reader sees EOF once the child exits
-                    live[task.id] = (proc, reader)
-                ready = set(wait([c for _, c in live.values()] + [p.sentinel for p, _ in live.values()],
-                                 timeout=self.tick_s))
-                for task_id, (proc, reader) in list(live.items()):
-                    if reader not in ready and proc.sentinel not in ready:
-                        continue
-                    eof = _read(reader, handle, done)
-                    if eof or proc.exitcode is not None:  # it has exited: everything it sent is read
-                        proc.join(timeout=5)
-                        if task_id not in done:
-                            handle(("crashed", task_id, {"exitcode": proc.exitcode}))
-                        reader.close()
-                        del live[task_id]
+            while pending or any(w.task for w in pool):
+                for w in pool:
+                    if pending and w.task is None:
+                        w.assign(pending.pop(0), handle)
+                while pending and len(pool) < self.jobs:
+                    pool.append(_PoolProcess(ctx))
+                    pool[-1].assign(pending.pop(0), handle)
+                ready = set(wait([c for w in pool for c in (w.conn, w.proc.sentinel)], timeout=self.tick_s))
+                for w in list(pool):
+                    if w.conn in ready or w.proc.sentinel in ready:
+                        if w.read(handle) or w.proc.exitcode is not None:  # it has exited: all it sent is read
+                            w.close(handle)
+                            pool.remove(w)
                 tick()
-        finally:
-            for proc, _ in live.values():
-                if proc.is_alive():
-                    proc.terminate()
-            for proc, reader in live.values():
-                proc.join(timeout=5)
-                reader.close()
+            for w in pool:
+                w.conn.send(None)  # no more tasks: the process returns
+                w.proc.join(timeout=5)
+        finally:  # after Ctrl-C or an error in the driver, the tasks still running stop here
+            for w in pool:
+                if w.proc.is_alive():
+                    w.proc.terminate()
+                w.proc.join(timeout=5)
+                w.conn.close()
 
 
-def _read(reader, handle, done: set[str]) -> bool:
-    """Hand on every message waiting on ``reader``; True at EOF (the writing process has exited)."""
-    while reader.poll():
-        try:
-            msg = reader.recv()
-        except EOFError:
-            return True
-        handle(msg)
-        if msg[0] in ("finished", "error"):
-            done.add(msg[1])
-    return False
+class _PoolProcess:
+    """One pool process, its end of the duplex pipe and the task it runs (None: idle)."""
+
+    def __init__(self, ctx):
+        self.conn, child = ctx.Pipe(duplex=True)
+        self.proc = ctx.Process(target=worker_main, args=(child,), daemon=True)
+        self.proc.start()
+        child.close()  # the child holds its copy: this end sees EOF once the child exits
+        self.task: str | None = None
+
+    def assign(self, task: Task, handle: Handle) -> None:
+        handle(("started", task.id, {}))
+        self.task = task.id
+        self.conn.send(task)
+
+    def read(self, handle: Handle) -> bool:
+        """Hand on every message waiting; True at EOF (the process has exited)."""
+        while self.conn.poll():
+            try:
+                msg = self.conn.recv()
+            except EOFError:
+                return True
+            handle(msg)
+            if msg[0] in ("finished", "error") and msg[1] == self.task:
+                self.task = None
+        return False
+
+    def close(self, handle: Handle) -> None:
+        self.proc.join(timeout=5)
+        if self.task is not None:
+            handle(("crashed", self.task, {"exitcode": self.proc.exitcode}))
+        self.conn.close()
 
 
 def make_executor(jobs: int) -> Executor:

@@ -146,10 +146,18 @@ def _exit_with_parent(parent: int) -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
-def worker_main(task: Task, pipe) -> None:
-    """Entry point of a pool process: Ctrl-C is the driver's to handle."""
+def worker_main(pipe) -> None:
+    """Entry point of a pool process: runs the tasks it is sent until it is sent None; Ctrl-C is the
+    driver's to handle."""
     import signal
 
     _exit_with_parent(os.getppid())
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    execute_task(task, pipe.send)
+    while True:
+        try:
+            task = pipe.recv()
+        except EOFError:  # the driver is gone
+            return
+        if task is None:
+            return
+        execute_task(task, pipe.send)

@@ -28,21 +28,29 @@ class _Quiet:
         pass
 
 
-def ctlrl_rate(algo: str, k: int, batch: int, device: str = "cpu") -> float:
+def _trainer(algo: str, k: int, batch: int, device: str = "cpu"):
+    """A K-seed trainer on the Chapter 3 pendulum, its buffer filled and warmed up."""
     job = ALGORITHM_JOBS[algo]
     config = job.make_config("xi-pendulum", {"xi1": 0.95, "xi2": 30.0},
                              {"hidden": [256, 256], "batch_size": batch, "replay_capacity": 10_000},
                              {"steps": batch + 50, "eval_every": 10**9, "eval_episodes": 1, "checkpoint_every": 10**9})
     trainer = job().build(config, list(range(k)), device)
     trainer.evaluate = lambda agent: {}
-    trainer.run(_Quiet())  # fills the buffer and warms up
-    best = 0.0
-    for _ in range(REPEATS):
-        trainer.cfg.steps = trainer.step + STEPS
-        t0 = time.perf_counter()
-        trainer.run(_Quiet())
-        best = max(best, k * STEPS / (time.perf_counter() - t0))
-    return best
+    trainer.run(_Quiet())
+    return trainer
+
+
+def _advance(trainer, steps: int) -> float:
+    """Train ``steps`` more steps; returns the seconds it took."""
+    trainer.cfg.steps = trainer.step + steps
+    t0 = time.perf_counter()
+    trainer.run(_Quiet())
+    return time.perf_counter() - t0
+
+
+def ctlrl_rate(algo: str, k: int, batch: int, device: str = "cpu") -> float:
+    trainer = _trainer(algo, k, batch, device)
+    return max(k * STEPS / _advance(trainer, STEPS) for _ in range(REPEATS))
 
 
 def sb3_rate(algo: str, batch: int) -> float | None:
@@ -104,3 +112,19 @@ def stage2_grid() -> list:
     one = steps(1)
     sequential = rate(lambda: sum(one() for _ in range(5)))  # the 450 learners one after another, per system-step
     return [record("agents/stage2/g450", batched, "system-steps/s", sequential, "one system at a time")]
+
+
+@bench("agents-profile")
+def sac_update_profile(top: int = 10) -> list:
+    """Where a SAC training step goes at K = 10, batch 64, 2 x 256 (torch's profiler, self CPU time
+    per op): each record is one op's microseconds per step, against the whole profiled step."""
+    from torch.profiler import profile
+
+    trainer = _trainer("sac", 10, 64)
+    _advance(trainer, STEPS)
+    with profile() as prof:
+        _advance(trainer, 100)
+    ops = sorted(prof.key_averages(), key=lambda e: e.self_cpu_time_total, reverse=True)
+    whole = sum(e.self_cpu_time_total for e in ops) / 100
+    return [record(f"agents-profile/sac/k10/b64/{e.key}", e.self_cpu_time_total / 100, "us/step", whole,
+                   "the whole step") for e in ops[:top]]

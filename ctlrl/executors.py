@@ -43,8 +43,8 @@ class ProcessExecutor:
     nothing a worker reported is lost when it is killed right after.
     """
 
-    def __init__(self, jobs: int, tick_s: float = 0.25):
-        self.jobs, self.tick_s = jobs, tick_s
+    def __init__(self, jobs: int, tick_s: float = 0.25, target: Callable = worker_main):
+        self.jobs, self.tick_s, self.target = jobs, tick_s, target  # target: what a pool process runs
 
     def run(self, tasks, handle, tick):
         ctx = mp.get_context("spawn")
@@ -56,7 +56,7 @@ class ProcessExecutor:
                     if pending and w.task is None:
                         w.assign(pending.pop(0), handle)
                 while pending and len(pool) < self.jobs:
-                    pool.append(_PoolProcess(ctx))
+                    pool.append(_PoolProcess(ctx, self.target))
                     pool[-1].assign(pending.pop(0), handle)
                 ready = set(wait([c for w in pool for c in (w.conn, w.proc.sentinel)], timeout=self.tick_s))
                 for w in list(pool):
@@ -79,9 +79,9 @@ class ProcessExecutor:
 class _PoolProcess:
     """One pool process, its end of the duplex pipe and the task it runs (None: idle)."""
 
-    def __init__(self, ctx):
+    def __init__(self, ctx, target: Callable):
         self.conn, child = ctx.Pipe(duplex=True)
-        self.proc = ctx.Process(target=worker_main, args=(child,), daemon=True)
+        self.proc = ctx.Process(target=target, args=(child,), daemon=True)
         self.proc.start()
         child.close()  # the child holds its copy: this end sees EOF once the child exits
         self.task: str | None = None

@@ -18,7 +18,7 @@ def _lqr_runs(results, number: str, profile: str) -> list[tuple[str, RunResult]]
 
 def _bases(results, number: str, profile: str) -> dict[str, tuple[float, float]]:
     """The xi of each stage-1 network a figure draws: the variants of its stage-1 experiments."""
-    return {v: (p["xi1"], p["xi2"]) for algo in ("naf", "naf-published")
+    return {v: (p["xi1"], p["xi2"]) for algo in ("naf", "naf-published", "naf-select")
             for v, p in variant_systems(results, number, profile, algo).items()}
 
 

@@ -57,11 +57,11 @@ class Job(ABC):
 
 
 def _registry() -> dict[str, type[Job]]:
-    from .chapter3 import LinearQJob, NAFOnlineJob, NAFPolicyMapJob, NAFScoreJob, PublishedNAFJob
+    from .chapter3 import LinearQJob, NAFOnlineJob, NAFPolicyMapJob, NAFScoreJob, PublishedNAFJob, SelectedNAFJob
     from .lqr_grid import LQRGridJob
     from .train import ALGORITHM_JOBS
 
-    jobs = (LQRGridJob, PublishedNAFJob, NAFScoreJob, NAFPolicyMapJob, LinearQJob, NAFOnlineJob)
+    jobs = (LQRGridJob, PublishedNAFJob, SelectedNAFJob, NAFScoreJob, NAFPolicyMapJob, LinearQJob, NAFOnlineJob)
     return {**{job.name: job for job in jobs}, **ALGORITHM_JOBS}
 
 

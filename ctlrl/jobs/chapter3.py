@@ -1,6 +1,7 @@
 """Chapter 3 jobs that use the NAF networks pre-trained on virtual systems (experiment chapter3-pretrain).
 
 - ``naf-published``: stage 1 from the authors' published networks (ctlrl/data/authors_ch3/SOURCE.md).
+- ``naf-select``: stage 1 as the best of several pre-training seeds per virtual system, scored on its own system.
 - ``naf-score``: the score (3.15) of each pre-trained greedy policy mu_j* on every grid system (Fig. 3.4).
 - ``naf-policy-map``: mu_j*(x) over the state plane (Fig. 3.3).
 - ``linear-q``: stage 2, Algorithm 1, online on every grid system at once (Figs 3.6-3.11).
@@ -25,8 +26,10 @@ from ..systems import xi_pendulum as plant
 from . import Diverged, Job
 from .lqr_grid import grid_points
 
-STAGE1 = {"reproduced": "chapter3-pretrain", "authors": "chapter3-authors"}
-"""Where the basis networks come from: the project's own NAF pre-training, or the authors' published networks."""
+STAGE1 = {"reproduced": "chapter3-pretrain", "authors": "chapter3-authors", "selected": "chapter3-pretrain-selected"}
+"""Where the basis networks come from: the project's own NAF pre-training (seed 0), the authors' published
+networks, or the project's pre-training with the best of several seeds per virtual system kept."""
+PRETRAIN = STAGE1["reproduced"]
 
 
 def _names(value):
@@ -37,8 +40,9 @@ def _names(value):
 
 def _stage1_field():
     return Field("str", "reproduced", choices=tuple(STAGE1),
-                 doc=f"the basis networks: {STAGE1['reproduced']} (the project's pre-training) or "
-                     f"{STAGE1['authors']} (the authors' published networks)")
+                 doc=f"the basis networks: {STAGE1['reproduced']} (the project's pre-training), "
+                     f"{STAGE1['authors']} (the authors' published networks) or {STAGE1['selected']} "
+                     f"(the project's pre-training, best of several seeds per virtual system)")
 
 
 def load_basis(task, names: list[str]):
@@ -202,6 +206,50 @@ class PublishedNAFJob(Job):
         ctx.checkpoint(steps, {"agent": {"net/net": state}})
         ctx.progress(1, 1)
         return {0: {"own_system_score": score, "final_norm": float(np.linalg.norm(x[0]))}}
+
+
+class SelectedNAFJob(Job):
+    """Stage 1 with selection: of the pre-training runs of one virtual system (seeds ``candidates``),
+    the network whose greedy policy scores best (3.15) on that system from x0 is kept (the first on a
+    tie); its checkpoint is what the stage-2 jobs load. Every candidate's score and the chosen seed are
+    stored. The text gives 2e4-4e4 interactions per system (Sec. 3.3) and no selection rule; this is
+    the project's, an explicit setting (README: choices)."""
+
+    name = "naf-select"
+    deterministic = True
+    systems = ("xi-pendulum",)
+    params = {"pretrained": Field("str", required=True, doc=f"the {PRETRAIN} variant whose seeds compete"),
+              "candidates": Field("list[int]", [0, 1, 2], doc=f"the {PRETRAIN} seeds that compete")}
+    protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15) on its own system")}
+
+    @classmethod
+    def requires(cls, config):
+        p = config["agent"]["params"]
+        return [(PRETRAIN, p["pretrained"], int(s)) for s in p["candidates"]]
+
+    def run(self, task, ctx):
+        import torch
+
+        from ..agents.base import HyperParams
+        from ..agents.naf import NAF
+
+        p, sp = task.config["agent"]["params"], task.config["system"]["params"]
+        seeds = [int(s) for s in p["candidates"]]
+        states = [_member_network(task, f"{PRETRAIN}/{p['pretrained']}/{s}") for s in seeds]
+        nets = NAF(list(range(len(seeds))), 3, 1, HyperParams(hidden=[128] * 4, act_scale=1.0))
+        nets.net.load_state_dict({k: torch.cat([st[k] for st in states]) for k in states[0]})
+        policy = greedy_policies(nets, 1)  # candidate j on row j, each on the one own system
+        K = len(seeds)
+        x, total = plant.rollout_score(policy, np.tile([[sp["xi1"], sp["xi2"]]], (K, 1)), np.tile([sp["x0"]], (K, 1)),
+                                       task.config["protocol"]["steps"], sp["g"], sp["dt"])
+        scores = total + plant.terminal_reward(policy, x)
+        best = int(np.argmax(scores))
+        ctx.curve(task.config["protocol"]["steps"], {"return": [float(scores[best])]})
+        ctx.evaluations(0, {"seed": [float(s) for s in seeds]}, {"own_system_score": scores.tolist()})
+        ctx.checkpoint(task.config["protocol"]["steps"], {"agent": {"net/net": states[best]}})
+        ctx.progress(1, 1)
+        return {0: {"own_system_score": float(scores[best]), "chosen_seed": float(seeds[best]),
+                    "final_norm": float(np.linalg.norm(x[best]))}}
 
 
 NOISES = ("decay", "gated", "gated-hold")

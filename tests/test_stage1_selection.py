@@ -1,0 +1,42 @@
+"""Stage 1 with selection (chapter3-pretrain-selected): the kept network is the best of its candidates
+on its own virtual system, and each selection experiment scores on the system its candidates trained on."""
+import shutil
+
+import numpy as np
+from typer.testing import CliRunner
+
+from ctlrl import reference, spec
+from ctlrl.cli import app
+from ctlrl.store import Store
+
+
+def test_every_selection_scores_on_the_system_its_candidates_trained_on():
+    cat = spec.load()
+    selected, pretrain = cat["chapter3-pretrain-selected"], cat["chapter3-pretrain"]
+    assert selected.variant_names == pretrain.variant_names
+    for v in selected.variant_names:
+        mine, theirs = selected.resolve(v, "quick"), pretrain.resolve(v, "quick")
+        assert mine["agent"]["params"]["pretrained"] == v
+        assert [mine["system"]["params"][k] for k in ("xi1", "xi2", "x0")] == \
+               [theirs["system"]["params"][k] for k in ("xi1", "xi2", "x0")]
+
+
+def test_the_kept_network_is_the_best_candidate_on_its_own_system(pretrained, tmp_path, monkeypatch):
+    work = tmp_path / "w"
+    shutil.copytree(pretrained, work)
+    monkeypatch.chdir(work)
+    args = ["--db", "results/ctlrl.db", "--experiments", str(work / "experiments.yaml")]
+    result = CliRunner().invoke(app, [*args, "run", "chapter3-pretrain-selected", "--variant", "v5", "--profile",
+                                      "smoke", "-q"], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    store = Store(work / "results" / "ctlrl.db")
+    data = reference.build(store, spec.load(work / "experiments.yaml"), "smoke")
+    store.close()
+    (run,) = [r for r in data["runs"] if r["experiment"] == "chapter3-pretrain-selected"]
+    seeds = run["evaluations"]["points"]["seed"]
+    scores = np.array(run["evaluations"]["metrics"]["own_system_score"])
+    assert seeds == [0.0, 1.0, 2.0] and len(set(scores.tolist())) == 3  # three different networks competed
+    assert run["summary"]["own_system_score"] == scores.max()
+    assert run["summary"]["chosen_seed"] == seeds[int(np.argmax(scores))]
+    pretrain_seeds = {r["seed"] for r in data["runs"] if r["experiment"] == "chapter3-pretrain" and r["variant"] == "v5"}
+    assert pretrain_seeds == {0, 1, 2}

@@ -64,7 +64,7 @@ experiments:
       Stage 1 with selection (the project's choice; the text gives no rule): for each virtual system
       xi(j), of chapter3-pretrain's seeds 0, 1, 2 the network whose greedy policy scores best (3.15) on
       xi(j) from (pi, 0) is kept; every candidate's score and the chosen seed are stored
-    label: project's stage 1, best of 3 seeds
+    label: project's, best of 3
     figures: ['3.3', '3.4']  # the panels name each basis by its virtual system's xi
     system: {name: xi-pendulum, params: {x0: [pi, 0]}}
     agent: {algo: naf-select, params: {pretrained: v1}}
@@ -111,7 +111,7 @@ experiments:
     variants: &stage1
       reproduced: {label: project's stage 1}  # stage1 defaults to reproduced
       authors: {label: authors' networks, agent: {params: {stage1: authors}}}
-      selected: {label: "project's stage 1, best of 3 seeds", agent: {params: {stage1: selected}}}
+      selected: {label: "project's, best of 3", agent: {params: {stage1: selected}}}
     profiles:
       smoke: {agent: {params: {resolution: 11}}}
 
@@ -189,9 +189,9 @@ experiments:
                       agent: {params: {basis: [v1, v2, v3, v4], stage1: authors}}}
       case2-authors: {figures: ['3.8'], label: authors' networks,
                       agent: {params: {basis: [v5, v6, v7, v8], stage1: authors}}}
-      case1-selected: {figures: ['3.7'], label: "project's stage 1, best of 3 seeds",
+      case1-selected: {figures: ['3.7'], label: "project's, best of 3",
                        agent: {params: {basis: [v1, v2, v3, v4], stage1: selected}}}
-      case2-selected: {figures: ['3.8'], label: "project's stage 1, best of 3 seeds",
+      case2-selected: {figures: ['3.8'], label: "project's, best of 3",
                        agent: {params: {basis: [v5, v6, v7, v8], stage1: selected}}}
 
   chapter3-varying:
@@ -211,9 +211,9 @@ experiments:
                        system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling-authors: {figures: ['3.11'], label: authors' networks, agent: {params: {stage1: authors}},
                         system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
-      rising-selected: {figures: ['3.10'], label: "project's stage 1, best of 3 seeds",
+      rising-selected: {figures: ['3.10'], label: "project's, best of 3",
                         agent: {params: {stage1: selected}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
-      falling-selected: {figures: ['3.11'], label: "project's stage 1, best of 3 seeds",
+      falling-selected: {figures: ['3.11'], label: "project's, best of 3",
                          agent: {params: {stage1: selected}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
     profiles:
       smoke: {seeds: 2, protocol: {steps: 300}}  # 40 runs of 1000 steps were a third of `ctlrl check`
@@ -252,12 +252,12 @@ experiments:
         agent: {params: {init_from: v4, noise: gated, stage1: authors}}
       rising-selected:
         figures: ['3.13']
-        label: project's stage 1, best of 3 seeds
+        label: project's, best of 3
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
         agent: {params: {init_from: v2, noise: gated, stage1: selected}}
       falling-selected:
         figures: ['3.14']
-        label: project's stage 1, best of 3 seeds
+        label: project's, best of 3
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated, stage1: selected}}
 

@@ -53,7 +53,7 @@ class BatchedMLP(nn.Module):
         for i, layer in enumerate(self.layers):
             x = layer(x)
             if i < len(self.layers) - 1:
-                x = torch.relu(x)
+                x = torch.relu_(x)  # in place: ReLU's backward reads its output only
         return x
 
 

@@ -29,13 +29,14 @@ experiments:
         grid: {xi1: {num: 3}, xi2: {num: 10}}
       quick: {}
 
-  chapter3-pretrain:
+  chapter3-pretrain: &pretrain
     description: >-
       Stage 1 of Chapter 3: NAF (2.19)-(2.22) on each of the 8 virtual systems xi(1..8), episodes
       of 300 steps from (pi, 0) that also end when |x2| > 15, gradients clipped at norm 1, the
       per-system learning rates of Sec. 3.3; later Chapter 3 experiments load the trained
       networks by variant name
-    figures: ['3.3', '3.4']  # the panels name each basis by its virtual system's xi
+    label: "project's, text's loss"
+    figures: ['3.3', '3.4', stage1]  # the panels name each basis by its virtual system's xi
     system:
       name: xi-pendulum
       params: {x0: [pi, 0], episode_steps: 300, x2_limit: 15.0}
@@ -57,6 +58,23 @@ experiments:
       v8: {system: {params: {xi1: 0.6, xi2: 32.0}}, agent: {params: {lr: 1.0e-4}}}
     profiles:
       smoke: {protocol: {steps: 600, eval_every: 300, checkpoint_every: 300}}
+      quick: {protocol: {steps: 30000}}
+
+  chapter3-pretrain-l2:
+    <<: *pretrain
+    description: >-
+      Stage 1 as chapter3-pretrain, seeds 0-2, with an L2 penalty 0.01 on mu's pre-activation (the
+      project's, beyond the text: agents/naf.py), to test whether mu saturating at +-1 on some seeds
+      is the pre-activation running away under Adam; not a stage-2 source (Fig. stage1 only)
+    label: "project's + L2 on mu's pre-activation"
+    figures: [stage1]
+    agent:
+      algo: naf
+      params: {hidden: [128, 128, 128, 128], batch_size: 128, replay_capacity: 1000000, tau: 0.005,
+               gamma: 0.99, noise: ou, noise_theta: 0.15, noise_sigma: 0.3, grad_clip: 1.0, mu_penalty: 0.01}
+    seeds: [0, 1, 2]
+    profiles:
+      smoke: {protocol: {steps: 600, eval_every: 300, checkpoint_every: 300}, seeds: [0]}
       quick: {protocol: {steps: 30000}}
 
   chapter3-pretrain-selected:

@@ -252,3 +252,25 @@ def test_the_loop_weights_the_generated_noise_by_the_episode_schedule():
     episodes = np.arange(401, 421)
     assert np.allclose(scheduled[400:] - mu[400:], 400.0 / episodes * (plain[400:] - mu[400:]), atol=1e-6)
     assert not np.allclose(scheduled[400:], plain[400:])
+
+
+def _naf_preactivation(mu_penalty: float, checkpoints=(250, 1000)) -> list[float]:
+    """Median |mu pre-activation| of a small NAF fitted to a reward whose best action, 2, lies beyond the bound 1."""
+    agent = NAF([0], 3, 1, HyperParams(hidden=[16, 16], lr=1e-2, mu_penalty=mu_penalty, act_scale=1.0))
+    g = torch.Generator().manual_seed(0)
+    probe, out = torch.randn(1, 256, 3, generator=g), []
+    for i in range(1, max(checkpoints) + 1):
+        obs, a = torch.randn(1, 64, 3, generator=g), torch.rand(1, 64, 1, generator=g) * 2 - 1
+        agent.update({"obs": obs, "action": a, "next_obs": obs, "reward": -(a - 2) ** 2, "done": torch.ones(1, 64, 1)})
+        if i in checkpoints:
+            with torch.no_grad():
+                out.append(float(agent.net(probe)[..., 1].abs().median()))
+    return out
+
+
+def test_naf_mu_penalty_stops_the_preactivation_running_away_at_the_bound():
+    free_early, free_late = _naf_preactivation(0.0)
+    held_early, held_late = _naf_preactivation(0.01)
+    assert free_late > free_early + 0.5            # the text's loss: it keeps growing (mu -> 1, tanh' -> 0)
+    assert abs(held_late - held_early) < 0.2       # with the penalty it settles
+    assert held_late < free_late - 0.5

@@ -47,6 +47,7 @@ class HyperParams:
     alpha_lr: float = 3e-4
     target_entropy: float | None = None  # SAC H0 (default -act_dim)
     grad_clip: float | None = None
+    mu_penalty: float = 0.0              # NAF: L2 on mu's pre-activation (the project's, beyond the text)
     lagrangian: Lagrangian | None = None
 
 

@@ -3,6 +3,12 @@
 One network per member outputs V(x), mu(x) = act_scale tanh(.) and the lower-triangular L(x)
 with an exponentiated diagonal; P(x) = L L^T and
 Q(x, a) = V(x) - 1/2 (a - mu)^T P (a - mu). The greedy action is mu(x) analytically.
+
+``mu_penalty`` (the project's, beyond the text; 0 is the text's loss) adds lambda * mean(pre^2) of
+mu's pre-activation to each member's loss. Without it the pre-activation can run away under Adam
+once the replayed actions sit at the bounds: Adam moves it at full speed however small tanh's
+slope, so mu ends at +-1 on every state with no gradient left (Chapter 3's v1, v5, v6 on some
+seeds, median |pre| 87-206 where the authors' networks stay under 7; README, Chapter 3 reading).
 """
 from __future__ import annotations
 
@@ -37,7 +43,9 @@ class NAF(Agent):
 
     def heads(self, x: torch.Tensor, net=None):
         """V [K, B], mu [K, B, m], P [K, B, m, m] for x [K, B, obs]."""
-        out = (net or self.net)(x)
+        return self._heads((net or self.net)(x))
+
+    def _heads(self, out: torch.Tensor):
         v = out[..., 0]
         mu = self.hp.act_scale * torch.tanh(out[..., 1:1 + self.act_dim])
         entries = out[..., 1 + self.act_dim:]
@@ -48,7 +56,11 @@ class NAF(Agent):
 
     def q(self, x: torch.Tensor, a: torch.Tensor, net=None) -> torch.Tensor:
         """(2.19)-(2.20): Q(x, a) [K, B]."""
-        v, mu, P = self.heads(x, net)
+        return self._q(self.heads(x, net), a)
+
+    @staticmethod
+    def _q(heads, a: torch.Tensor) -> torch.Tensor:
+        v, mu, P = heads
         d = (a - mu).unsqueeze(-1)
         return v - 0.5 * (d.transpose(-1, -2) @ P @ d)[..., 0, 0]
 
@@ -62,7 +74,10 @@ class NAF(Agent):
         with torch.no_grad():
             v_next, _, _ = self.heads(batch["next_obs"], self.target)
             target = batch["reward"][..., 0] + self.hp.gamma * (1 - batch["done"][..., 0]) * v_next   # (2.21)
-        loss = per_member_mse(self.q(batch["obs"], batch["action"]), target)
+        out = self.net(batch["obs"])
+        loss = per_member_mse(self._q(self._heads(out), batch["action"]), target)
+        if self.hp.mu_penalty > 0:
+            loss = loss + self.hp.mu_penalty * out[..., 1:1 + self.act_dim].pow(2).flatten(1).mean(1)
         self.opt.zero_grad()
         loss.sum().backward()
         if self.hp.grad_clip is not None:

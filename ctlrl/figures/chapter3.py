@@ -128,6 +128,35 @@ def coverage_rows(results, profile) -> list[dict]:
     return rows
 
 
+@figure("stage1", "Stage-1 training: each run's score (3.15) on its own virtual system against steps, per setting")
+def stage1_training(results, profile):
+    """One panel per virtual system; a line per run (colour: experiment, style: seed). A line flat from the
+    first evaluation at a very low score is a policy saturated at +-1 (README, Chapter 3 reading)."""
+    parts = drawn(results, "stage1", profile, "naf")
+    names = list(dict.fromkeys(v for exp, by_v in parts for v in by_v))
+    xi = _bases(results, "stage1", profile)
+    fig, axes = plt.subplots(-(-len(names) // 4), 4, figsize=(16, 3.4 * -(-len(names) // 4)), squeeze=False)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, name in zip(axes.flat, names):
+        for i, (exp, by_v) in enumerate(parts):
+            for run in by_v.get(name, []):
+                steps, g = run.curve("total_reward")
+                ax.plot(steps, g, color=colours[i % len(colours)], ls=("-", "--", ":", "-.")[run.seed % 4],
+                        marker=".", label=f"{exp.label or exp.name}, seed {run.seed}")
+        ax.axhline(GOOD_SCORE, color="0.5", lw=0.7, ls="--")
+        ax.set_yscale("symlog", linthresh=100.0)
+        ax.set_title(_basis_title(name, xi), fontsize=9)
+        ax.set_xlabel("steps")
+        ax.set_ylabel("G on its own system")
+        ax.legend(fontsize=6)
+    for ax in list(axes.flat)[len(names):]:
+        ax.axis("off")
+    fig.suptitle(f"Stage-1 training: score G (3.15) from (pi, 0) on its own system; dashed grey: G = {GOOD_SCORE:g} "
+                 f"({profile})", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 @figure("3.6", "Stage-2 scores over Xi_plot for the cases of Table 3.1 (+ LQR); also writes the coverage table")
 def stage2_cases(results, profile):
     panels = _stage2_panels(results, "3.6", profile)

@@ -244,6 +244,8 @@ class NAFJob(TrainJob):
               "lr": Field("rates", 1e-4, check=_rates, doc="one rate, or one per seed"),
               "gamma": Field("float", 0.99), "tau": Field("float", 0.005, doc="soft target update rate (2.18)"),
               "grad_clip": Field("float", None, doc="per-member gradient norm clip; none: no clipping"),
+              "mu_penalty": Field("float", 0.0, added=True,
+                                  doc="L2 weight on mu's pre-activation (the project's, beyond the text); 0: the text's loss"),
               **LOOP_PARAMS}
 
 

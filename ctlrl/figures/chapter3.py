@@ -148,7 +148,7 @@ def stage1_training(results, profile):
         ax.set_title(_basis_title(name, xi), fontsize=9)
         ax.set_xlabel("steps")
         ax.set_ylabel("G on its own system")
-        ax.legend(fontsize=6)
+    axes[0, 0].legend(fontsize=6)
     for ax in list(axes.flat)[len(names):]:
         ax.axis("off")
     fig.suptitle(f"Stage-1 training: score G (3.15) from (pi, 0) on its own system; dashed grey: G = {GOOD_SCORE:g} "

@@ -192,6 +192,19 @@ experiments:
     label: all 8
     figures: ['3.9']
     agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4, v5, v6, v7, v8]}}
+  chapter3-all8-noise-seeds:
+    <<: *stage2
+    description: >-
+      Beyond the dissertation: all 8 basis functions at (0.05, 5.5) and (0.95, 5.5) over 10 noise
+      seeds, per stage-1 source: how much the one-seed-per-system grid of Fig. 3.9c turns on the seed
+    label: all 8, 10 noise seeds
+    figures: []
+    agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4, v5, v6, v7, v8]}}
+    grid: {xi1: [0.05, 0.95], xi2: [5.5]}
+    seeds: 10
+    profiles:
+      smoke: {seeds: 2}
+      quick: {}
 
   chapter3-response:
     description: "Time response and w_j(k) of stage 2 at xi = (0.95, 5.5): case 1 (Fig. 3.7) and case 2 (Fig. 3.8)"

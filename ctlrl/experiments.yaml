@@ -77,6 +77,28 @@ experiments:
       smoke: {protocol: {steps: 600, eval_every: 300, checkpoint_every: 300}, seeds: [0]}
       quick: {protocol: {steps: 30000}}
 
+  chapter3-pretrain-l2-spread:
+    <<: *pretrain
+    description: >-
+      Stage 1 as chapter3-pretrain-l2 (L2 0.01 on mu's pre-activation, seeds 0-2) with episodes that
+      start at x1 ~ U(-pi, pi), x2 ~ U(-2, 2) instead of (pi, 0), and 40000 interactions (the text's
+      upper end): whether v2's missing swing-up is an exploration gap (the project's; Fig. stage1)
+    label: "project's + L2 + spread starts"
+    figures: [stage1]
+    system:
+      name: xi-pendulum
+      params: {x0: [pi, 0], episode_steps: 300, x2_limit: 15.0, x0_spread: [pi, 2.0]}
+    agent:
+      algo: naf
+      params: {hidden: [128, 128, 128, 128], batch_size: 128, replay_capacity: 1000000, tau: 0.005,
+               gamma: 0.99, noise: ou, noise_theta: 0.15, noise_sigma: 0.3, grad_clip: 1.0, mu_penalty: 0.01}
+    protocol: {steps: 40000, eval_every: 5000, eval_episodes: 1, eval_x0: [pi, 0], eval_steps: 1000,
+               checkpoint_every: 10000}
+    seeds: [0, 1, 2]
+    profiles:
+      smoke: {protocol: {steps: 600, eval_every: 300, checkpoint_every: 300}, seeds: [0]}
+      quick: {protocol: {steps: 40000}}
+
   chapter3-pretrain-selected:
     description: >-
       Stage 1 with selection (the project's choice; the text gives no rule): for each virtual system

@@ -6,18 +6,30 @@ import json
 
 
 def _without_added_defaults(config: dict) -> dict:
-    """The config less the agent parameters declared ``added`` (schema.Field) that hold their default: a key
-    added to an algorithm after runs were stored leaves those runs' ids (and work keys) as they were."""
-    agent = config.get("agent")
-    if not isinstance(agent, dict) or not isinstance(agent.get("params"), dict):
-        return config
-    from .jobs import ALGORITHMS  # here: jobs import identity
+    """The config less the agent and system parameters declared ``added`` (schema.Field) that hold their
+    default: a key added to an algorithm or a system after runs were stored leaves those runs' ids (and
+    work keys) as they were."""
+    from . import envs  # here: jobs import identity
+    from .jobs import ALGORITHMS
 
-    job = ALGORITHMS.get(agent.get("algo"))
-    schema = getattr(job, "params", {}) or {}
-    params = {k: v for k, v in agent["params"].items()
-              if not (k in schema and schema[k].added and v == schema[k].default)}
-    return {**config, "agent": {**agent, "params": params}} if len(params) != len(agent["params"]) else config
+    def schema_of(block, schemas):
+        try:
+            return schemas(block) or {}
+        except (KeyError, ValueError, LookupError):
+            return {}
+
+    out = config
+    for key, schemas in (("agent", lambda b: getattr(ALGORITHMS.get(b.get("algo")), "params", {})),
+                         ("system", lambda b: envs.lookup(b.get("name")).params)):
+        block = config.get(key)
+        if not isinstance(block, dict) or not isinstance(block.get("params"), dict):
+            continue
+        schema = schema_of(block, schemas)
+        params = {k: v for k, v in block["params"].items()
+                  if not (k in schema and schema[k].added and v == schema[k].default)}
+        if len(params) != len(block["params"]):
+            out = {**out, key: {**block, "params": params}}
+    return out
 
 
 def config_hash(config: dict) -> str:

@@ -2,6 +2,8 @@
 
 The 450 systems of Xi_plot are one batch. ``xi_ramp`` = (axis, start, end, until_k) moves one
 parameter linearly from start to end over steps 0..until_k and holds it (Figs 3.10/3.11).
+``x0_spread`` = [a, b] starts each episode at x1 ~ U(-a, a), x2 ~ U(-b, b) from element i's own
+stream (the project's, for stage-1 studies; the text starts at (pi, 0)).
 """
 from __future__ import annotations
 
@@ -9,9 +11,17 @@ import math
 
 import numpy as np
 
-from ..schema import Field
+from ..schema import Field, FieldError, _check_type as check_type
 from ..systems import xi_pendulum as plant
 from .base import BatchedEnv
+from .streams import Stream
+
+
+def _spread(value):
+    value = check_type("list[angle]", value)
+    if len(value) in (0, 2) and all(v >= 0 for v in value):
+        return value
+    raise FieldError(f"expected [] or two non-negative numbers [a, b] (x1 ~ U(-a, a), x2 ~ U(-b, b)), got {value!r}")
 
 
 class XiPendulumEnv(BatchedEnv):
@@ -30,12 +40,17 @@ class XiPendulumEnv(BatchedEnv):
         "episode_steps": Field("int", 1000),
         "xi2_ramp": Field("list[float]", [], doc="[start, end, until_k]: xi2 moves linearly (Figs 3.10/3.11)"),
         "x2_limit": Field("float", 0.0, doc="> 0: a training episode also ends when |x2| exceeds it"),
+        "x0_spread": Field("list[angle]", [], check=_spread, added=True,
+                           doc="[a, b]: episodes start at x1 ~ U(-a, a), x2 ~ U(-b, b) (the project's; "
+                               "empty: at x0); an explicit x0 (evaluation) overrides it"),
     }
     grid_axes = ("xi1", "xi2")
 
     def __init__(self, seeds, xi, x0=(math.pi, 0.0), episode_steps: int = 1000, xi_ramp=None,
-                 x2_limit: float = 0.0, g: float = plant.G, dt: float = plant.DT):
+                 x2_limit: float = 0.0, g: float = plant.G, dt: float = plant.DT, x0_spread=()):
         super().__init__(seeds)
+        self.spread = np.asarray(x0_spread, float)
+        self._x0 = Stream(self.seeds, "xi-pendulum-x0", "uniform", 2, -1.0, 1.0) if len(self.spread) else None
         self.g, self.dt = g, dt
         self.x2_limit = x2_limit  # > 0: an episode also ends when |x2| exceeds it (a spinning pendulum)
         self.xi0 = np.broadcast_to(np.asarray(xi, float), (self.batch, 2)).copy()
@@ -70,9 +85,17 @@ class XiPendulumEnv(BatchedEnv):
         """[sin x1, cos x1, x2]: the NAF input of the authors' code."""
         return np.stack([np.sin(self.x[:, 0]), np.cos(self.x[:, 0]), self.x[:, 1]], -1)
 
+    def streams(self) -> dict:
+        return {"x0": self._x0} if self._x0 is not None else {}
+
     def reset(self, mask=None, x0=None) -> np.ndarray:
         mask = self._mask(mask)
-        self.x[mask] = self.x0 if x0 is None else np.broadcast_to(np.asarray(x0, float), self.x.shape)[mask]
+        if x0 is not None:
+            self.x[mask] = np.broadcast_to(np.asarray(x0, float), self.x.shape)[mask]
+        elif self._x0 is not None:
+            self.x[mask] = (self.spread * self._x0.draw(mask))[mask]
+        else:
+            self.x[mask] = self.x0
         self.k[mask] = 0
         return self.observation()
 

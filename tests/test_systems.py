@@ -237,3 +237,20 @@ def test_gymnasium_env_checker(env_id):
         check_env(env.unwrapped)
     obs, _ = env.reset(seed=3)
     assert env.observation_space.contains(obs)
+
+
+def test_xi_pendulum_spread_starts_draw_per_element_and_yield_to_an_explicit_x0():
+    spread = [math.pi, 2.0]
+    batch = XiPendulumEnv([3, 7], xi=(1.0, 5.0), x0_spread=spread)
+    alone = XiPendulumEnv([7], xi=(1.0, 5.0), x0_spread=spread)
+    starts = [batch.reset()[:, 2].copy() for _ in range(50)]     # x2 of each start
+    assert np.all(np.abs(np.array(starts)) <= 2.0) and np.ptp(np.array(starts)) > 1.0
+    for _ in range(50):
+        alone.reset()
+    for _ in range(3):
+        batch.reset(mask=np.array([False, True]))
+        alone.reset()
+        assert np.array_equal(batch.x[1], alone.x[0])            # element 7 draws what it draws alone
+    assert np.all(np.abs(batch.x[:, 0]) <= math.pi)
+    assert np.allclose(batch.reset(x0=[math.pi, 0.0])[:, 1], -1.0)  # cos(pi): the explicit x0 (evaluation) wins
+    assert set(batch.streams()) == {"x0"} and XiPendulumEnv([0], xi=(1.0, 5.0)).streams() == {}

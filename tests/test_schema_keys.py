@@ -19,7 +19,7 @@ EASY_FORMULA = "G[0,10] (F[0,4] (x >= 0.0) & F[0,4] (y >= 0.0))"  # satisfied fr
 
 # A context where each key matters, and the value to change it to (else: the generic change below).
 SYSTEM_CONTEXT = {
-    "xi-pendulum": {"x2_limit": ({}, 0.5), "xi2_ramp": ({}, [5.5, 40.0, 10])},
+    "xi-pendulum": {"x2_limit": ({}, 0.5), "xi2_ramp": ({}, [5.5, 40.0, 10]), "x0_spread": ({}, [1.0, 0.5])},
     "ncs-pendulum": {"s": ({"state": "output"}, 2), "tau": ({"state": "extended"}, 3)},
     "ncs-lorenz": {"s": ({"state": "output"}, 2), "tau": ({"state": "extended"}, 3)},
     "stl-robot": {"stl_reward": ({"mdp": "tau-c"}, "normalised"), "d": ({"mdp": "tau-d"}, 4),

@@ -99,7 +99,7 @@ experiments:
       smoke: {protocol: {steps: 600, eval_every: 300, checkpoint_every: 300}, seeds: [0]}
       quick: {protocol: {steps: 40000}}
 
-  chapter3-pretrain-selected:
+  chapter3-pretrain-selected: &selected
     description: >-
       Stage 1 with selection (the project's choice; the text gives no rule): for each virtual system
       xi(j), of chapter3-pretrain's seeds 0, 1, 2 the network whose greedy policy scores best (3.15) on
@@ -119,6 +119,18 @@ experiments:
       v6: {system: {params: {xi1: 0.6, xi2: 16.0}}, agent: {params: {pretrained: v6}}}
       v7: {system: {params: {xi1: 0.4, xi2: 32.0}}, agent: {params: {pretrained: v7}}}
       v8: {system: {params: {xi1: 0.6, xi2: 32.0}}, agent: {params: {pretrained: v8}}}
+
+  chapter3-pretrain-spread-selected:
+    <<: *selected
+    description: >-
+      Stage 1 with selection over the project's revised pre-training: for each virtual system xi(j), of
+      chapter3-pretrain-l2-spread's seeds 0, 1, 2 (L2 0.01 on mu's pre-activation, spread starts, 40000
+      steps) the network whose greedy policy scores best (3.15) on xi(j) from (pi, 0) is kept; every
+      candidate's score and the chosen seed are stored
+    label: "project's + L2 + spread, best of 3"
+    agent: {algo: naf-select, params: {pretrained: v1, pretrain: chapter3-pretrain-l2-spread}}
+    profiles:
+      smoke: {agent: {params: {candidates: [0]}}}  # one candidate: chapter3-pretrain-l2-spread runs seed 0 at smoke
 
   chapter3-authors:
     description: >-
@@ -152,6 +164,7 @@ experiments:
       reproduced: {label: project's stage 1}  # stage1 defaults to reproduced
       authors: {label: authors' networks, agent: {params: {stage1: authors}}}
       selected: {label: "project's, best of 3", agent: {params: {stage1: selected}}}
+      spread: {label: "project's + L2 + spread, best of 3", agent: {params: {stage1: spread}}}
     profiles:
       smoke: {agent: {params: {resolution: 11}}}
 
@@ -246,6 +259,10 @@ experiments:
                        agent: {params: {basis: [v1, v2, v3, v4], stage1: selected}}}
       case2-selected: {figures: ['3.8'], label: "project's, best of 3",
                        agent: {params: {basis: [v5, v6, v7, v8], stage1: selected}}}
+      case1-spread: {figures: ['3.7'], label: "project's + L2 + spread, best of 3",
+                     agent: {params: {basis: [v1, v2, v3, v4], stage1: spread}}}
+      case2-spread: {figures: ['3.8'], label: "project's + L2 + spread, best of 3",
+                     agent: {params: {basis: [v5, v6, v7, v8], stage1: spread}}}
 
   chapter3-varying:
     description: >-
@@ -268,6 +285,10 @@ experiments:
                         agent: {params: {stage1: selected}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling-selected: {figures: ['3.11'], label: "project's, best of 3",
                          agent: {params: {stage1: selected}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      rising-spread: {figures: ['3.10'], label: "project's + L2 + spread, best of 3",
+                      agent: {params: {stage1: spread}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      falling-spread: {figures: ['3.11'], label: "project's + L2 + spread, best of 3",
+                       agent: {params: {stage1: spread}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
     profiles:
       smoke: {seeds: 2, protocol: {steps: 300}}  # 40 runs of 1000 steps were a third of `ctlrl check`
 
@@ -313,6 +334,16 @@ experiments:
         label: project's, best of 3
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated, stage1: selected}}
+      rising-spread:
+        figures: ['3.13']
+        label: "project's + L2 + spread, best of 3"
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1: spread}}
+      falling-spread:
+        figures: ['3.14']
+        label: "project's + L2 + spread, best of 3"
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1: spread}}
 
   # Chapter 4: DDPG (Algorithm 2) controlling a plant over a network with random delays. Episodes of
   # 400 steps (t in [0, 25], Delta = 2^-4) from random initial states; after every episode the learning

@@ -4,7 +4,8 @@ Every claim that reads basis networks is checked once per stage-1 source: on the
 pre-training (id as is; variants ``reproduced``, ``case1``, ...), on the authors' published networks
 (id + ``/authors``; variants ``authors``, ``case1-authors``, ...) and on the project's pre-training
 with the best of 3 seeds per system kept (id + ``/selected``; ``selected``, ``case1-selected``, ...),
-see experiments.yaml.
+and on the same selection over the project's revised pre-training, L2 on mu's pre-activation and spread
+starts (id + ``/spread``; ``spread``, ``case1-spread``, ...), see experiments.yaml.
 """
 from __future__ import annotations
 
@@ -20,12 +21,13 @@ GOOD = f"> {GOOD_SCORE:.0f}"
 SETTLED = 0.05  # ||x|| below which the state is at x* (Figs 3.7-3.14)
 SHARE = 0.8  # Figs 3.10/3.11 show one run; the claims ask this share of the noise seeds (fixed before the runs)
 SOURCES = {"reproduced": "the project's pre-training", "authors": "the authors' published networks",
-           "selected": "the project's pre-training, best of 3 seeds per system"}
+           "selected": "the project's pre-training, best of 3 seeds per system",
+           "spread": "the project's pre-training with L2 on mu and spread starts, best of 3 seeds per system"}
 
 
 def _v(stage1: str, base: str | None = None) -> str:
-    """The variant of a stage-1 source: ``reproduced`` / ``authors`` / ``selected``, or ``case1`` /
-    ``case1-authors`` / ``case1-selected``."""
+    """The variant of a stage-1 source: ``reproduced`` / ``authors`` / ``selected`` / ``spread``, or
+    ``case1`` / ``case1-authors`` / ``case1-selected`` / ``case1-spread``."""
     if base is None:
         return stage1
     return base if stage1 == "reproduced" else f"{base}-{stage1}"
@@ -127,7 +129,7 @@ def _c33(results, profile, stage1):
 def _c34a(results, profile, stage1):
     run = _one(results, "chapter3-grid", profile, _v(stage1))
     xi1, xi2, values, ok = run.axis("xi1"), run.axis("xi2"), {}, True
-    stage1_algo = {"reproduced": "naf", "authors": "naf-published", "selected": "naf-select"}[stage1]
+    stage1_algo = {"reproduced": "naf", "authors": "naf-published", "selected": "naf-select", "spread": "naf-select"}[stage1]
     for name, p in variant_systems(results, "3.4", profile, stage1_algo).items():  # each basis's own xi
         a, b = p["xi1"], p["xi2"]
         s = run.evaluation(f"score_{name}")

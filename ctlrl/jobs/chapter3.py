@@ -26,9 +26,11 @@ from ..systems import xi_pendulum as plant
 from . import Diverged, Job
 from .lqr_grid import grid_points
 
-STAGE1 = {"reproduced": "chapter3-pretrain", "authors": "chapter3-authors", "selected": "chapter3-pretrain-selected"}
+STAGE1 = {"reproduced": "chapter3-pretrain", "authors": "chapter3-authors", "selected": "chapter3-pretrain-selected",
+          "spread": "chapter3-pretrain-spread-selected"}
 """Where the basis networks come from: the project's own NAF pre-training (seed 0), the authors' published
-networks, or the project's pre-training with the best of several seeds per virtual system kept."""
+networks, the project's pre-training with the best of several seeds per virtual system kept, or the same
+selection over the project's revised pre-training (L2 on mu's pre-activation, spread starts)."""
 PRETRAIN = STAGE1["reproduced"]
 
 
@@ -41,8 +43,9 @@ def _names(value):
 def _stage1_field():
     return Field("str", "reproduced", choices=tuple(STAGE1),
                  doc=f"the basis networks: {STAGE1['reproduced']} (the project's pre-training), "
-                     f"{STAGE1['authors']} (the authors' published networks) or {STAGE1['selected']} "
-                     f"(the project's pre-training, best of several seeds per virtual system)")
+                     f"{STAGE1['authors']} (the authors' published networks), {STAGE1['selected']} "
+                     f"(the project's pre-training, best of several seeds per virtual system) or {STAGE1['spread']} "
+                     f"(the same selection over chapter3-pretrain-l2-spread)")
 
 
 def load_basis(task, names: list[str]):
@@ -209,7 +212,8 @@ class PublishedNAFJob(Job):
 
 
 class SelectedNAFJob(Job):
-    """Stage 1 with selection: of the pre-training runs of one virtual system (seeds ``candidates``),
+    """Stage 1 with selection: of the pre-training runs of one virtual system (experiment ``pretrain``, seeds
+    ``candidates``),
     the network whose greedy policy scores best (3.15) on that system from x0 is kept (the first on a
     tie); its checkpoint is what the stage-2 jobs load. Every candidate's score and the chosen seed are
     stored. The text gives 2e4-4e4 interactions per system (Sec. 3.3) and no selection rule; this is
@@ -218,14 +222,17 @@ class SelectedNAFJob(Job):
     name = "naf-select"
     deterministic = True
     systems = ("xi-pendulum",)
-    params = {"pretrained": Field("str", required=True, doc=f"the {PRETRAIN} variant whose seeds compete"),
-              "candidates": Field("list[int]", [0, 1, 2], doc=f"the {PRETRAIN} seeds that compete")}
+    params = {"pretrained": Field("str", required=True, doc="the variant (virtual system) of `pretrain` whose seeds compete"),
+              "candidates": Field("list[int]", [0, 1, 2], size=True,
+                                  doc="the seeds of `pretrain` that compete (a size: smoke may run fewer)"),
+              "pretrain": Field("str", PRETRAIN, added=True,
+                                doc="the stage-1 training experiment whose runs compete (NAF networks of its layout)")}
     protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15) on its own system")}
 
     @classmethod
     def requires(cls, config):
         p = config["agent"]["params"]
-        return [(PRETRAIN, p["pretrained"], int(s)) for s in p["candidates"]]
+        return [(p["pretrain"], p["pretrained"], int(s)) for s in p["candidates"]]
 
     def run(self, task, ctx):
         import torch
@@ -235,7 +242,7 @@ class SelectedNAFJob(Job):
 
         p, sp = task.config["agent"]["params"], task.config["system"]["params"]
         seeds = [int(s) for s in p["candidates"]]
-        states = [_member_network(task, f"{PRETRAIN}/{p['pretrained']}/{s}") for s in seeds]
+        states = [_member_network(task, f"{p['pretrain']}/{p['pretrained']}/{s}") for s in seeds]
         nets = NAF(list(range(len(seeds))), 3, 1, HyperParams(hidden=[128] * 4, act_scale=1.0))
         nets.net.load_state_dict({k: torch.cat([st[k] for st in states]) for k in states[0]})
         policy = greedy_policies(nets, 1)  # candidate j on row j, each on the one own system

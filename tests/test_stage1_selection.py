@@ -3,20 +3,25 @@ on its own virtual system, and each selection experiment scores on the system it
 import shutil
 
 import numpy as np
+import pytest
 from typer.testing import CliRunner
 
 from ctlrl import reference, spec
 from ctlrl.cli import app
+from ctlrl.jobs import ALGORITHMS
 from ctlrl.store import Store
 
 
-def test_every_selection_scores_on_the_system_its_candidates_trained_on():
+@pytest.mark.parametrize("selection, trained", [("chapter3-pretrain-selected", "chapter3-pretrain"),
+                                                 ("chapter3-pretrain-spread-selected", "chapter3-pretrain-l2-spread")])
+def test_every_selection_scores_on_the_system_its_candidates_trained_on(selection, trained):
     cat = spec.load()
-    selected, pretrain = cat["chapter3-pretrain-selected"], cat["chapter3-pretrain"]
+    selected, pretrain = cat[selection], cat[trained]
     assert selected.variant_names == pretrain.variant_names
     for v in selected.variant_names:
         mine, theirs = selected.resolve(v, "quick"), pretrain.resolve(v, "quick")
-        assert mine["agent"]["params"]["pretrained"] == v
+        assert mine["agent"]["params"]["pretrained"] == v and mine["agent"]["params"]["pretrain"] == trained
+        assert {(e, s) for e, _, s in ALGORITHMS[selected.algo].requires(mine)} == {(trained, s) for s in (0, 1, 2)}
         assert [mine["system"]["params"][k] for k in ("xi1", "xi2", "x0")] == \
                [theirs["system"]["params"][k] for k in ("xi1", "xi2", "x0")]
 

@@ -173,8 +173,10 @@ def test_independent_experiments_share_a_stage():
         ["chapter3-case1", "chapter3-lqr", "chapter3-pretrain", "chapter3-grid", "chapter5-td3"])]
     assert stages == [{"chapter3-lqr", "chapter3-pretrain", "chapter5-td3"}, {"chapter3-grid", "chapter3-case1"}]
     with_deps = [sorted({r.experiment for r in st}) for st in spec.load().select(["chapter3-case1"], "smoke")]
-    # the selected stage 1 reads chapter3-pretrain's networks: a stage of its own between them and stage 2
-    assert with_deps == [["chapter3-authors", "chapter3-pretrain"], ["chapter3-pretrain-selected"], ["chapter3-case1"]]
+    # the selected stage-1 sources read the networks of the pre-training runs: a stage of their own between
+    # those and stage 2
+    assert with_deps == [["chapter3-authors", "chapter3-pretrain", "chapter3-pretrain-l2-spread"],
+                         ["chapter3-pretrain-selected", "chapter3-pretrain-spread-selected"], ["chapter3-case1"]]
     alone = spec.load().select(["chapter3-case1"], "smoke", with_dependencies=False)
     assert [{r.experiment for r in st} for st in alone] == [{"chapter3-case1"}]
 

@@ -8,7 +8,6 @@ config whose hash identifies it in the results database.
 """
 from __future__ import annotations
 
-import copy
 import re
 from dataclasses import dataclass, field
 from importlib import resources
@@ -139,14 +138,28 @@ class Experiment:
         return out
 
 
-def _deep_merge(base: dict, override: dict) -> dict:
-    out = copy.deepcopy(base)
-    for k, v in override.items():
-        if isinstance(v, dict) and isinstance(out.get(k), dict):
-            out[k] = _deep_merge(out[k], v)
-        else:
-            out[k] = copy.deepcopy(v)
-    return out
+def _copy(value):
+    """A copy of YAML data (mappings, lists, scalars): copy.deepcopy's result at a fraction of its cost."""
+    if isinstance(value, dict):
+        return {k: _copy(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copy(v) for v in value]
+    return value
+
+
+def _deep_merge(base: dict, *overrides: dict) -> dict:
+    """A fresh copy of ``base`` with each override laid over it in turn (mappings merge, anything else
+    replaces). Laid over first and copied once: copying at each step was most of `spec.load`, where
+    every variant resolves at every profile."""
+    def overlay(under: dict, over: dict) -> dict:
+        out = dict(under)
+        for k, v in over.items():
+            out[k] = overlay(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+        return out
+
+    for override in overrides:
+        base = overlay(base, override)
+    return _copy(base)
 
 
 def _leaf_paths(d: dict, prefix: tuple = ()) -> list[tuple]:
@@ -386,9 +399,8 @@ class Catalog:
     def _resolve(self, exp: Experiment, variant: str, profile: str) -> dict:
         if profile not in PROFILES:
             raise SpecError(self.file, "", f"unknown profile {profile!r}; expected one of: {', '.join(PROFILES)}")
-        merged = _deep_merge(exp.base, exp.variants.get(variant, {}))
-        merged = _deep_merge(merged, exp.profiles.get(profile, {}))
-        merged = _deep_merge(merged, exp.variant_profiles.get(variant, {}).get(profile, {}))
+        merged = _deep_merge(exp.base, exp.variants.get(variant, {}), exp.profiles.get(profile, {}),
+                             exp.variant_profiles.get(variant, {}).get(profile, {}))
 
         def fail(rel: tuple, msg: str):
             return self._error(self._origin(exp, variant, profile, rel), msg)

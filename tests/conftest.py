@@ -1,11 +1,18 @@
 import copy
+import os
 from pathlib import Path
 
 import pytest
+import torch
 import yaml
 from typer.testing import CliRunner
 
 from ctlrl.cli import app
+
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # `pytest -n 2` on 2 cores: a test's own torch ops beside the other worker's get one thread, not
+    # OpenMP's two that wait at every barrier for the taken core (ctlrl/threads.py; ~10x slower)
+    torch.set_num_threads(1)
 
 REPO = Path(__file__).resolve().parent.parent
 SHIPPED = yaml.safe_load((REPO / "ctlrl" / "experiments.yaml").read_text())

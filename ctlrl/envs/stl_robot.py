@@ -10,6 +10,7 @@ Network inputs shift x, y by -2.5 (Sec. 5.5); rewards use the raw state.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -41,10 +42,17 @@ def _formula(value):
     if not isinstance(value, str):
         raise FieldError(f"expected an STL formula as a string, got {value!r}")
     try:
-        stl.parse(value, signals=SIGNALS)
+        _parses(value)
     except stl.STLSyntaxError as err:
         raise FieldError(f"not a valid STL formula: {err}") from None
     return value
+
+
+@functools.lru_cache(maxsize=64)
+def _parses(text: str) -> None:
+    """Parse once per text: every variant and profile of every loaded catalogue repeats the same few
+    formulas (63 parses, half of a `spec.load`); a text that fails is not cached and fails again."""
+    stl.parse(text, signals=SIGNALS)
 
 
 class STLRobotEnv(BatchedEnv):

@@ -281,6 +281,11 @@ experiments:
                        system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling-authors: {figures: ['3.11'], label: authors' networks, agent: {params: {stage1: authors}},
                         system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      # beyond the figure: 3.11's run with the text's noise (none below the gate), to show how much the
+      # knife-edge "returns below 0.05" turns on the held noise of the authors' scripts
+      falling-authors-gated: {label: "authors' networks, the text's gated noise", figures: [],
+                              agent: {params: {stage1: authors, noise: gated}},
+                              system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
       rising-selected: {figures: ['3.10'], label: "project's, best of 3",
                         agent: {params: {stage1: selected}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling-selected: {figures: ['3.11'], label: "project's, best of 3",

@@ -163,12 +163,18 @@ def variant_systems(results: Results, figure: str, profile: str, algo: str) -> d
             for v in exp.feeds(figure)}
 
 
-def mean_std(runs: list[RunResult], metric: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Curves of one metric across seeds, on the steps every seed has: (steps, mean, std)."""
+def mean_std(runs: list[RunResult], metric: str, skip_nan: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Curves of one metric across seeds, on the steps every seed has: (steps, mean, std). With ``skip_nan``
+    a step's mean is over the seeds that have a value there (NaN only where none has)."""
     curves = [r.curve(metric) for r in runs]
     common = sorted(set.intersection(*(set(s.tolist()) for s, _ in curves)))
-    values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves])
-    return np.array(common), values.mean(0), values.std(0)
+    values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves], dtype=float)
+    if not skip_nan:
+        return np.array(common), values.mean(0), values.std(0)
+    seen = np.isfinite(values).any(0)
+    m, s = np.full(len(common), np.nan), np.full(len(common), np.nan)
+    m[seen], s[seen] = np.nanmean(values[:, seen], 0), np.nanstd(values[:, seen], 0)
+    return np.array(common), m, s
 
 
 def last_means(runs: list[RunResult], metric: str, n: int) -> np.ndarray:

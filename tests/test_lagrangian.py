@@ -151,3 +151,27 @@ def test_ddpg_below_needs_its_control_and_reads_the_final_evaluations():
     assert CLAIMS["6.14-ddpg-below"].control == "6.14-td3-sac-above"
     above = Curves({("chapter6-ddpg", "case2"): [_seed(np.r_[np.full(25, -70.0), np.full(5, -30.0)])]})
     assert not CLAIMS["6.14-ddpg-below"].check(above, "quick").holds
+
+
+def test_the_trade_off_panels_average_the_seeds_that_have_a_value_and_keep_shares_in_range():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ctlrl.figures.curves import shaded
+    from ctlrl.results import mean_std
+
+    runs = Curves({("chapter6-phi1", "case2"): [_seed(np.r_[np.full(10, -90.0), np.full(20, -30.0)]),
+                                                 _seed(np.r_[np.full(20, -90.0), np.full(10, -30.0)])]}).runs("chapter6-phi1", "quick")
+    _, m, _ = mean_std(runs, "return_satisfying", skip_nan=True)
+    assert np.isnan(m[:10]).all() and (m[10:] == -3.0).all()        # one seed satisfies from step 11 on: its value
+    assert np.isnan(mean_std(runs, "return_satisfying")[1][10:20]).all()   # the plain mean would leave a gap there
+    three = Curves({("chapter6-phi1", "case2"): [_seed(np.full(30, -90.0)), _seed(np.full(30, -90.0)),
+                                                  _seed(np.full(30, -30.0))]}).runs("chapter6-phi1", "quick")
+    fig, ax = plt.subplots()
+    for bounds in (None, (0.0, 1.0)):
+        shaded(ax, three, "violation_share", "case2", bounds=bounds)     # 2/3 +- 0.47: above 1 unclipped
+    unclipped, clipped = (c.get_paths()[0].vertices[:, 1] for c in ax.collections)
+    assert unclipped.max() > 1.1 and clipped.max() == 1.0 and clipped.min() >= 0.0
+    plt.close(fig)

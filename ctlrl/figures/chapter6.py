@@ -4,7 +4,8 @@ Each figure draws its metric(s) for every experiment and variant it declares (ex
 vertical line where pre-training ends (K_pre, in steps: the pre-training updates after the warm-up) and
 on STL-reward panels the threshold l_STL; then two panels every Chapter 6 figure carries: the share
 of the 100 evaluation trajectories that violate the formula, and the mean discounted reward of those
-that satisfy it (gaps where none does).
+that satisfy it (per step the mean over the seeds that have any; gaps where no seed has). Bands of
+shares are clipped to [0, 1].
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ TITLES = {"return": "discounted reward sum", "stl_return": "discounted STL-rewar
           "success_rate": "success rate", "violation_share": "share of trajectories violating the formula",
           "return_satisfying": "discounted reward sum of the satisfying trajectories"}
 TRADE_OFF = ("violation_share", "return_satisfying")
+SHARES = {"violation_share": (0.0, 1.0), "success_rate": (0.0, 1.0)}   # the range a shaded band is clipped to
 
 
 def pretrain_end(exp, variant: str, profile: str) -> int | None:
@@ -34,7 +36,8 @@ def _curves(results, profile, number: str, metrics: tuple[str, ...]):
         for exp, by_v in parts:
             for variant, runs in by_v.items():
                 label = exp.variant_label(variant)
-                line = shaded(ax, runs, metric, f"{exp.label or exp.name}: {label}" if several else label)
+                line = shaded(ax, runs, metric, f"{exp.label or exp.name}: {label}" if several else label,
+                              bounds=SHARES.get(metric), skip_nan=metric == "return_satisfying")
                 k_pre = pretrain_end(exp, variant, profile)
                 if k_pre:
                     ax.axvline(k_pre, color=line.get_color(), ls=":", lw=1)

@@ -57,6 +57,7 @@ def sb3_rate(algo: str, batch: int) -> float | None:
     try:
         import gymnasium as gym
         import stable_baselines3 as sb3
+        from stable_baselines3.common.logger import Logger
     except ImportError:
         return None
     if algo not in ("ddpg", "td3", "sac"):
@@ -65,6 +66,7 @@ def sb3_rate(algo: str, batch: int) -> float | None:
     cls = {"ddpg": sb3.DDPG, "td3": sb3.TD3, "sac": sb3.SAC}[algo]
     model = cls("MlpPolicy", env, policy_kwargs={"net_arch": [256, 256]}, batch_size=batch, learning_starts=batch,
                 train_freq=1, gradient_steps=1, buffer_size=10_000, verbose=0, device="cpu", seed=0)
+    model.set_logger(Logger(folder=None, output_formats=[]))  # SB3's default makes a /tmp/SB3-<time> folder per learn
     model.learn(total_timesteps=batch + 50)
     best = 0.0
     for _ in range(REPEATS):

@@ -256,7 +256,10 @@ def export(name: Optional[str] = typer.Argument(None, help="experiment (all when
            format: ExportFormat = typer.Option(ExportFormat.csv, "--format"),
            profile: Profile = typer.Option(DEFAULT_PROFILE),
            out_file: Optional[Path] = typer.Option(None, "--out", help="file to write (default: stdout)"),
-           reference: bool = typer.Option(False, "--reference", help="write results/reference/PROFILE.json")):
+           reference: bool = typer.Option(False, "--reference", help="write results/reference/PROFILE.json"),
+           replace: bool = typer.Option(False, "--replace",
+                                        help="--reference: only the database's runs (default: also keep the "
+                                             "file's runs the database lacks, where their run ids still stand)")):
     """Export stored results: summaries, curves and per-grid-point evaluations."""
     profile = profile.value
     cat = _catalog()
@@ -264,8 +267,18 @@ def export(name: Optional[str] = typer.Argument(None, help="experiment (all when
     data = ref.build(store, cat, profile)
     if reference:
         path = out_file or ref.reference_path(profile)
+        if replace or not path.is_file():
+            counts = {"database": len(data["runs"]), "kept": 0, "dropped": 0}
+        else:
+            try:
+                existing = json.loads(path.read_text())
+                data, counts = ref.merge(data, existing, cat, profile)
+            except (ValueError, KeyError, TypeError) as e:
+                raise UsageError(f"{path}: not a ctlrl reference file ({e}); --replace writes it anew") from None
         ref.write(data, path)
-        err.print(f"wrote {len(data['runs'])} runs to {path}")
+        err.print(f"wrote {len(data['runs'])} runs to {path}: {counts['database']} from {store.path}, "
+                  f"{counts['kept']} kept from the file, {counts['dropped']} of its runs dropped "
+                  f"(another machine type, or their run ids no longer in experiments.yaml)", highlight=False)
         return
     if name is not None:
         cat[name]

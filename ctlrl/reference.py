@@ -42,6 +42,43 @@ def build(store, catalog, profile: str) -> dict:
     return {"profile": profile, "machine": machine_type(), "runs": runs, "failed": failed}
 
 
+def _current_id(catalog, profile: str, run: dict) -> str | None:
+    """The run id experiments.yaml gives this run's experiment, variant and seed now (None: gone)."""
+    exp = catalog.experiments.get(run["experiment"])
+    if exp is None or run["variant"] not in exp.variant_names:
+        return None
+    return exp.runs(profile, [run["seed"]], [run["variant"]])[0].id
+
+
+def merge(fresh: dict, existing: dict, catalog, profile: str) -> tuple[dict, dict[str, int]]:
+    """``fresh`` (built from the database) with the runs of ``existing`` (the reference file) that the
+    database lacks, kept where their run id is still the one experiments.yaml gives (the same config and
+    code version; a database that holds only the runs made since, a fresh clone's, then adds them to the
+    file instead of dropping the rest). A file from another machine type keeps nothing: one reference
+    holds one machine type's numbers. Failures are kept like runs, by experiment, variant and seed."""
+    counts = {"database": len(fresh["runs"]), "kept": 0, "dropped": 0}
+    if existing.get("machine") != fresh["machine"] or existing.get("profile") != profile:
+        counts["dropped"] = len(existing.get("runs", []))
+        return fresh, counts
+    key = lambda r: (r["experiment"], r["variant"], r["seed"])  # noqa: E731
+    have = {key(r) for r in fresh["runs"]} | {key(r) for r in fresh["failed"]}
+    runs, failed = list(fresh["runs"]), list(fresh["failed"])
+    for r in existing.get("runs", []):
+        if key(r) in have:
+            continue
+        if _current_id(catalog, profile, r) == r["run_id"]:
+            runs.append(r)
+            counts["kept"] += 1
+        else:
+            counts["dropped"] += 1
+    for r in existing.get("failed", []):
+        if key(r) not in have and _current_id(catalog, profile, r) is not None:
+            failed.append(r)
+    runs.sort(key=key)
+    failed.sort(key=key)
+    return {**fresh, "runs": runs, "failed": failed}, counts
+
+
 def _dumps(obj, depth: int = 0) -> str:
     """Sorted, indented JSON with each list of numbers on one line (one line per metric in a diff)."""
     pad, inner = " " * depth, " " * (depth + 1)

@@ -77,6 +77,38 @@ def test_run_plot_verify_export_check(cli, tmp_path):
     assert result.exit_code == 1 and "summary.good_fraction" in result.output
 
 
+def test_reference_export_keeps_the_files_runs_a_fresh_database_lacks(cli, tmp_path):
+    ref_file = tmp_path / "ref.json"
+    cli("run", "chapter3-lqr", "--variant", "nominal", "--profile", "smoke", "-q")
+    cli("export", "--reference", "--profile", "smoke", "--out", ref_file)
+    (nominal,) = json.loads(ref_file.read_text())["runs"]
+    doc = json.loads(ref_file.read_text())
+    doc["runs"] += [{**nominal, "seed": 99},  # its run id is seed 0's: stale
+                    {**nominal, "experiment": "chapter3-gone"}]
+    ref_file.write_text(json.dumps(doc))
+
+    cli.db.unlink()  # a fresh clone: the database holds only what runs next
+    cli("run", "chapter3-lqr", "--variant", "matched", "--profile", "smoke", "-q")
+    result = cli("export", "--reference", "--profile", "smoke", "--out", ref_file)
+    assert result.exit_code == 0 and "1 from" in result.output and "1 kept" in result.output
+    assert "2 of its runs dropped" in result.output
+    runs = json.loads(ref_file.read_text())["runs"]
+    assert [r["variant"] for r in runs] == ["matched", "nominal"] and runs[1] == nominal
+
+    doc = json.loads(ref_file.read_text())
+    doc["machine"]["cpu"] = "another CPU"  # one reference holds one machine type's numbers
+    ref_file.write_text(json.dumps(doc))
+    assert "0 kept" in cli("export", "--reference", "--profile", "smoke", "--out", ref_file).output
+    assert [r["variant"] for r in json.loads(ref_file.read_text())["runs"]] == ["matched"]
+
+    cli("export", "--reference", "--profile", "smoke", "--out", tmp_path / "other.json")
+    ref_file.write_text("{not json")
+    result = cli("export", "--reference", "--profile", "smoke", "--out", ref_file)
+    assert result.exit_code == 2 and str(ref_file) in result.output and "--replace" in result.output
+    assert cli("export", "--reference", "--replace", "--profile", "smoke", "--out", ref_file).exit_code == 0
+    assert json.loads(ref_file.read_text()) == json.loads((tmp_path / "other.json").read_text())
+
+
 def test_verify_exits_1_when_a_claim_with_data_does_not_hold(cli, tmp_path):
     cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
     cli("export", "--reference", "--profile", "smoke", "--out", tmp_path / "ref.json")

@@ -32,13 +32,24 @@ class BatchedLinear(nn.Module):
         self.weight, self.bias = nn.Parameter(w), nn.Parameter(b)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        if x.shape[1] == 1:
+        rows = x.shape[1]
+        if rows == 1:
             # One row per member (acting on one state): MKL computes a one-row product of a batch of
             # one member with another kernel than in a batch of several, and the last bits differ
             # (measured). Two identical rows take the same kernel for any K, so seed s acts alike
             # alone and in a batch.
-            return torch.baddbmm(self.bias, torch.cat([x, x], 1), self.weight)[:, :1]
-        return torch.baddbmm(self.bias, x, self.weight)
+            x = torch.cat([x, x], 1)
+        if self.weight.shape[0] == 1 and self.weight.shape[2] == 1:
+            # One member and one output (a critic's or a 1-d actor's head): a matrix-vector product,
+            # which MKL computes for a batch of one with another kernel than for several, forward and
+            # backward (measured on an AMD EPYC: member 0 of K = 3 and the same member alone differed
+            # in the last bits; an Intel Xeon gave equal bits). Two identical members take the batched
+            # kernel, and the copy's gradient is an exact zero, so seed s alone is seed s in a batch.
+            two = (2, -1, -1)
+            y = torch.baddbmm(self.bias.expand(*two), x.expand(*two), self.weight.expand(*two))[:1]
+        else:
+            y = torch.baddbmm(self.bias, x, self.weight)
+        return y[:, :1] if rows == 1 else y
 
 
 class BatchedMLP(nn.Module):

@@ -22,7 +22,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from . import readme
+from . import paths, readme
 from . import reference as ref
 from .errors import CtlrlError, UsageError
 from .schema import FieldError
@@ -72,6 +72,11 @@ class Device(str, Enum):
     cuda = "cuda"
 
 
+class Arithmetic(str, Enum):
+    native = "native"
+    portable = "portable"
+
+
 class ExecutorKind(str, Enum):
     process = "process"
     ray = "ray"
@@ -107,6 +112,10 @@ def guarded(fn):
             return fn(*args, **kwargs)
         except CtlrlError as e:
             _fail(str(e))
+        except OSError as e:  # a path that passed its check and still could not be used (a race, a full disk)
+            if e.filename is None:
+                raise
+            _fail(f"{e.filename}: {e.strerror or e}")
     return wrapper
 
 
@@ -151,7 +160,10 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         seeds: Optional[str] = typer.Option(None, help="seeds to run instead of the spec's, e.g. '0,1' or '0-4'"),
         variant: Optional[list[str]] = typer.Option(None, help="only these variants (repeatable)"),
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (1: run in this process)"),
-        device: Device = typer.Option(Device.cpu),
+        device: Device = typer.Option(Device.cpu, help="cuda: a run of its own (the device enters the run id)"),
+        arithmetic: Arithmetic = typer.Option(Arithmetic.native, "--arithmetic",
+                                              help="portable: the CPU-independent arithmetic of 'ctlrl check' "
+                                                   "(about half the speed; enters the run id)"),
         threads: Optional[int] = typer.Option(None, "--threads", min=1,
                                               help="torch threads per task (default: the cores other processes "
                                                    "leave free, re-checked as it runs)"),
@@ -178,6 +190,8 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         pool = RayExecutor(jobs, address, str(artifacts.resolve()) if artifacts else None)
     elif address or artifacts:
         raise UsageError("--address and --artifacts are options of --executor ray")
+    if artifacts:
+        paths.writable_dir(artifacts, "--artifacts")
     if device == "cuda":
         import torch
         if not torch.cuda.is_available():
@@ -186,12 +200,13 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         seed_list = parse_seeds(seeds) if seeds is not None else None
     except FieldError as e:
         raise UsageError(f"--seeds: {e}") from None
-    stages = _catalog().select(names, profile, seed_list, variant, with_deps)
+    execution = {"device": device, "arithmetic": arithmetic.value}
+    stages = _catalog().select(names, profile, seed_list, variant, with_deps, execution)
     store = _store()
     outcome = runner.Outcome()
     signal.signal(signal.SIGTERM, _terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
     for specs in stages:  # an experiment that loads another's networks runs in a later stage
-        plan = runner.plan(store, specs, jobs=jobs, force=force, device=device, threads=threads)
+        plan = runner.plan(store, specs, jobs=jobs, force=force, threads=threads)
         if artifacts:  # checkpoints go where every node reads and writes them
             for task in plan.tasks:
                 task.checkpoint_dir = str(artifacts.resolve())
@@ -262,23 +277,26 @@ def export(name: Optional[str] = typer.Argument(None, help="experiment (all when
                                              "file's runs the database lacks, where their run ids still stand)")):
     """Export stored results: summaries, curves and per-grid-point evaluations."""
     profile = profile.value
+    if out_file is not None:
+        paths.writable_file(out_file, "--out")
     cat = _catalog()
     store = _store(create=False)
     data = ref.build(store, cat, profile)
     if reference:
         path = out_file or ref.reference_path(profile)
+        paths.writable_file(path, "--out" if out_file else "the reference file")
         if replace or not path.is_file():
             counts = {"database": len(data["runs"]), "kept": 0, "dropped": 0}
         else:
             try:
-                existing = json.loads(path.read_text())
+                existing = ref.load(path)
                 data, counts = ref.merge(data, existing, cat, profile)
-            except (ValueError, KeyError, TypeError) as e:
+            except (ValueError, KeyError, TypeError, AttributeError) as e:
                 raise UsageError(f"{path}: not a ctlrl reference file ({e}); --replace writes it anew") from None
         ref.write(data, path)
         err.print(f"wrote {len(data['runs'])} runs to {path}: {counts['database']} from {store.path}, "
                   f"{counts['kept']} kept from the file, {counts['dropped']} of its runs dropped "
-                  f"(another machine type, or their run ids no longer in experiments.yaml)", highlight=False)
+                  f"(their run ids no longer in experiments.yaml)", highlight=False)
         return
     if name is not None:
         cat[name]
@@ -310,13 +328,12 @@ def _results(profile: Profile, from_file: Optional[Path]):
     profile = profile.value
     if from_file is None:
         return StoreResults(_store(create=False), _catalog()), profile
-    if not from_file.is_file():
-        raise UsageError(f"--from: no such file {from_file}")
+    paths.readable_file(from_file, "--from", hint="the committed results are results/reference/quick.json")
     try:
         results = ReferenceResults(from_file)
         return results, results.data["profile"]
-    except (ValueError, KeyError, TypeError) as e:
-        raise UsageError(f"--from {from_file}: not a ctlrl reference file ({e})") from None
+    except (ValueError, KeyError, TypeError, AttributeError) as e:
+        raise UsageError(f"--from {from_file}: not a ctlrl reference file ({type(e).__name__}: {e})") from None
 
 
 @app.command()
@@ -331,7 +348,10 @@ def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e
 
     if (fig is None) == (not all_):
         raise UsageError("give either --fig N or --all")
+    paths.writable_dir(out_dir, "--out")
     results, profile = _results(profile, from_file)
+    if hasattr(results, "machine_names"):
+        err.print(f"runs read from: {results.machine_names()}", highlight=False)
     if fig is not None:
         for p in render(lookup(fig), results, profile, out_dir):
             out.print(f"wrote {p}")
@@ -339,12 +359,12 @@ def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e
     drawn = 0
     for fdef in FIGURES.values():
         try:
-            paths = render(fdef, results, profile, out_dir)
+            written = render(fdef, results, profile, out_dir)
         except MissingRuns as e:
             err.print(f"skip figure {fdef.number}: {e}", highlight=False)
             continue
         drawn += 1
-        for p in paths:
+        for p in written:
             out.print(f"wrote {p}")
     if not drawn:
         raise UsageError(f"no figure has data at profile {profile!r}")
@@ -371,6 +391,9 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
     """
     from . import claims as cl
 
+    if into is not None:
+        paths.readable_file(into, "--into")
+        paths.writable_file(into, "--into")
     results, profile = _results(profile, from_file)
     cat = _catalog()
     for n in names or []:
@@ -384,7 +407,7 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
     summary = cl.Summary.of(verdicts)
     if format == ClaimFormat.json:
         doc = {"profile": profile, "source": results.source, "summary": summary.counts | {"controlled": summary.controlled},
-               "claims": [v.as_dict() for v in verdicts]}
+               "machines": getattr(results, "used", {}), "claims": [v.as_dict() for v in verdicts]}
         sys.stdout.write(json.dumps(doc, indent=1) + "\n")
     elif format == ClaimFormat.markdown:
         text = cl.markdown(verdicts, profile, results.source)
@@ -404,6 +427,8 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
                           escape(v.measured), f"[{colour.get(v.status, 'yellow')}]{v.status}[/]")
         out.print(table)
         out.print(summary.line(), highlight=False)
+        if hasattr(results, "machine_names"):
+            out.print(f"runs read from: {results.machine_names()}", highlight=False)
     code = summary.exit_code(allow_missing)
     if code:
         raise typer.Exit(code)
@@ -414,39 +439,59 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
 def check(names: Optional[list[str]] = typer.Argument(None, help="only these experiments (default: all)"),
           profile: Profile = typer.Option("smoke"),
           reference: Optional[Path] = typer.Option(None, help="reference file (default results/reference/PROFILE.json)"),
-          jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (the numbers do not depend on it)")):
+          jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (the numbers do not depend on it)"),
+          arithmetic: Arithmetic = typer.Option(Arithmetic.portable, "--arithmetic",
+                                                help="portable: bit-identical on every x86-64 CPU (arithmetic.py); "
+                                                     "native: this machine type's own arithmetic, compared with "
+                                                     "the reference's runs of the same machine type")):
     """Rerun every experiment (or NAMES and what they load) at PROFILE into a temporary database and
-    compare the named ones with the reference."""
+    compare the named ones, bit for bit, with the reference's runs of the same machine type."""
     from . import runner
+    from .provenance import machine_key, run_machine
 
     profile = profile.value
     path = reference or ref.reference_path(profile)
-    if not path.is_file():
-        raise UsageError(f"no reference file {path}; write one with 'ctlrl export --reference --profile {profile}'")
-    stored = json.loads(path.read_text())
+    stored = _reference_file(path, "--reference")
+    execution = {"arithmetic": arithmetic.value}
+    mine = machine_key(run_machine(execution))
+    if mine not in stored["machines"]:
+        held = ", ".join(f"{k} ({m.get('cpu') or m.get('arithmetic')})" for k, m in stored["machines"].items())
+        raise UsageError(f"{path} holds no runs of this machine type with {arithmetic.value} arithmetic ({mine}); "
+                         f"it holds: {held or 'none'}. Compare with '--arithmetic portable', or add this "
+                         f"machine's runs: ctlrl run ... --profile {profile} --arithmetic {arithmetic.value} "
+                         f"then ctlrl export --reference --profile {profile}")
     cat = _catalog()
     if names:
         for n in names:
             cat[n]
         stored["runs"] = [r for r in stored["runs"] if r["experiment"] in names]
+        stored["failed"] = [r for r in stored["failed"] if r["experiment"] in names]
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(Path(tmp) / "check.db")
-        for specs in cat.select(names or [e.name for e in cat], profile):  # failures are compared like results
+        for specs in cat.select(names or [e.name for e in cat], profile, execution=execution):
             runner.execute(store, runner.plan(store, specs, jobs=jobs), jobs=jobs, show_progress=False)
-        fresh = ref.build(store, cat, profile)
+        fresh = ref.build(store, cat, profile)  # failures are compared like results
         if names:
             fresh["runs"] = [r for r in fresh["runs"] if r["experiment"] in names]
             fresh["failed"] = [r for r in fresh["failed"] if r["experiment"] in names]
-            stored["failed"] = [r for r in stored.get("failed", []) if r["experiment"] in names]
         store.close()
-    exact, diffs = ref.compare(stored, fresh)
-    mode = "exact (same machine type)" if exact else f"within rtol {ref.RTOL:g}, atol {ref.ATOL:g} (other machine type)"
+    compared, diffs = ref.compare(stored, fresh)
     for d in diffs:
         out.print(f"[red]differs[/] {escape(d)}", highlight=False)
-    out.print(f"check ({profile}): {len(fresh['runs'])} runs compared with {path}, {mode}: "
-              f"{'OK' if not diffs else f'{len(diffs)} differences'}")
+    out.print(f"check ({profile}, {arithmetic.value} arithmetic): {len(fresh['runs'])} runs compared with {path}'s "
+              f"runs of machine type {', '.join(compared)}, bit for bit: "
+              f"{'OK' if not diffs else f'{len(diffs)} differences'}", highlight=False)
     if diffs:
         raise typer.Exit(1)
+
+
+def _reference_file(path: Path, option: str) -> dict:
+    """A reference file read and normalised (reference.load), or exit 2 naming ``option`` and the path."""
+    paths.readable_file(path, option, hint=f"write one with 'ctlrl export --reference'")
+    try:
+        return ref.load(path)
+    except (ValueError, KeyError, TypeError, AttributeError) as e:
+        raise UsageError(f"{option} {path}: not a ctlrl reference file ({type(e).__name__}: {e})") from None
 
 
 # -- bench -------------------------------------------------------------------------------------

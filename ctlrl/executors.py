@@ -10,6 +10,7 @@ import multiprocessing as mp
 from multiprocessing.connection import wait
 from typing import Callable, Protocol
 
+from . import arithmetic
 from .worker import Task, execute_task, worker_main
 
 Handle = Callable[[tuple], None]
@@ -24,8 +25,8 @@ class InlineExecutor:
 
     def run(self, tasks, handle, tick):
         for task in tasks:
-            handle(("started", task.id, {}))
-            execute_task(task, handle)
+            if handle(("started", task.id, {})) is not False:  # False: another driver claimed it first
+                execute_task(task, handle)
 
 
 class ProcessExecutor:
@@ -43,21 +44,29 @@ class ProcessExecutor:
     nothing a worker reported is lost when it is killed right after.
     """
 
-    def __init__(self, jobs: int, tick_s: float = 0.25, target: Callable = worker_main):
+    def __init__(self, jobs: int, tick_s: float = 0.25, target: Callable = worker_main, arithmetic: str = "native"):
         self.jobs, self.tick_s, self.target = jobs, tick_s, target  # target: what a pool process runs
+        self.arithmetic = arithmetic  # the environment its processes start with (arithmetic.environment)
 
     def run(self, tasks, handle, tick):
+        with arithmetic.applied(self.arithmetic):  # spawned processes take os.environ as it is at start
+            self._run(tasks, handle, tick)
+
+    def _run(self, tasks, handle, tick):
         ctx = mp.get_context("spawn")
         pending = list(tasks)
         pool: list[_PoolProcess] = []
         try:
             while pending or any(w.task for w in pool):
                 for w in pool:
-                    if pending and w.task is None:
+                    while pending and w.task is None:
                         w.assign(pending.pop(0), handle)
                 while pending and len(pool) < self.jobs:
+                    task = pending.pop(0)
+                    if handle(("started", task.id, {})) is False:  # another driver claimed it first
+                        continue
                     pool.append(_PoolProcess(ctx, self.target))
-                    pool[-1].assign(pending.pop(0), handle)
+                    pool[-1].run(task)
                 ready = set(wait([c for w in pool for c in (w.conn, w.proc.sentinel)], timeout=self.tick_s))
                 for w in list(pool):
                     if w.conn in ready or w.proc.sentinel in ready:
@@ -87,7 +96,11 @@ class _PoolProcess:
         self.task: str | None = None
 
     def assign(self, task: Task, handle: Handle) -> None:
-        handle(("started", task.id, {}))
+        """Claim ``task`` through the driver and, when it is ours, send it to this process."""
+        if handle(("started", task.id, {})) is not False:
+            self.run(task)
+
+    def run(self, task: Task) -> None:
         self.task = task.id
         self.conn.send(task)
 
@@ -110,5 +123,9 @@ class _PoolProcess:
         self.conn.close()
 
 
-def make_executor(jobs: int) -> Executor:
-    return InlineExecutor() if jobs <= 1 else ProcessExecutor(jobs)
+def make_executor(jobs: int, arithmetic: str = "native") -> Executor:
+    """In this process for one job of native arithmetic; else a pool of ``jobs`` processes (portable
+    arithmetic must be in a process's environment before it loads torch, so it always spawns)."""
+    if jobs <= 1 and arithmetic == "native":
+        return InlineExecutor()
+    return ProcessExecutor(jobs, arithmetic=arithmetic)

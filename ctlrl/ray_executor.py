@@ -19,6 +19,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from . import arithmetic
 from .errors import UsageError
 from .threads import cores
 from .worker import FAULT_ENV, Task, execute_task
@@ -142,9 +143,12 @@ class RayExecutor:
             while pending or live:
                 while pending and len(live) < self.jobs:
                     task = pending.pop(0)
-                    handle(("started", task.id, {}))
+                    if handle(("started", task.id, {})) is False:  # another driver claimed it first
+                        continue
                     options = {"num_cpus": task.fixed_threads or task.threads,
                                "num_gpus": 1 if task.device.startswith("cuda") else 0}
+                    if task.arithmetic != "native":  # a fresh worker process, started with the pins
+                        options["runtime_env"] = {"env_vars": arithmetic.environment(task.arithmetic, {})}
                     live[remote.options(**options).remote(task, self._files(task), queue, fault,
                                                           bool(self.artifacts))] = task.id
                 ready, _ = ray.wait(list(live), num_returns=1, timeout=self.tick_s)

@@ -2,7 +2,10 @@
 
 ``results/reference/<profile>.json`` holds, for every finished run of that profile, its
 summary, curves and per-grid-point evaluations, as sorted, indented JSON (floats written with
-their shortest round-tripping repr, so a diff shows exactly which number moved).
+their shortest round-tripping repr, so a diff shows exactly which number moved). Each run names the
+machine type that computed it (``machines`` maps the keys to CPU, arithmetic and library versions):
+one file holds the numbers of several machine types, and the check compares a run only with the
+run of its own machine type, bit for bit.
 """
 from __future__ import annotations
 
@@ -10,73 +13,116 @@ import json
 import math
 from pathlib import Path
 
-from .provenance import machine_type
+from .provenance import machine_key
 from .results import StoreResults
 
 REFERENCE_DIR = Path("results") / "reference"
-RTOL, ATOL = 1e-6, 1e-9  # across machine types; on the same machine type the check is exact
+FORMAT = 2  # 1: one machine type per file ("machine"); 2: several ("machines"; each run names its own)
 
 
 def reference_path(profile: str) -> Path:
     return REFERENCE_DIR / f"{profile}.json"
 
 
+def _key(r: dict) -> tuple:
+    """A run's place in a reference: experiment, variant, seed and the machine type that computed it."""
+    return r["experiment"], r["variant"], r["seed"], r["machine"]
+
+
+def normalised(data: dict) -> dict:
+    """A reference document in the current format (a format-1 file: all its runs on its one machine)."""
+    if "machines" in data:
+        return data
+    machine = data.get("machine") or {}
+    key = machine_key(machine)
+    runs, failed = data.get("runs", []), data.get("failed", [])
+    return {"format": FORMAT, "profile": data["profile"], "machines": {key: machine} if runs or failed else {},
+            "runs": [{**r, "machine": key} for r in runs], "failed": [{**r, "machine": key} for r in failed]}
+
+
+def load(path: Path) -> dict:
+    return normalised(json.loads(Path(path).read_text()))
+
+
 def build(store, catalog, profile: str) -> dict:
-    results = StoreResults(store, catalog)
-    runs = []
-    for exp in catalog:
-        for r in results.runs(exp.name, profile):
-            runs.append({
-                "experiment": r.experiment, "variant": r.variant, "seed": r.seed, "run_id": r.run_id,
-                "summary": r.summary,
-                "curves": {m: {"step": [s for s, _ in rows], "value": [v for _, v in rows]}
-                           for m, rows in sorted(r.curves.items())},
-                "evaluations": {"points": r.points, "metrics": r.metrics},
-                "system": r.system,
-            })
-    runs.sort(key=lambda r: (r["experiment"], r["variant"], r["seed"]))
-    failed = [{"experiment": row["experiment"], "variant": row["variant"], "seed": row["seed"],
-               "error": (row["error"] or "").splitlines()[0]}
-              for exp in catalog for row in results.failures(exp.name, profile)]
-    failed.sort(key=lambda r: (r["experiment"], r["variant"], r["seed"]))
-    return {"profile": profile, "machine": machine_type(), "runs": runs, "failed": failed}
+    """The database's current runs of ``profile``, every execution (native, portable, cuda), each run
+    with the machine type that computed it."""
+    machines: dict[str, dict] = {}
+    runs, failed = [], []
+    for execution in StoreResults(store, catalog).executions(profile):
+        results = StoreResults(store, catalog, execution)
+        extra = {"execution": execution} if execution else {}
+        for exp in catalog:
+            for r in results.runs(exp.name, profile):
+                runs.append({
+                    "experiment": r.experiment, "variant": r.variant, "seed": r.seed, "run_id": r.run_id,
+                    "machine": r.machine, **extra,
+                    "summary": r.summary,
+                    "curves": {m: {"step": [s for s, _ in rows], "value": [v for _, v in rows]}
+                               for m, rows in sorted(r.curves.items())},
+                    "evaluations": {"points": r.points, "metrics": r.metrics},
+                    "system": r.system,
+                })
+            for row in results.failures(exp.name, profile):
+                machine = results.machine(row)
+                machines[machine_key(machine)] = machine
+                failed.append({"experiment": row["experiment"], "variant": row["variant"], "seed": row["seed"],
+                               "machine": machine_key(machine), **extra,
+                               "error": (row["error"] or "").splitlines()[0]})
+        machines.update(results.machines)
+    runs.sort(key=_key)
+    failed.sort(key=_key)
+    used = {r["machine"] for r in runs} | {r["machine"] for r in failed}
+    return {"format": FORMAT, "profile": profile, "machines": {k: v for k, v in machines.items() if k in used},
+            "runs": runs, "failed": failed}
 
 
 def _current_id(catalog, profile: str, run: dict) -> str | None:
-    """The run id experiments.yaml gives this run's experiment, variant and seed now (None: gone)."""
+    """The run id experiments.yaml gives this run's experiment, variant, seed and execution now (None: gone)."""
     exp = catalog.experiments.get(run["experiment"])
     if exp is None or run["variant"] not in exp.variant_names:
         return None
-    return exp.runs(profile, [run["seed"]], [run["variant"]])[0].id
+    return exp.runs(profile, [run["seed"]], [run["variant"]], run.get("execution"))[0].id
 
 
 def merge(fresh: dict, existing: dict, catalog, profile: str) -> tuple[dict, dict[str, int]]:
     """``fresh`` (built from the database) with the runs of ``existing`` (the reference file) that the
-    database lacks, kept where their run id is still the one experiments.yaml gives (the same config and
-    code version; a database that holds only the runs made since, a fresh clone's, then adds them to the
-    file instead of dropping the rest). A file from another machine type keeps nothing: one reference
-    holds one machine type's numbers. Failures are kept like runs, by experiment, variant and seed."""
+    database lacks: a run of the file is replaced only by the database's run of the same experiment,
+    variant, seed and machine type, so an export on one machine type never drops another's numbers. A run
+    of the file is kept where its run id is still the one experiments.yaml gives (the same config and
+    code version), dropped where it is stale. Failures are kept like runs."""
+    existing = normalised(existing)
     counts = {"database": len(fresh["runs"]), "kept": 0, "dropped": 0}
-    if existing.get("machine") != fresh["machine"] or existing.get("profile") != profile:
+    if existing.get("profile") != profile:
         counts["dropped"] = len(existing.get("runs", []))
         return fresh, counts
-    key = lambda r: (r["experiment"], r["variant"], r["seed"])  # noqa: E731
-    have = {key(r) for r in fresh["runs"]} | {key(r) for r in fresh["failed"]}
+    have = {_key(r) for r in fresh["runs"]} | {_key(r) for r in fresh["failed"]}
     runs, failed = list(fresh["runs"]), list(fresh["failed"])
-    for r in existing.get("runs", []):
-        if key(r) in have:
+    for r in existing["runs"]:
+        if _key(r) in have:
             continue
         if _current_id(catalog, profile, r) == r["run_id"]:
             runs.append(r)
             counts["kept"] += 1
         else:
             counts["dropped"] += 1
-    for r in existing.get("failed", []):
-        if key(r) not in have and _current_id(catalog, profile, r) is not None:
+    for r in existing["failed"]:
+        if _key(r) not in have and _current_id(catalog, profile, r) is not None:
             failed.append(r)
-    runs.sort(key=key)
-    failed.sort(key=key)
-    return {**fresh, "runs": runs, "failed": failed}, counts
+    runs.sort(key=_key)
+    failed.sort(key=_key)
+    machines = {**existing["machines"], **fresh["machines"]}
+    used = {r["machine"] for r in runs} | {r["machine"] for r in failed}
+    return {**fresh, "machines": {k: v for k, v in machines.items() if k in used}, "runs": runs,
+            "failed": failed}, counts
+
+
+def of_machine(data: dict, key: str) -> dict:
+    """The part of a reference computed on machine type ``key``."""
+    data = normalised(data)
+    return {**data, "machines": {k: v for k, v in data["machines"].items() if k == key},
+            "runs": [r for r in data["runs"] if r["machine"] == key],
+            "failed": [r for r in data["failed"] if r["machine"] == key]}
 
 
 def _dumps(obj, depth: int = 0) -> str:
@@ -105,13 +151,11 @@ def _num(x) -> float:
     return math.nan if x is None else float(x)
 
 
-def _close(a: float, b: float, exact: bool) -> bool:
-    if exact:
-        return a == b or (math.isnan(a) and math.isnan(b))
-    return math.isclose(a, b, rel_tol=RTOL, abs_tol=ATOL) or (math.isnan(a) and math.isnan(b))
+def _same(a: float, b: float) -> bool:
+    return a == b or (math.isnan(a) and math.isnan(b))
 
 
-def _walk(prefix: str, ref, new, exact: bool, out: list[str]) -> None:
+def _walk(prefix: str, ref, new, out: list[str]) -> None:
     if isinstance(ref, dict) and isinstance(new, dict):
         for k in sorted(set(ref) | set(new)):
             at = f"{prefix}.{k}" if prefix else k
@@ -120,47 +164,109 @@ def _walk(prefix: str, ref, new, exact: bool, out: list[str]) -> None:
             elif k not in ref:
                 out.append(f"{at}: produced now, not in the reference")
             else:
-                _walk(at, ref[k], new[k], exact, out)
+                _walk(at, ref[k], new[k], out)
     elif isinstance(ref, list) and isinstance(new, list):
         if len(ref) != len(new):
             out.append(f"{prefix}: {len(ref)} values in the reference, {len(new)} now")
             return
-        bad = [i for i, (a, b) in enumerate(zip(ref, new)) if not _close(_num(a), _num(b), exact)]
+        bad = [i for i, (a, b) in enumerate(zip(ref, new)) if not _same(_num(a), _num(b))]
         if bad:
             i = bad[0]
             out.append(f"{prefix}: {len(bad)} of {len(ref)} values differ, first [{i}]: {ref[i]!r} -> {new[i]!r}")
     elif isinstance(ref, (int, float, type(None))) and isinstance(new, (int, float, type(None))):
-        if not _close(_num(ref), _num(new), exact):
+        if not _same(_num(ref), _num(new)):
             out.append(f"{prefix}: {ref!r} -> {new!r}")
     elif ref != new:
         out.append(f"{prefix}: {ref!r} -> {new!r}")
 
 
-def compare(ref: dict, new: dict) -> tuple[bool, list[str]]:
-    """Differences between two reference documents; exact when both come from the same machine type."""
-    exact = ref.get("machine") == new.get("machine")
-    diffs: list[str] = []
+def compare(ref: dict, new: dict) -> tuple[list[str], list[str]]:
+    """(machine types compared, differences): ``new``'s runs against ``ref``'s runs of the same machine
+    type, bit for bit. A machine type of ``new`` that ``ref`` does not hold is not compared (numbers from
+    another CPU or arithmetic are not the same computation); the caller says so."""
+    ref, new = normalised(ref), normalised(new)
+    compared = sorted(k for k in {r["machine"] for r in new["runs"]} | {r["machine"] for r in new["failed"]}
+                      if k in ref["machines"])
     key = lambda r: f"{r['experiment']}/{r['variant']}/seed{r['seed']}"  # noqa: E731
-    numbers = lambda doc: {key(r): {p: r[p] for p in ("summary", "curves", "evaluations")}  # noqa: E731
-                           for r in doc["runs"]}
-    _walk("", numbers(ref), numbers(new), exact, diffs)
-    ref_failed = {key(r): r["error"] for r in ref.get("failed", [])}
-    new_failed = {key(r): r["error"] for r in new.get("failed", [])}
-    for k in sorted(set(ref_failed) | set(new_failed)):  # a divergence is a result too, when it is the same one
-        if ref_failed.get(k) != new_failed.get(k):
-            diffs.append(f"{k}: failed {ref_failed.get(k, '(not failed)')!r} in the reference, "
-                         f"{new_failed.get(k, '(not failed)')!r} now")
-    return exact, diffs
+    diffs: list[str] = []
+    for machine in compared:
+        a, b = of_machine(ref, machine), of_machine(new, machine)
+        numbers = lambda doc: {key(r): {p: r[p] for p in ("summary", "curves", "evaluations")}  # noqa: E731
+                               for r in doc["runs"]}
+        _walk("", numbers(a), numbers(b), diffs)
+        ref_failed = {key(r): r["error"] for r in a["failed"]}
+        new_failed = {key(r): r["error"] for r in b["failed"]}
+        for k in sorted(set(ref_failed) | set(new_failed)):  # a divergence is a result too, when it is the same one
+            if ref_failed.get(k) != new_failed.get(k):
+                diffs.append(f"{k}: failed {ref_failed.get(k, '(not failed)')!r} in the reference, "
+                             f"{new_failed.get(k, '(not failed)')!r} now")
+    return compared, diffs
 
 
-LONG_COLUMNS = ["experiment", "variant", "seed", "run_id", "kind", "step", "point", "coords", "metric", "value"]
+def spread(data: dict, a: str, b: str) -> dict[str, float]:
+    """Per run held by both machine types ``a`` and ``b``: the largest relative difference over every
+    number it stores (0.0: bit-identical), |x - y| / max(|x|, |y|), a NaN on one side only counting 1."""
+    data = normalised(data)
+    runs = {m: {f"{r['experiment']}/{r['variant']}/seed{r['seed']}": r for r in of_machine(data, m)["runs"]} for m in (a, b)}
+
+    def values(obj):
+        if isinstance(obj, dict):
+            for k in sorted(obj):
+                yield from values(obj[k])
+        elif isinstance(obj, list):
+            for v in obj:
+                yield from values(v)
+        elif isinstance(obj, (int, float, type(None))) and not isinstance(obj, bool):
+            yield _num(obj)
+
+    out = {}
+    for name in sorted(set(runs[a]) & set(runs[b])):
+        worst = 0.0
+        xs = list(values({p: runs[a][name][p] for p in ("summary", "curves", "evaluations")}))
+        ys = list(values({p: runs[b][name][p] for p in ("summary", "curves", "evaluations")}))
+        if len(xs) != len(ys):
+            out[name] = math.inf
+            continue
+        for x, y in zip(xs, ys):
+            if _same(x, y):
+                continue
+            if math.isnan(x) or math.isnan(y) or math.isinf(x) or math.isinf(y):
+                worst = max(worst, 1.0)
+            else:
+                worst = max(worst, abs(x - y) / max(abs(x), abs(y)))
+        out[name] = worst
+    return out
+
+
+def spread_table(data: dict, a: str, b: str) -> str:
+    """Markdown: per experiment, how far machine types ``a`` and ``b`` stand apart on the runs both hold
+    (runs bit-identical, median and largest relative difference of a run's numbers; reference.spread)."""
+    data = normalised(data)
+    per_run = spread(data, a, b)
+    by_exp: dict[str, list[float]] = {}
+    for name, worst in per_run.items():
+        by_exp.setdefault(name.split("/")[0], []).append(worst)
+    label = lambda k: data["machines"][k].get("cpu") or k  # noqa: E731
+    lines = [f"Runs held by both {label(a)} (`{a}`) and {label(b)} (`{b}`): {len(per_run)}, "
+             f"bit-identical: {sum(v == 0.0 for v in per_run.values())}.", "",
+             "| experiment | runs | bit-identical | median of the largest relative difference | largest |",
+             "|---|---|---|---|---|"]
+    for exp, vals in sorted(by_exp.items()):
+        vals = sorted(vals)
+        median = vals[len(vals) // 2] if len(vals) % 2 else (vals[len(vals) // 2 - 1] + vals[len(vals) // 2]) / 2
+        lines.append(f"| `{exp}` | {len(vals)} | {sum(v == 0.0 for v in vals)} | {median:.2g} | {vals[-1]:.2g} |")
+    return "\n".join(lines) + "\n"
+
+
+LONG_COLUMNS = ["experiment", "variant", "seed", "run_id", "machine", "kind", "step", "point", "coords", "metric", "value"]
 
 
 def long_rows(data: dict):
     """The runs of a built reference as long-format rows (LONG_COLUMNS): every summary value, curve point
     and per-grid-point evaluation one row (``ctlrl export --format csv``)."""
     for r in data["runs"]:
-        base = {"experiment": r["experiment"], "variant": r["variant"], "seed": r["seed"], "run_id": r["run_id"]}
+        base = {"experiment": r["experiment"], "variant": r["variant"], "seed": r["seed"], "run_id": r["run_id"],
+                "machine": r["machine"]}
         for m, v in sorted(r["summary"].items()):
             yield {**base, "kind": "summary", "step": "", "point": "", "coords": "", "metric": m, "value": v}
         for m, c in r["curves"].items():

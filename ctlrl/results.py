@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from .errors import CtlrlError
+from .provenance import machine_key
 from .store import Store
 
 if TYPE_CHECKING:
@@ -42,6 +43,7 @@ class RunResult:
     points: dict[str, list[float]] = field(repr=False)
     metrics: dict[str, list[float]] = field(repr=False)
     system: dict = field(default_factory=dict, repr=False)  # the run's system config (name, params)
+    machine: str = ""  # provenance.machine_key of the machine type that computed it
 
     def curve(self, metric: str) -> tuple[np.ndarray, np.ndarray]:
         rows = self.curves.get(metric, [])
@@ -81,11 +83,14 @@ def _default_catalog():
 
 class StoreResults:
     """Finished runs in the database whose config is the catalog's current one (a run made before its
-    experiment, or the code version, changed is kept in the store but not shown)."""
+    experiment, or the code version, changed is kept in the store but not shown), computed with
+    ``execution`` (spec.Experiment.runs; default: native on the CPU, what figures and claims read)."""
 
-    def __init__(self, store: Store, catalog: "Catalog | None" = None):
+    def __init__(self, store: Store, catalog: "Catalog | None" = None, execution: dict | None = None):
         self.store, self.source = store, str(store.path)
         self.catalog = catalog if catalog is not None else _default_catalog()
+        self.execution = execution or {}
+        self.machines: dict[str, dict] = {}  # machine key -> machine type, of the runs read so far
 
     def _current(self, row: dict) -> bool:
         if row["experiment"] not in self.catalog.experiments:
@@ -93,7 +98,13 @@ class StoreResults:
         exp = self.catalog[row["experiment"]]
         if row["variant"] not in exp.variant_names:
             return False
-        return exp.runs(row["profile"], [row["seed"]], [row["variant"]])[0].id == row["id"]
+        return exp.runs(row["profile"], [row["seed"]], [row["variant"]], self.execution)[0].id == row["id"]
+
+    def machine(self, row: dict) -> dict:
+        """The machine type a row was computed on (rows before schema 4: this machine's, as exports assumed)."""
+        from .provenance import run_machine
+
+        return json.loads(row["machine"]) if row.get("machine") else run_machine(self.execution)
 
     def experiments(self, profile: str) -> set[str]:
         return {row["experiment"] for row in self.store.runs(profile=profile, status="finished") if self._current(row)}
@@ -109,33 +120,66 @@ class StoreResults:
             if not self._current(row):
                 continue
             points, metrics = self.store.evaluations(row["id"])
+            machine = self.machine(row)
+            self.machines[machine_key(machine)] = machine
             out.append(RunResult(row["experiment"], row["variant"], row["profile"], row["seed"], row["id"],
                                  self.store.summary(row["id"]), self.store.curves(row["id"]), points, metrics,
-                                 json.loads(row["config"])["system"]))
+                                 json.loads(row["config"])["system"], machine_key(machine)))
         return out
+
+    def executions(self, profile: str) -> list[dict]:
+        """The executions (native CPU first) of the profile's stored runs."""
+        found = {json.dumps(json.loads(row["config"]).get("execution", {}), sort_keys=True)
+                 for row in self.store.runs(profile=profile)}
+        return [json.loads(e) for e in sorted(found | {"{}"}, key=lambda e: (e != "{}", e))]
 
 
 class ReferenceResults:
-    """The runs of a committed reference file (reference.py), read against ``catalog`` (default: the shipped one)."""
+    """The runs of a committed reference file (reference.py), read against ``catalog`` (default: the shipped one).
+
+    Figures and claims read native CPU runs (no ``execution``). Where the file holds one run on several
+    machine types, the run of the machine type that holds the most runs in the file is read (the file's
+    main machine; ties: the key's order), so one figure does not mix machines where it need not;
+    ``used`` counts the runs read per machine type, for the report and ``verify`` to name."""
 
     def __init__(self, path: str | Path, catalog: "Catalog | None" = None):
+        from .reference import load
+
         self.source = str(path)
-        self.data = json.loads(Path(path).read_text())
+        self.data = load(Path(path))
         self.catalog = catalog if catalog is not None else _default_catalog()
+        native = [r for r in self.data["runs"] if not r.get("execution")]
+        size = {k: sum(r["machine"] == k for r in native) for k in self.data["machines"]}
+        rank = {k: i for i, k in enumerate(sorted(size, key=lambda k: (-size[k], k)))}
+        chosen: dict[tuple, dict] = {}
+        for r in native:
+            at = (r["experiment"], r["variant"], r["seed"])
+            if at not in chosen or rank[r["machine"]] < rank[chosen[at]["machine"]]:
+                chosen[at] = r
+        self._runs = sorted(chosen.values(), key=lambda r: (r["experiment"], r["variant"], r["seed"]))
+        self.used: dict[str, int] = {}
+        for r in self._runs:
+            self.used[r["machine"]] = self.used.get(r["machine"], 0) + 1
+
+    def machine_names(self) -> str:
+        """'Intel(R) Xeon(R) Processor (405 runs), AMD EPYC (12 runs)': the machine types the read runs come from."""
+        label = lambda k: self.data["machines"][k].get("cpu") or k  # noqa: E731
+        return ", ".join(f"{label(k)} ({n} runs)" for k, n in sorted(self.used.items(), key=lambda kv: -kv[1]))
 
     def experiments(self, profile: str) -> set[str]:
-        return {r["experiment"] for r in self.data["runs"]} if self.data.get("profile") == profile else set()
+        return {r["experiment"] for r in self._runs} if self.data.get("profile") == profile else set()
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         if self.data.get("profile") != profile:
             return []
         out = []
-        for r in self.data["runs"]:
+        for r in self._runs:
             if r["experiment"] != experiment:
                 continue
             curves = {m: list(zip(c["step"], c["value"])) for m, c in r["curves"].items()}
             out.append(RunResult(r["experiment"], r["variant"], profile, r["seed"], r["run_id"], r["summary"],
-                                 curves, r["evaluations"]["points"], r["evaluations"]["metrics"], r.get("system", {})))
+                                 curves, r["evaluations"]["points"], r["evaluations"]["metrics"], r.get("system", {}),
+                                 r["machine"]))
         return sorted(out, key=lambda x: (x.variant, x.seed))
 
 

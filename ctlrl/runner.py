@@ -11,6 +11,7 @@ turns every message it gets back into one database transaction.
 from __future__ import annotations
 
 import hashlib
+import json
 import math
 import os
 import shutil
@@ -47,6 +48,7 @@ class Plan:
     skipped: list[tuple[RunSpec, str]] = field(default_factory=list)
     resumed: dict[str, int] = field(default_factory=dict)  # task id -> checkpoint step
     copies: list[Copy] = field(default_factory=list)
+    seen: dict[str, tuple] = field(default_factory=dict)  # run id -> Store.snapshot of its row when planned
 
     @property
     def runs(self) -> list[RunSpec]:
@@ -93,14 +95,22 @@ def _split(runs: list[RunSpec], parts: int) -> list[list[RunSpec]]:
     return [runs[i:i + size] for i in range(0, len(runs), size)]
 
 
-def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False, device: str = "cpu",
+def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
          threads: int | None = None) -> Plan:
+    """What to do with each of ``specs`` (one execution: every spec computes on the same device and
+    arithmetic, see RunSpec.execution)."""
     out = Plan()
+    executions = {json.dumps(s.execution, sort_keys=True) for s in specs}
+    if len(executions) > 1:
+        raise ValueError(f"one plan computes with one execution, got {sorted(executions)}")
+    execution = specs[0].execution if specs else {"device": "cpu", "arithmetic": "native"}
+    device, arith = execution["device"], execution["arithmetic"]
     fresh: dict[tuple[str, str], list[RunSpec]] = {}  # (experiment, variant) -> runs
     resumable: dict[tuple[str, str], list[RunSpec]] = {}
     computing: dict[str, RunSpec] = {}  # work key -> the run of this plan that computes it
     for spec in specs:
         row = store.run(spec.id)
+        out.seen[spec.id] = store.snapshot(row)
         status = None if row is None or force else row["status"]
         live = status == "running" and alive(row)
         if not force and status not in ("finished", "failed") and not live:
@@ -136,7 +146,7 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
     for (old_task, path), runs in resumable.items():
         ckpt_runs = {r["id"] for r in store.db.query("SELECT id FROM runs WHERE task = ?", [old_task])}
         if {r.id for r in runs} == ckpt_runs:
-            t = Task(old_task, runs, str(store.checkpoint_dir), resume_path=path, device=device)
+            t = Task(old_task, runs, str(store.checkpoint_dir), resume_path=path, device=device, arithmetic=arith)
             out.tasks.append(t)
             out.resumed[t.id] = store.latest_checkpoint(runs[0].id)["step"]
         else:  # the checkpoint covers other runs too: start these again
@@ -149,10 +159,10 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
         biggest = max(range(len(groups)), key=lambda i: len(groups[i]))
         groups[biggest:biggest + 1] = _split(groups[biggest], 2)
     for runs in groups:
-        out.tasks.append(Task(task_id(runs), runs, str(store.checkpoint_dir), device=device))
+        out.tasks.append(Task(task_id(runs), runs, str(store.checkpoint_dir), device=device, arithmetic=arith))
     share = max(1, cores() // max(1, min(jobs, len(out.tasks))))  # at most: the free cores decide (threads.py)
-    for t in out.tasks:
-        t.threads, t.fixed_threads = share, threads
+    for t in out.tasks:  # portable arithmetic pins one thread per library (arithmetic.PINS)
+        t.threads, t.fixed_threads = share, 1 if arith == "portable" else threads
         t.inputs = _inputs(store, t.runs[0])
     return out
 
@@ -210,26 +220,49 @@ class Driver:
                 self.followers.setdefault(c.source_id, []).append(c)
 
     def copy(self, c: Copy) -> None:
-        self.store.copy_run(c.source_id, c.spec, run_provenance())
+        if not self._unchanged(c.spec.id):
+            self.outcome.skipped.append((c.spec, "taken by another driver since this one planned it"))
+            return
+        self.store.copy_run(c.source_id, c.spec, run_provenance(c.spec.execution))
         self.outcome.copied.append(c.spec.id)
+
+    def _unchanged(self, run_id: str) -> bool:
+        """Whether the run's row is as the plan saw it (no other driver has claimed, finished or copied it since)."""
+        return self.store.snapshot(self.store.run(run_id)) == self.plan.seen.get(run_id, (None,))
 
     def _live_ids(self, task: Task) -> list[str]:
         failed = self.failed.get(task.id, set())
         return [r.id for i, r in enumerate(task.runs) if i not in failed]
 
     # -- messages -----------------------------------------------------------------------
-    def handle(self, msg: tuple) -> None:
+    def handle(self, msg: tuple):
+        """One message, one transaction; files go only after the commit that stops referring to them.
+        Returns the handler's answer (for 'started': False when the task must not run)."""
         kind, tid, payload = msg
         task = self.tasks[tid]
+        self._after_commit: list[Path] = []
         with self.store.transaction():
-            getattr(self, f"_on_{kind}")(task, **payload)
+            answer = getattr(self, f"_on_{kind}")(task, **payload)
+        for path in self._after_commit:
+            shutil.rmtree(path, ignore_errors=True) if path.is_dir() else path.unlink(missing_ok=True)
         self.tick()
+        return answer
 
-    def _on_started(self, task: Task) -> None:
-        prov = run_provenance()
+    def _on_started(self, task: Task) -> bool:
+        """Claim the task's runs, atomically: inside this write transaction each row must still be as the plan
+        saw it (so no other driver has started, finished or copied it since); else nothing is touched and the
+        task is skipped. A fresh start's old checkpoint folder goes after the commit."""
+        taken = [r for r in task.runs if not self._unchanged(r.id)]
+        if taken:
+            for r in task.runs:
+                row = self.store.run(r.id)
+                why = f"{row['status']} in another driver" if row else "changed"
+                self.outcome.skipped.append((r, f"{why} since this one planned it (claimed there first)"))
+            return False
+        prov = run_provenance(task.runs[0].execution)
         resume_step = self.plan.resumed.get(task.id)
         if resume_step is None:
-            shutil.rmtree(Path(task.checkpoint_dir) / task.id, ignore_errors=True)
+            self._after_commit.append(Path(task.checkpoint_dir) / task.id)
         for r in task.runs:
             self.store.delete_results(r.id, after_step=-1 if resume_step is None else resume_step)
             self.store.start_run(r, task.id, prov)
@@ -262,8 +295,8 @@ class Driver:
             old_paths |= {c["path"] for c in self.store.older_checkpoints(rid, step)}
             self.store.add_checkpoint(rid, step, path, bytes)
             self.store.drop_checkpoint_rows(rid, step)
-        for p in old_paths - {path}:  # keep only the latest checkpoint of a task
-            Path(p).unlink(missing_ok=True)
+        # keep only the latest checkpoint of a task: the older files go once the commit no longer names them
+        self._after_commit.extend(Path(p) for p in old_paths - {path} if not self.store.referenced(p))
 
     def _on_member_failed(self, task: Task, member: int, error: str) -> None:
         self.failed.setdefault(task.id, set()).add(member)
@@ -330,7 +363,8 @@ def execute(store: Store, plan_: Plan, jobs: int = 1, console: Console | None = 
     if plan_.tasks:
         with driver.progress:
             try:
-                (executor or make_executor(jobs)).run(plan_.tasks, driver.handle, driver.tick)
+                arith = plan_.tasks[0].arithmetic
+                (executor or make_executor(jobs, arith)).run(plan_.tasks, driver.handle, driver.tick)
             except KeyboardInterrupt:
                 driver.interrupt()
                 raise

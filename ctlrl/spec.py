@@ -75,6 +75,11 @@ class RunSpec:
     def work_key(self) -> str:
         return work_key(self.config)
 
+    @property
+    def execution(self) -> dict:
+        """Where and how the run computes, as its config says (spec.EXECUTION_DEFAULTS fill the rest)."""
+        return {**EXECUTION_DEFAULTS, **self.config.get("execution", {})}
+
 
 @dataclass
 class Experiment:
@@ -117,7 +122,12 @@ class Experiment:
         """The fully resolved config of one variant at one profile (seeds included, as a list)."""
         return self.catalog._resolve(self, variant, profile)
 
-    def runs(self, profile: str, seeds: list[int] | None = None, variants: list[str] | None = None) -> list[RunSpec]:
+    def runs(self, profile: str, seeds: list[int] | None = None, variants: list[str] | None = None,
+             execution: dict | None = None) -> list[RunSpec]:
+        """The runs of this experiment at ``profile``. ``execution`` is where and how they compute, where that
+        moves their numbers: ``{"device": "cuda"}``, ``{"arithmetic": "portable"}`` (arithmetic.py); it enters
+        the config (and so the run id) only when it says something, so a native CPU run keeps its id."""
+        execution = canonical_execution(execution)
         out = []
         for v in variants or self.variant_names:
             if v not in self.variant_names:
@@ -132,10 +142,26 @@ class Experiment:
                 run_cfg = {k: cfg[k] for k in ("system", "agent", "protocol", "grid")}
                 run_cfg.update(experiment=self.name, variant=v, profile=profile, seed=int(seed),
                                code_version=job.version,
-                               inputs={f"{e}/{ev}/{s}": self.catalog[e].runs(profile, [s], [ev])[0].id
+                               inputs={f"{e}/{ev}/{s}": self.catalog[e].runs(profile, [s], [ev], execution)[0].id
                                        for e, ev, s in job.requires(run_cfg)})
+                if execution:
+                    run_cfg["execution"] = execution
                 out.append(RunSpec(config_hash(run_cfg), self.name, v, profile, int(seed), run_cfg))
         return out
+
+
+EXECUTION_DEFAULTS = {"device": "cpu", "arithmetic": "native"}
+
+
+def canonical_execution(execution: dict | None) -> dict:
+    """``execution`` without the entries that hold their default, keys sorted ({} for a native CPU run)."""
+    out = {}
+    for k, v in sorted((execution or {}).items()):
+        if k not in EXECUTION_DEFAULTS:
+            raise ValueError(f"execution: unknown key {k!r} (expected {', '.join(EXECUTION_DEFAULTS)})")
+        if v != EXECUTION_DEFAULTS[k]:
+            out[k] = v
+    return out
 
 
 def _copy(value):
@@ -502,7 +528,8 @@ class Catalog:
 
 
     def select(self, names: list[str], profile: str, seeds: list[int] | None = None,
-               variants: list[str] | None = None, with_dependencies: bool = True) -> list[list[RunSpec]]:
+               variants: list[str] | None = None, with_dependencies: bool = True,
+               execution: dict | None = None) -> list[list[RunSpec]]:
         """The runs of the named experiments (only ``seeds`` / ``variants`` when given; with several
         experiments each takes the variants it has) and, ``with_dependencies``, the runs whose final
         checkpoints they load, at the same profile; in stages, each loading only from earlier ones."""
@@ -516,13 +543,13 @@ class Catalog:
             if mine == []:
                 raise SpecError(self.file, f"experiments.{exp.name}", f"none of {', '.join(variants)} is a variant "
                                 f"of {exp.name} ({', '.join(exp.variant_names)})")
-            wanted[exp.name] = exp.runs(profile, seeds, mine)
+            wanted[exp.name] = exp.runs(profile, seeds, mine, execution)
         todo = [s for specs in wanted.values() for s in specs] if with_dependencies else []
         while todo:
             spec = todo.pop()
             for e, v, seed in spec.job.requires(spec.config):
                 have = wanted.setdefault(e, [])
-                new = [d for d in self[e].runs(profile, [seed], [v]) if d.id not in {h.id for h in have}]
+                new = [d for d in self[e].runs(profile, [seed], [v], execution) if d.id not in {h.id for h in have}]
                 have.extend(new)
                 todo.extend(new)
         return [[s for exp in stage for s in wanted[exp.name]] for stage in self.stages(list(wanted))]

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import socket
 import sqlite3
 import time
 from contextlib import contextmanager
@@ -20,7 +21,9 @@ import sqlite_utils
 
 from .errors import CtlrlError
 
-SCHEMA_VERSION = 3  # 2: runs.work_key and runs.copied_from (copies of identical computations); 3: runs.threads
+SCHEMA_VERSION = 4  # 2: runs.work_key and runs.copied_from (copies of identical computations); 3: runs.threads;
+# 4: runs.machine (the machine type that computed it) and runs.driver (who owns a running row); checkpoint
+# paths relative to the database's folder
 DEFAULT_DB = Path("results") / "ctlrl.db"
 STATUSES = ("running", "finished", "failed", "interrupted")
 
@@ -46,19 +49,74 @@ def stale_after_s() -> float:
     return float(os.environ.get(STALE_ENV, "120"))
 
 
+def _boot_id() -> str:
+    try:
+        return Path("/proc/sys/kernel/random/boot_id").read_text().strip()[:8]
+    except OSError:
+        return ""
+
+
+def _start_time(pid: int) -> str | None:
+    """A process's start time in clock ticks since boot (/proc/PID/stat field 22): with the pid it names
+    one process, so a pid the system reused for another is not taken for the driver. None: no such process."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()[19]
+    except (OSError, IndexError):
+        return None
+
+
+def driver_id(pid: int | None = None) -> str:
+    """'HOST BOOT PID START' of a driver process (this one by default): what runs.driver records."""
+    pid = os.getpid() if pid is None else pid
+    return f"{socket.gethostname()} {_boot_id()} {pid} {_start_time(pid) or ''}".strip()
+
+
+def _driver_gone(driver: str | None) -> bool | None:
+    """True when ``driver`` ran on this host (same boot) and its process is gone; None when this host cannot
+    tell (another host, no /proc): the heartbeat decides then."""
+    parts = (driver or "").split()
+    if len(parts) != 4 or not Path("/proc").is_dir():
+        return None
+    host, boot, pid, start = parts
+    if host != socket.gethostname() or boot != _boot_id():
+        return None
+    return _start_time(int(pid)) != start
+
+
 def alive(row: dict | None) -> bool:
-    """Whether ``row`` is running in a driver that is still there (its heartbeat is recent)."""
-    return row is not None and row["status"] == "running" and now() - (row["heartbeat_at"] or 0) < stale_after_s()
+    """Whether ``row`` is running in a driver that is still there: on this host, whether its process exists
+    (a driver killed with SIGKILL is seen as gone at once); elsewhere, whether its heartbeat is recent."""
+    if row is None or row["status"] != "running":
+        return False
+    gone = _driver_gone(row.get("driver"))
+    if gone is not None:
+        return not gone
+    return now() - (row["heartbeat_at"] or 0) < stale_after_s()
+
+
+def owned_elsewhere(row: dict | None) -> bool:
+    """A running row whose live driver is another process than this one: not ours to touch."""
+    return alive(row) and row.get("driver") != driver_id()
 
 
 class Store:
     def __init__(self, path: str | Path | None = None, create: bool = True):
         self.path = Path(path) if path is not None else default_db_path()
         if not create and not self.path.exists():
-            raise StoreError(f"{self.path}: no results database here (run an experiment first, "
-                             f"or point --db / CTLRL_DB at one)")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        conn = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
+            raise StoreError(f"{self.path}: no results database here (run an experiment first, or point --db / "
+                             f"CTLRL_DB at one; 'ctlrl plot/verify --from results/reference/quick.json' reads "
+                             f"the committed results)")
+        if self.path.exists() and not self.path.is_file():
+            raise StoreError(f"{self.path}: is a {'directory' if self.path.is_dir() else 'special file'}, "
+                             f"not a results database")
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            conn = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
+        except (OSError, sqlite3.OperationalError) as err:
+            blocker = next((p for p in self.path.parents if p.exists() and not p.is_dir()), None)
+            why = f"{blocker} is a file, not a directory" if blocker else (err.strerror or str(err))
+            raise StoreError(f"{self.path}: cannot open or create the results database here ({why})") from None
+        self.root = self.path.resolve().parent  # checkpoint paths are stored relative to it
         self.db = sqlite_utils.Database(conn)
         try:
             self.db.execute("PRAGMA busy_timeout = 60000")
@@ -68,13 +126,25 @@ class Store:
             # killed run needs), not against power loss; it spares one fsync per message
             self.db.execute("PRAGMA synchronous = NORMAL")
             self._check_schema()
+        except sqlite3.OperationalError as err:
+            conn.close()
+            raise StoreError(f"{self.path}: cannot use the results database ({err}; is its folder writable?)") from None
         except sqlite3.DatabaseError as err:
             conn.close()
             raise StoreError(f"{self.path}: not a usable SQLite database ({err})") from None
 
     @property
     def checkpoint_dir(self) -> Path:
-        return self.path.parent / "checkpoints"
+        return self.root / "checkpoints"
+
+    def _relative(self, path: str) -> str:
+        """A checkpoint path as stored: relative to the database's folder when inside it (the folder can then
+        move, and any working directory reads it), else absolute (an --artifacts directory)."""
+        p = Path(path).resolve()
+        return str(p.relative_to(self.root)) if p.is_relative_to(self.root) else str(p)
+
+    def _resolved(self, row: dict) -> dict:
+        return {**row, "path": str(self.root / row["path"])}  # an absolute stored path stays as it is
 
     def close(self) -> None:
         self.db.close()
@@ -90,11 +160,13 @@ class Store:
                                  f"{SCHEMA_VERSION}: upgrade ctlrl, or use another --db")
             if found == SCHEMA_VERSION:
                 return
-            if found in (1, 2):
+            if found in (1, 2, 3):
                 with self.transaction():
                     if found == 1:
                         self._migrate_1_to_2()
-                    self._migrate_2_to_3()
+                    if found <= 2:
+                        self._migrate_2_to_3()
+                    self._migrate_3_to_4()
                 return
         elif tables:
             raise StoreError(f"{self.path} is an SQLite database but not a ctlrl one (tables: {', '.join(sorted(tables))})")
@@ -109,7 +181,7 @@ class Store:
             "config": str, "status": str, "error": str, "task": str,
             "created_at": float, "started_at": float, "finished_at": float, "heartbeat_at": float,
             "wall_s": float, "steps_done": int, "git_commit": str, "versions": str, "host": str,
-            "work_key": str, "copied_from": str, "threads": str,
+            "work_key": str, "copied_from": str, "threads": str, "machine": str, "driver": str,
         }, pk="id", if_not_exists=True)
         db["curves"].create({"run_id": str, "step": int, "metric": str, "value": float},
                             pk=("run_id", "metric", "step"), foreign_keys=[("run_id", "runs", "id")],
@@ -141,6 +213,19 @@ class Store:
 
     def _migrate_2_to_3(self) -> None:
         self.db.execute("ALTER TABLE runs ADD COLUMN threads TEXT")
+
+    def _migrate_3_to_4(self) -> None:
+        """runs.machine and runs.driver; checkpoint paths, written relative to the working directory of the
+        command that made them, rewritten relative to the database's folder (from their 'checkpoints' part)."""
+        self.db.execute("ALTER TABLE runs ADD COLUMN machine TEXT")
+        self.db.execute("ALTER TABLE runs ADD COLUMN driver TEXT")
+        for row in list(self.db.query("SELECT run_id, step, path FROM checkpoints")):
+            parts = Path(row["path"]).parts
+            if Path(row["path"]).is_absolute() or "checkpoints" not in parts:
+                continue
+            i = len(parts) - 1 - parts[::-1].index("checkpoints")
+            self.db.execute("UPDATE checkpoints SET path = ? WHERE run_id = ? AND step = ?",
+                            [str(Path(*parts[i:])), row["run_id"], row["step"]])
         self.db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     @contextmanager
@@ -170,14 +255,21 @@ class Store:
         sql = "SELECT * FROM runs" + (" WHERE " + " AND ".join(where) if where else "")
         return list(self.db.query(sql + " ORDER BY experiment, variant, profile, seed", args))
 
+    @staticmethod
+    def snapshot(row: dict | None) -> tuple:
+        """What a run's row looked like when a plan was made: a claim goes ahead only if it still does."""
+        return (None,) if row is None else (row["status"], row.get("driver"), row["started_at"], row["finished_at"])
+
     def start_run(self, spec, task_id: str, provenance: dict) -> None:
-        """Insert or reset the row of a run about to execute (its finished data stays if resuming)."""
+        """Insert or reset the row of a run about to execute (its finished data stays if resuming); the row
+        names this process as its driver. Call inside the transaction that checked the claim (runner)."""
         t = now()
         existing = self.run(spec.id)
         row = {"id": spec.id, "experiment": spec.experiment, "variant": spec.variant,
                "profile": spec.profile, "seed": spec.seed, "config": json.dumps(spec.config, sort_keys=True),
                "status": "running", "error": None, "task": task_id, "started_at": t, "heartbeat_at": t,
-               "finished_at": None, "work_key": spec.work_key, "copied_from": None, **provenance}
+               "finished_at": None, "work_key": spec.work_key, "copied_from": None, "driver": driver_id(),
+               **provenance}
         if existing is None:
             row.update(created_at=t, steps_done=0, wall_s=0.0)
             self.db["runs"].insert(row)
@@ -211,6 +303,7 @@ class Store:
                             ("grid_points", "point, axis, value"), ("summaries", "metric, value")):
             self.db.execute(f"INSERT INTO {table} (run_id, {cols}) SELECT ?, {cols} FROM {table} WHERE run_id = ?",
                             [spec.id, source_id])
+        self.db["runs"].update(spec.id, {"machine": src.get("machine")})
         ckpt = self.latest_checkpoint(source_id)
         if ckpt is not None and Path(ckpt["path"]).is_file():
             target = self.checkpoint_dir / "copies" / spec.id / Path(ckpt["path"]).name
@@ -278,15 +371,21 @@ class Store:
             pk=("run_id", "metric"))
 
     def add_checkpoint(self, run_id: str, step: int, path: str, size: int) -> None:
-        self.db["checkpoints"].upsert({"run_id": run_id, "step": step, "path": path, "bytes": size,
+        self.db["checkpoints"].upsert({"run_id": run_id, "step": step, "path": self._relative(path), "bytes": size,
                                        "created_at": now()}, pk=("run_id", "step"))
 
     def latest_checkpoint(self, run_id: str) -> dict | None:
+        """The run's newest checkpoint row, its path resolved against the database's folder."""
         rows = list(self.db.query("SELECT * FROM checkpoints WHERE run_id = ? ORDER BY step DESC LIMIT 1", [run_id]))
-        return rows[0] if rows else None
+        return self._resolved(rows[0]) if rows else None
 
     def older_checkpoints(self, run_id: str, keep_step: int) -> list[dict]:
-        return list(self.db.query("SELECT * FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, keep_step]))
+        return [self._resolved(r) for r in
+                self.db.query("SELECT * FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, keep_step])]
+
+    def referenced(self, path: str) -> bool:
+        """Whether any checkpoint row still points at ``path`` (a file shared by the seeds of a task)."""
+        return self.db.execute("SELECT 1 FROM checkpoints WHERE path = ? LIMIT 1", [self._relative(path)]).fetchone() is not None
 
     def drop_checkpoint_rows(self, run_id: str, before_step: int) -> None:
         self.db.execute("DELETE FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, before_step])

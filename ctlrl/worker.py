@@ -14,10 +14,12 @@ from typing import Callable
 
 import torch
 
+from . import arithmetic
 from .spec import RunSpec
 
 Send = Callable[[tuple], None]
-FAULT_ENV = "CTLRL_FAULT"  # test hook: 'exit@N' kills the process, 'interrupt@N' raises Ctrl-C, after checkpoint N
+FAULT_ENV = "CTLRL_FAULT"  # test hook, after checkpoint N: 'exit@N' kills the process, 'interrupt@N' raises
+# Ctrl-C, 'pause@N' sleeps (for a test to kill the driver while the run is half done)
 
 
 @dataclass
@@ -27,6 +29,7 @@ class Task:
     checkpoint_dir: str
     resume_path: str | None = None
     device: str = "cpu"
+    arithmetic: str = "native"        # arithmetic.py: 'portable' pins the CPU code paths of the worker
     threads: int = 1                  # at most this many torch threads (its share of the cores)
     fixed_threads: int | None = None  # --threads N: exactly this many
     inputs: dict = field(default_factory=dict)  # "experiment/variant/seed" -> {path: final checkpoint, run: its id there}
@@ -110,6 +113,10 @@ class RunContext:
             os._exit(86)
         if what == "interrupt":
             raise KeyboardInterrupt
+        if what == "pause":
+            import time
+
+            time.sleep(600)
 
 
 def execute_task(task: Task, send: Send) -> None:
@@ -121,6 +128,7 @@ def execute_task(task: Task, send: Send) -> None:
     # them to zero changes no number above that size; every task runs with it (inline and in workers).
     torch.set_flush_denormal(True)
     try:
+        arithmetic.verify(task.arithmetic)
         ctx = RunContext(task, send)
         ctx.threads.start()
         send(("threads", task.id, {"used": list(ctx.threads.used)}))

@@ -4,6 +4,8 @@ from pathlib import Path
 
 from conftest import REPO
 
+from ctlrl.provenance import machine_key
+
 
 def test_list_and_show(cli):
     result = cli("list")
@@ -57,7 +59,7 @@ def test_run_plot_verify_export_check(cli, tmp_path):
 
     result = cli("export", "chapter3-lqr", "--format", "csv", "--profile", "smoke")
     lines = result.output.splitlines()
-    assert lines[0] == "experiment,variant,seed,run_id,kind,step,point,coords,metric,value"
+    assert lines[0] == "experiment,variant,seed,run_id,machine,kind,step,point,coords,metric,value"
     assert sum(",evaluation," in line and ",score," in line for line in lines) == 2 * 30
     data = json.loads(cli("export", "chapter3-lqr", "--format", "json", "--profile", "smoke").output)
     assert {r["variant"] for r in data["runs"]} == {"nominal", "matched"}
@@ -67,13 +69,15 @@ def test_run_plot_verify_export_check(cli, tmp_path):
     result = cli("verify", "--from", ref_file)
     assert result.exit_code == 0 and "holds" in result.output
 
-    result = cli("check", "chapter3-lqr", "--profile", "smoke")
-    assert result.exit_code == 0 and "OK" in result.output and "exact" in result.output
+    result = cli("check", "chapter3-lqr", "--profile", "smoke", "--arithmetic", "native")
+    assert result.exit_code == 0 and "OK" in result.output and "bit for bit" in result.output
+    result = cli("check", "chapter3-lqr", "--profile", "smoke")  # the file holds no portable runs
+    assert result.exit_code == 2 and "no runs of this machine type with portable arithmetic" in result.output
 
     doc = json.loads(ref_file.read_text())
     doc["runs"][0]["summary"]["good_fraction"] += 0.01
     ref_file.write_text(json.dumps(doc))
-    result = cli("check", "chapter3-lqr", "--profile", "smoke")
+    result = cli("check", "chapter3-lqr", "--profile", "smoke", "--arithmetic", "native")
     assert result.exit_code == 1 and "summary.good_fraction" in result.output
 
 
@@ -96,10 +100,17 @@ def test_reference_export_keeps_the_files_runs_a_fresh_database_lacks(cli, tmp_p
     assert [r["variant"] for r in runs] == ["matched", "nominal"] and runs[1] == nominal
 
     doc = json.loads(ref_file.read_text())
-    doc["machine"]["cpu"] = "another CPU"  # one reference holds one machine type's numbers
+    (mine,) = doc["machines"]
+    for r in doc["runs"]:  # the file's nominal run now comes from another CPU: no export here may drop it
+        if r["variant"] == "nominal":
+            other = {**doc["machines"][mine], "cpu": "Another CPU"}
+            r["machine"] = machine_key(other)
+            doc["machines"][r["machine"]] = other
     ref_file.write_text(json.dumps(doc))
-    assert "0 kept" in cli("export", "--reference", "--profile", "smoke", "--out", ref_file).output
-    assert [r["variant"] for r in json.loads(ref_file.read_text())["runs"]] == ["matched"]
+    result = cli("export", "--reference", "--profile", "smoke", "--out", ref_file)
+    assert "1 kept" in result.output and "0 of its runs dropped" in result.output
+    runs = json.loads(ref_file.read_text())["runs"]
+    assert [(r["variant"], r["machine"] == mine) for r in runs] == [("matched", True), ("nominal", False)]
 
     cli("export", "--reference", "--profile", "smoke", "--out", tmp_path / "other.json")
     ref_file.write_text("{not json")

@@ -45,3 +45,58 @@ def test_a_mutated_experiments_file_is_exit_0_or_2_with_the_file_named(tmp_path,
         assert result.exit_code in (0, 2), (args, result.output)
         if result.exit_code == 2 and args == ["list"]:
             assert str(path) in " ".join(result.output.split()) or "experiments.yaml" in result.output, result.output
+
+
+# -- path arguments -------------------------------------------------------------------------------
+def _bad_paths(root: Path) -> dict[str, Path]:
+    """Wrong paths of each kind (as root, permission bits do not stop this process, so 'unwritable' is a
+    path under a regular file or inside /proc, which no one can write)."""
+    root.mkdir()
+    (root / "a-file").write_text("not a directory\n")
+    (root / "a-dir").mkdir()
+    (root / "junk.json").write_text("{not json")
+    return {"missing": root / "missing" / "x.json", "under a file": root / "a-file" / "x.json",
+            "a directory": root / "a-dir", "not json": root / "junk.json", "unwritable": Path("/proc/ctlrl-x/y")}
+
+
+# (command, option, the kinds of bad path it is given); --db and --experiments are global options
+PATH_ARGUMENTS = [
+    (["list"], "--experiments", ["missing", "under a file", "a directory"]),
+    (["run", "chapter3-lqr", "--profile", "smoke", "-q"], "--db", ["under a file", "a directory", "unwritable"]),
+    (["status"], "--db", ["missing", "under a file", "a directory", "not json"]),
+    (["plot", "--fig", "lqr", "--from"], None, ["missing", "under a file", "a directory", "not json"]),
+    (["verify", "--from"], None, ["missing", "under a file", "a directory", "not json"]),
+    (["check", "chapter3-lqr", "--reference"], None, ["missing", "under a file", "a directory", "not json"]),
+    (["plot", "--fig", "lqr", "--from", "results/reference/smoke.json", "--out"], None, ["under a file", "unwritable"]),
+    (["export", "--profile", "smoke", "--out"], None, ["under a file", "a directory", "unwritable"]),
+    (["export", "--profile", "smoke", "--reference", "--out"], None, ["under a file", "a directory", "unwritable"]),
+    (["run", "chapter3-lqr", "--profile", "smoke", "--executor", "ray", "--artifacts"], None,
+     ["under a file", "unwritable"]),
+]
+
+
+def test_every_path_argument_given_a_bad_path_exits_2_naming_it_and_writes_nothing(tmp_path, monkeypatch):
+    import pytest
+
+    monkeypatch.chdir(Path(__file__).resolve().parent.parent)
+    runner = CliRunner()
+    good_db = tmp_path / "good.db"
+    assert runner.invoke(app, ["--db", str(good_db), "run", "chapter3-lqr", "--profile", "smoke",
+                               "--variant", "nominal", "-q"]).exit_code == 0
+    bad = _bad_paths(tmp_path / "bad")
+    before = sorted(p.name for p in (tmp_path / "bad").rglob("*"))
+    for command, option, kinds in PATH_ARGUMENTS:
+        if "--executor" in command:
+            pytest.importorskip("ray")
+        for kind in kinds:
+            path = bad[kind]
+            if option is None:  # the path follows the command's own option
+                args = ["--db", str(good_db), *command, str(path)]
+            else:
+                args = [option, str(path), *command]
+            result = runner.invoke(app, args)
+            said = " ".join(result.output.split())
+            assert result.exit_code == 2, (args, result.output, result.exception)
+            assert str(path) in said or str(path.parent) in said, (args, said)
+            assert "Traceback" not in result.output, args
+    assert sorted(p.name for p in (tmp_path / "bad").rglob("*")) == before  # nothing written there

@@ -65,10 +65,11 @@ def test_the_regression_check_reads_a_stored_nan_as_nan():
     from ctlrl import reference
 
     def doc(values):
-        return {"machine": "m", "runs": [{"experiment": "e", "variant": "v", "seed": 0, "summary": {},
-                                          "curves": {"return_satisfying": {"step": [1, 2], "value": values}},
-                                          "evaluations": {}}]}
+        return {"profile": "smoke", "machine": {"cpu": "m"},
+                "runs": [{"experiment": "e", "variant": "v", "seed": 0, "summary": {},
+                          "curves": {"return_satisfying": {"step": [1, 2], "value": values}}, "evaluations": {}}]}
 
-    assert reference.compare(doc([None, -3.0]), doc([None, -3.0])) == (True, [])
-    exact, diffs = reference.compare(doc([None, -3.0]), doc([-2.0, -3.0]))
+    compared, diffs = reference.compare(doc([None, -3.0]), doc([None, -3.0]))
+    assert len(compared) == 1 and diffs == []
+    compared, diffs = reference.compare(doc([None, -3.0]), doc([-2.0, -3.0]))
     assert len(diffs) == 1 and "return_satisfying" in diffs[0]

@@ -1,0 +1,63 @@
+"""A reference file holds several machine types: export adds or replaces only its own machine type's runs,
+the check compares a run only with the run of its own machine type, readers say which machine's run they use."""
+import json
+
+from ctlrl import reference, spec
+from ctlrl.provenance import machine_key
+from ctlrl.results import ReferenceResults
+
+A = {"machine": "x86_64", "cpu": "Fake CPU A", "system": "Linux", "python": "3", "numpy": "2", "torch": "2"}
+B = {**A, "cpu": "Fake CPU B"}
+KA, KB = machine_key(A), machine_key(B)
+
+
+def run(variant: str, machine: str, score: float) -> dict:
+    (r,) = spec.load()["chapter3-lqr"].runs("smoke", variants=[variant])
+    return {"experiment": "chapter3-lqr", "variant": variant, "seed": 0, "run_id": r.id, "machine": machine,
+            "summary": {"good_fraction": score}, "curves": {}, "evaluations": {"points": {}, "metrics": {}},
+            "system": {}}
+
+
+def doc(machines: dict, runs: list[dict]) -> dict:
+    return {"format": 2, "profile": "smoke", "machines": machines, "runs": runs, "failed": []}
+
+
+def test_an_export_on_one_machine_type_keeps_every_other_machine_types_runs():
+    existing = doc({KA: A, KB: B}, [run("nominal", KA, 0.1), run("nominal", KB, 0.2), run("matched", KB, 0.3)])
+    fresh = doc({KA: A}, [run("nominal", KA, 0.5)])  # machine A exports its rerun of nominal
+    merged, counts = reference.merge(fresh, existing, spec.load(), "smoke")
+    assert counts == {"database": 1, "kept": 2, "dropped": 0}
+    got = {(r["variant"], r["machine"]): r["summary"]["good_fraction"] for r in merged["runs"]}
+    assert got == {("nominal", KA): 0.5, ("nominal", KB): 0.2, ("matched", KB): 0.3}
+    assert set(merged["machines"]) == {KA, KB}
+
+    stale = {**run("matched", KA, 0.9), "run_id": "0000000000000000"}  # a config that is gone
+    merged, counts = reference.merge(fresh, doc({KA: A}, [stale]), spec.load(), "smoke")
+    assert counts["dropped"] == 1 and [r["variant"] for r in merged["runs"]] == ["nominal"]
+
+
+def test_the_check_compares_each_run_only_with_its_own_machine_types_run():
+    ref = doc({KA: A, KB: B}, [run("nominal", KA, 0.1), run("nominal", KB, 0.2)])
+    compared, diffs = reference.compare(ref, doc({KA: A}, [run("nominal", KA, 0.1)]))
+    assert compared == [KA] and diffs == []  # B's other number is another machine's, not a difference
+    compared, diffs = reference.compare(ref, doc({KB: B}, [run("nominal", KB, 0.25)]))
+    assert compared == [KB] and len(diffs) == 1 and "good_fraction: 0.2 -> 0.25" in diffs[0]
+    C = {**A, "cpu": "Fake CPU C"}
+    assert reference.compare(ref, doc({machine_key(C): C}, [run("nominal", machine_key(C), 0.1)])) == ([], [])
+
+
+def test_readers_take_the_files_main_machine_where_both_have_a_run_and_say_so(tmp_path):
+    path = tmp_path / "ref.json"
+    path.write_text(json.dumps(doc({KA: A, KB: B}, [run("nominal", KA, 0.1), run("nominal", KB, 0.2),
+                                                    run("matched", KB, 0.3)])))
+    results = ReferenceResults(path)
+    got = {r.variant: (r.machine, r.summary["good_fraction"]) for r in results.runs("chapter3-lqr", "smoke")}
+    assert got == {"nominal": (KB, 0.2), "matched": (KB, 0.3)}  # B holds more runs: its nominal is read
+    assert results.used == {KB: 2} and results.machine_names() == "Fake CPU B (2 runs)"
+
+
+def test_a_format_1_file_reads_as_one_machine_type():
+    old = {"profile": "smoke", "machine": A, "runs": [{k: v for k, v in run("nominal", "", 0.1).items()
+                                                        if k != "machine"}], "failed": []}
+    new = reference.normalised(old)
+    assert new["machines"] == {KA: A} and [r["machine"] for r in new["runs"]] == [KA]

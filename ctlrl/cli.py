@@ -120,19 +120,34 @@ def guarded(fn):
 
 
 # -- list / show ------------------------------------------------------------------------------
+class ListFormat(str, Enum):
+    table = "table"
+    json = "json"
+    names = "names"
+
+
 @app.command("list")
 @guarded
-def list_experiments():
+def list_experiments(format: ListFormat = typer.Option(ListFormat.table, "--format",
+                                                       help="table; json (one object per experiment); names "
+                                                            "(one per line, for scripts)")):
     """Experiments with the figures they feed, their variants, seeds and profiles."""
     cat = _catalog()
+    rows = [exp.summary() for exp in cat]
+    if format == ListFormat.json:
+        sys.stdout.write(json.dumps(rows, indent=1) + "\n")
+        return
+    if format == ListFormat.names:
+        sys.stdout.write("".join(r["name"] + "\n" for r in rows))
+        return
     table = Table(title=f"experiments in {cat.file}")
-    for col in ("name", "figures", "system / algorithm", "variants", "seeds (paper)", "profiles", "description"):
+    table.add_column("name", no_wrap=True)  # the column a user copies never breaks: the description folds
+    for col in ("figures", "system / algorithm", "variants", "seeds (paper)", "profiles"):
         table.add_column(col, overflow="fold")
-    for exp in cat:
-        cfg = exp.resolve(exp.variant_names[0], "paper")
-        table.add_row(exp.name, ", ".join(exp.figures), f"{cfg['system']['name']} / {cfg['agent']['algo']}",
-                      ", ".join(exp.variant_names), str(len(cfg["seeds"])),
-                      ", ".join(p for p in PROFILES if p in exp.profiles or p == "paper"), exp.description)
+    table.add_column("description", overflow="fold", ratio=1)
+    for r in rows:
+        table.add_row(r["name"], ", ".join(r["figures"]), f"{r['system']} / {r['algorithm']}", ", ".join(r["variants"]),
+                      str(r["seeds_paper"]), ", ".join(r["profiles"]), r["description"])
     out.print(table)
 
 
@@ -177,7 +192,9 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         artifacts: Optional[Path] = typer.Option(None, "--artifacts",
                                                  help="ray: a directory every node reaches, for checkpoints "
                                                       "(default: they travel as bytes)"),
-        quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bars")):
+        quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bars"),
+        dry_run: bool = typer.Option(False, "--dry-run", help="print the plan (runs, stored or to run, "
+                                                                "dependencies, estimates) and run nothing")):
     """Run experiments: skip finished runs, resume interrupted ones, store everything."""
     from . import runner
 
@@ -202,6 +219,8 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         raise UsageError(f"--seeds: {e}") from None
     execution = {"device": device, "arithmetic": arithmetic.value}
     stages = _catalog().select(names, profile, seed_list, variant, with_deps, execution)
+    if dry_run:
+        return _print_plan(stages, jobs, force)
     store = _store()
     outcome = runner.Outcome()
     signal.signal(signal.SIGTERM, _terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
@@ -236,6 +255,37 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         raise typer.Exit(1)
     if outcome.interrupted:
         raise typer.Exit(1)
+
+
+def _print_plan(stages, jobs: int, force: bool) -> None:
+    """``ctlrl run --dry-run``: the plan against the database (an empty one if there is none), nothing written."""
+    from . import runner
+    from .store import default_db_path
+
+    path = state.db or default_db_path()
+    with tempfile.TemporaryDirectory() as tmp:
+        store = Store(path, create=False) if path.exists() else Store(Path(tmp) / "empty.db")
+        rows = runner.dry_run(store, stages, jobs=jobs, force=force)
+        store.close()
+    table = Table(title=f"ctlrl run --dry-run: {len(rows)} runs against {path}{'' if path.exists() else ' (none yet)'}")
+    for col in ("experiment / variant", "seed", "action", "detail", "task (seed batch)", "estimate"):
+        table.add_column(col, overflow="fold")
+    estimates: dict[str, float] = {}
+    for r in rows:
+        if r.estimate_s is not None:
+            estimates[r.task] = r.estimate_s
+        table.add_row(f"{r.spec.experiment}/{r.spec.variant}", str(r.spec.seed), r.action, escape(r.detail),
+                      escape(r.task), f"{r.estimate_s / 60:.1f} min" if r.estimate_s is not None else "-")
+    out.print(table)
+    todo = sum(r.action in ("run", "resume") for r in rows)
+    unknown = len({r.task for r in rows if r.action in ("run", "resume") and r.estimate_s is None})
+    total = sum(estimates.values())
+    out.print(f"{todo} to compute in {len({r.task for r in rows if r.action in ('run', 'resume')})} tasks, "
+              f"{sum(r.action == 'copy' for r in rows)} copies, {sum(r.action == 'skip' for r in rows)} skipped, "
+              f"{sum(r.action.startswith('after') for r in rows)} after an earlier stage; "
+              + (f"estimate {total / 60:.0f} min of task time from the stored wall time per step (-j {jobs} runs "
+                 f"{jobs} tasks at once)" if estimates else "no stored rates to estimate from")
+              + (f"; {unknown} tasks with no stored rate" if unknown and estimates else ""), highlight=False)
 
 
 @app.command()
@@ -378,10 +428,13 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
            profile: Profile = typer.Option(DEFAULT_PROFILE),
            from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database"),
            format: ClaimFormat = typer.Option(ClaimFormat.table, "--format"),
+           show_missing: bool = typer.Option(False, "--show-missing",
+                                             help="table from the database: also list the claims without runs"),
            allow_missing: bool = typer.Option(False, "--allow-missing",
                                               help="claims without data or measured in part do not fail the exit code"),
            into: Optional[Path] = typer.Option(None, "--into", help="with --format markdown: replace this source's "
-                                               "claims block in this file (README.md)")):
+                                               "blocks in this file (the claims table in docs/claims.md, the "
+                                               "per-chapter table in README.md)")):
     """Check the dissertation's claims over stored numbers.
 
     Scope: the claims of NAMES, --chapter or --fig; by default those of every experiment with a run.
@@ -410,11 +463,16 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
                "machines": getattr(results, "used", {}), "claims": [v.as_dict() for v in verdicts]}
         sys.stdout.write(json.dumps(doc, indent=1) + "\n")
     elif format == ClaimFormat.markdown:
-        text = cl.markdown(verdicts, profile, results.source)
+        text = cl.markdown(verdicts, profile, results.source, results)
         if into is not None:
-            name = readme.claims_block(profile, from_file)
-            readme.replace_block(into, name, text)
-            err.print(f"wrote the claims table into {into}, block '{name}'")
+            tables = {readme.claims_block(profile, from_file): text,
+                      readme.claims_block(profile, from_file, "chapters"): cl.chapter_table(verdicts, profile, results.source, results)}
+            found = [name for name in tables if readme.block(into.read_text(), name) is not None]
+            if not found:
+                raise UsageError(f"--into {into}: no block '<!-- {' -->' or '<!-- '.join(tables)} -->' to replace")
+            for name in found:
+                readme.replace_block(into, name, tables[name])
+                err.print(f"wrote block '{name}' into {into}")
         else:
             sys.stdout.write(text)
     else:
@@ -422,10 +480,17 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
         for col in ("claim", "fig", "measured", "status"):
             table.add_column(col, overflow="fold")
         colour = {cl.HOLDS: "green", cl.FAILS: "red", cl.CONTROL_FAILS: "red", cl.ERROR: "magenta"}
+        unmade = [v for v in verdicts if v.status == cl.NO_DATA] if from_file is None and not show_missing else []
         for v in verdicts:
+            if v in unmade:
+                continue
             table.add_row(escape(f"{v.claim.id}: {v.claim.text} ({v.claim.source})"), v.claim.figure,
                           escape(v.measured), f"[{colour.get(v.status, 'yellow')}]{v.status}[/]")
         out.print(table)
+        if unmade:  # after a run: the claims of what it ran, not of the variants it did not
+            out.print(f"{len(unmade)} claims in scope read runs this database lacks (not listed; --show-missing "
+                      f"lists them with the command that makes each): {', '.join(v.claim.id for v in unmade)}",
+                      highlight=False)
         out.print(summary.line(), highlight=False)
         if hasattr(results, "machine_names"):
             out.print(f"runs read from: {results.machine_names()}", highlight=False)

@@ -1,4 +1,4 @@
-"""Generated blocks of README.md: text between ``<!-- NAME -->`` and ``<!-- /NAME -->`` markers."""
+"""Generated blocks of README.md and docs/: text between ``<!-- NAME -->`` and ``<!-- /NAME -->`` markers."""
 from __future__ import annotations
 
 import re
@@ -24,6 +24,7 @@ def replace_block(path: Path, name: str, content: str) -> None:
     tmp.replace(path)
 
 
-def claims_block(profile: str, from_file: Path | None) -> str:
-    """The name of the README block holding the claims table of a reference file (or of the database)."""
-    return f"claims:{from_file.as_posix()}" if from_file is not None else f"claims:database:{profile}"
+def claims_block(profile: str, from_file: Path | None, kind: str = "claims") -> str:
+    """The name of the block holding the claims table (``kind`` 'claims', docs/claims.md) or the per-chapter
+    table ('chapters', README.md) of a reference file (or of the database)."""
+    return f"{kind}:{from_file.as_posix()}" if from_file is not None else f"{kind}:database:{profile}"

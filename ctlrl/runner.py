@@ -197,6 +197,53 @@ def _inputs(store: Store, spec: RunSpec) -> dict[str, dict]:
     return out
 
 
+@dataclass
+class PlannedRun:
+    """One line of ``ctlrl run --dry-run``: what would happen to a run, and roughly how long it takes."""
+
+    spec: RunSpec
+    action: str                   # 'run', 'resume', 'copy', 'skip', or 'after stage N' (its inputs come first)
+    detail: str = ""
+    task: str = ""                # the task (seed batch) it would run in
+    estimate_s: float | None = None  # from the stored wall time per step of finished runs of its experiment
+
+
+def _seconds_per_step(store: Store, spec: RunSpec) -> float | None:
+    """The median wall time per step of the finished, computed (not copied) runs of the run's experiment at
+    its profile in the store, else at any profile (a step costs alike at every size of one experiment)."""
+    for profile in (spec.profile, None):
+        rates = sorted(r["wall_s"] / r["steps_done"] for r in store.runs(spec.experiment, profile, "finished")
+                       if r["steps_done"] and r["wall_s"] and not r["copied_from"])
+        if rates:
+            return rates[len(rates) // 2]
+    return None
+
+
+def dry_run(store: Store, stages: list[list[RunSpec]], jobs: int = 1, force: bool = False) -> list[PlannedRun]:
+    """What ``ctlrl run`` would do with ``stages`` (Catalog.select), run by run, with nothing run or written:
+    each stage planned as the driver would plan it; a stage whose inputs an earlier stage of this command
+    makes is shown as waiting for it."""
+    out: list[PlannedRun] = []
+    for n, specs in enumerate(stages, 1):
+        try:
+            p = plan(store, specs, jobs=jobs, force=force)
+        except MissingInputs:
+            out.extend(PlannedRun(s, f"after stage {n - 1}", "loads networks an earlier stage trains") for s in specs)
+            continue
+        for t in p.tasks:
+            rate = _seconds_per_step(store, t.runs[0])
+            steps = t.runs[0].config["protocol"].get("steps")
+            resumed = p.resumed.get(t.id)
+            left = (steps - (resumed or 0)) if isinstance(steps, int) else None
+            estimate = rate * left if rate is not None and left is not None else None
+            for r in t.runs:
+                out.append(PlannedRun(r, "resume" if resumed is not None else "run",
+                                      f"from step {resumed}" if resumed is not None else "", t.label, estimate))
+        out.extend(PlannedRun(c.spec, "copy", f"of {c.source}") for c in p.copies)
+        out.extend(PlannedRun(s, "skip", why) for s, why in p.skipped)
+    return out
+
+
 class Driver:
     """Receives the messages of running tasks and writes them to the store."""
 

@@ -99,6 +99,15 @@ class Experiment:
     def variant_names(self) -> list[str]:
         return list(self.variants) or ["default"]
 
+    def summary(self) -> dict:
+        """What ``ctlrl list`` shows of it: figures, system, algorithm, variants, paper seeds, profiles."""
+        cfg = self.resolve(self.variant_names[0], "paper")
+        return {"name": self.name, "figures": list(self.figures), "system": cfg["system"]["name"],
+                "algorithm": cfg["agent"]["algo"], "variants": list(self.variant_names),
+                "seeds_paper": len(cfg["seeds"]),
+                "profiles": [p for p in PROFILES if p in self.profiles or p == "paper"],
+                "description": self.description}
+
     def variant_label(self, variant: str) -> str:
         """The variant's ``label``; the experiment's for its only variant 'default'; else the variant's name."""
         if variant in self.variant_labels:

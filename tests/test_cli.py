@@ -5,6 +5,7 @@ from pathlib import Path
 from conftest import REPO
 
 from ctlrl.provenance import machine_key
+from ctlrl.store import Store
 
 
 def test_list_and_show(cli):
@@ -179,3 +180,23 @@ def test_without_ray_the_executor_is_a_usage_error(cli, monkeypatch):
     monkeypatch.setattr(builtins, "__import__", no_ray)
     result = cli("run", "chapter3-lqr", "--profile", "smoke", "--executor", "ray")
     assert result.exit_code == 2 and "pip install -e '.[ray]'" in result.output
+
+
+def test_list_for_scripts_and_names_that_never_break(cli):
+    names = cli("list", "--format", "names").output.split()
+    rows = json.loads(cli("list", "--format", "json").output)
+    assert [r["name"] for r in rows] == names and "chapter5-preprocess-sac" in names and len(names) >= 40
+    assert {"figures", "variants", "seeds_paper", "profiles", "algorithm", "system"} <= set(rows[0])
+    table = cli("list").output  # 160 columns in a pipe: every name whole on its line
+    assert all(any(n in line for line in table.splitlines()) for n in names)
+
+
+def test_a_dry_run_prints_the_plan_and_runs_nothing(cli):
+    result = cli("run", "chapter3-case1", "--variant", "reproduced", "--profile", "smoke", "--dry-run")
+    assert result.exit_code == 0 and not cli.db.exists()
+    assert "chapter3-pretrain/v1" in result.output and "after stage" in result.output  # its dependencies first
+    cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
+    result = cli("run", "chapter3-lqr", "chapter4-pendulum-latest", "--profile", "smoke", "--dry-run")
+    assert result.exit_code == 0 and "skip" in result.output and "finished" in result.output
+    assert "2 to compute" in result.output
+    assert {r["status"] for r in Store(cli.db).runs()} == {"finished"} and len(Store(cli.db).runs()) == 2

@@ -1,41 +1,65 @@
-"""README states what the code does: its settings table matches the resolved configs, its claims tables
-are what `ctlrl verify --format markdown` prints for the committed references."""
+"""README and docs/ state what the code does: the settings table (docs/choices.md) matches the resolved
+configs, the claims tables (docs/claims.md) and README's per-chapter table are what `ctlrl verify --format
+markdown` prints for the committed references, and README stays a short front door."""
 from pathlib import Path
 
 import pytest
 import yaml
 
-from ctlrl import claims, readme, spec
+from ctlrl import claims, readme, reference, spec
 from ctlrl.results import ReferenceResults
 
 REPO = Path(__file__).resolve().parent.parent
 README = (REPO / "README.md").read_text()
+CLAIMS = (REPO / "docs" / "claims.md").read_text()
+CHOICES = (REPO / "docs" / "choices.md").read_text()
 
 
 def _settings_rows():
-    block = readme.block(README, "settings")
-    assert block is not None, "README has no <!-- settings --> block"
+    block = readme.block(CHOICES, "settings")
+    assert block is not None, "docs/choices.md has no <!-- settings --> block"
     rows = [line.strip().strip("|").split("|") for line in block.splitlines() if line.startswith("| `")]
     return [tuple(cell.strip().strip("`") for cell in row) for row in rows]
 
 
 @pytest.mark.parametrize("experiment,variant,key,value", _settings_rows())
-def test_a_setting_readme_states_is_the_one_the_spec_resolves(experiment, variant, key, value):
+def test_a_setting_the_docs_state_is_the_one_the_spec_resolves(experiment, variant, key, value):
     cfg = spec.load(REPO / "ctlrl" / "experiments.yaml")[experiment].runs("paper", variants=[variant])[0].config
     for part in key.split("."):
         cfg = cfg[part]
-    assert cfg == yaml.safe_load(value), f"README says {experiment}/{variant} {key} = {value}, the spec has {cfg!r}"
+    assert cfg == yaml.safe_load(value), f"docs say {experiment}/{variant} {key} = {value}, the spec has {cfg!r}"
 
 
 REFERENCES = ["results/reference/quick.json", "results/reference/v1/quick.json", "results/reference/v1/paper.json"]
 
 
 @pytest.mark.parametrize("source", REFERENCES)
-def test_the_readme_claims_table_is_the_verify_output(source, monkeypatch):
+def test_the_claims_tables_are_the_verify_output(source, monkeypatch):
     monkeypatch.chdir(REPO)
     results = ReferenceResults(source)
     profile = results.data["profile"]
-    text = claims.markdown(claims.evaluate(results, profile, claims.in_scope(results, profile)), profile, source)
-    assert readme.block(README, readme.claims_block(profile, Path(source))) == text, (
-        f"README's claims table of {source} is stale: ctlrl verify --from {source} --format markdown "
-        f"--into README.md --allow-missing")
+    verdicts = claims.evaluate(results, profile, claims.in_scope(results, profile))
+    fix = f"ctlrl verify --from {source} --format markdown --into FILE --allow-missing"
+    text = claims.markdown(verdicts, profile, source, results)
+    assert readme.block(CLAIMS, readme.claims_block(profile, Path(source))) == text, (
+        f"docs/claims.md's table of {source} is stale: {fix.replace('FILE', 'docs/claims.md')}")
+    chapters = readme.block(README, readme.claims_block(profile, Path(source), "chapters"))
+    if source == REFERENCES[0]:  # README's results table reads the quick reference
+        assert chapters == claims.chapter_table(verdicts, profile, source, results), (
+            f"README's results table is stale: {fix.replace('FILE', 'README.md')}")
+
+
+def test_the_readme_is_a_short_front_door():
+    assert len(README.encode()) <= 15000, "README is a front door: readings and tables belong under docs/"
+    for link in ("docs/claims.md", "docs/choices.md", "docs/reproducibility.md", "docs/experiments.md"):
+        assert f"]({link})" in README and (REPO / link).is_file()
+
+
+def test_the_cross_cpu_spread_the_docs_state_is_the_smoke_references():
+    page = (REPO / "docs" / "reproducibility.md").read_text()
+    source = "results/reference/smoke.json"
+    data = reference.load(REPO / source)
+    natives = sorted(k for k, m in data["machines"].items() if "cpu" in m)
+    assert len(natives) >= 2, "the smoke reference should hold two CPU types' native runs"
+    assert readme.block(page, f"spread:{source}") == reference.spread_table(data, *natives[:2]), (
+        "docs/reproducibility.md's spread table is stale: regenerate it with reference.spread_table")

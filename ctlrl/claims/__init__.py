@@ -200,13 +200,42 @@ class Summary:
         return 0
 
 
-def markdown(verdicts: list[Verdict], profile: str, source: str) -> str:
-    """The claims table as Markdown (README's tables are this output)."""
-    rows = [f"Claims at `{profile}`, from `{source}`: {Summary.of(verdicts).line()}.", "",
+def _runs_from(results) -> str:
+    """' Runs from: Intel(R) Xeon(R) Processor (405 runs).' for a reference file, '' for a database."""
+    names = getattr(results, "machine_names", None)
+    return f" Runs from: {names()}." if names and names() else ""
+
+
+def markdown(verdicts: list[Verdict], profile: str, source: str, results=None) -> str:
+    """The claims table as Markdown (docs/claims.md's tables are this output)."""
+    rows = [f"Claims at `{profile}`, from `{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)}", "",
             "| claim | fig | measured | status |", "|---|---|---|---|"]
     for v in verdicts:
         text = f"**{v.claim.id}**: {v.claim.text} ({v.claim.source})"
         rows.append("| " + " | ".join(x.replace("|", "\\|") for x in (text, v.claim.figure, v.measured, v.status)) + " |")
+    return "\n".join(rows) + "\n"
+
+
+CHAPTER_TITLES = {3: "Deep Q-Learning with a Simulator for Stabilization",  # the dissertation's chapter titles
+                  4: "Application of DRL to NCSs with Uncertain Network Delays",
+                  5: "DRL for STL Tasks under Uncertain Network Delays",
+                  6: "DRL under STL Constraints Using Lagrangian Relaxation"}
+
+
+def chapter_table(verdicts: list[Verdict], profile: str, source: str, results=None,
+                  link: str = "docs/claims.md") -> str:
+    """README's results table: one row per chapter, the count of each status that occurs, and a link to
+    the claims and readings."""
+    present = [s for s in STATUSES if any(v.status == s for v in verdicts)]
+    rows = [f"Claims at `{profile}` (profile settings: [docs/experiments.md](docs/experiments.md)), from "
+            f"`{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)}", "",
+            "| chapter | claims | " + " | ".join(present) + " | details |",
+            "|---|---|" + "---|" * len(present) + "---|"]
+    for chapter in sorted({v.claim.chapter for v in verdicts}):
+        mine = [v for v in verdicts if v.claim.chapter == chapter]
+        counts = " | ".join(str(sum(v.status == s for v in mine)) for s in present)
+        rows.append(f"| {chapter}: {CHAPTER_TITLES.get(chapter, '')} | {len(mine)} | {counts} | "
+                    f"[claims and reading]({link}) |")
     return "\n".join(rows) + "\n"
 
 

@@ -16,4 +16,4 @@ __version__ = "0.1.0"
 os.environ.setdefault("MKL_CBWR", "AUTO,STRICT")
 
 
-from . import envs  # noqa: E402,F401  (registers the systems, and each as a Gymnasium environment)
+from . import envs  # noqa: F401  (registers the systems, and each as a Gymnasium environment)

@@ -31,19 +31,22 @@ run is about twice as slow. It is what ``ctlrl check`` uses by default; ordinary
 A portable run is a different computation from the native one: ``execution.arithmetic`` enters its
 run id (spec.Experiment.runs). What it guarantees, and what it cannot, is in docs/choices.md.
 """
+
 from __future__ import annotations
 
 import os
 import platform
+from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Iterator
 
 ARITHMETICS = ("native", "portable")
 
 # numpy's dispatch targets above the x86-64-v2 baseline (numpy >= 2.4 names, then the older ones:
 # numpy ignores a name it does not dispatch, and cannot disable its baseline)
-_NUMPY_DISPATCH = ("X86_V3 X86_V4 AVX512_ICL AVX512_SPR AVX AVX2 F16C FMA3 AVX512F AVX512CD AVX512_KNL "
-                   "AVX512_KNM AVX512_SKX AVX512_CLX AVX512_CNL")
+_NUMPY_DISPATCH = (
+    "X86_V3 X86_V4 AVX512_ICL AVX512_SPR AVX AVX2 F16C FMA3 AVX512F AVX512CD AVX512_KNL "
+    "AVX512_KNM AVX512_SKX AVX512_CLX AVX512_CNL"
+)
 _GLIBC_MASKED = ("-AVX", "-AVX2", "-FMA", "-FMA4", "-AVX512F", "-AVX512VL", "-AVX512DQ", "-AVX512BW")
 
 PINS = {
@@ -78,7 +81,7 @@ def environment(arithmetic: str, base: dict[str, str] | None = None) -> dict[str
     env.update(PINS)
     hwcaps = "glibc.cpu.hwcaps="
     tunables = [t for t in env.get("GLIBC_TUNABLES", "").split(":") if t]
-    masked = [m for t in tunables if t.startswith(hwcaps) for m in t[len(hwcaps):].split(",") if m]
+    masked = [m for t in tunables if t.startswith(hwcaps) for m in t[len(hwcaps) :].split(",") if m]
     rest = [t for t in tunables if not t.startswith(hwcaps)]
     env["GLIBC_TUNABLES"] = ":".join(rest + [hwcaps + ",".join(dict.fromkeys(masked + list(_GLIBC_MASKED)))])
     return env
@@ -111,8 +114,11 @@ def verify(arithmetic: str) -> None:
     if torch.backends.cpu.get_cpu_capability() != "DEFAULT":
         off.append(f"torch runs {torch.backends.cpu.get_cpu_capability()} kernels (wants DEFAULT)")
     if off:
-        raise PortabilityError("portable arithmetic asked for in a process started without it: " + "; ".join(off)
-                               + " (portable tasks run in spawned worker processes; see ctlrl/arithmetic.py)")
+        raise PortabilityError(
+            "portable arithmetic asked for in a process started without it: "
+            + "; ".join(off)
+            + " (portable tasks run in spawned worker processes; see ctlrl/arithmetic.py)"
+        )
 
 
 def libc() -> str:

@@ -4,6 +4,7 @@ Exit codes: 0 success; 1 a claim with data does not hold / a regression check di
 failed; 2 bad input (experiments file, unknown figure, missing runs, unusable database);
 130 interrupted (Ctrl-C; the interrupted runs resume with the same command).
 """
+
 from __future__ import annotations
 
 import csv
@@ -14,7 +15,6 @@ import sys
 import tempfile
 from enum import Enum
 from pathlib import Path
-from typing import Optional
 
 import typer
 import yaml
@@ -32,16 +32,17 @@ from .store import Store, alive
 # ``runner`` (and with it torch) is imported by the commands that run something: ``ctlrl list``,
 # ``show``, ``status`` and ``--help`` load no torch (README: "Layout").
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="Run, store, plot and verify the experiments of the dissertation.")
+app = typer.Typer(
+    add_completion=False, no_args_is_help=True, help="Run, store, plot and verify the experiments of the dissertation."
+)
 _WIDTH = None if sys.stdout.isatty() else 160  # rich would wrap tables at 80 columns in pipes and CI
 out = Console(width=_WIDTH)
 err = Console(stderr=True, width=_WIDTH)
 
 
 class State:
-    experiments: Optional[Path] = None
-    db: Optional[Path] = None
+    experiments: Path | None = None
+    db: Path | None = None
 
 
 state = State()
@@ -49,8 +50,10 @@ state = State()
 
 @app.callback()
 def _global(
-    experiments: Optional[Path] = typer.Option(None, "--experiments", help="experiments file (default: ./experiments.yaml, else the packaged copy)"),
-    db: Optional[Path] = typer.Option(None, "--db", help="results database (default: $CTLRL_DB or results/ctlrl.db)"),
+    experiments: Path | None = typer.Option(
+        None, "--experiments", help="experiments file (default: ./experiments.yaml, else the packaged copy)"
+    ),
+    db: Path | None = typer.Option(None, "--db", help="results database (default: $CTLRL_DB or results/ctlrl.db)"),
 ):
     state.experiments, state.db = experiments, db
 
@@ -116,6 +119,7 @@ def guarded(fn):
             if e.filename is None:
                 raise
             _fail(f"{e.filename}: {e.strerror or e}")
+
     return wrapper
 
 
@@ -128,9 +132,11 @@ class ListFormat(str, Enum):
 
 @app.command("list")
 @guarded
-def list_experiments(format: ListFormat = typer.Option(ListFormat.table, "--format",
-                                                       help="table; json (one object per experiment); names "
-                                                            "(one per line, for scripts)")):
+def list_experiments(
+    format: ListFormat = typer.Option(
+        ListFormat.table, "--format", help="table; json (one object per experiment); names (one per line, for scripts)"
+    ),
+):
     """Experiments with the figures they feed, their variants, seeds and profiles."""
     cat = _catalog()
     rows = [exp.summary() for exp in cat]
@@ -146,20 +152,35 @@ def list_experiments(format: ListFormat = typer.Option(ListFormat.table, "--form
         table.add_column(col, overflow="fold")
     table.add_column("description", overflow="fold", ratio=1)
     for r in rows:
-        table.add_row(r["name"], ", ".join(r["figures"]), f"{r['system']} / {r['algorithm']}", ", ".join(r["variants"]),
-                      str(r["seeds_paper"]), ", ".join(r["profiles"]), r["description"])
+        table.add_row(
+            r["name"],
+            ", ".join(r["figures"]),
+            f"{r['system']} / {r['algorithm']}",
+            ", ".join(r["variants"]),
+            str(r["seeds_paper"]),
+            ", ".join(r["profiles"]),
+            r["description"],
+        )
     out.print(table)
 
 
 @app.command()
 @guarded
-def show(name: str, profile: Profile = typer.Option(DEFAULT_PROFILE),
-         variant: Optional[str] = typer.Option(None, help="only this variant")):
+def show(
+    name: str,
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    variant: str | None = typer.Option(None, help="only this variant"),
+):
     """The fully resolved config of an experiment, per variant, with its run ids."""
     exp, profile = _catalog()[name], profile.value
     variants = [variant] if variant else exp.variant_names
-    doc = {"experiment": exp.name, "description": exp.description, "figures": exp.figures,
-           "profile": profile, "variants": {}}
+    doc = {
+        "experiment": exp.name,
+        "description": exp.description,
+        "figures": exp.figures,
+        "profile": profile,
+        "variants": {},
+    }
     for v in variants:
         runs = exp.runs(profile, variants=[v])
         cfg = exp.resolve(v, profile)
@@ -170,31 +191,42 @@ def show(name: str, profile: Profile = typer.Option(DEFAULT_PROFILE),
 # -- run / status ------------------------------------------------------------------------------
 @app.command()
 @guarded
-def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlrl list')"),
-        profile: Profile = typer.Option(DEFAULT_PROFILE),
-        seeds: Optional[str] = typer.Option(None, help="seeds to run instead of the spec's, e.g. '0,1' or '0-4'"),
-        variant: Optional[list[str]] = typer.Option(None, help="only these variants (repeatable)"),
-        jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (1: run in this process)"),
-        device: Device = typer.Option(Device.cpu, help="cuda: a run of its own (the device enters the run id)"),
-        arithmetic: Arithmetic = typer.Option(Arithmetic.native, "--arithmetic",
-                                              help="portable: the CPU-independent arithmetic of 'ctlrl check' "
-                                                   "(about half the speed; enters the run id)"),
-        threads: Optional[int] = typer.Option(None, "--threads", min=1,
-                                              help="torch threads per task (default: the cores other processes "
-                                                   "leave free, re-checked as it runs)"),
-        force: bool = typer.Option(False, "--force", help="rerun finished and failed runs from scratch"),
-        with_deps: bool = typer.Option(True, "--with-deps/--no-deps",
-                                       help="also run the runs whose trained networks these load"),
-        executor: ExecutorKind = typer.Option(ExecutorKind.process, "--executor",
-                                              help="process: this machine (-j workers); ray: a Ray cluster"),
-        address: Optional[str] = typer.Option(None, "--address",
-                                              help="ray: the cluster (auto or HOST:PORT); default a local Ray"),
-        artifacts: Optional[Path] = typer.Option(None, "--artifacts",
-                                                 help="ray: a directory every node reaches, for checkpoints "
-                                                      "(default: they travel as bytes)"),
-        quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bars"),
-        dry_run: bool = typer.Option(False, "--dry-run", help="print the plan (runs, stored or to run, "
-                                                                "dependencies, estimates) and run nothing")):
+def run(
+    names: list[str] = typer.Argument(..., help="experiment names (see 'ctlrl list')"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    seeds: str | None = typer.Option(None, help="seeds to run instead of the spec's, e.g. '0,1' or '0-4'"),
+    variant: list[str] | None = typer.Option(None, help="only these variants (repeatable)"),
+    jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (1: run in this process)"),
+    device: Device = typer.Option(Device.cpu, help="cuda: a run of its own (the device enters the run id)"),
+    arithmetic: Arithmetic = typer.Option(
+        Arithmetic.native,
+        "--arithmetic",
+        help="portable: the CPU-independent arithmetic of 'ctlrl check' (about half the speed; enters the run id)",
+    ),
+    threads: int | None = typer.Option(
+        None,
+        "--threads",
+        min=1,
+        help="torch threads per task (default: the cores other processes leave free, re-checked as it runs)",
+    ),
+    force: bool = typer.Option(False, "--force", help="rerun finished and failed runs from scratch"),
+    with_deps: bool = typer.Option(
+        True, "--with-deps/--no-deps", help="also run the runs whose trained networks these load"
+    ),
+    executor: ExecutorKind = typer.Option(
+        ExecutorKind.process, "--executor", help="process: this machine (-j workers); ray: a Ray cluster"
+    ),
+    address: str | None = typer.Option(
+        None, "--address", help="ray: the cluster (auto or HOST:PORT); default a local Ray"
+    ),
+    artifacts: Path | None = typer.Option(
+        None, "--artifacts", help="ray: a directory every node reaches, for checkpoints (default: they travel as bytes)"
+    ),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bars"),
+    dry_run: bool = typer.Option(
+        False, "--dry-run", help="print the plan (runs, stored or to run, dependencies, estimates) and run nothing"
+    ),
+):
     """Run experiments: skip finished runs, resume interrupted ones, store everything."""
     from . import runner
 
@@ -211,6 +243,7 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         paths.writable_dir(artifacts, "--artifacts")
     if device == "cuda":
         import torch
+
         if not torch.cuda.is_available():
             raise UsageError("--device cuda: no CUDA device is available here; use --device cpu")
     try:
@@ -232,8 +265,11 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
         for spec, why in plan.skipped:
             err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
         for c in plan.copies:
-            err.print(f"copy {c.spec.experiment}/{c.spec.variant} seed {c.spec.seed}: the same computation as "
-                      f"{c.source}{' (copied when it finishes)' if c.waits else ''}", highlight=False)
+            err.print(
+                f"copy {c.spec.experiment}/{c.spec.variant} seed {c.spec.seed}: the same computation as "
+                f"{c.source}{' (copied when it finishes)' if c.waits else ''}",
+                highlight=False,
+            )
         crowded = runner.core_sharing(store, plan, jobs)
         if crowded:
             err.print(f"[yellow]warning:[/] {crowded}", highlight=False)
@@ -241,17 +277,22 @@ def run(names: list[str] = typer.Argument(..., help="experiment names (see 'ctlr
             done = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet, executor=pool)
         except KeyboardInterrupt:
             err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
-            raise typer.Exit(130)
-        for spec, why in done.skipped[len(plan.skipped):]:
+            raise typer.Exit(130) from None
+        for spec, why in done.skipped[len(plan.skipped) :]:
             err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
         outcome.merge(done)
-    err.print(f"{len(outcome.finished)} finished, {len(outcome.copied)} copied, {len(outcome.failed)} failed, "
-              f"{len(outcome.interrupted)} interrupted, {len(outcome.skipped)} skipped -> {store.path}")
+    err.print(
+        f"{len(outcome.finished)} finished, {len(outcome.copied)} copied, {len(outcome.failed)} failed, "
+        f"{len(outcome.interrupted)} interrupted, {len(outcome.skipped)} skipped -> {store.path}"
+    )
     if outcome.failed:
         for rid in outcome.failed:
             row = store.run(rid)
-            err.print(f"[red]failed[/] {row['experiment']}/{row['variant']} seed {row['seed']}: "
-                      f"{(row['error'] or '').splitlines()[0]}", highlight=False)
+            err.print(
+                f"[red]failed[/] {row['experiment']}/{row['variant']} seed {row['seed']}: "
+                f"{(row['error'] or '').splitlines()[0]}",
+                highlight=False,
+            )
         raise typer.Exit(1)
     if outcome.interrupted:
         raise typer.Exit(1)
@@ -274,28 +315,52 @@ def _print_plan(stages, jobs: int, force: bool) -> None:
     for r in rows:
         if r.estimate_s is not None:
             estimates[r.task] = r.estimate_s
-        table.add_row(f"{r.spec.experiment}/{r.spec.variant}", str(r.spec.seed), r.action, escape(r.detail),
-                      escape(r.task), f"{r.estimate_s / 60:.1f} min" if r.estimate_s is not None else "-")
+        table.add_row(
+            f"{r.spec.experiment}/{r.spec.variant}",
+            str(r.spec.seed),
+            r.action,
+            escape(r.detail),
+            escape(r.task),
+            f"{r.estimate_s / 60:.1f} min" if r.estimate_s is not None else "-",
+        )
     out.print(table)
     todo = sum(r.action in ("run", "resume") for r in rows)
     unknown = len({r.task for r in rows if r.action in ("run", "resume") and r.estimate_s is None})
     total = sum(estimates.values())
-    out.print(f"{todo} to compute in {len({r.task for r in rows if r.action in ('run', 'resume')})} tasks, "
-              f"{sum(r.action == 'copy' for r in rows)} copies, {sum(r.action == 'skip' for r in rows)} skipped, "
-              f"{sum(r.action.startswith('after') for r in rows)} after an earlier stage; "
-              + (f"estimate {total / 60:.0f} min of task time from the stored wall time per step (-j {jobs} runs "
-                 f"{jobs} tasks at once)" if estimates else "no stored rates to estimate from")
-              + (f"; {unknown} tasks with no stored rate" if unknown and estimates else ""), highlight=False)
+    out.print(
+        f"{todo} to compute in {len({r.task for r in rows if r.action in ('run', 'resume')})} tasks, "
+        f"{sum(r.action == 'copy' for r in rows)} copies, {sum(r.action == 'skip' for r in rows)} skipped, "
+        f"{sum(r.action.startswith('after') for r in rows)} after an earlier stage; "
+        + (
+            f"estimate {total / 60:.0f} min of task time from the stored wall time per step (-j {jobs} runs "
+            f"{jobs} tasks at once)"
+            if estimates
+            else "no stored rates to estimate from"
+        )
+        + (f"; {unknown} tasks with no stored rate" if unknown and estimates else ""),
+        highlight=False,
+    )
 
 
 @app.command()
 @guarded
-def status(name: Optional[str] = typer.Argument(None), profile: Optional[Profile] = typer.Option(None)):
+def status(name: str | None = typer.Argument(None), profile: Profile | None = typer.Option(None)):
     """Stored runs with their status, steps, wall time and provenance."""
     store = _store(create=False)
     table = Table(title=str(store.path))
-    for col in ("experiment", "variant", "profile", "seed", "status", "steps", "wall s", "threads", "commit", "id",
-                "error"):
+    for col in (
+        "experiment",
+        "variant",
+        "profile",
+        "seed",
+        "status",
+        "steps",
+        "wall s",
+        "threads",
+        "commit",
+        "id",
+        "error",
+    ):
         table.add_column(col, overflow="fold")
     for r in store.runs(experiment=name, profile=profile.value if profile else None):
         note = (r["error"] or "").splitlines()[0][:60] if r["error"] else ""
@@ -303,28 +368,45 @@ def status(name: Optional[str] = typer.Argument(None), profile: Optional[Profile
             note = f"copy of {r['copied_from']} (the same computation)"
         summary = store.summary(r["id"]) if r["status"] == "finished" else {}
         if summary.get("fallback_solves"):  # stage 2's departure from (3.7), counted (agents/stage2.py)
-            note = (note + "; " if note else "") + (f"stage-2 fallback to sum w_j mu_j: {summary['fallback_solves']:.0f} "
-                                                    f"solves on {summary['fallback_systems']:.0f} systems")
+            note = (note + "; " if note else "") + (
+                f"stage-2 fallback to sum w_j mu_j: {summary['fallback_solves']:.0f} "
+                f"solves on {summary['fallback_systems']:.0f} systems"
+            )
         status_ = r["status"]
         if status_ == "running" and not alive(r):
             status_ = "stale"  # its driver is gone; 'ctlrl run' resumes it
-        table.add_row(r["experiment"], r["variant"], r["profile"], str(r["seed"]), status_,
-                      str(r["steps_done"]), f"{r['wall_s'] or 0:.1f}", r["threads"] or "", (r["git_commit"] or "")[:10],
-                      r["id"], note)
+        table.add_row(
+            r["experiment"],
+            r["variant"],
+            r["profile"],
+            str(r["seed"]),
+            status_,
+            str(r["steps_done"]),
+            f"{r['wall_s'] or 0:.1f}",
+            r["threads"] or "",
+            (r["git_commit"] or "")[:10],
+            r["id"],
+            note,
+        )
     out.print(table)
 
 
 # -- export ------------------------------------------------------------------------------------
 @app.command()
 @guarded
-def export(name: Optional[str] = typer.Argument(None, help="experiment (all when omitted)"),
-           format: ExportFormat = typer.Option(ExportFormat.csv, "--format"),
-           profile: Profile = typer.Option(DEFAULT_PROFILE),
-           out_file: Optional[Path] = typer.Option(None, "--out", help="file to write (default: stdout)"),
-           reference: bool = typer.Option(False, "--reference", help="write results/reference/PROFILE.json"),
-           replace: bool = typer.Option(False, "--replace",
-                                        help="--reference: only the database's runs (default: also keep the "
-                                             "file's runs the database lacks, where their run ids still stand)")):
+def export(
+    name: str | None = typer.Argument(None, help="experiment (all when omitted)"),
+    format: ExportFormat = typer.Option(ExportFormat.csv, "--format"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    out_file: Path | None = typer.Option(None, "--out", help="file to write (default: stdout)"),
+    reference: bool = typer.Option(False, "--reference", help="write results/reference/PROFILE.json"),
+    replace: bool = typer.Option(
+        False,
+        "--replace",
+        help="--reference: only the database's runs (default: also keep the "
+        "file's runs the database lacks, where their run ids still stand)",
+    ),
+):
     """Export stored results: summaries, curves and per-grid-point evaluations."""
     profile = profile.value
     if out_file is not None:
@@ -344,9 +426,12 @@ def export(name: Optional[str] = typer.Argument(None, help="experiment (all when
             except (ValueError, KeyError, TypeError, AttributeError) as e:
                 raise UsageError(f"{path}: not a ctlrl reference file ({e}); --replace writes it anew") from None
         ref.write(data, path)
-        err.print(f"wrote {len(data['runs'])} runs to {path}: {counts['database']} from {store.path}, "
-                  f"{counts['kept']} kept from the file, {counts['dropped']} of its runs dropped "
-                  f"(their run ids no longer in experiments.yaml)", highlight=False)
+        err.print(
+            f"wrote {len(data['runs'])} runs to {path}: {counts['database']} from {store.path}, "
+            f"{counts['kept']} kept from the file, {counts['dropped']} of its runs dropped "
+            f"(their run ids no longer in experiments.yaml)",
+            highlight=False,
+        )
         return
     if name is not None:
         cat[name]
@@ -371,7 +456,7 @@ def export(name: Optional[str] = typer.Argument(None, help="experiment (all when
 
 
 # -- plot / verify / check ------------------------------------------------------------------------
-def _results(profile: Profile, from_file: Optional[Path]):
+def _results(profile: Profile, from_file: Path | None):
     """The results to read, and their profile: the database's at ``profile``, or a reference file's own."""
     from .results import ReferenceResults, StoreResults
 
@@ -388,11 +473,13 @@ def _results(profile: Profile, from_file: Optional[Path]):
 
 @app.command()
 @guarded
-def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e.g. 3.4"),
-         all_: bool = typer.Option(False, "--all", help="every figure that has data"),
-         profile: Profile = typer.Option(DEFAULT_PROFILE),
-         out_dir: Path = typer.Option(Path("plots"), "--out"),
-         from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database")):
+def plot(
+    fig: str | None = typer.Option(None, "--fig", help="figure number, e.g. 3.4"),
+    all_: bool = typer.Option(False, "--all", help="every figure that has data"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    out_dir: Path = typer.Option(Path("plots"), "--out"),
+    from_file: Path | None = typer.Option(None, "--from", help="a reference JSON instead of the database"),
+):
     """Draw figures from stored runs (PNG and PDF), or from a reference file's runs."""
     from .figures import FIGURES, MissingRuns, lookup, render
 
@@ -422,19 +509,27 @@ def plot(fig: Optional[str] = typer.Option(None, "--fig", help="figure number, e
 
 @app.command()
 @guarded
-def verify(names: Optional[list[str]] = typer.Argument(None, help="only the claims reading these experiments"),
-           chapter: Optional[int] = typer.Option(None, help="only the claims of this chapter"),
-           fig: Optional[str] = typer.Option(None, "--fig", help="only the claims of this figure"),
-           profile: Profile = typer.Option(DEFAULT_PROFILE),
-           from_file: Optional[Path] = typer.Option(None, "--from", help="a reference JSON instead of the database"),
-           format: ClaimFormat = typer.Option(ClaimFormat.table, "--format"),
-           show_missing: bool = typer.Option(False, "--show-missing",
-                                             help="table from the database: also list the claims without runs"),
-           allow_missing: bool = typer.Option(False, "--allow-missing",
-                                              help="claims without data or measured in part do not fail the exit code"),
-           into: Optional[Path] = typer.Option(None, "--into", help="with --format markdown: replace this source's "
-                                               "blocks in this file (the claims table in docs/claims.md, the "
-                                               "per-chapter table in README.md)")):
+def verify(
+    names: list[str] | None = typer.Argument(None, help="only the claims reading these experiments"),
+    chapter: int | None = typer.Option(None, help="only the claims of this chapter"),
+    fig: str | None = typer.Option(None, "--fig", help="only the claims of this figure"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    from_file: Path | None = typer.Option(None, "--from", help="a reference JSON instead of the database"),
+    format: ClaimFormat = typer.Option(ClaimFormat.table, "--format"),
+    show_missing: bool = typer.Option(
+        False, "--show-missing", help="table from the database: also list the claims without runs"
+    ),
+    allow_missing: bool = typer.Option(
+        False, "--allow-missing", help="claims without data or measured in part do not fail the exit code"
+    ),
+    into: Path | None = typer.Option(
+        None,
+        "--into",
+        help="with --format markdown: replace this source's "
+        "blocks in this file (the claims table in docs/claims.md, the "
+        "per-chapter table in README.md)",
+    ),
+):
     """Check the dissertation's claims over stored numbers.
 
     Scope: the claims of NAMES, --chapter or --fig; by default those of every experiment with a run.
@@ -453,20 +548,32 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
         cat[n]  # an unknown experiment is exit 2, naming it
     scope = cl.in_scope(results, profile, chapter, fig, names)
     if not scope:
-        why = ("no claim matches the scope given" if names or chapter or fig
-               else f"nothing has run at profile {profile!r} in {results.source}")
+        why = (
+            "no claim matches the scope given"
+            if names or chapter or fig
+            else f"nothing has run at profile {profile!r} in {results.source}"
+        )
         _fail(f"no claim in scope: {why}; nothing was verified", 3)
     verdicts = cl.evaluate(results, profile, scope)
     summary = cl.Summary.of(verdicts)
     if format == ClaimFormat.json:
-        doc = {"profile": profile, "source": results.source, "summary": summary.counts | {"controlled": summary.controlled},
-               "machines": getattr(results, "used", {}), "claims": [v.as_dict() for v in verdicts]}
+        doc = {
+            "profile": profile,
+            "source": results.source,
+            "summary": summary.counts | {"controlled": summary.controlled},
+            "machines": getattr(results, "used", {}),
+            "claims": [v.as_dict() for v in verdicts],
+        }
         sys.stdout.write(json.dumps(doc, indent=1) + "\n")
     elif format == ClaimFormat.markdown:
         text = cl.markdown(verdicts, profile, results.source, results)
         if into is not None:
-            tables = {readme.claims_block(profile, from_file): text,
-                      readme.claims_block(profile, from_file, "chapters"): cl.chapter_table(verdicts, profile, results.source, results)}
+            tables = {
+                readme.claims_block(profile, from_file): text,
+                readme.claims_block(profile, from_file, "chapters"): cl.chapter_table(
+                    verdicts, profile, results.source, results
+                ),
+            }
             found = [name for name in tables if readme.block(into.read_text(), name) is not None]
             if not found:
                 raise UsageError(f"--into {into}: no block '<!-- {' -->' or '<!-- '.join(tables)} -->' to replace")
@@ -484,13 +591,19 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
         for v in verdicts:
             if v in unmade:
                 continue
-            table.add_row(escape(f"{v.claim.id}: {v.claim.text} ({v.claim.source})"), v.claim.figure,
-                          escape(v.measured), f"[{colour.get(v.status, 'yellow')}]{v.status}[/]")
+            table.add_row(
+                escape(f"{v.claim.id}: {v.claim.text} ({v.claim.source})"),
+                v.claim.figure,
+                escape(v.measured),
+                f"[{colour.get(v.status, 'yellow')}]{v.status}[/]",
+            )
         out.print(table)
         if unmade:  # after a run: the claims of what it ran, not of the variants it did not
-            out.print(f"{len(unmade)} claims in scope read runs this database lacks (not listed; --show-missing "
-                      f"lists them with the command that makes each): {', '.join(v.claim.id for v in unmade)}",
-                      highlight=False)
+            out.print(
+                f"{len(unmade)} claims in scope read runs this database lacks (not listed; --show-missing "
+                f"lists them with the command that makes each): {', '.join(v.claim.id for v in unmade)}",
+                highlight=False,
+            )
         out.print(summary.line(), highlight=False)
         if hasattr(results, "machine_names"):
             out.print(f"runs read from: {results.machine_names()}", highlight=False)
@@ -501,14 +614,19 @@ def verify(names: Optional[list[str]] = typer.Argument(None, help="only the clai
 
 @app.command()
 @guarded
-def check(names: Optional[list[str]] = typer.Argument(None, help="only these experiments (default: all)"),
-          profile: Profile = typer.Option("smoke"),
-          reference: Optional[Path] = typer.Option(None, help="reference file (default results/reference/PROFILE.json)"),
-          jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (the numbers do not depend on it)"),
-          arithmetic: Arithmetic = typer.Option(Arithmetic.portable, "--arithmetic",
-                                                help="portable: bit-identical on every x86-64 CPU (arithmetic.py); "
-                                                     "native: this machine type's own arithmetic, compared with "
-                                                     "the reference's runs of the same machine type")):
+def check(
+    names: list[str] | None = typer.Argument(None, help="only these experiments (default: all)"),
+    profile: Profile = typer.Option("smoke"),
+    reference: Path | None = typer.Option(None, help="reference file (default results/reference/PROFILE.json)"),
+    jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (the numbers do not depend on it)"),
+    arithmetic: Arithmetic = typer.Option(
+        Arithmetic.portable,
+        "--arithmetic",
+        help="portable: bit-identical on every x86-64 CPU (arithmetic.py); "
+        "native: this machine type's own arithmetic, compared with "
+        "the reference's runs of the same machine type",
+    ),
+):
     """Rerun every experiment (or NAMES and what they load) at PROFILE into a temporary database and
     compare the named ones, bit for bit, with the reference's runs of the same machine type."""
     from . import runner
@@ -521,10 +639,12 @@ def check(names: Optional[list[str]] = typer.Argument(None, help="only these exp
     mine = machine_key(run_machine(execution))
     if mine not in stored["machines"]:
         held = ", ".join(f"{k} ({m.get('cpu') or m.get('arithmetic')})" for k, m in stored["machines"].items())
-        raise UsageError(f"{path} holds no runs of this machine type with {arithmetic.value} arithmetic ({mine}); "
-                         f"it holds: {held or 'none'}. Compare with '--arithmetic portable', or add this "
-                         f"machine's runs: ctlrl run ... --profile {profile} --arithmetic {arithmetic.value} "
-                         f"then ctlrl export --reference --profile {profile}")
+        raise UsageError(
+            f"{path} holds no runs of this machine type with {arithmetic.value} arithmetic ({mine}); "
+            f"it holds: {held or 'none'}. Compare with '--arithmetic portable', or add this "
+            f"machine's runs: ctlrl run ... --profile {profile} --arithmetic {arithmetic.value} "
+            f"then ctlrl export --reference --profile {profile}"
+        )
     cat = _catalog()
     if names:
         for n in names:
@@ -543,16 +663,19 @@ def check(names: Optional[list[str]] = typer.Argument(None, help="only these exp
     compared, diffs = ref.compare(stored, fresh)
     for d in diffs:
         out.print(f"[red]differs[/] {escape(d)}", highlight=False)
-    out.print(f"check ({profile}, {arithmetic.value} arithmetic): {len(fresh['runs'])} runs compared with {path}'s "
-              f"runs of machine type {', '.join(compared)}, bit for bit: "
-              f"{'OK' if not diffs else f'{len(diffs)} differences'}", highlight=False)
+    out.print(
+        f"check ({profile}, {arithmetic.value} arithmetic): {len(fresh['runs'])} runs compared with {path}'s "
+        f"runs of machine type {', '.join(compared)}, bit for bit: "
+        f"{'OK' if not diffs else f'{len(diffs)} differences'}",
+        highlight=False,
+    )
     if diffs:
         raise typer.Exit(1)
 
 
 def _reference_file(path: Path, option: str) -> dict:
     """A reference file read and normalised (reference.load), or exit 2 naming ``option`` and the path."""
-    paths.readable_file(path, option, hint=f"write one with 'ctlrl export --reference'")
+    paths.readable_file(path, option, hint="write one with 'ctlrl export --reference'")
     try:
         return ref.load(path)
     except (ValueError, KeyError, TypeError, AttributeError) as e:
@@ -562,8 +685,10 @@ def _reference_file(path: Path, option: str) -> dict:
 # -- bench -------------------------------------------------------------------------------------
 @app.command()
 @guarded
-def bench(only: Optional[str] = typer.Option(None, help="one benchmark group"),
-          as_json: bool = typer.Option(False, "--json", help="one JSON object per line")):
+def bench(
+    only: str | None = typer.Option(None, help="one benchmark group"),
+    as_json: bool = typer.Option(False, "--json", help="one JSON object per line"),
+):
     """Measure ctlrl against its own per-element baseline and its peers, side by side."""
     from . import benchmarks
 
@@ -576,9 +701,14 @@ def bench(only: Optional[str] = typer.Option(None, help="one benchmark group"),
     for col in ("name", "value", "unit", "baseline", "ratio", "peak RSS MB"):
         table.add_column(col)
     for r in records:
-        table.add_row(r.name, f"{r.value:,.0f}", r.unit,
-                      f"{r.baseline:,.0f} ({r.baseline_name})" if r.baseline else "-",
-                      f"{r.ratio:.3g}x" if r.ratio else "-", f"{r.peak_rss_mb:.0f}")
+        table.add_row(
+            r.name,
+            f"{r.value:,.0f}",
+            r.unit,
+            f"{r.baseline:,.0f} ({r.baseline_name})" if r.baseline else "-",
+            f"{r.ratio:.3g}x" if r.ratio else "-",
+            f"{r.peak_rss_mb:.0f}",
+        )
     out.print(table)
 
 

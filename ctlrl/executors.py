@@ -4,11 +4,13 @@ Both speak the same small interface, ``run(tasks, handle, tick)``: every message
 sends reaches ``handle`` in the driver, in order, and ``tick`` is called while waiting, so a
 Ray (or any other) executor only has to deliver the same messages.
 """
+
 from __future__ import annotations
 
 import multiprocessing as mp
+from collections.abc import Callable
 from multiprocessing.connection import wait
-from typing import Callable, Protocol
+from typing import Protocol
 
 from . import arithmetic
 from .worker import Task, execute_task, worker_main

@@ -1,4 +1,5 @@
 """What identifies a run: the hash of its resolved config (the run id) and of what it computes (the work key)."""
+
 from __future__ import annotations
 
 import hashlib
@@ -19,14 +20,17 @@ def _without_added_defaults(config: dict) -> dict:
             return {}
 
     out = config
-    for key, schemas in (("agent", lambda b: getattr(ALGORITHMS.get(b.get("algo")), "params", {})),
-                         ("system", lambda b: envs.lookup(b.get("name")).params)):
+    for key, schemas in (
+        ("agent", lambda b: getattr(ALGORITHMS.get(b.get("algo")), "params", {})),
+        ("system", lambda b: envs.lookup(b.get("name")).params),
+    ):
         block = config.get(key)
         if not isinstance(block, dict) or not isinstance(block.get("params"), dict):
             continue
         schema = schema_of(block, schemas)
-        params = {k: v for k, v in block["params"].items()
-                  if not (k in schema and schema[k].added and v == schema[k].default)}
+        params = {
+            k: v for k, v in block["params"].items() if not (k in schema and schema[k].added and v == schema[k].default)
+        }
         if len(params) != len(block["params"]):
             out = {**out, key: {**block, "params": params}}
     return out

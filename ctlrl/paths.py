@@ -4,6 +4,7 @@ The CLI calls these on ``--db``, ``--experiments``, ``--from``, ``--reference``,
 ``--artifacts``; a missing, unreadable, unwritable or wrong-kind path is a UsageError (exit 2), raised
 before the command has created or written anything.
 """
+
 from __future__ import annotations
 
 import os

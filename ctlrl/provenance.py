@@ -1,4 +1,5 @@
 """Where a number came from: git commit, package versions, host, machine type."""
+
 from __future__ import annotations
 
 import json
@@ -18,10 +19,15 @@ def git_commit() -> str:
     """HEAD of the checkout the package runs from (with '+dirty' if it has local changes), or ''."""
     root = Path(__file__).resolve().parent.parent
     try:
-        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
-                              text=True, timeout=5, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=5).stdout.strip()
+        head = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+        ).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return ""
     return head + ("+dirty" if dirty else "")
@@ -54,8 +60,13 @@ def machine_type(arithmetic: str = "native") -> dict[str, str]:
     Under portable arithmetic (arithmetic.py) the CPU model no longer decides, the C library's
     version (its libm) still does."""
     v = versions()
-    common = {"machine": platform.machine(), "system": platform.system(),
-              "python": v["python"], "numpy": v["numpy"], "torch": v["torch"]}
+    common = {
+        "machine": platform.machine(),
+        "system": platform.system(),
+        "python": v["python"],
+        "numpy": v["numpy"],
+        "torch": v["torch"],
+    }
     if arithmetic == "native":
         return {**common, "cpu": cpu_model()}
     from .arithmetic import libc
@@ -86,5 +97,9 @@ def run_machine(execution: dict) -> dict[str, str]:
 
 def run_provenance(execution: dict | None = None) -> dict:
     """The provenance columns of a run's row: commit, versions, host, and the machine type (JSON)."""
-    return {"git_commit": git_commit(), "versions": json.dumps(versions(), sort_keys=True),
-            "host": socket.gethostname(), "machine": json.dumps(run_machine(execution or {}), sort_keys=True)}
+    return {
+        "git_commit": git_commit(),
+        "versions": json.dumps(versions(), sort_keys=True),
+        "host": socket.gethostname(),
+        "machine": json.dumps(run_machine(execution or {}), sort_keys=True),
+    }

@@ -10,6 +10,7 @@ message, so the store points at local files as it does with local processes. A t
 dies (killed, out of memory, a lost node) is reported 'crashed'; the next run resumes it from the last
 checkpoint that reached the driver. Ray is imported here only (``pip install -e '.[ray]'``).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -53,8 +54,9 @@ def _node_task(task: Task, files: dict, queue, fault: str, shared: bool) -> None
         if task.resume_path:
             resume = work / "resume.pt"
             resume.write_bytes(files["resume"])
-        task = dataclasses.replace(task, checkpoint_dir=str(work / "checkpoints"), inputs=inputs,
-                                   resume_path=str(resume) if resume else None)
+        task = dataclasses.replace(
+            task, checkpoint_dir=str(work / "checkpoints"), inputs=inputs, resume_path=str(resume) if resume else None
+        )
 
     batch, last = [], [time.monotonic()]
 
@@ -112,8 +114,10 @@ class RayExecutor:
     def _files(self, task: Task) -> dict:
         if self.artifacts:
             return {}
-        return {"inputs": {k: Path(m["path"]).read_bytes() for k, m in task.inputs.items()},
-                "resume": Path(task.resume_path).read_bytes() if task.resume_path else None}
+        return {
+            "inputs": {k: Path(m["path"]).read_bytes() for k, m in task.inputs.items()},
+            "resume": Path(task.resume_path).read_bytes() if task.resume_path else None,
+        }
 
     def run(self, tasks, handle, tick):
         ray = import_ray()
@@ -123,8 +127,11 @@ class RayExecutor:
         if started_here:
             # a local Ray: workers at niceness 0, not Ray's default 15, which starves them beside any other
             # busy process (measured: importing torch took 39 s instead of 1.9 s beside two training runs)
-            kwargs = {"address": self.address} if self.address else {"num_cpus": cores(),
-                                                                     "_system_config": {"worker_niceness": 0}}
+            kwargs = (
+                {"address": self.address}
+                if self.address
+                else {"num_cpus": cores(), "_system_config": {"worker_niceness": 0}}
+            )
             ray.init(include_dashboard=False, log_to_driver=False, configure_logging=False, **kwargs)
         queue = Queue()
         remote = ray.remote(max_retries=0)(_node_task)
@@ -145,12 +152,15 @@ class RayExecutor:
                     task = pending.pop(0)
                     if handle(("started", task.id, {})) is False:  # another driver claimed it first
                         continue
-                    options = {"num_cpus": task.fixed_threads or task.threads,
-                               "num_gpus": 1 if task.device.startswith("cuda") else 0}
+                    options = {
+                        "num_cpus": task.fixed_threads or task.threads,
+                        "num_gpus": 1 if task.device.startswith("cuda") else 0,
+                    }
                     if task.arithmetic != "native":  # a fresh worker process, started with the pins
                         options["runtime_env"] = {"env_vars": arithmetic.environment(task.arithmetic, {})}
-                    live[remote.options(**options).remote(task, self._files(task), queue, fault,
-                                                          bool(self.artifacts))] = task.id
+                    live[
+                        remote.options(**options).remote(task, self._files(task), queue, fault, bool(self.artifacts))
+                    ] = task.id
                 ready, _ = ray.wait(list(live), num_returns=1, timeout=self.tick_s)
                 drain()
                 for ref in ready:

@@ -1,4 +1,5 @@
 """Generated blocks of README.md and docs/: text between ``<!-- NAME -->`` and ``<!-- /NAME -->`` markers."""
+
 from __future__ import annotations
 
 import re
@@ -17,8 +18,12 @@ def replace_block(path: Path, name: str, content: str) -> None:
     text = path.read_text()
     if block(text, name) is None:
         raise UsageError(f"{path}: no block '<!-- {name} -->' ... '<!-- /{name} -->' to replace")
-    new = re.sub(rf"(<!-- {re.escape(name)} -->\n).*?(<!-- /{re.escape(name)} -->)",
-                 lambda m: m.group(1) + content + m.group(2), text, flags=re.S)
+    new = re.sub(
+        rf"(<!-- {re.escape(name)} -->\n).*?(<!-- /{re.escape(name)} -->)",
+        lambda m: m.group(1) + content + m.group(2),
+        text,
+        flags=re.S,
+    )
     tmp = path.with_suffix(path.suffix + ".tmp")
     tmp.write_text(new)
     tmp.replace(path)

@@ -7,6 +7,7 @@ machine type that computed it (``machines`` maps the keys to CPU, arithmetic and
 one file holds the numbers of several machine types, and the check compares a run only with the
 run of its own machine type, bit for bit.
 """
+
 from __future__ import annotations
 
 import json
@@ -36,8 +37,13 @@ def normalised(data: dict) -> dict:
     machine = data.get("machine") or {}
     key = machine_key(machine)
     runs, failed = data.get("runs", []), data.get("failed", [])
-    return {"format": FORMAT, "profile": data["profile"], "machines": {key: machine} if runs or failed else {},
-            "runs": [{**r, "machine": key} for r in runs], "failed": [{**r, "machine": key} for r in failed]}
+    return {
+        "format": FORMAT,
+        "profile": data["profile"],
+        "machines": {key: machine} if runs or failed else {},
+        "runs": [{**r, "machine": key} for r in runs],
+        "failed": [{**r, "machine": key} for r in failed],
+    }
 
 
 def load(path: Path) -> dict:
@@ -54,27 +60,47 @@ def build(store, catalog, profile: str) -> dict:
         extra = {"execution": execution} if execution else {}
         for exp in catalog:
             for r in results.runs(exp.name, profile):
-                runs.append({
-                    "experiment": r.experiment, "variant": r.variant, "seed": r.seed, "run_id": r.run_id,
-                    "machine": r.machine, **extra,
-                    "summary": r.summary,
-                    "curves": {m: {"step": [s for s, _ in rows], "value": [v for _, v in rows]}
-                               for m, rows in sorted(r.curves.items())},
-                    "evaluations": {"points": r.points, "metrics": r.metrics},
-                    "system": r.system,
-                })
+                runs.append(
+                    {
+                        "experiment": r.experiment,
+                        "variant": r.variant,
+                        "seed": r.seed,
+                        "run_id": r.run_id,
+                        "machine": r.machine,
+                        **extra,
+                        "summary": r.summary,
+                        "curves": {
+                            m: {"step": [s for s, _ in rows], "value": [v for _, v in rows]}
+                            for m, rows in sorted(r.curves.items())
+                        },
+                        "evaluations": {"points": r.points, "metrics": r.metrics},
+                        "system": r.system,
+                    }
+                )
             for row in results.failures(exp.name, profile):
                 machine = results.machine(row)
                 machines[machine_key(machine)] = machine
-                failed.append({"experiment": row["experiment"], "variant": row["variant"], "seed": row["seed"],
-                               "machine": machine_key(machine), **extra,
-                               "error": (row["error"] or "").splitlines()[0]})
+                failed.append(
+                    {
+                        "experiment": row["experiment"],
+                        "variant": row["variant"],
+                        "seed": row["seed"],
+                        "machine": machine_key(machine),
+                        **extra,
+                        "error": (row["error"] or "").splitlines()[0],
+                    }
+                )
         machines.update(results.machines)
     runs.sort(key=_key)
     failed.sort(key=_key)
     used = {r["machine"] for r in runs} | {r["machine"] for r in failed}
-    return {"format": FORMAT, "profile": profile, "machines": {k: v for k, v in machines.items() if k in used},
-            "runs": runs, "failed": failed}
+    return {
+        "format": FORMAT,
+        "profile": profile,
+        "machines": {k: v for k, v in machines.items() if k in used},
+        "runs": runs,
+        "failed": failed,
+    }
 
 
 def _current_id(catalog, profile: str, run: dict) -> str | None:
@@ -113,16 +139,23 @@ def merge(fresh: dict, existing: dict, catalog, profile: str) -> tuple[dict, dic
     failed.sort(key=_key)
     machines = {**existing["machines"], **fresh["machines"]}
     used = {r["machine"] for r in runs} | {r["machine"] for r in failed}
-    return {**fresh, "machines": {k: v for k, v in machines.items() if k in used}, "runs": runs,
-            "failed": failed}, counts
+    return {
+        **fresh,
+        "machines": {k: v for k, v in machines.items() if k in used},
+        "runs": runs,
+        "failed": failed,
+    }, counts
 
 
 def of_machine(data: dict, key: str) -> dict:
     """The part of a reference computed on machine type ``key``."""
     data = normalised(data)
-    return {**data, "machines": {k: v for k, v in data["machines"].items() if k == key},
-            "runs": [r for r in data["runs"] if r["machine"] == key],
-            "failed": [r for r in data["failed"] if r["machine"] == key]}
+    return {
+        **data,
+        "machines": {k: v for k, v in data["machines"].items() if k == key},
+        "runs": [r for r in data["runs"] if r["machine"] == key],
+        "failed": [r for r in data["failed"] if r["machine"] == key],
+    }
 
 
 def _dumps(obj, depth: int = 0) -> str:
@@ -185,21 +218,25 @@ def compare(ref: dict, new: dict) -> tuple[list[str], list[str]]:
     type, bit for bit. A machine type of ``new`` that ``ref`` does not hold is not compared (numbers from
     another CPU or arithmetic are not the same computation); the caller says so."""
     ref, new = normalised(ref), normalised(new)
-    compared = sorted(k for k in {r["machine"] for r in new["runs"]} | {r["machine"] for r in new["failed"]}
-                      if k in ref["machines"])
+    compared = sorted(
+        k for k in {r["machine"] for r in new["runs"]} | {r["machine"] for r in new["failed"]} if k in ref["machines"]
+    )
     key = lambda r: f"{r['experiment']}/{r['variant']}/seed{r['seed']}"  # noqa: E731
     diffs: list[str] = []
     for machine in compared:
         a, b = of_machine(ref, machine), of_machine(new, machine)
-        numbers = lambda doc: {key(r): {p: r[p] for p in ("summary", "curves", "evaluations")}  # noqa: E731
-                               for r in doc["runs"]}
+        numbers = lambda doc: {  # noqa: E731
+            key(r): {p: r[p] for p in ("summary", "curves", "evaluations")} for r in doc["runs"]
+        }
         _walk("", numbers(a), numbers(b), diffs)
         ref_failed = {key(r): r["error"] for r in a["failed"]}
         new_failed = {key(r): r["error"] for r in b["failed"]}
         for k in sorted(set(ref_failed) | set(new_failed)):  # a divergence is a result too, when it is the same one
             if ref_failed.get(k) != new_failed.get(k):
-                diffs.append(f"{k}: failed {ref_failed.get(k, '(not failed)')!r} in the reference, "
-                             f"{new_failed.get(k, '(not failed)')!r} now")
+                diffs.append(
+                    f"{k}: failed {ref_failed.get(k, '(not failed)')!r} in the reference, "
+                    f"{new_failed.get(k, '(not failed)')!r} now"
+                )
     return compared, diffs
 
 
@@ -207,7 +244,9 @@ def spread(data: dict, a: str, b: str) -> dict[str, float]:
     """Per run held by both machine types ``a`` and ``b``: the largest relative difference over every
     number it stores (0.0: bit-identical), |x - y| / max(|x|, |y|), a NaN on one side only counting 1."""
     data = normalised(data)
-    runs = {m: {f"{r['experiment']}/{r['variant']}/seed{r['seed']}": r for r in of_machine(data, m)["runs"]} for m in (a, b)}
+    runs = {
+        m: {f"{r['experiment']}/{r['variant']}/seed{r['seed']}": r for r in of_machine(data, m)["runs"]} for m in (a, b)
+    }
 
     def values(obj):
         if isinstance(obj, dict):
@@ -247,10 +286,13 @@ def spread_table(data: dict, a: str, b: str) -> str:
     for name, worst in per_run.items():
         by_exp.setdefault(name.split("/")[0], []).append(worst)
     label = lambda k: data["machines"][k].get("cpu") or k  # noqa: E731
-    lines = [f"Runs held by both {label(a)} (`{a}`) and {label(b)} (`{b}`): {len(per_run)}, "
-             f"bit-identical: {sum(v == 0.0 for v in per_run.values())}.", "",
-             "| experiment | runs | bit-identical | median of the largest relative difference | largest |",
-             "|---|---|---|---|---|"]
+    lines = [
+        f"Runs held by both {label(a)} (`{a}`) and {label(b)} (`{b}`): {len(per_run)}, "
+        f"bit-identical: {sum(v == 0.0 for v in per_run.values())}.",
+        "",
+        "| experiment | runs | bit-identical | median of the largest relative difference | largest |",
+        "|---|---|---|---|---|",
+    ]
     for exp, vals in sorted(by_exp.items()):
         vals = sorted(vals)
         median = vals[len(vals) // 2] if len(vals) % 2 else (vals[len(vals) // 2 - 1] + vals[len(vals) // 2]) / 2
@@ -258,15 +300,32 @@ def spread_table(data: dict, a: str, b: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-LONG_COLUMNS = ["experiment", "variant", "seed", "run_id", "machine", "kind", "step", "point", "coords", "metric", "value"]
+LONG_COLUMNS = [
+    "experiment",
+    "variant",
+    "seed",
+    "run_id",
+    "machine",
+    "kind",
+    "step",
+    "point",
+    "coords",
+    "metric",
+    "value",
+]
 
 
 def long_rows(data: dict):
     """The runs of a built reference as long-format rows (LONG_COLUMNS): every summary value, curve point
     and per-grid-point evaluation one row (``ctlrl export --format csv``)."""
     for r in data["runs"]:
-        base = {"experiment": r["experiment"], "variant": r["variant"], "seed": r["seed"], "run_id": r["run_id"],
-                "machine": r["machine"]}
+        base = {
+            "experiment": r["experiment"],
+            "variant": r["variant"],
+            "seed": r["seed"],
+            "run_id": r["run_id"],
+            "machine": r["machine"],
+        }
         for m, v in sorted(r["summary"].items()):
             yield {**base, "kind": "summary", "step": "", "point": "", "coords": "", "metric": m, "value": v}
         for m, c in r["curves"].items():

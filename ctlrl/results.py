@@ -4,6 +4,7 @@ Two sources answer the same questions: the results database (``StoreResults``) a
 committed reference file (``ReferenceResults``, see reference.py), so that the claims table
 can be evaluated from a fresh clone with no database at all.
 """
+
 from __future__ import annotations
 
 import json
@@ -27,8 +28,9 @@ class MissingRuns(CtlrlError):
     def __init__(self, experiments: list[str], profile: str, source: str):
         self.experiments, self.profile = experiments, profile
         cmds = "; ".join(f"ctlrl run {e} --profile {profile}" for e in experiments)
-        super().__init__(f"no finished runs of {', '.join(experiments)} at profile {profile!r} in {source}; "
-                         f"to make them: {cmds}")
+        super().__init__(
+            f"no finished runs of {', '.join(experiments)} at profile {profile!r} in {source}; to make them: {cmds}"
+        )
 
 
 @dataclass
@@ -66,7 +68,7 @@ class RunResult:
 
 class Results(Protocol):
     source: str
-    catalog: "Catalog"  # the experiments these results are read against: which figure draws which, labels
+    catalog: Catalog  # the experiments these results are read against: which figure draws which, labels
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         """Finished runs of one experiment at one profile, ordered by variant and seed."""
@@ -86,7 +88,7 @@ class StoreResults:
     experiment, or the code version, changed is kept in the store but not shown), computed with
     ``execution`` (spec.Experiment.runs; default: native on the CPU, what figures and claims read)."""
 
-    def __init__(self, store: Store, catalog: "Catalog | None" = None, execution: dict | None = None):
+    def __init__(self, store: Store, catalog: Catalog | None = None, execution: dict | None = None):
         self.store, self.source = store, str(store.path)
         self.catalog = catalog if catalog is not None else _default_catalog()
         self.execution = execution or {}
@@ -111,8 +113,11 @@ class StoreResults:
 
     def failures(self, experiment: str, profile: str) -> list[dict]:
         """The stored rows of the current runs of ``experiment`` that failed (a divergence is a result too)."""
-        return [row for row in self.store.runs(experiment=experiment, profile=profile, status="failed")
-                if self._current(row)]
+        return [
+            row
+            for row in self.store.runs(experiment=experiment, profile=profile, status="failed")
+            if self._current(row)
+        ]
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         out = []
@@ -122,15 +127,29 @@ class StoreResults:
             points, metrics = self.store.evaluations(row["id"])
             machine = self.machine(row)
             self.machines[machine_key(machine)] = machine
-            out.append(RunResult(row["experiment"], row["variant"], row["profile"], row["seed"], row["id"],
-                                 self.store.summary(row["id"]), self.store.curves(row["id"]), points, metrics,
-                                 json.loads(row["config"])["system"], machine_key(machine)))
+            out.append(
+                RunResult(
+                    row["experiment"],
+                    row["variant"],
+                    row["profile"],
+                    row["seed"],
+                    row["id"],
+                    self.store.summary(row["id"]),
+                    self.store.curves(row["id"]),
+                    points,
+                    metrics,
+                    json.loads(row["config"])["system"],
+                    machine_key(machine),
+                )
+            )
         return out
 
     def executions(self, profile: str) -> list[dict]:
         """The executions (native CPU first) of the profile's stored runs."""
-        found = {json.dumps(json.loads(row["config"]).get("execution", {}), sort_keys=True)
-                 for row in self.store.runs(profile=profile)}
+        found = {
+            json.dumps(json.loads(row["config"]).get("execution", {}), sort_keys=True)
+            for row in self.store.runs(profile=profile)
+        }
         return [json.loads(e) for e in sorted(found | {"{}"}, key=lambda e: (e != "{}", e))]
 
 
@@ -142,7 +161,7 @@ class ReferenceResults:
     main machine; ties: the key's order), so one figure does not mix machines where it need not;
     ``used`` counts the runs read per machine type, for the report and ``verify`` to name."""
 
-    def __init__(self, path: str | Path, catalog: "Catalog | None" = None):
+    def __init__(self, path: str | Path, catalog: Catalog | None = None):
         from .reference import load
 
         self.source = str(path)
@@ -177,9 +196,21 @@ class ReferenceResults:
             if r["experiment"] != experiment:
                 continue
             curves = {m: list(zip(c["step"], c["value"])) for m, c in r["curves"].items()}
-            out.append(RunResult(r["experiment"], r["variant"], profile, r["seed"], r["run_id"], r["summary"],
-                                 curves, r["evaluations"]["points"], r["evaluations"]["metrics"], r.get("system", {}),
-                                 r["machine"]))
+            out.append(
+                RunResult(
+                    r["experiment"],
+                    r["variant"],
+                    profile,
+                    r["seed"],
+                    r["run_id"],
+                    r["summary"],
+                    curves,
+                    r["evaluations"]["points"],
+                    r["evaluations"]["metrics"],
+                    r.get("system", {}),
+                    r["machine"],
+                )
+            )
         return sorted(out, key=lambda x: (x.variant, x.seed))
 
 
@@ -190,7 +221,7 @@ def require(results: Results, experiment: str, profile: str) -> list[RunResult]:
     return runs
 
 
-def feeding(results: Results, figure: str, profile: str) -> list[tuple["Experiment", dict[str, list[RunResult]]]]:
+def feeding(results: Results, figure: str, profile: str) -> list[tuple[Experiment, dict[str, list[RunResult]]]]:
     """What figure ``figure`` draws, as experiments.yaml declares it (``figures:`` of an experiment or of
     a variant): each experiment with the finished runs of its variants that feed the figure, by variant."""
     out = []
@@ -203,8 +234,12 @@ def feeding(results: Results, figure: str, profile: str) -> list[tuple["Experime
 def variant_systems(results: Results, figure: str, profile: str, algo: str) -> dict[str, dict]:
     """The resolved ``system.params`` of each variant of the experiments running ``algo`` that figure
     ``figure`` declares (e.g. the xi of each pre-trained basis network: figure 3.4, algo naf)."""
-    return {v: exp.system_params(v, profile) for exp in results.catalog.feeding(figure) if exp.algo == algo
-            for v in exp.feeds(figure)}
+    return {
+        v: exp.system_params(v, profile)
+        for exp in results.catalog.feeding(figure)
+        if exp.algo == algo
+        for v in exp.feeds(figure)
+    }
 
 
 def mean_std(runs: list[RunResult], metric: str, skip_nan: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

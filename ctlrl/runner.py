@@ -8,6 +8,7 @@ seeds of a variant into tasks (seeds are a batch dimension), splitting groups wh
 worker processes than tasks are asked for. ``execute`` hands the tasks to an executor and
 turns every message it gets back into one database transaction.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -29,8 +30,10 @@ from .store import HEARTBEAT_EVERY_S, Store, alive, now
 from .threads import cores
 from .worker import Task
 
+
 class MissingInputs(CtlrlError):
     """A run needs another experiment's trained networks first."""
+
 
 @dataclass
 class Copy:
@@ -38,8 +41,8 @@ class Copy:
 
     spec: RunSpec
     source_id: str
-    source: str     # experiment/variant seed N of the source, for messages
-    waits: bool     # the source runs in this plan: copied when it finishes
+    source: str  # experiment/variant seed N of the source, for messages
+    waits: bool  # the source runs in this plan: copied when it finishes
 
 
 @dataclass
@@ -63,7 +66,7 @@ class Outcome:
     skipped: list[tuple[RunSpec, str]] = field(default_factory=list)
     copied: list[str] = field(default_factory=list)
 
-    def merge(self, other: "Outcome") -> None:
+    def merge(self, other: Outcome) -> None:
         for name in ("finished", "failed", "interrupted", "skipped", "copied"):
             getattr(self, name).extend(getattr(other, name))
 
@@ -78,25 +81,30 @@ def core_sharing(store: Store, plan_: Plan, jobs: int) -> str | None:
     cores' throughput drops (context switches, cache), so the whole finishes later than with
     one process per core."""
     mine = min(jobs, len(plan_.tasks)) if plan_.tasks else 0
-    others = {r["task"]: f"{r['experiment']}/{r['variant']}" for r in store.runs(status="running")
-              if alive(r) and r["task"] not in {t.id for t in plan_.tasks}}
+    others = {
+        r["task"]: f"{r['experiment']}/{r['variant']}"
+        for r in store.runs(status="running")
+        if alive(r) and r["task"] not in {t.id for t in plan_.tasks}
+    }
     cores = os.cpu_count() or 1
     if mine == 0 or mine + len(others) <= cores:
         return None
-    elsewhere = f" and {len(others)} training in other processes ({', '.join(sorted(set(others.values())))})" \
-        if others else ""
-    return (f"{mine} worker process(es) of this command{elsewhere} on {cores} cores: each task drops to one "
-            f"thread when the others keep the cores busy (threads.py), but more processes than cores still "
-            f"share them and finish later in all than {cores} at a time would; lower -j or wait for the others")
+    elsewhere = (
+        f" and {len(others)} training in other processes ({', '.join(sorted(set(others.values())))})" if others else ""
+    )
+    return (
+        f"{mine} worker process(es) of this command{elsewhere} on {cores} cores: each task drops to one "
+        f"thread when the others keep the cores busy (threads.py), but more processes than cores still "
+        f"share them and finish later in all than {cores} at a time would; lower -j or wait for the others"
+    )
 
 
 def _split(runs: list[RunSpec], parts: int) -> list[list[RunSpec]]:
     size = math.ceil(len(runs) / parts)
-    return [runs[i:i + size] for i in range(0, len(runs), size)]
+    return [runs[i : i + size] for i in range(0, len(runs), size)]
 
 
-def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
-         threads: int | None = None) -> Plan:
+def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False, threads: int | None = None) -> Plan:
     """What to do with each of ``specs`` (one execution: every spec computes on the same device and
     arithmetic, see RunSpec.execution)."""
     out = Plan()
@@ -120,8 +128,13 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
                 continue
             twin = store.twin(spec, "running")
             if alive(twin):
-                out.skipped.append((spec, f"the same computation as {_label(twin)}, running in another process; "
-                                          "run this again after it finishes to copy it"))
+                out.skipped.append(
+                    (
+                        spec,
+                        f"the same computation as {_label(twin)}, running in another process; "
+                        "run this again after it finishes to copy it",
+                    )
+                )
                 continue
             if spec.work_key in computing:
                 first = computing[spec.work_key]
@@ -134,9 +147,13 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
         if status == "finished":
             out.skipped.append((spec, "finished"))
         elif status == "failed":
-            out.skipped.append((spec, f"failed earlier ({(row['error'] or '').splitlines()[0][:80]}); --force reruns it"))
+            out.skipped.append(
+                (spec, f"failed earlier ({(row['error'] or '').splitlines()[0][:80]}); --force reruns it")
+            )
         elif live:
-            out.skipped.append((spec, f"running in another process (heartbeat {now() - row['heartbeat_at']:.0f} s ago)"))
+            out.skipped.append(
+                (spec, f"running in another process (heartbeat {now() - row['heartbeat_at']:.0f} s ago)")
+            )
         else:  # interrupted, or running with a stale heartbeat: a crashed driver
             ckpt = store.latest_checkpoint(spec.id)
             if ckpt is not None and Path(ckpt["path"]).is_file():
@@ -157,7 +174,7 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
         groups.extend([runs] if runs[0].job.batches_seeds(runs[0].config) else [[r] for r in runs])
     while groups and len(groups) + len(out.tasks) < jobs and max(len(g) for g in groups) > 1:
         biggest = max(range(len(groups)), key=lambda i: len(groups[i]))
-        groups[biggest:biggest + 1] = _split(groups[biggest], 2)
+        groups[biggest : biggest + 1] = _split(groups[biggest], 2)
     for runs in groups:
         out.tasks.append(Task(task_id(runs), runs, str(store.checkpoint_dir), device=device, arithmetic=arith))
     share = max(1, cores() // max(1, min(jobs, len(out.tasks))))  # at most: the free cores decide (threads.py)
@@ -187,10 +204,13 @@ def _inputs(store: Store, spec: RunSpec) -> dict[str, dict]:
         if ckpt is None or not Path(ckpt["path"]).is_file():
             experiment, variant, _ = key.split("/")
             state = f"is {row['status']}" if row else "has not run"
-            fix = f"ctlrl run {experiment} --variant {variant} --profile {spec.profile}" + \
-                (" --force" if row and row["status"] == "failed" else "")
-            raise MissingInputs(f"{spec.experiment}/{spec.variant} loads the trained networks of {experiment}/{variant} "
-                                f"({spec.profile}), which {state} in {store.path}; run first: {fix}")
+            fix = f"ctlrl run {experiment} --variant {variant} --profile {spec.profile}" + (
+                " --force" if row and row["status"] == "failed" else ""
+            )
+            raise MissingInputs(
+                f"{spec.experiment}/{spec.variant} loads the trained networks of {experiment}/{variant} "
+                f"({spec.profile}), which {state} in {store.path}; run first: {fix}"
+            )
         while row["copied_from"]:
             row = store.run(row["copied_from"])
         out[key] = {"path": ckpt["path"], "run": row["id"]}
@@ -202,9 +222,9 @@ class PlannedRun:
     """One line of ``ctlrl run --dry-run``: what would happen to a run, and roughly how long it takes."""
 
     spec: RunSpec
-    action: str                   # 'run', 'resume', 'copy', 'skip', or 'after stage N' (its inputs come first)
+    action: str  # 'run', 'resume', 'copy', 'skip', or 'after stage N' (its inputs come first)
     detail: str = ""
-    task: str = ""                # the task (seed batch) it would run in
+    task: str = ""  # the task (seed batch) it would run in
     estimate_s: float | None = None  # from the stored wall time per step of finished runs of its experiment
 
 
@@ -212,8 +232,11 @@ def _seconds_per_step(store: Store, spec: RunSpec) -> float | None:
     """The median wall time per step of the finished, computed (not copied) runs of the run's experiment at
     its profile in the store, else at any profile (a step costs alike at every size of one experiment)."""
     for profile in (spec.profile, None):
-        rates = sorted(r["wall_s"] / r["steps_done"] for r in store.runs(spec.experiment, profile, "finished")
-                       if r["steps_done"] and r["wall_s"] and not r["copied_from"])
+        rates = sorted(
+            r["wall_s"] / r["steps_done"]
+            for r in store.runs(spec.experiment, profile, "finished")
+            if r["steps_done"] and r["wall_s"] and not r["copied_from"]
+        )
         if rates:
             return rates[len(rates) // 2]
     return None
@@ -237,8 +260,15 @@ def dry_run(store: Store, stages: list[list[RunSpec]], jobs: int = 1, force: boo
             left = (steps - (resumed or 0)) if isinstance(steps, int) else None
             estimate = rate * left if rate is not None and left is not None else None
             for r in t.runs:
-                out.append(PlannedRun(r, "resume" if resumed is not None else "run",
-                                      f"from step {resumed}" if resumed is not None else "", t.label, estimate))
+                out.append(
+                    PlannedRun(
+                        r,
+                        "resume" if resumed is not None else "run",
+                        f"from step {resumed}" if resumed is not None else "",
+                        t.label,
+                        estimate,
+                    )
+                )
         out.extend(PlannedRun(c.spec, "copy", f"of {c.source}") for c in p.copies)
         out.extend(PlannedRun(s, "skip", why) for s, why in p.skipped)
     return out
@@ -257,9 +287,15 @@ class Driver:
         self._last_beat = 0.0
         self._steps: dict[str, int] = {}
         self.progress = Progress(
-            TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
-            TextColumn("{task.fields[info]}"), TimeElapsedColumn(), TimeRemainingColumn(),
-            console=self.console, disable=not show_progress)
+            TextColumn("{task.description}"),
+            BarColumn(),
+            TextColumn("{task.completed}/{task.total}"),
+            TextColumn("{task.fields[info]}"),
+            TimeElapsedColumn(),
+            TimeRemainingColumn(),
+            console=self.console,
+            disable=not show_progress,
+        )
         self._bars: dict[str, int] = {}
         self.followers: dict[str, list[Copy]] = {}
         for c in plan_.copies:  # runs of this plan whose twin computes in it
@@ -328,9 +364,12 @@ class Driver:
         self.store.heartbeat(self._live_ids(task), steps_done=step)
 
     def _on_curve(self, task: Task, step: int, metrics: dict) -> None:
-        rows = [{"run_id": r.id, "step": step, "metric": m, "value": vals[i]}
-                for m, vals in metrics.items() for i, r in enumerate(task.runs)
-                if i not in self.failed.get(task.id, set())]
+        rows = [
+            {"run_id": r.id, "step": step, "metric": m, "value": vals[i]}
+            for m, vals in metrics.items()
+            for i, r in enumerate(task.runs)
+            if i not in self.failed.get(task.id, set())
+        ]
         self.store.add_curve_points(rows)
 
     def _on_evaluations(self, task: Task, member: int, points: dict, metrics: dict) -> None:
@@ -370,8 +409,11 @@ class Driver:
 
     def _on_crashed(self, task: Task, exitcode: int) -> None:
         ids = self._live_ids(task)
-        self.store.set_status(ids, "interrupted", f"worker process exited with code {exitcode}; "
-                                                  "'ctlrl run' resumes it from its last checkpoint")
+        self.store.set_status(
+            ids,
+            "interrupted",
+            f"worker process exited with code {exitcode}; 'ctlrl run' resumes it from its last checkpoint",
+        )
         self.outcome.interrupted.extend(ids)
         self._close(task, f"[yellow]worker died (exit {exitcode})")
 
@@ -398,8 +440,9 @@ class Driver:
         self.active.clear()
 
 
-def execute(store: Store, plan_: Plan, jobs: int = 1, console: Console | None = None,
-            show_progress: bool = True, executor=None) -> Outcome:
+def execute(
+    store: Store, plan_: Plan, jobs: int = 1, console: Console | None = None, show_progress: bool = True, executor=None
+) -> Outcome:
     """Run the plan (on ``executor``, default this machine's with ``jobs`` workers); on Ctrl-C mark active
     runs interrupted and re-raise KeyboardInterrupt."""
     driver = Driver(store, plan_, console, show_progress)

@@ -4,12 +4,14 @@ Systems and algorithms declare their parameters as ``{name: Field(...)}``; the s
 checks every key and type against it and fills defaults, so a typo in a YAML key is an error
 that names the key instead of a silently ignored setting.
 """
+
 from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 _PI_RE = re.compile(r"^\s*(?P<sign>-)?\s*(?P<coef>\d+(\.\d*)?)?\s*\*?\s*pi\s*(/\s*(?P<div>\d+(\.\d*)?))?\s*$")
 

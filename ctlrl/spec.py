@@ -6,6 +6,7 @@ the method; variants are the curves or panels a figure compares and may change a
 the method. Every run is one (experiment, variant, profile, seed) with a fully resolved
 config whose hash identifies it in the results database.
 """
+
 from __future__ import annotations
 
 import re
@@ -17,11 +18,11 @@ from typing import Any
 import numpy as np
 import yaml
 
+from .envs import SYSTEMS
 from .errors import CtlrlError
 from .identity import config_hash, work_key
 from .jobs import ALGORITHMS
 from .schema import FieldError, resolve_params
-from .envs import SYSTEMS
 
 PROFILES = ("smoke", "quick", "paper")
 DEFAULT_PROFILE = "quick"
@@ -38,9 +39,11 @@ EXPERIMENT_KEYS = {
     "profiles": "size overrides for smoke / quick / paper",
 }
 METHOD_KEYS = ("system", "agent", "protocol", "grid", "seeds")
-VARIANT_LABEL_KEYS = {"label": "its short name in legends and panel titles",
-                      "figures": "the figures this variant feeds (default: all of its experiment's)",
-                      "profiles": "this variant's own size overrides, applied after the experiment's"}
+VARIANT_LABEL_KEYS = {
+    "label": "its short name in legends and panel titles",
+    "figures": "the figures this variant feeds (default: all of its experiment's)",
+    "profiles": "this variant's own size overrides, applied after the experiment's",
+}
 
 
 class SpecError(CtlrlError):
@@ -89,7 +92,7 @@ class Experiment:
     base: dict
     variants: dict[str, dict]
     profiles: dict[str, dict]
-    catalog: "Catalog"
+    catalog: Catalog
     label: str = ""
     variant_labels: dict[str, str] = field(default_factory=dict)
     variant_figures: dict[str, list[str]] = field(default_factory=dict)
@@ -102,11 +105,16 @@ class Experiment:
     def summary(self) -> dict:
         """What ``ctlrl list`` shows of it: figures, system, algorithm, variants, paper seeds, profiles."""
         cfg = self.resolve(self.variant_names[0], "paper")
-        return {"name": self.name, "figures": list(self.figures), "system": cfg["system"]["name"],
-                "algorithm": cfg["agent"]["algo"], "variants": list(self.variant_names),
-                "seeds_paper": len(cfg["seeds"]),
-                "profiles": [p for p in PROFILES if p in self.profiles or p == "paper"],
-                "description": self.description}
+        return {
+            "name": self.name,
+            "figures": list(self.figures),
+            "system": cfg["system"]["name"],
+            "algorithm": cfg["agent"]["algo"],
+            "variants": list(self.variant_names),
+            "seeds_paper": len(cfg["seeds"]),
+            "profiles": [p for p in PROFILES if p in self.profiles or p == "paper"],
+            "description": self.description,
+        }
 
     def variant_label(self, variant: str) -> str:
         """The variant's ``label``; the experiment's for its only variant 'default'; else the variant's name."""
@@ -131,8 +139,13 @@ class Experiment:
         """The fully resolved config of one variant at one profile (seeds included, as a list)."""
         return self.catalog._resolve(self, variant, profile)
 
-    def runs(self, profile: str, seeds: list[int] | None = None, variants: list[str] | None = None,
-             execution: dict | None = None) -> list[RunSpec]:
+    def runs(
+        self,
+        profile: str,
+        seeds: list[int] | None = None,
+        variants: list[str] | None = None,
+        execution: dict | None = None,
+    ) -> list[RunSpec]:
         """The runs of this experiment at ``profile``. ``execution`` is where and how they compute, where that
         moves their numbers: ``{"device": "cuda"}``, ``{"arithmetic": "portable"}`` (arithmetic.py); it enters
         the config (and so the run id) only when it says something, so a native CPU run keeps its id."""
@@ -140,19 +153,32 @@ class Experiment:
         out = []
         for v in variants or self.variant_names:
             if v not in self.variant_names:
-                raise SpecError(self.catalog.file, f"experiments.{self.name}.variants",
-                                f"no variant {v!r}; this experiment has: {', '.join(self.variant_names)}")
+                raise SpecError(
+                    self.catalog.file,
+                    f"experiments.{self.name}.variants",
+                    f"no variant {v!r}; this experiment has: {', '.join(self.variant_names)}",
+                )
             cfg = self.resolve(v, profile)
             job = ALGORITHMS[cfg["agent"]["algo"]]
             if seeds is not None and job.deterministic and len(seeds) > 1:
-                raise SpecError(self.catalog.file, f"experiments.{self.name}",
-                                f"{job.name!r} is deterministic and takes one seed; --seeds gave {len(seeds)}")
+                raise SpecError(
+                    self.catalog.file,
+                    f"experiments.{self.name}",
+                    f"{job.name!r} is deterministic and takes one seed; --seeds gave {len(seeds)}",
+                )
             for seed in seeds if seeds is not None else cfg["seeds"]:
                 run_cfg = {k: cfg[k] for k in ("system", "agent", "protocol", "grid")}
-                run_cfg.update(experiment=self.name, variant=v, profile=profile, seed=int(seed),
-                               code_version=job.version,
-                               inputs={f"{e}/{ev}/{s}": self.catalog[e].runs(profile, [s], [ev], execution)[0].id
-                                       for e, ev, s in job.requires(run_cfg)})
+                run_cfg.update(
+                    experiment=self.name,
+                    variant=v,
+                    profile=profile,
+                    seed=int(seed),
+                    code_version=job.version,
+                    inputs={
+                        f"{e}/{ev}/{s}": self.catalog[e].runs(profile, [s], [ev], execution)[0].id
+                        for e, ev, s in job.requires(run_cfg)
+                    },
+                )
                 if execution:
                     run_cfg["execution"] = execution
                 out.append(RunSpec(config_hash(run_cfg), self.name, v, profile, int(seed), run_cfg))
@@ -186,6 +212,7 @@ def _deep_merge(base: dict, *overrides: dict) -> dict:
     """A fresh copy of ``base`` with each override laid over it in turn (mappings merge, anything else
     replaces). Laid over first and copied once: copying at each step was most of `spec.load`, where
     every variant resolves at every profile."""
+
     def overlay(under: dict, over: dict) -> dict:
         out = dict(under)
         for k, v in over.items():
@@ -322,8 +349,10 @@ class Catalog:
                     cfg = exp.resolve(v, p)
                     for e, ev, _ in ALGORITHMS[cfg["agent"]["algo"]].requires(cfg):
                         if e not in self.experiments or ev not in self.experiments[e].variant_names:
-                            raise self._error(self._origin(exp, v, p, ("agent", "params")),
-                                              f"needs the runs of {e}/{ev}, which experiments.yaml does not define")
+                            raise self._error(
+                                self._origin(exp, v, p, ("agent", "params")),
+                                f"needs the runs of {e}/{ev}, which experiments.yaml does not define",
+                            )
 
     # -- errors -------------------------------------------------------------------------
     def _error(self, path: tuple, message: str) -> SpecError:
@@ -363,8 +392,13 @@ class Catalog:
                 raise self._error(at + ("variants", v), "expected a mapping of overrides")
             for key in over:
                 if key not in METHOD_KEYS and key not in VARIANT_LABEL_KEYS:
-                    raise self._error(at + ("variants", v, key), "a variant may override only: "
-                                      + ", ".join(METHOD_KEYS) + "; and name its " + ", ".join(VARIANT_LABEL_KEYS))
+                    raise self._error(
+                        at + ("variants", v, key),
+                        "a variant may override only: "
+                        + ", ".join(METHOD_KEYS)
+                        + "; and name its "
+                        + ", ".join(VARIANT_LABEL_KEYS),
+                    )
             if not isinstance(over.get("label", ""), str):
                 raise self._error(at + ("variants", v, "label"), "expected a string")
             vf = over.get("figures", [])
@@ -376,8 +410,9 @@ class Catalog:
                 variant_figs[v] = [str(f) for f in vf]
             vp = over.get("profiles") or {}
             if not isinstance(vp, dict) or not all(p in PROFILES and isinstance(o, dict) for p, o in vp.items()):
-                raise self._error(at + ("variants", v, "profiles"),
-                                  f"expected a mapping of {' / '.join(PROFILES)} to size overrides")
+                raise self._error(
+                    at + ("variants", v, "profiles"), f"expected a mapping of {' / '.join(PROFILES)} to size overrides"
+                )
             if vp:
                 variant_profiles[v] = vp
             overrides[v] = {k: val for k, val in over.items() if k in METHOD_KEYS}  # a new mapping: YAML aliases share
@@ -392,8 +427,19 @@ class Catalog:
             elif not isinstance(over, dict):
                 raise self._error(at + ("profiles", p), "expected a mapping of size overrides")
         base = {k: body[k] for k in METHOD_KEYS if k in body}
-        exp = Experiment(name, desc, [str(f) for f in figs], base, overrides, profiles, self, label, labels, variant_figs,
-                         variant_profiles)
+        exp = Experiment(
+            name,
+            desc,
+            [str(f) for f in figs],
+            base,
+            overrides,
+            profiles,
+            self,
+            label,
+            labels,
+            variant_figs,
+            variant_profiles,
+        )
         for p, over in profiles.items():
             self._check_profile_sizes(exp, p, over)
         for v, vp in variant_profiles.items():
@@ -417,9 +463,10 @@ class Catalog:
         for path in _leaf_paths(override):
             if path not in sizes:
                 allowed = ", ".join(".".join(s) for s in sorted(sizes))
-                raise self._error(("experiments", exp.name) + under + ("profiles", profile) + path,
-                                  f"a profile may change only sizes ({allowed}); "
-                                  f"'{'.'.join(path)}' would change the method")
+                raise self._error(
+                    ("experiments", exp.name) + under + ("profiles", profile) + path,
+                    f"a profile may change only sizes ({allowed}); '{'.'.join(path)}' would change the method",
+                )
 
     def _origin(self, exp: Experiment, variant: str, profile: str, rel: tuple) -> tuple:
         at = ("experiments", exp.name)
@@ -434,15 +481,21 @@ class Catalog:
     def _resolve(self, exp: Experiment, variant: str, profile: str) -> dict:
         if profile not in PROFILES:
             raise SpecError(self.file, "", f"unknown profile {profile!r}; expected one of: {', '.join(PROFILES)}")
-        merged = _deep_merge(exp.base, exp.variants.get(variant, {}), exp.profiles.get(profile, {}),
-                             exp.variant_profiles.get(variant, {}).get(profile, {}))
+        merged = _deep_merge(
+            exp.base,
+            exp.variants.get(variant, {}),
+            exp.profiles.get(profile, {}),
+            exp.variant_profiles.get(variant, {}).get(profile, {}),
+        )
 
         def fail(rel: tuple, msg: str):
             return self._error(self._origin(exp, variant, profile, rel), msg)
 
         out: dict[str, Any] = {}
-        for block, id_key, registry, kind in (("system", "name", SYSTEMS, "system"),
-                                              ("agent", "algo", ALGORITHMS, "algorithm")):
+        for block, id_key, registry, kind in (
+            ("system", "name", SYSTEMS, "system"),
+            ("agent", "algo", ALGORITHMS, "algorithm"),
+        ):
             body = merged.get(block)
             if not isinstance(body, dict):
                 raise fail((block,), f"expected a mapping with '{id_key}' and 'params'")
@@ -461,8 +514,10 @@ class Catalog:
         algo = ALGORITHMS[out["agent"]["algo"]]
         system = SYSTEMS[out["system"]["name"]]
         if algo.systems is not None and system.name not in algo.systems:
-            raise fail(("agent", "algo"), f"algorithm {algo.name!r} runs on {', '.join(algo.systems)}, "
-                                          f"not on system {system.name!r}")
+            raise fail(
+                ("agent", "algo"),
+                f"algorithm {algo.name!r} runs on {', '.join(algo.systems)}, not on system {system.name!r}",
+            )
         try:
             out["protocol"] = resolve_params(algo.protocol, merged.get("protocol") or {}, "protocol")
         except FieldError as err:
@@ -474,8 +529,11 @@ class Catalog:
         out["grid"] = {}
         for axis, spec in grid.items():
             if axis not in system.grid_axes:
-                raise fail(("grid", axis), f"system {system.name!r} cannot sweep {axis!r}; "
-                                           f"grid axes: {', '.join(system.grid_axes) or '(none)'}")
+                raise fail(
+                    ("grid", axis),
+                    f"system {system.name!r} cannot sweep {axis!r}; "
+                    f"grid axes: {', '.join(system.grid_axes) or '(none)'}",
+                )
             try:
                 out["grid"][axis] = _grid_axis(spec)
             except FieldError as err:
@@ -485,8 +543,11 @@ class Catalog:
         except FieldError as err:
             raise fail(("seeds",), str(err)) from None
         if algo.deterministic and len(out["seeds"]) > 1:
-            raise fail(("seeds",), f"{algo.name!r} is deterministic (every seed would compute the same numbers): "
-                                   f"give one seed, e.g. seeds: [0]")
+            raise fail(
+                ("seeds",),
+                f"{algo.name!r} is deterministic (every seed would compute the same numbers): "
+                f"give one seed, e.g. seeds: [0]",
+            )
         try:
             algo.check_config(out)
         except FieldError as err:
@@ -535,10 +596,15 @@ class Catalog:
         wanted = set(names) if names is not None else set(self.experiments)
         return [self[n] for n in seen if n in wanted]
 
-
-    def select(self, names: list[str], profile: str, seeds: list[int] | None = None,
-               variants: list[str] | None = None, with_dependencies: bool = True,
-               execution: dict | None = None) -> list[list[RunSpec]]:
+    def select(
+        self,
+        names: list[str],
+        profile: str,
+        seeds: list[int] | None = None,
+        variants: list[str] | None = None,
+        with_dependencies: bool = True,
+        execution: dict | None = None,
+    ) -> list[list[RunSpec]]:
         """The runs of the named experiments (only ``seeds`` / ``variants`` when given; with several
         experiments each takes the variants it has) and, ``with_dependencies``, the runs whose final
         checkpoints they load, at the same profile; in stages, each loading only from earlier ones."""
@@ -550,8 +616,11 @@ class Catalog:
         for exp in named:
             mine = [v for v in variants if v in exp.variant_names] if variants else None
             if mine == []:
-                raise SpecError(self.file, f"experiments.{exp.name}", f"none of {', '.join(variants)} is a variant "
-                                f"of {exp.name} ({', '.join(exp.variant_names)})")
+                raise SpecError(
+                    self.file,
+                    f"experiments.{exp.name}",
+                    f"none of {', '.join(variants)} is a variant of {exp.name} ({', '.join(exp.variant_names)})",
+                )
             wanted[exp.name] = exp.runs(profile, seeds, mine, execution)
         todo = [s for specs in wanted.values() for s in specs] if with_dependencies else []
         while todo:
@@ -584,12 +653,16 @@ class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
 
 _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
                   |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
                   |\.[0-9_]+(?:[eE][-+][0-9]+)?
                   |[-+]?\.(?:inf|Inf|INF)
-                  |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."))
+                  |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
 
 
 def default_experiments_file() -> Path:
@@ -612,13 +685,15 @@ def load(path: str | Path | None = None) -> Catalog:
         data = loader.construct_document(root) if root is not None else None
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
-        raise SpecError(file, "", f"not valid YAML: {getattr(err, 'problem', err)}",
-                        mark.line + 1 if mark else None) from None
+        raise SpecError(
+            file, "", f"not valid YAML: {getattr(err, 'problem', err)}", mark.line + 1 if mark else None
+        ) from None
     finally:
         loader.dispose()
     lines = _line_map(root)
     loop = _cycle(data)
     if loop is not None:
-        raise SpecError(file, ".".join(map(str, loop)), "an alias refers to a mapping that contains it (a loop)",
-                        lines.get(loop))
+        raise SpecError(
+            file, ".".join(map(str, loop)), "an alias refers to a mapping that contains it (a loop)", lines.get(loop)
+        )
     return Catalog(file, data, lines)

@@ -5,6 +5,7 @@ mode, written through sqlite-utils by the driver process only. Each write is one
 ``BEGIN IMMEDIATE`` transaction with a busy timeout, so a second driver on the same file waits
 instead of failing with "database is locked".
 """
+
 from __future__ import annotations
 
 import json
@@ -13,9 +14,9 @@ import shutil
 import socket
 import sqlite3
 import time
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterable, Iterator
 
 import sqlite_utils
 
@@ -103,12 +104,15 @@ class Store:
     def __init__(self, path: str | Path | None = None, create: bool = True):
         self.path = Path(path) if path is not None else default_db_path()
         if not create and not self.path.exists():
-            raise StoreError(f"{self.path}: no results database here (run an experiment first, or point --db / "
-                             f"CTLRL_DB at one; 'ctlrl plot/verify --from results/reference/quick.json' reads "
-                             f"the committed results)")
+            raise StoreError(
+                f"{self.path}: no results database here (run an experiment first, or point --db / "
+                f"CTLRL_DB at one; 'ctlrl plot/verify --from results/reference/quick.json' reads "
+                f"the committed results)"
+            )
         if self.path.exists() and not self.path.is_file():
-            raise StoreError(f"{self.path}: is a {'directory' if self.path.is_dir() else 'special file'}, "
-                             f"not a results database")
+            raise StoreError(
+                f"{self.path}: is a {'directory' if self.path.is_dir() else 'special file'}, not a results database"
+            )
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             conn = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
@@ -156,8 +160,10 @@ class Store:
             row = self.db.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
             found = int(row[0]) if row else 0
             if found > SCHEMA_VERSION:
-                raise StoreError(f"{self.path} has schema version {found}, but this ctlrl reads up to "
-                                 f"{SCHEMA_VERSION}: upgrade ctlrl, or use another --db")
+                raise StoreError(
+                    f"{self.path} has schema version {found}, but this ctlrl reads up to "
+                    f"{SCHEMA_VERSION}: upgrade ctlrl, or use another --db"
+                )
             if found == SCHEMA_VERSION:
                 return
             if found in (1, 2, 3):
@@ -169,35 +175,74 @@ class Store:
                     self._migrate_3_to_4()
                 return
         elif tables:
-            raise StoreError(f"{self.path} is an SQLite database but not a ctlrl one (tables: {', '.join(sorted(tables))})")
+            raise StoreError(
+                f"{self.path} is an SQLite database but not a ctlrl one (tables: {', '.join(sorted(tables))})"
+            )
         with self.transaction():
             self._create_tables()
 
     def _create_tables(self) -> None:
         db = self.db
         db["meta"].create({"key": str, "value": str}, pk="key", if_not_exists=True)
-        db["runs"].create({
-            "id": str, "experiment": str, "variant": str, "profile": str, "seed": int,
-            "config": str, "status": str, "error": str, "task": str,
-            "created_at": float, "started_at": float, "finished_at": float, "heartbeat_at": float,
-            "wall_s": float, "steps_done": int, "git_commit": str, "versions": str, "host": str,
-            "work_key": str, "copied_from": str, "threads": str, "machine": str, "driver": str,
-        }, pk="id", if_not_exists=True)
-        db["curves"].create({"run_id": str, "step": int, "metric": str, "value": float},
-                            pk=("run_id", "metric", "step"), foreign_keys=[("run_id", "runs", "id")],
-                            if_not_exists=True)
-        db["evaluations"].create({"run_id": str, "point": int, "metric": str, "value": float},
-                                 pk=("run_id", "metric", "point"), foreign_keys=[("run_id", "runs", "id")],
-                                 if_not_exists=True)
-        db["grid_points"].create({"run_id": str, "point": int, "axis": str, "value": float},
-                                 pk=("run_id", "axis", "point"), foreign_keys=[("run_id", "runs", "id")],
-                                 if_not_exists=True)
-        db["summaries"].create({"run_id": str, "metric": str, "value": float},
-                               pk=("run_id", "metric"), foreign_keys=[("run_id", "runs", "id")],
-                               if_not_exists=True)
-        db["checkpoints"].create({"run_id": str, "step": int, "path": str, "bytes": int, "created_at": float},
-                                 pk=("run_id", "step"), foreign_keys=[("run_id", "runs", "id")],
-                                 if_not_exists=True)
+        db["runs"].create(
+            {
+                "id": str,
+                "experiment": str,
+                "variant": str,
+                "profile": str,
+                "seed": int,
+                "config": str,
+                "status": str,
+                "error": str,
+                "task": str,
+                "created_at": float,
+                "started_at": float,
+                "finished_at": float,
+                "heartbeat_at": float,
+                "wall_s": float,
+                "steps_done": int,
+                "git_commit": str,
+                "versions": str,
+                "host": str,
+                "work_key": str,
+                "copied_from": str,
+                "threads": str,
+                "machine": str,
+                "driver": str,
+            },
+            pk="id",
+            if_not_exists=True,
+        )
+        db["curves"].create(
+            {"run_id": str, "step": int, "metric": str, "value": float},
+            pk=("run_id", "metric", "step"),
+            foreign_keys=[("run_id", "runs", "id")],
+            if_not_exists=True,
+        )
+        db["evaluations"].create(
+            {"run_id": str, "point": int, "metric": str, "value": float},
+            pk=("run_id", "metric", "point"),
+            foreign_keys=[("run_id", "runs", "id")],
+            if_not_exists=True,
+        )
+        db["grid_points"].create(
+            {"run_id": str, "point": int, "axis": str, "value": float},
+            pk=("run_id", "axis", "point"),
+            foreign_keys=[("run_id", "runs", "id")],
+            if_not_exists=True,
+        )
+        db["summaries"].create(
+            {"run_id": str, "metric": str, "value": float},
+            pk=("run_id", "metric"),
+            foreign_keys=[("run_id", "runs", "id")],
+            if_not_exists=True,
+        )
+        db["checkpoints"].create(
+            {"run_id": str, "step": int, "path": str, "bytes": int, "created_at": float},
+            pk=("run_id", "step"),
+            foreign_keys=[("run_id", "runs", "id")],
+            if_not_exists=True,
+        )
         db["runs"].create_index(["experiment", "profile", "status"], if_not_exists=True)
         db["runs"].create_index(["work_key", "status"], if_not_exists=True)
         db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
@@ -224,8 +269,10 @@ class Store:
             if Path(row["path"]).is_absolute() or "checkpoints" not in parts:
                 continue
             i = len(parts) - 1 - parts[::-1].index("checkpoints")
-            self.db.execute("UPDATE checkpoints SET path = ? WHERE run_id = ? AND step = ?",
-                            [str(Path(*parts[i:])), row["run_id"], row["step"]])
+            self.db.execute(
+                "UPDATE checkpoints SET path = ? WHERE run_id = ? AND step = ?",
+                [str(Path(*parts[i:])), row["run_id"], row["step"]],
+            )
         self.db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     @contextmanager
@@ -245,8 +292,7 @@ class Store:
         rows = list(self.db.query("SELECT * FROM runs WHERE id = ?", [run_id]))
         return rows[0] if rows else None
 
-    def runs(self, experiment: str | None = None, profile: str | None = None,
-             status: str | None = None) -> list[dict]:
+    def runs(self, experiment: str | None = None, profile: str | None = None, status: str | None = None) -> list[dict]:
         where, args = [], []
         for col, val in (("experiment", experiment), ("profile", profile), ("status", status)):
             if val is not None:
@@ -265,11 +311,24 @@ class Store:
         names this process as its driver. Call inside the transaction that checked the claim (runner)."""
         t = now()
         existing = self.run(spec.id)
-        row = {"id": spec.id, "experiment": spec.experiment, "variant": spec.variant,
-               "profile": spec.profile, "seed": spec.seed, "config": json.dumps(spec.config, sort_keys=True),
-               "status": "running", "error": None, "task": task_id, "started_at": t, "heartbeat_at": t,
-               "finished_at": None, "work_key": spec.work_key, "copied_from": None, "driver": driver_id(),
-               **provenance}
+        row = {
+            "id": spec.id,
+            "experiment": spec.experiment,
+            "variant": spec.variant,
+            "profile": spec.profile,
+            "seed": spec.seed,
+            "config": json.dumps(spec.config, sort_keys=True),
+            "status": "running",
+            "error": None,
+            "task": task_id,
+            "started_at": t,
+            "heartbeat_at": t,
+            "finished_at": None,
+            "work_key": spec.work_key,
+            "copied_from": None,
+            "driver": driver_id(),
+            **provenance,
+        }
         if existing is None:
             row.update(created_at=t, steps_done=0, wall_s=0.0)
             self.db["runs"].insert(row)
@@ -278,9 +337,13 @@ class Store:
 
     def twin(self, spec, status: str = "finished") -> dict | None:
         """A run other than ``spec`` with the same work key (the same computation) and this status."""
-        rows = list(self.db.query("SELECT * FROM runs WHERE work_key = ? AND status = ? AND id != ? "
-                                  "AND copied_from IS NULL ORDER BY finished_at, heartbeat_at DESC LIMIT 1",
-                                  [spec.work_key, status, spec.id]))
+        rows = list(
+            self.db.query(
+                "SELECT * FROM runs WHERE work_key = ? AND status = ? AND id != ? "
+                "AND copied_from IS NULL ORDER BY finished_at, heartbeat_at DESC LIMIT 1",
+                [spec.work_key, status, spec.id],
+            )
+        )
         return rows[0] if rows else None
 
     def copy_run(self, source_id: str, spec, provenance: dict) -> None:
@@ -293,16 +356,37 @@ class Store:
         src = self.run(source_id)
         t = now()
         self.delete_results(spec.id)
-        row = {"id": spec.id, "experiment": spec.experiment, "variant": spec.variant, "profile": spec.profile,
-               "seed": spec.seed, "config": json.dumps(spec.config, sort_keys=True), "status": "finished",
-               "error": None, "task": src["task"], "created_at": t, "started_at": None, "finished_at": t,
-               "heartbeat_at": t, "wall_s": 0.0, "steps_done": src["steps_done"], "work_key": spec.work_key,
-               "copied_from": source_id, **provenance}
+        row = {
+            "id": spec.id,
+            "experiment": spec.experiment,
+            "variant": spec.variant,
+            "profile": spec.profile,
+            "seed": spec.seed,
+            "config": json.dumps(spec.config, sort_keys=True),
+            "status": "finished",
+            "error": None,
+            "task": src["task"],
+            "created_at": t,
+            "started_at": None,
+            "finished_at": t,
+            "heartbeat_at": t,
+            "wall_s": 0.0,
+            "steps_done": src["steps_done"],
+            "work_key": spec.work_key,
+            "copied_from": source_id,
+            **provenance,
+        }
         self.db["runs"].upsert(row, pk="id")
-        for table, cols in (("curves", "step, metric, value"), ("evaluations", "point, metric, value"),
-                            ("grid_points", "point, axis, value"), ("summaries", "metric, value")):
-            self.db.execute(f"INSERT INTO {table} (run_id, {cols}) SELECT ?, {cols} FROM {table} WHERE run_id = ?",
-                            [spec.id, source_id])
+        for table, cols in (
+            ("curves", "step, metric, value"),
+            ("evaluations", "point, metric, value"),
+            ("grid_points", "point, axis, value"),
+            ("summaries", "metric, value"),
+        ):
+            self.db.execute(
+                f"INSERT INTO {table} (run_id, {cols}) SELECT ?, {cols} FROM {table} WHERE run_id = ?",
+                [spec.id, source_id],
+            )
         self.db["runs"].update(spec.id, {"machine": src.get("machine")})
         ckpt = self.latest_checkpoint(source_id)
         if ckpt is not None and Path(ckpt["path"]).is_file():
@@ -324,8 +408,9 @@ class Store:
                 continue
             extra = {"finished_at": t} if status in ("finished", "failed") else {}
             wall = (row["wall_s"] or 0.0) + (t - row["started_at"] if row["started_at"] else 0.0)
-            self.db["runs"].update(rid, {"status": status, "error": error, "heartbeat_at": t,
-                                         "wall_s": wall, "started_at": None, **extra})
+            self.db["runs"].update(
+                rid, {"status": status, "error": error, "heartbeat_at": t, "wall_s": wall, "started_at": None, **extra}
+            )
 
     def record_threads(self, run_ids: Iterable[str], used: list[int]) -> None:
         """Provenance: the torch thread counts a run's task used, first used first, and how often it
@@ -359,20 +444,32 @@ class Store:
 
     def add_evaluations(self, run_id: str, points: dict[str, list[float]], metrics: dict[str, list[float]]) -> None:
         self.db["grid_points"].upsert_all(
-            ({"run_id": run_id, "point": i, "axis": axis, "value": v}
-             for axis, vals in points.items() for i, v in enumerate(vals)), pk=("run_id", "axis", "point"))
+            (
+                {"run_id": run_id, "point": i, "axis": axis, "value": v}
+                for axis, vals in points.items()
+                for i, v in enumerate(vals)
+            ),
+            pk=("run_id", "axis", "point"),
+        )
         self.db["evaluations"].upsert_all(
-            ({"run_id": run_id, "point": i, "metric": m, "value": v}
-             for m, vals in metrics.items() for i, v in enumerate(vals)), pk=("run_id", "metric", "point"))
+            (
+                {"run_id": run_id, "point": i, "metric": m, "value": v}
+                for m, vals in metrics.items()
+                for i, v in enumerate(vals)
+            ),
+            pk=("run_id", "metric", "point"),
+        )
 
     def set_summary(self, run_id: str, summary: dict[str, float]) -> None:
         self.db["summaries"].upsert_all(
-            ({"run_id": run_id, "metric": k, "value": float(v)} for k, v in summary.items()),
-            pk=("run_id", "metric"))
+            ({"run_id": run_id, "metric": k, "value": float(v)} for k, v in summary.items()), pk=("run_id", "metric")
+        )
 
     def add_checkpoint(self, run_id: str, step: int, path: str, size: int) -> None:
-        self.db["checkpoints"].upsert({"run_id": run_id, "step": step, "path": self._relative(path), "bytes": size,
-                                       "created_at": now()}, pk=("run_id", "step"))
+        self.db["checkpoints"].upsert(
+            {"run_id": run_id, "step": step, "path": self._relative(path), "bytes": size, "created_at": now()},
+            pk=("run_id", "step"),
+        )
 
     def latest_checkpoint(self, run_id: str) -> dict | None:
         """The run's newest checkpoint row, its path resolved against the database's folder."""
@@ -380,23 +477,32 @@ class Store:
         return self._resolved(rows[0]) if rows else None
 
     def older_checkpoints(self, run_id: str, keep_step: int) -> list[dict]:
-        return [self._resolved(r) for r in
-                self.db.query("SELECT * FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, keep_step])]
+        return [
+            self._resolved(r)
+            for r in self.db.query("SELECT * FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, keep_step])
+        ]
 
     def referenced(self, path: str) -> bool:
         """Whether any checkpoint row still points at ``path`` (a file shared by the seeds of a task)."""
-        return self.db.execute("SELECT 1 FROM checkpoints WHERE path = ? LIMIT 1", [self._relative(path)]).fetchone() is not None
+        return (
+            self.db.execute("SELECT 1 FROM checkpoints WHERE path = ? LIMIT 1", [self._relative(path)]).fetchone()
+            is not None
+        )
 
     def drop_checkpoint_rows(self, run_id: str, before_step: int) -> None:
         self.db.execute("DELETE FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, before_step])
 
     def summary(self, run_id: str) -> dict[str, float]:
-        return {r["metric"]: r["value"] for r in self.db.query(
-            "SELECT metric, value FROM summaries WHERE run_id = ?", [run_id])}
+        return {
+            r["metric"]: r["value"]
+            for r in self.db.query("SELECT metric, value FROM summaries WHERE run_id = ?", [run_id])
+        }
 
     def curves(self, run_id: str) -> dict[str, list[tuple[int, float]]]:
         out: dict[str, list[tuple[int, float]]] = {}
-        for r in self.db.query("SELECT metric, step, value FROM curves WHERE run_id = ? ORDER BY metric, step", [run_id]):
+        for r in self.db.query(
+            "SELECT metric, step, value FROM curves WHERE run_id = ? ORDER BY metric, step", [run_id]
+        ):
             out.setdefault(r["metric"], []).append((r["step"], r["value"]))
         return out
 
@@ -405,6 +511,8 @@ class Store:
         for r in self.db.query("SELECT axis, value FROM grid_points WHERE run_id = ? ORDER BY axis, point", [run_id]):
             points.setdefault(r["axis"], []).append(r["value"])
         metrics: dict[str, list[float]] = {}
-        for r in self.db.query("SELECT metric, value FROM evaluations WHERE run_id = ? ORDER BY metric, point", [run_id]):
+        for r in self.db.query(
+            "SELECT metric, value FROM evaluations WHERE run_id = ? ORDER BY metric, point", [run_id]
+        ):
             metrics.setdefault(r["metric"], []).append(r["value"])
         return points, metrics

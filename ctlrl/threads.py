@@ -10,6 +10,7 @@ every ``RECHECK_S`` seconds between updates (``torch.set_num_threads`` may chang
 ``--threads N`` fixes the count. The numbers a task computes do not depend on its thread count
 (MKL strict mode, see ctlrl/__init__.py; tests/test_job_seeds.py runs every job with 1 and 2).
 """
+
 from __future__ import annotations
 
 import os
@@ -47,8 +48,8 @@ class ThreadPolicy:
 
     def __init__(self, limit: int, fixed: int | None = None, clock=time.monotonic):
         self.limit, self.fixed, self.clock = max(1, limit), fixed, clock
-        self.used: list[int] = []          # every count the task ran with, in order
-        self._last = None                  # (time, busy, total, own) of the last measurement
+        self.used: list[int] = []  # every count the task ran with, in order
+        self._last = None  # (time, busy, total, own) of the last measurement
         self._readable = os.path.exists("/proc/stat") and os.path.exists("/proc/self/stat")
 
     def _sample(self):

@@ -4,13 +4,14 @@ Workers never write the database: everything goes back to the driver as messages
 ``(kind, task_id, payload)``; checkpoint files are the one thing a worker writes, atomically,
 before it tells the driver about them.
 """
+
 from __future__ import annotations
 
 import os
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import torch
 
@@ -29,10 +30,12 @@ class Task:
     checkpoint_dir: str
     resume_path: str | None = None
     device: str = "cpu"
-    arithmetic: str = "native"        # arithmetic.py: 'portable' pins the CPU code paths of the worker
-    threads: int = 1                  # at most this many torch threads (its share of the cores)
+    arithmetic: str = "native"  # arithmetic.py: 'portable' pins the CPU code paths of the worker
+    threads: int = 1  # at most this many torch threads (its share of the cores)
     fixed_threads: int | None = None  # --threads N: exactly this many
-    inputs: dict = field(default_factory=dict)  # "experiment/variant/seed" -> {path: final checkpoint, run: its id there}
+    inputs: dict = field(
+        default_factory=dict
+    )  # "experiment/variant/seed" -> {path: final checkpoint, run: its id there}
     seeds: list[int] = field(init=False)
 
     def __post_init__(self):
@@ -66,8 +69,10 @@ class RunContext:
             state = torch.load(task.resume_path, weights_only=True)
             ids = [r.id for r in task.runs]
             if state.get("seeds") != task.seeds or state.get("runs", ids) != ids:
-                raise RuntimeError(f"checkpoint {task.resume_path} is for runs {state.get('runs')} (seeds "
-                                   f"{state.get('seeds')}), not {ids} (seeds {task.seeds})")
+                raise RuntimeError(
+                    f"checkpoint {task.resume_path} is for runs {state.get('runs')} (seeds "
+                    f"{state.get('seeds')}), not {ids} (seeds {task.seeds})"
+                )
             self.resume, self.resume_step = state["job"], int(state["step"])
 
     def send(self, kind: str, **payload) -> None:

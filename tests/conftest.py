@@ -21,10 +21,12 @@ SHIPPED = yaml.safe_load((REPO / "ctlrl" / "experiments.yaml").read_text())
 @pytest.fixture
 def experiments(tmp_path):
     """Write an experiments file (a modified copy of the shipped one) and return its path."""
+
     def write(data=None, text=None):
         path = tmp_path / "experiments.yaml"
         path.write_text(text if text is not None else yaml.safe_dump(data if data is not None else SHIPPED))
         return path
+
     return write
 
 
@@ -43,6 +45,7 @@ def cli(tmp_path, monkeypatch):
     def invoke(*args, experiments=None):
         pre = ["--db", str(db)] + (["--experiments", str(experiments)] if experiments else [])
         return runner.invoke(app, pre + [str(a) for a in args], catch_exceptions=False)
+
     invoke.db = db
     return invoke
 
@@ -53,8 +56,13 @@ EXAMPLES = {
         "description": "test only: DDPG on the Chapter 4 pendulum",
         "system": {"name": "ncs-pendulum", "params": {"state": "extended", "tau": 4, "episode_steps": 50}},
         "agent": {"algo": "ddpg", "params": {"hidden": [16, 16], "batch_size": 16, "replay_capacity": 1000}},
-        "protocol": {"steps": 300, "eval_every": 150, "eval_episodes": 2, "checkpoint_every": 100,
-                     "eval_x0": ["pi", 0]},
+        "protocol": {
+            "steps": 300,
+            "eval_every": 150,
+            "eval_episodes": 2,
+            "checkpoint_every": 100,
+            "eval_x0": ["pi", 0],
+        },
         "seeds": [0],
     },
 }
@@ -76,10 +84,21 @@ def pretrained(tmp_path_factory):
     path = experiments_file(base)
     with pytest.MonkeyPatch.context() as mp:
         mp.chdir(base)
-        result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run",
-                                          "chapter3-pretrain", "chapter3-authors", "--profile", "smoke", "-q"],
-                                    catch_exceptions=False)
+        result = CliRunner().invoke(
+            app,
+            [
+                "--db",
+                "results/ctlrl.db",
+                "--experiments",
+                str(path),
+                "run",
+                "chapter3-pretrain",
+                "chapter3-authors",
+                "--profile",
+                "smoke",
+                "-q",
+            ],
+            catch_exceptions=False,
+        )
     assert result.exit_code == 0, result.output
     return base
-
-

@@ -1,11 +1,12 @@
 """Batched agents: per-seed independence, Adam, NAF and stage-2 greedy actions, learning, resume."""
+
 import numpy as np
 import pytest
 import torch
 
 from ctlrl import runner, spec
-from ctlrl.agents.base import HyperParams, Lagrangian
 from ctlrl.agents.actor_critic import DeterministicActorCritic
+from ctlrl.agents.base import HyperParams, Lagrangian
 from ctlrl.agents.naf import NAF
 from ctlrl.agents.nets import make_mlp
 from ctlrl.agents.optim import BatchedAdam
@@ -14,6 +15,7 @@ from ctlrl.agents.stage2 import LinearQ
 from ctlrl.jobs.train import SACJob, TD3Job
 from ctlrl.store import Store
 
+
 def test_adam_on_stacked_parameters_equals_k_separate_adams():
     torch.manual_seed(0)
     stacked = torch.nn.Parameter(torch.randn(3, 4, 5))
@@ -21,7 +23,7 @@ def test_adam_on_stacked_parameters_equals_k_separate_adams():
     lrs = [1e-3, 5e-4, 1e-4]
     ours = BatchedAdam([stacked], lrs)
     theirs = [torch.optim.Adam([p], lr=lr) for p, lr in zip(singles, lrs)]
-    for step in range(50):
+    for _ in range(50):
         g = torch.randn(3, 4, 5)
         stacked.grad = g.clone()
         ours.step()
@@ -42,19 +44,31 @@ def test_members_are_initialised_independently_of_the_batch():
 @pytest.mark.parametrize("job", [TD3Job, SACJob])
 def test_seed_in_a_batch_of_three_matches_the_seed_alone(job):
     """200 updates of seed 1 trained with seeds 0 and 2 beside it, and alone: the same to 1e-5."""
-    config = job.make_config("xi-pendulum", {"xi1": 0.95, "xi2": 30.0, "episode_steps": 200},
-                             {"hidden": [32, 32], "batch_size": 32},
-                             {"steps": 231, "eval_every": 10**6, "eval_episodes": 1, "checkpoint_every": 10**6})
+    config = job.make_config(
+        "xi-pendulum",
+        {"xi1": 0.95, "xi2": 30.0, "episode_steps": 200},
+        {"hidden": [32, 32], "batch_size": 32},
+        {"steps": 231, "eval_every": 10**6, "eval_episodes": 1, "checkpoint_every": 10**6},
+    )
     trained = {}
     for seeds in ([0, 1, 2], [1]):
         trainer = job().build(config, seeds)
 
         class Ctx:
             resume = None
-            def curve(self, *a): pass
-            def progress(self, *a, **k): pass
-            def checkpoint(self, *a): pass
-            def fail_member(self, *a): raise AssertionError(a)
+
+            def curve(self, *a):
+                pass
+
+            def progress(self, *a, **k):
+                pass
+
+            def checkpoint(self, *a):
+                pass
+
+            def fail_member(self, *a):
+                raise AssertionError(a)
+
         trainer.run(Ctx())
         assert trainer.agent.updates == 200
         trained[len(seeds)] = trainer.agent
@@ -69,7 +83,7 @@ def test_naf_greedy_action_maximises_its_q():
     _, mu, P = naf.heads(x)
     assert torch.all(torch.linalg.eigvalsh(P) > 0)
     grid = torch.linspace(-2, 2, 81)
-    a = torch.stack(torch.meshgrid(grid, grid, indexing="ij"), -1).reshape(-1, 2)     # [G, 2]
+    a = torch.stack(torch.meshgrid(grid, grid, indexing="ij"), -1).reshape(-1, 2)  # [G, 2]
     q = naf.q(x[:, :, None, :].expand(2, 5, len(a), 3).reshape(2, -1, 3), a.repeat(2, 5, 1).reshape(2, -1, 2))
     best = a[q.reshape(2, 5, -1).argmax(-1)]
     q_mu = naf.q(x, mu)
@@ -108,17 +122,23 @@ experiments:
   learn-ALGO:
     system: {name: xi-pendulum, params: {xi1: 0.95, xi2: 30.0, episode_steps: 200}}
     agent: {algo: ALGO, params: PARAMS}
-    protocol: {steps: 6000, eval_every: 1000, eval_episodes: 1, checkpoint_every: 600, eval_x0: [pi, 0], eval_steps: 1000}
+    protocol: {steps: 6000, eval_every: 1000, eval_episodes: 1, checkpoint_every: 600, eval_x0: [pi, 0],
+               eval_steps: 1000}
     seeds: 1
 """
-PARAMS = {"sac": "{hidden: [64, 64], warmup_steps: 500}", "td3": "{hidden: [64, 64], warmup_steps: 500}",
-          "ddpg": "{hidden: [64, 64], warmup_steps: 500, actor_lr: 1e-3, critic_lr: 1e-3, tau: 0.005}",
-          "naf": "{hidden: [64, 64], warmup_steps: 500, lr: 1e-3}"}
+PARAMS = {
+    "sac": "{hidden: [64, 64], warmup_steps: 500}",
+    "td3": "{hidden: [64, 64], warmup_steps: 500}",
+    "ddpg": "{hidden: [64, 64], warmup_steps: 500, actor_lr: 1e-3, critic_lr: 1e-3, tau: 0.005}",
+    "naf": "{hidden: [64, 64], warmup_steps: 500, lr: 1e-3}",
+}
 
 
 def learn_spec(tmp_path, algo, steps=6000):
     path = tmp_path / f"{algo}.yaml"
-    path.write_text(LEARN.replace("ALGO", algo).replace("PARAMS", PARAMS[algo]).replace("steps: 6000", f"steps: {steps}"))
+    path.write_text(
+        LEARN.replace("ALGO", algo).replace("PARAMS", PARAMS[algo]).replace("steps: 6000", f"steps: {steps}")
+    )
     return spec.load(path)
 
 
@@ -159,12 +179,14 @@ def test_all_basis_policies_rolled_out_as_one_batch_equal_one_at_a_time():
     x0 = np.tile([np.pi, 0.0], (3 * len(xi), 1))
     x, total = plant.rollout_score(greedy_policies(basis, len(xi)), np.tile(xi, (3, 1)), x0, 50)
     for j in range(3):
+
         def one(x, j=j):
             obs = np.stack([np.sin(x[:, 0]), np.cos(x[:, 0]), x[:, 1]], -1)[None]
             return basis.act(np.repeat(obs, 3, 0), explore=False)[j, :, 0]
+
         xj, tj = plant.rollout_score(one, xi, np.tile([np.pi, 0.0], (len(xi), 1)), 50)
-        np.testing.assert_array_equal(total[j * len(xi):(j + 1) * len(xi)], tj)
-        np.testing.assert_array_equal(x[j * len(xi):(j + 1) * len(xi)], xj)
+        np.testing.assert_array_equal(total[j * len(xi) : (j + 1) * len(xi)], tj)
+        np.testing.assert_array_equal(x[j * len(xi) : (j + 1) * len(xi)], xj)
 
 
 def test_stage2_reusing_the_heads_of_x_prime_changes_nothing():
@@ -204,13 +226,16 @@ def test_gated_hold_noise_keeps_its_last_sample_inside_the_gate_and_gated_is_zer
     from ctlrl.jobs.chapter3 import Exploration
 
     p = {"noise_scale": 0.1, "noise_until": 400, "gate": 0.05}
-    hold, gated = Exploration({**p, "noise": "gated-hold"}, [0, 1], "t"), Exploration({**p, "noise": "gated"}, [0, 1], "t")
+    hold, gated = (
+        Exploration({**p, "noise": "gated-hold"}, [0, 1], "t"),
+        Exploration({**p, "noise": "gated"}, [0, 1], "t"),
+    )
     far, near = np.array([[1.0, 0.0], [1.0, 0.0]]), np.array([[0.01, 0.0], [1.0, 0.0]])
     first_hold, first_gated = hold(0, far), gated(0, far)
     np.testing.assert_array_equal(first_hold, first_gated)  # the same normals outside the gate
     second_hold, second_gated = hold(1, near), gated(1, near)
     assert second_hold[0] == first_hold[0] and second_gated[0] == 0.0  # inside: held vs none
-    assert second_hold[1] == second_gated[1] != first_hold[1]          # outside: a fresh draw for both
+    assert second_hold[1] == second_gated[1] != first_hold[1]  # outside: a fresh draw for both
 
 
 def test_chapter4_noise_schedules_follow_4_9_and_4_10():
@@ -228,10 +253,19 @@ def test_the_loop_weights_the_generated_noise_by_the_episode_schedule():
     from ctlrl.jobs.train import DDPGJob
 
     def explored(noise):
-        cfg = DDPGJob.make_config("xi-pendulum", {"episode_steps": 1},
-                                  {"hidden": [8], "batch_size": 8, "replay_capacity": 1000, "learning_starts": 10_000,
-                                   "noise": noise, "noise_sigma": 0.01},
-                                  {"steps": 420, "eval_every": 420, "eval_episodes": 1, "checkpoint_every": 420})
+        cfg = DDPGJob.make_config(
+            "xi-pendulum",
+            {"episode_steps": 1},
+            {
+                "hidden": [8],
+                "batch_size": 8,
+                "replay_capacity": 1000,
+                "learning_starts": 10_000,
+                "noise": noise,
+                "noise_sigma": 0.01,
+            },
+            {"steps": 420, "eval_every": 420, "eval_episodes": 1, "checkpoint_every": 420},
+        )
         trainer = DDPGJob().build(cfg, [0])
 
         class Ctx:
@@ -261,7 +295,9 @@ def _naf_preactivation(mu_penalty: float, checkpoints=(250, 1000)) -> list[float
     probe, out = torch.randn(1, 256, 3, generator=g), []
     for i in range(1, max(checkpoints) + 1):
         obs, a = torch.randn(1, 64, 3, generator=g), torch.rand(1, 64, 1, generator=g) * 2 - 1
-        agent.update({"obs": obs, "action": a, "next_obs": obs, "reward": -(a - 2) ** 2, "done": torch.ones(1, 64, 1)})
+        agent.update(
+            {"obs": obs, "action": a, "next_obs": obs, "reward": -((a - 2) ** 2), "done": torch.ones(1, 64, 1)}
+        )
         if i in checkpoints:
             with torch.no_grad():
                 out.append(float(agent.net(probe)[..., 1].abs().median()))
@@ -271,6 +307,6 @@ def _naf_preactivation(mu_penalty: float, checkpoints=(250, 1000)) -> list[float
 def test_naf_mu_penalty_stops_the_preactivation_running_away_at_the_bound():
     free_early, free_late = _naf_preactivation(0.0)
     held_early, held_late = _naf_preactivation(0.01)
-    assert free_late > free_early + 0.5            # the text's loss: it keeps growing (mu -> 1, tanh' -> 0)
-    assert abs(held_late - held_early) < 0.2       # with the penalty it settles
+    assert free_late > free_early + 0.5  # the text's loss: it keeps growing (mu -> 1, tanh' -> 0)
+    assert abs(held_late - held_early) < 0.2  # with the penalty it settles
     assert held_late < free_late - 0.5

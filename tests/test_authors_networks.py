@@ -1,4 +1,5 @@
 """The authors' published Chapter 3 networks as stage-1 source: checked, converted, and equal to theirs."""
+
 import shutil
 
 import numpy as np
@@ -43,6 +44,6 @@ def test_a_file_that_is_not_the_authors_is_refused(tmp_path):
     data = bytearray((tmp_path / "weight_3.pth").read_bytes())
     data[-10] ^= 1
     (tmp_path / "weight_3.pth").write_bytes(bytes(data))
-    with pytest.raises(ValueError, match="weight_3.pth: SHA-256 .* does not match SHA256SUMS"):
+    with pytest.raises(ValueError, match=r"weight_3\.pth: SHA-256 .* does not match SHA256SUMS"):
         published_network("weight_3.pth", tmp_path)
     assert published_network("weight_2.pth", tmp_path)["layers.4.weight"].shape == (1, 128, 3)

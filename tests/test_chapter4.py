@@ -1,5 +1,6 @@
 """Chapter 4: the rewards as the text reads (x_k = [x1, x2, 0.1 x3] for Lorenz), the latest-state reward every
 rollout reports, and the claims judged in the right direction on synthetic curves."""
+
 import math
 
 import numpy as np
@@ -23,7 +24,7 @@ def test_lorenz_rewards_weigh_x3_as_the_text_defines_x_k():
     env.reset(x0=np.array([9.0, -9.0, 18.0]))
     x, _, r, info = _step(env, 1.0)
     scale = np.array([1.0, 1.0, 0.1])
-    expected = rewards.lorenz_latest(x * scale, np.ones((1, 2)), info["x"] * scale)   # (4.13) on [x1, x2, 0.1 x3]
+    expected = rewards.lorenz_latest(x * scale, np.ones((1, 2)), info["x"] * scale)  # (4.13) on [x1, x2, 0.1 x3]
     raw = rewards.lorenz_latest(x, np.ones((1, 2)), info["x"])
     assert np.allclose(r, expected) and not np.allclose(r, raw)
     assert np.array_equal(info["latest_reward"], r)
@@ -34,8 +35,8 @@ def test_the_extended_reward_is_the_latest_reward_less_the_past_action_terms():
     env.reset(x0=np.array([math.pi, 0.0]))
     for a in (0.5, -1.0, 2.0, 0.3, -0.7):
         x, past, r, info = _step(env, a)
-        assert np.allclose(info["latest_reward"], rewards.pendulum_latest(x, np.array([[a]])))        # (4.11)
-        assert np.allclose(r, info["latest_reward"] - 0.05 * rewards.m(past).sum(axis=(1, 2)))        # (4.15)
+        assert np.allclose(info["latest_reward"], rewards.pendulum_latest(x, np.array([[a]])))  # (4.11)
+        assert np.allclose(r, info["latest_reward"] - 0.05 * rewards.m(past).sum(axis=(1, 2)))  # (4.15)
 
 
 def test_a_recorded_response_holds_the_wrapped_state_and_the_held_input():
@@ -43,10 +44,11 @@ def test_a_recorded_response_holds_the_wrapped_state_and_the_held_input():
     env.reset(x0=np.array([math.pi, 0.0]))
     rec = env.recorded()
     assert set(rec) == {"state", "input"} and -math.pi <= rec["state"][0, 0] < math.pi
-    assert rec["input"][0, 0] == 0.0                 # u = 0 until the first action arrives (4.3)
+    assert rec["input"][0, 0] == 0.0  # u = 0 until the first action arrives (4.3)
 
 
 # -- claims on synthetic curves ------------------------------------------------------------------------------
+
 
 class Synthetic:
     """A Results view over hand-made runs: {(experiment, variant): [final level per seed]}."""
@@ -70,8 +72,11 @@ class Synthetic:
                 steps = np.arange(1, 101) * 400
                 curve = [(int(s), float(level - 5.0 * math.exp(-s / 8000))) for s in steps]
                 points, metrics = self.responses.get((e, v), ({}, {}))
-                out.append(RunResult(e, v, profile, seed, f"{e}-{v}-{seed}", {}, {chapter4.METRIC: curve},
-                                     points, metrics, system))
+                out.append(
+                    RunResult(
+                        e, v, profile, seed, f"{e}-{v}-{seed}", {}, {chapter4.METRIC: curve}, points, metrics, system
+                    )
+                )
         return out
 
 
@@ -80,26 +85,38 @@ def _judge(claim_id, results):
 
 
 def test_latest_state_claims_judge_both_directions():
-    learns = Synthetic({("chapter4-pendulum-latest", "no-delay"): [-2.0, -2.2, -1.9],
-                        ("chapter4-pendulum-latest", "delays"): [-9.0, -8.5, -9.4]})
+    learns = Synthetic(
+        {
+            ("chapter4-pendulum-latest", "no-delay"): [-2.0, -2.2, -1.9],
+            ("chapter4-pendulum-latest", "delays"): [-9.0, -8.5, -9.4],
+        }
+    )
     assert _judge("4.6-no-delay-learns", learns).holds and _judge("4.6-delays-fail", learns).holds
-    close = Synthetic({("chapter4-pendulum-latest", "no-delay"): [-2.0, -5.0, -3.0],
-                       ("chapter4-pendulum-latest", "delays"): [-3.5, -2.5, -6.0]})
-    assert not _judge("4.6-delays-fail", close).holds          # within the spreads: not "clearly below"
+    close = Synthetic(
+        {
+            ("chapter4-pendulum-latest", "no-delay"): [-2.0, -5.0, -3.0],
+            ("chapter4-pendulum-latest", "delays"): [-3.5, -2.5, -6.0],
+        }
+    )
+    assert not _judge("4.6-delays-fail", close).holds  # within the spreads: not "clearly below"
     never = Synthetic({("chapter4-pendulum-latest", "no-delay"): [-6.0, -6.5, -7.0]})
     assert not _judge("4.6-no-delay-learns", never).holds
 
 
 def test_the_tau_claims_need_short_tau_below_every_long_tau():
-    good = {f"tau{t}": [v - 0.1, v, v + 0.1] for t, v in (("4", -9.0), ("6", -8.0), ("8", -2.3), ("10", -2.0),
-                                                         ("16", -2.6))}
+    good = {
+        f"tau{t}": [v - 0.1, v, v + 0.1] for t, v in (("4", -9.0), ("6", -8.0), ("8", -2.3), ("10", -2.0), ("16", -2.6))
+    }
     results = Synthetic({("chapter4-pendulum-tau", k): v for k, v in good.items()})
     assert _judge("4.12-long-tau-learns", results).holds and _judge("4.12-short-tau-fails", results).holds
-    bad = {**good, "tau6": [-2.1, -2.2, -2.0]}                   # tau = 6 learning as well: the claim fails
-    assert not _judge("4.12-short-tau-fails", Synthetic({("chapter4-pendulum-tau", k): v for k, v in bad.items()})).holds
-    lagging = {**good, "tau16": [-3.5, -3.6, -3.4]}              # more than MARGIN below tau = 10
-    assert not _judge("4.12-long-tau-learns", Synthetic({("chapter4-pendulum-tau", k): v
-                                                         for k, v in lagging.items()})).holds
+    bad = {**good, "tau6": [-2.1, -2.2, -2.0]}  # tau = 6 learning as well: the claim fails
+    assert not _judge(
+        "4.12-short-tau-fails", Synthetic({("chapter4-pendulum-tau", k): v for k, v in bad.items()})
+    ).holds
+    lagging = {**good, "tau16": [-3.5, -3.6, -3.4]}  # more than MARGIN below tau = 10
+    assert not _judge(
+        "4.12-long-tau-learns", Synthetic({("chapter4-pendulum-tau", k): v for k, v in lagging.items()})
+    ).holds
 
 
 def _response(x_of_t):
@@ -112,8 +129,10 @@ def _response(x_of_t):
 @pytest.mark.parametrize("settles", [True, False])
 def test_a_response_claim_reads_the_last_five_seconds(settles):
     decay = (lambda t: [math.pi * math.exp(-t), 0.0]) if settles else (lambda t: [0.3 * math.sin(t), 0.0])
-    results = Synthetic({("chapter4-pendulum-extended", "default"): [-2.0, -2.0, -2.0]},
-                        {("chapter4-pendulum-extended", "default"): _response(decay)})
+    results = Synthetic(
+        {("chapter4-pendulum-extended", "default"): [-2.0, -2.0, -2.0]},
+        {("chapter4-pendulum-extended", "default"): _response(decay)},
+    )
     assert _judge("4.8-response-settles", results).holds is settles
 
 
@@ -121,6 +140,8 @@ def test_a_lorenz_response_settles_at_any_point_not_only_the_origin():
     still = _response(lambda t: [8.0 + 10 * math.exp(-t), 8.0, 27.0])
     chaotic = _response(lambda t: [10 * math.sin(3 * t), 10 * math.cos(2 * t), 25 + 8 * math.sin(t)])
     for response, expected in ((still, True), (chaotic, False)):
-        results = Synthetic({("chapter4-lorenz-extended", "default"): [-3.0, -3.0, -3.0]},
-                            {("chapter4-lorenz-extended", "default"): response})
+        results = Synthetic(
+            {("chapter4-lorenz-extended", "default"): [-3.0, -3.0, -3.0]},
+            {("chapter4-lorenz-extended", "default"): response},
+        )
         assert _judge("4.11-response-settles", results).holds is expected

@@ -1,5 +1,6 @@
 """Claims: partial when measured on part of what they name, never passing empty, broken checks as errors,
 failure claims only with a holding positive control."""
+
 import json
 from pathlib import Path
 
@@ -42,7 +43,7 @@ def test_claims_are_data_rendered_into_text():
     d = v.as_dict()["measurement"]
     assert set(d["values"]) == {"case 1 good fraction", "case 5 good fraction"} and d["threshold"] == 1.0
     assert d["comparison"] == "every good fraction == 1" and d["seeds"] == {"case 1": 1, "case 5": 1}
-    for name, value in d["values"].items():
+    for name in d["values"]:
         assert name in v.measured
 
 
@@ -71,6 +72,7 @@ def test_missing_data_in_scope_fails_unless_allowed(tmp_path, cli):
 def test_a_broken_check_is_an_error_not_a_result(monkeypatch):
     def broken(results, profile):
         raise IndexError("index 0 is out of bounds")
+
     c = claims.CLAIMS["3.7-case1-stabilises"]
     monkeypatch.setitem(claims.CLAIMS, c.id, claims.Claim(c.id, c.figure, c.text, c.source, c.experiments, broken))
     v = _verdicts(ReferenceResults(SMOKE))[c.id]
@@ -83,15 +85,27 @@ def test_a_failure_claim_holds_only_with_its_control(monkeypatch):
     assert fails.control == "3.7-case1-stabilises"
     results = ReferenceResults(SMOKE)
     for control_holds, expected in ((True, HOLDS), (False, CONTROL_FAILS)):
+
         def check(r, p, holds=control_holds):
             return Measurement(holds, {"x": 1.0}, "x == 1", {"run": 1})
+
         ctl = claims.CLAIMS[fails.control]
-        monkeypatch.setitem(claims.CLAIMS, ctl.id, claims.Claim(ctl.id, ctl.figure, ctl.text, ctl.source,
-                                                                ctl.experiments, check))
-        monkeypatch.setitem(claims.CLAIMS, fails.id, claims.Claim(fails.id, fails.figure, fails.text, fails.source,
-                                                                  fails.experiments, lambda r, p: Measurement(
-                                                                      True, {"y": 0.0}, "y == 0", {"run": 1}),
-                                                                  fails.control))
+        monkeypatch.setitem(
+            claims.CLAIMS, ctl.id, claims.Claim(ctl.id, ctl.figure, ctl.text, ctl.source, ctl.experiments, check)
+        )
+        monkeypatch.setitem(
+            claims.CLAIMS,
+            fails.id,
+            claims.Claim(
+                fails.id,
+                fails.figure,
+                fails.text,
+                fails.source,
+                fails.experiments,
+                lambda r, p: Measurement(True, {"y": 0.0}, "y == 0", {"run": 1}),
+                fails.control,
+            ),
+        )
         (v,) = evaluate(results, "smoke", [claims.CLAIMS[fails.id]])
         assert v.status == expected
 

@@ -1,4 +1,5 @@
 """The CLI end to end through Typer's CliRunner: run -> store -> plot -> verify -> export -> check."""
+
 import json
 from pathlib import Path
 
@@ -88,8 +89,10 @@ def test_reference_export_keeps_the_files_runs_a_fresh_database_lacks(cli, tmp_p
     cli("export", "--reference", "--profile", "smoke", "--out", ref_file)
     (nominal,) = json.loads(ref_file.read_text())["runs"]
     doc = json.loads(ref_file.read_text())
-    doc["runs"] += [{**nominal, "seed": 99},  # its run id is seed 0's: stale
-                    {**nominal, "experiment": "chapter3-gone"}]
+    doc["runs"] += [
+        {**nominal, "seed": 99},  # its run id is seed 0's: stale
+        {**nominal, "experiment": "chapter3-gone"},
+    ]
     ref_file.write_text(json.dumps(doc))
 
     cli.db.unlink()  # a fresh clone: the database holds only what runs next

@@ -1,5 +1,6 @@
 """The process pool: a few processes take every task, one after another; a process that dies is
 reported as a crash of its task and replaced for the next one."""
+
 import os
 from dataclasses import dataclass
 
@@ -21,8 +22,9 @@ def fake_worker(pipe) -> None:
 
 def _run(ids, jobs=2):
     messages = []
-    ProcessExecutor(jobs, tick_s=0.05, target=fake_worker).run([FakeTask(i) for i in ids], messages.append,
-                                                               lambda: None)
+    ProcessExecutor(jobs, tick_s=0.05, target=fake_worker).run(
+        [FakeTask(i) for i in ids], messages.append, lambda: None
+    )
     return messages
 
 

@@ -3,6 +3,7 @@ plant, one experiment on it, a figure and a claim, registered through the public
 (``ctlrl.envs.register``, ``ctlrl.figures.figure``, ``ctlrl.claims.claim``), then list, run, plot
 and verify through the CLI. No module of ctlrl is edited; the registries are restored afterwards.
 """
+
 import json
 
 import gymnasium
@@ -67,7 +68,7 @@ experiments:
     protocol: {steps: 1500, eval_every: 500, eval_episodes: 8, eval_x0: [1.0], checkpoint_every: 500}
     seeds: [0, 1]
 """
-ZERO_ACTION_RETURN = -(1 - 0.99 ** 50) / (1 - 0.99)  # x stays at 1: sum_k gamma^k (-1), the do-nothing baseline
+ZERO_ACTION_RETURN = -(1 - 0.99**50) / (1 - 0.99)  # x stays at 1: sum_k gamma^k (-1), the do-nothing baseline
 
 
 @pytest.fixture
@@ -75,8 +76,9 @@ def toy(monkeypatch):
     """The toy plant, figure and claim, registered for this test only."""
     monkeypatch.setattr(figures, "FIGURES", dict(figures.FIGURES))
     monkeypatch.setattr(claims, "CLAIMS", dict(claims.CLAIMS))
-    envs.register("toy-integrator", ToyIntegrator, "a toy integrator (tests/test_extension.py)",
-                  gym_id="ctlrl/ToyIntegrator-v0")
+    envs.register(
+        "toy-integrator", ToyIntegrator, "a toy integrator (tests/test_extension.py)", gym_id="ctlrl/ToyIntegrator-v0"
+    )
 
     @figures.figure("toy", "Learning curve on the toy integrator")
     def _draw(results, profile):
@@ -88,16 +90,26 @@ def toy(monkeypatch):
         ax.legend()
         return fig
 
-    @claims.claim("toy-beats-doing-nothing", "toy", "TD3 on the toy integrator beats the zero action from x0 = 1",
-                  "tests/test_extension.py", chapter=0)
+    @claims.claim(
+        "toy-beats-doing-nothing",
+        "toy",
+        "TD3 on the toy integrator beats the zero action from x0 = 1",
+        "tests/test_extension.py",
+        chapter=0,
+    )
     def _check(results, profile):
-        (exp, by_variant), = feeding(results, "toy", profile)
+        ((exp, by_variant),) = feeding(results, "toy", profile)
         runs = [r for rs in by_variant.values() for r in rs]
         if not runs:
             raise claims.MissingRuns([exp.name], profile, results.source)
         final = float(np.mean([r.curve("return")[1][-1] for r in runs]))
-        return claims.Measurement(final > ZERO_ACTION_RETURN, {"final return": final, "zero action": ZERO_ACTION_RETURN},
-                                  "final return > zero-action return", {exp.label: len(runs)})
+        return claims.Measurement(
+            final > ZERO_ACTION_RETURN,
+            {"final return": final, "zero action": ZERO_ACTION_RETURN},
+            "final return > zero-action return",
+            {exp.label: len(runs)},
+        )
+
     yield
     del envs.SYSTEMS["toy-integrator"], gymnasium.registry["ctlrl/ToyIntegrator-v0"]
 
@@ -133,5 +145,5 @@ def test_the_toy_plant_is_a_gymnasium_environment_and_refuses_unknown_params(toy
     single = gymnasium.make("ctlrl/ToyIntegrator-v0", dt=0.2)
     obs, _ = single.reset(seed=3)
     np.testing.assert_array_equal(obs, env.x[0].astype(np.float32))  # seed 3 alone draws what the batch drew
-    with pytest.raises(ValueError, match="ToyIntegrator.gain: unknown key"):
+    with pytest.raises(ValueError, match=r"ToyIntegrator\.gain: unknown key"):
         gymnasium.make("ctlrl/ToyIntegrator-v0", gain=2.0)

@@ -1,6 +1,7 @@
 """The Chapter 3 jobs' keys change the computation too (test_schema_keys.py covers the training algorithms,
 the systems and the shared protocol): each key of each job's params and protocol is changed in its
 first shipped experiment at smoke, and the stored numbers must move."""
+
 import copy
 import shutil
 
@@ -14,34 +15,57 @@ from ctlrl.jobs import ALGORITHMS
 
 # (job, block, key) -> (context: other keys of the same block, new value)
 CHANGES = {
-    ("linear-q", "agent", "basis"): ({}, ["v1", "v2"]), ("linear-q", "agent", "alpha"): ({}, 1e-3),
-    ("linear-q", "agent", "eta"): ({}, 1e-3), ("linear-q", "agent", "eps_w"): ({}, 0.1),
-    ("linear-q", "agent", "gamma"): ({}, 0.9), ("linear-q", "agent", "noise"): ({}, "gated"),
-    ("linear-q", "agent", "noise_scale"): ({}, 0.3), ("linear-q", "agent", "noise_until"): ({}, 100),
+    ("linear-q", "agent", "basis"): ({}, ["v1", "v2"]),
+    ("linear-q", "agent", "alpha"): ({}, 1e-3),
+    ("linear-q", "agent", "eta"): ({}, 1e-3),
+    ("linear-q", "agent", "eps_w"): ({}, 0.1),
+    ("linear-q", "agent", "gamma"): ({}, 0.9),
+    ("linear-q", "agent", "noise"): ({}, "gated"),
+    ("linear-q", "agent", "noise_scale"): ({}, 0.3),
+    ("linear-q", "agent", "noise_until"): ({}, 100),
     ("linear-q", "agent", "gate"): ({"noise": "gated"}, 5.0),
-    ("linear-q", "protocol", "steps"): ({}, 500), ("linear-q", "protocol", "trace"): ({}, True),
-    ("naf-online", "agent", "init_from"): ({}, "v1"), ("naf-online", "agent", "lr"): ({}, 1e-3),
-    ("naf-online", "agent", "batch_size"): ({}, 32), ("naf-online", "agent", "gamma"): ({}, 0.9),
-    ("naf-online", "agent", "tau"): ({}, 0.05), ("naf-online", "agent", "grad_clip"): ({}, 0.01),
-    ("naf-online", "agent", "hidden"): ({}, [32, 32]), ("naf-online", "agent", "noise"): ({}, "gated"),
-    ("naf-online", "agent", "noise_scale"): ({}, 0.3), ("naf-online", "agent", "noise_until"): ({}, 100),
+    ("linear-q", "protocol", "steps"): ({}, 500),
+    ("linear-q", "protocol", "trace"): ({}, True),
+    ("naf-online", "agent", "init_from"): ({}, "v1"),
+    ("naf-online", "agent", "lr"): ({}, 1e-3),
+    ("naf-online", "agent", "batch_size"): ({}, 32),
+    ("naf-online", "agent", "gamma"): ({}, 0.9),
+    ("naf-online", "agent", "tau"): ({}, 0.05),
+    ("naf-online", "agent", "grad_clip"): ({}, 0.01),
+    ("naf-online", "agent", "hidden"): ({}, [32, 32]),
+    ("naf-online", "agent", "noise"): ({}, "gated"),
+    ("naf-online", "agent", "noise_scale"): ({}, 0.3),
+    ("naf-online", "agent", "noise_until"): ({}, 100),
     ("naf-online", "agent", "gate"): ({"noise": "gated"}, 5.0),
-    ("naf-online", "protocol", "steps"): ({}, 500), ("naf-online", "protocol", "trace"): ({}, False),
-    ("naf-score", "agent", "basis"): ({}, ["v1", "v2"]), ("naf-score", "protocol", "steps"): ({}, 500),
-    ("naf-policy-map", "agent", "basis"): ({}, ["v1", "v2"]), ("naf-policy-map", "agent", "x2_max"): ({}, 4.0),
+    ("naf-online", "protocol", "steps"): ({}, 500),
+    ("naf-online", "protocol", "trace"): ({}, False),
+    ("naf-score", "agent", "basis"): ({}, ["v1", "v2"]),
+    ("naf-score", "protocol", "steps"): ({}, 500),
+    ("naf-policy-map", "agent", "basis"): ({}, ["v1", "v2"]),
+    ("naf-policy-map", "agent", "x2_max"): ({}, 4.0),
     ("naf-policy-map", "agent", "resolution"): ({}, 7),
-    ("lqr", "agent", "design"): ({}, [0.3, 20.0]), ("lqr", "protocol", "steps"): ({}, 500),
+    ("lqr", "agent", "design"): ({}, [0.3, 20.0]),
+    ("lqr", "protocol", "steps"): ({}, 500),
     ("lqr", "protocol", "checkpoint_every"): ({}, 50),
-    ("linear-q", "agent", "stage1"): ({}, "authors"), ("naf-online", "agent", "stage1"): ({"init_from": "v1"}, "authors"),
-    ("naf-score", "agent", "stage1"): ({}, "authors"), ("naf-policy-map", "agent", "stage1"): ({}, "authors"),
+    ("linear-q", "agent", "stage1"): ({}, "authors"),
+    ("naf-online", "agent", "stage1"): ({"init_from": "v1"}, "authors"),
+    ("naf-score", "agent", "stage1"): ({}, "authors"),
+    ("naf-policy-map", "agent", "stage1"): ({}, "authors"),
 }
 JOBS = ("linear-q", "naf-online", "naf-score", "naf-policy-map", "lqr")
-KEYS = [(job, block, key) for job in JOBS
-        for block, schema in (("agent", ALGORITHMS[job].params), ("protocol", ALGORITHMS[job].protocol))
-        for key in sorted(schema)]
-EXPERIMENT = {"linear-q": ("chapter3-case1", "reproduced"), "naf-online": ("chapter3-plain-naf", "scratch"),
-              "naf-score": ("chapter3-grid", "reproduced"), "naf-policy-map": ("chapter3-policy-maps", "reproduced"),
-              "lqr": ("chapter3-lqr", "nominal")}
+KEYS = [
+    (job, block, key)
+    for job in JOBS
+    for block, schema in (("agent", ALGORITHMS[job].params), ("protocol", ALGORITHMS[job].protocol))
+    for key in sorted(schema)
+]
+EXPERIMENT = {
+    "linear-q": ("chapter3-case1", "reproduced"),
+    "naf-online": ("chapter3-plain-naf", "scratch"),
+    "naf-score": ("chapter3-grid", "reproduced"),
+    "naf-policy-map": ("chapter3-policy-maps", "reproduced"),
+    "lqr": ("chapter3-lqr", "nominal"),
+}
 
 
 _DONE: dict = {}  # experiment text -> numbers: an identical base is run once
@@ -59,10 +83,26 @@ def _numbers(pretrained, tmp_path, monkeypatch, name, experiment, variant, edit)
     path = workdir / "experiments.yaml"
     path.write_text(text)
     monkeypatch.chdir(workdir)
-    result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run", experiment,
-                                      "--variant", variant, "--profile", "smoke", "-q", "--no-deps"])
+    result = CliRunner().invoke(
+        app,
+        [
+            "--db",
+            "results/ctlrl.db",
+            "--experiments",
+            str(path),
+            "run",
+            experiment,
+            "--variant",
+            variant,
+            "--profile",
+            "smoke",
+            "-q",
+            "--no-deps",
+        ],
+    )
     assert result.exit_code == 0, result.output
     from ctlrl.store import Store
+
     store = Store(workdir / "results" / "ctlrl.db")
     runs = reference.build(store, spec.load(path), "smoke")["runs"]
     store.close()

@@ -12,9 +12,12 @@ yet, the small example below) at `smoke` and stores it twice:
 Both stores must hold identical numbers under identical run ids. A job registered without a
 shipped experiment and without an example here fails the test: no job is exempt.
 """
+
 import shutil
 
 import pytest
+from conftest import EXAMPLES
+from conftest import experiments_file as _experiments_file
 from typer.testing import CliRunner
 
 from ctlrl import reference, spec
@@ -22,7 +25,6 @@ from ctlrl.cli import app
 from ctlrl.jobs import ALGORITHMS
 from ctlrl.store import Store
 
-from conftest import EXAMPLES, experiments_file as _experiments_file
 
 def _experiment_for(job: str) -> tuple[str, str]:
     """(experiment, variant) of the first shipped experiment that runs ``job`` at smoke."""
@@ -33,22 +35,42 @@ def _experiment_for(job: str) -> tuple[str, str]:
                 return exp.name, v
     if job in EXAMPLES:
         return f"example-{job}", "default"
-    pytest.fail(f"job {job!r} is registered but no shipped experiment uses it and tests/test_job_seeds.py "
-                "has no example for it: add one, so that its seeds and -j are tested")
+    pytest.fail(
+        f"job {job!r} is registered but no shipped experiment uses it and tests/test_job_seeds.py "
+        "has no example for it: add one, so that its seeds and -j are tested"
+    )
 
 
 def _store_numbers(workdir, monkeypatch, experiment, variant, *args):
     monkeypatch.chdir(workdir)
     path = workdir / "experiments.yaml"
-    result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(path), "run", experiment,
-                                      "--variant", variant, "--profile", "smoke", "-q", *args],
-                                catch_exceptions=False)
+    result = CliRunner().invoke(
+        app,
+        [
+            "--db",
+            "results/ctlrl.db",
+            "--experiments",
+            str(path),
+            "run",
+            experiment,
+            "--variant",
+            variant,
+            "--profile",
+            "smoke",
+            "-q",
+            *args,
+        ],
+        catch_exceptions=False,
+    )
     assert result.exit_code == 0, result.output
     store = Store(workdir / "results" / "ctlrl.db")
     data = reference.build(store, spec.load(path), "smoke")
     store.close()
-    return {r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"])
-            for r in data["runs"] if r["experiment"] == experiment}
+    return {
+        r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"])
+        for r in data["runs"]
+        if r["experiment"] == experiment
+    }
 
 
 @pytest.mark.parametrize("job", sorted(ALGORITHMS))
@@ -63,8 +85,21 @@ def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pret
             shutil.copytree(pretrained, workdir)
     if ALGORITHMS[job].deterministic:
         monkeypatch.chdir(one)
-        refused = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(one / "experiments.yaml"),
-                                           "run", experiment, "--profile", "smoke", "--seeds", "0-1"])
+        refused = CliRunner().invoke(
+            app,
+            [
+                "--db",
+                "results/ctlrl.db",
+                "--experiments",
+                str(one / "experiments.yaml"),
+                "run",
+                experiment,
+                "--profile",
+                "smoke",
+                "--seeds",
+                "0-1",
+            ],
+        )
         assert refused.exit_code == 2 and experiment in refused.output and "deterministic" in refused.output
         seeds = ["--seeds", "0"]
     else:
@@ -91,9 +126,26 @@ def test_variants_batched_as_members_compute_what_each_computes_alone(tmp_path, 
     for v in ("v2", "v5", "v6"):
         batched.update(_store_numbers(alone, monkeypatch, "chapter3-pretrain", v, "-j", "1"))
     monkeypatch.chdir(together)
-    result = CliRunner().invoke(app, ["--db", "results/ctlrl.db", "--experiments", str(together / "experiments.yaml"),
-                                      "run", "chapter3-pretrain", "--variant", "v2", "--variant", "v5", "--variant", "v6",
-                                      "--profile", "smoke"], catch_exceptions=False)
+    result = CliRunner().invoke(
+        app,
+        [
+            "--db",
+            "results/ctlrl.db",
+            "--experiments",
+            str(together / "experiments.yaml"),
+            "run",
+            "chapter3-pretrain",
+            "--variant",
+            "v2",
+            "--variant",
+            "v5",
+            "--variant",
+            "v6",
+            "--profile",
+            "smoke",
+        ],
+        catch_exceptions=False,
+    )
     assert result.exit_code == 0 and "chapter3-pretrain/v2,v5,v6 (smoke)" in result.output, result.output
     store = Store(together / "results" / "ctlrl.db")
     data = reference.build(store, spec.load(together / "experiments.yaml"), "smoke")

@@ -1,5 +1,6 @@
 """The Lagrangian agents of Chapter 6: kappa moves the right way on a problem with a known answer, never
 moves in pre-training, and the loop's initial-state buffer holds draws of p0 and every episode's start."""
+
 import numpy as np
 import pytest
 import torch
@@ -12,10 +13,26 @@ L_STL = -40.0
 
 
 def _agent(kind: str, multiplier: str = "gradient", pretrain: int = 0):
-    lag = Lagrangian(l_stl=L_STL, kappa_lr=1e-2, kappa0=1.0, pretrain_updates=pretrain, handover_updates=0,
-                     multiplier=multiplier, kappa_kp=0.05, kappa_ki=1e-3, kappa_kd=0.0)
-    hp = HyperParams(hidden=[8], actor_lr=1e-3, critic_lr=1e-3, twin=kind != "ddpg", lagrangian=lag,
-                     smoothing_sigma=0.2 if kind == "td3" else 0.0, policy_delay=2 if kind == "td3" else 1)
+    lag = Lagrangian(
+        l_stl=L_STL,
+        kappa_lr=1e-2,
+        kappa0=1.0,
+        pretrain_updates=pretrain,
+        handover_updates=0,
+        multiplier=multiplier,
+        kappa_kp=0.05,
+        kappa_ki=1e-3,
+        kappa_kd=0.0,
+    )
+    hp = HyperParams(
+        hidden=[8],
+        actor_lr=1e-3,
+        critic_lr=1e-3,
+        twin=kind != "ddpg",
+        lagrangian=lag,
+        smoothing_sigma=0.2 if kind == "td3" else 0.0,
+        policy_delay=2 if kind == "td3" else 1,
+    )
     cls = SAC if kind == "sac" else DeterministicActorCritic
     return cls([0, 1], 2, 1, hp)
 
@@ -36,17 +53,17 @@ def _fix_stl_critic(agent, value: float) -> None:
 def test_kappa_rises_while_the_constraint_is_violated_and_falls_once_it_is_met(kind, multiplier):
     z0 = torch.randn(2, 16, 2)
     agent = _agent(kind, multiplier)
-    _fix_stl_critic(agent, L_STL - 20.0)              # Q_s below l_STL: violated
+    _fix_stl_critic(agent, L_STL - 20.0)  # Q_s below l_STL: violated
     k0 = agent.kappa.clone()
     for _ in range(20):
         agent.update_kappa(z0)
     risen = agent.kappa.clone()
     assert (risen > k0).all()
-    _fix_stl_critic(agent, L_STL + 20.0)              # Q_s above l_STL: met
+    _fix_stl_critic(agent, L_STL + 20.0)  # Q_s above l_STL: met
     for _ in range(400):
         agent.update_kappa(z0)
     assert (agent.kappa < risen).all()
-    assert (agent.kappa > 0).all()                     # kappa = exp(log kappa) >= 0 (PID: floored at 1e-8)
+    assert (agent.kappa > 0).all()  # kappa = exp(log kappa) >= 0 (PID: floored at 1e-8)
 
 
 @pytest.mark.parametrize("kind", ["ddpg", "td3", "sac"])
@@ -54,15 +71,20 @@ def test_pre_training_never_updates_kappa(kind):
     agent = _agent(kind, pretrain=30)
     _fix_stl_critic(agent, L_STL - 20.0)
     g = torch.Generator().manual_seed(0)
-    batch = {"obs": torch.randn(2, 8, 2, generator=g), "action": torch.rand(2, 8, 1, generator=g) * 2 - 1,
-             "reward": torch.randn(2, 8, 1, generator=g), "stl_reward": torch.randn(2, 8, 1, generator=g),
-             "next_obs": torch.randn(2, 8, 2, generator=g), "done": torch.zeros(2, 8, 1),
-             "init_obs": torch.randn(2, 8, 2, generator=g)}
+    batch = {
+        "obs": torch.randn(2, 8, 2, generator=g),
+        "action": torch.rand(2, 8, 1, generator=g) * 2 - 1,
+        "reward": torch.randn(2, 8, 1, generator=g),
+        "stl_reward": torch.randn(2, 8, 1, generator=g),
+        "next_obs": torch.randn(2, 8, 2, generator=g),
+        "done": torch.zeros(2, 8, 1),
+        "init_obs": torch.randn(2, 8, 2, generator=g),
+    }
     for _ in range(30):
         out = agent.update(batch)
         assert "kappa_loss" not in out
     assert torch.equal(agent.kappa, torch.ones(2))
-    agent.update(batch)                                 # the first fine-tuning update moves it
+    agent.update(batch)  # the first fine-tuning update moves it
     assert not torch.equal(agent.kappa, torch.ones(2))
 
 
@@ -70,17 +92,26 @@ def test_the_initial_state_buffer_holds_draws_of_p0_and_each_episode_start():
     from ctlrl.jobs.train import SACJob, initial_observations
 
     formula = "G[0,20] (F[0,4] (3.5 <= x <= 4.5 & 3.5 <= y <= 4.5))"
-    system = {"formula": formula, "mdp": "tau-c", "episode_steps": 30,
-              "x0_low": [0.5, 0.5, -1.5], "x0_high": [2.5, 2.5, 1.5]}
-    cfg = SACJob.make_config("stl-robot", system, {"hidden": [8], "batch_size": 8, "l_stl": -40.0},
-                             {"steps": 60, "eval_every": 60, "eval_episodes": 1, "checkpoint_every": 60})
+    system = {
+        "formula": formula,
+        "mdp": "tau-c",
+        "episode_steps": 30,
+        "x0_low": [0.5, 0.5, -1.5],
+        "x0_high": [2.5, 2.5, 1.5],
+    }
+    cfg = SACJob.make_config(
+        "stl-robot",
+        system,
+        {"hidden": [8], "batch_size": 8, "l_stl": -40.0},
+        {"steps": 60, "eval_every": 60, "eval_episodes": 1, "checkpoint_every": 60},
+    )
     trainer = SACJob().build(cfg, [0, 1])
     buf = trainer.init_states
     assert buf.size == 2000 and buf.capacity == 2000 + 60 // 30 + 1
     drawn = initial_observations([cfg["system"]] * 2, [0, 1], 2000)
     assert np.array_equal(buf.storage[:, :2000].numpy(), drawn.astype(np.float32))
-    assert not np.array_equal(drawn[0], drawn[1])        # each member draws its own
-    x = drawn[..., 0] + 2.5                                # the network sees x - 2.5 (Sec. 5.5)
+    assert not np.array_equal(drawn[0], drawn[1])  # each member draws its own
+    x = drawn[..., 0] + 2.5  # the network sees x - 2.5 (Sec. 5.5)
     assert (x >= 0.5).all() and (x <= 2.5).all()
 
     class Ctx:
@@ -90,10 +121,11 @@ def test_the_initial_state_buffer_holds_draws_of_p0_and_each_episode_start():
             return lambda *a, **k: None
 
     trainer.run(Ctx())
-    assert buf.size == 2002                               # + the start of each of the two episodes
+    assert buf.size == 2002  # + the start of each of the two episodes
 
 
 # -- the Chapter 6 claims on synthetic curves ---------------------------------------------------------------
+
 
 class Curves:
     """A Results view over hand-made curves: {(experiment, variant): [ {metric: values per evaluation} per seed ]}."""
@@ -115,16 +147,23 @@ class Curves:
         for (e, v), seeds in self.data.items():
             if e == experiment:
                 for i, metrics in enumerate(seeds):
-                    curves = {m: [(10_000 * (k + 1), float(x)) for k, x in enumerate(vals)] for m, vals in metrics.items()}
+                    curves = {
+                        m: [(10_000 * (k + 1), float(x)) for k, x in enumerate(vals)] for m, vals in metrics.items()
+                    }
                     out.append(RunResult(e, v, profile, i, f"{e}/{v}/{i}", {}, curves, {}, {}, {}))
         return out
 
 
 def _seed(stl, n=30, **extra):
     stl = np.asarray(stl, float)
-    return {"stl_return": stl, "return": extra.get("ret", np.linspace(-5, -2, n)), "success_rate": (stl > -40) * 1.0,
-            "kappa": extra.get("kappa", np.ones(n)), "violation_share": (stl <= -40) * 1.0,
-            "return_satisfying": np.where(stl > -40, -3.0, np.nan)}
+    return {
+        "stl_return": stl,
+        "return": extra.get("ret", np.linspace(-5, -2, n)),
+        "success_rate": (stl > -40) * 1.0,
+        "kappa": extra.get("kappa", np.ones(n)),
+        "violation_share": (stl <= -40) * 1.0,
+        "return_satisfying": np.where(stl > -40, -3.0, np.nan),
+    }
 
 
 def test_case2_sooner_is_judged_per_seed():
@@ -132,14 +171,22 @@ def test_case2_sooner_is_judged_per_seed():
 
     early, late, never = (np.r_[np.full(k, -90.0), np.full(30 - k, -30.0)] for k in (5, 20, 30))
     check = CLAIMS["6.6-case2-sooner"].check
-    holds = Curves({("chapter6-phi1", "case1"): [_seed(late), _seed(never)],
-                    ("chapter6-phi1", "case2"): [_seed(early), _seed(early)]})
+    holds = Curves(
+        {
+            ("chapter6-phi1", "case1"): [_seed(late), _seed(never)],
+            ("chapter6-phi1", "case2"): [_seed(early), _seed(early)],
+        }
+    )
     m = check(holds, "quick")
     assert m.holds and m.values["seed 1 Case 1 first step"] == float("inf")
-    assert m.values["Case 1 violating"] == 0.5 and m.values["Case 2 violating"] == 0.0     # the trade-off, beside
+    assert m.values["Case 1 violating"] == 0.5 and m.values["Case 2 violating"] == 0.0  # the trade-off, beside
     assert m.values["Case 2 reward if satisfied"] == -3.0
-    fails = Curves({("chapter6-phi1", "case1"): [_seed(early), _seed(never)],
-                    ("chapter6-phi1", "case2"): [_seed(late), _seed(early)]})
+    fails = Curves(
+        {
+            ("chapter6-phi1", "case1"): [_seed(early), _seed(never)],
+            ("chapter6-phi1", "case2"): [_seed(late), _seed(early)],
+        }
+    )
     assert not check(fails, "quick").holds
 
 
@@ -162,16 +209,23 @@ def test_the_trade_off_panels_average_the_seeds_that_have_a_value_and_keep_share
     from ctlrl.figures.curves import shaded
     from ctlrl.results import mean_std
 
-    runs = Curves({("chapter6-phi1", "case2"): [_seed(np.r_[np.full(10, -90.0), np.full(20, -30.0)]),
-                                                 _seed(np.r_[np.full(20, -90.0), np.full(10, -30.0)])]}).runs("chapter6-phi1", "quick")
+    runs = Curves(
+        {
+            ("chapter6-phi1", "case2"): [
+                _seed(np.r_[np.full(10, -90.0), np.full(20, -30.0)]),
+                _seed(np.r_[np.full(20, -90.0), np.full(10, -30.0)]),
+            ]
+        }
+    ).runs("chapter6-phi1", "quick")
     _, m, _ = mean_std(runs, "return_satisfying", skip_nan=True)
-    assert np.isnan(m[:10]).all() and (m[10:] == -3.0).all()        # one seed satisfies from step 11 on: its value
-    assert np.isnan(mean_std(runs, "return_satisfying")[1][10:20]).all()   # the plain mean would leave a gap there
-    three = Curves({("chapter6-phi1", "case2"): [_seed(np.full(30, -90.0)), _seed(np.full(30, -90.0)),
-                                                  _seed(np.full(30, -30.0))]}).runs("chapter6-phi1", "quick")
+    assert np.isnan(m[:10]).all() and (m[10:] == -3.0).all()  # one seed satisfies from step 11 on: its value
+    assert np.isnan(mean_std(runs, "return_satisfying")[1][10:20]).all()  # the plain mean would leave a gap there
+    three = Curves(
+        {("chapter6-phi1", "case2"): [_seed(np.full(30, -90.0)), _seed(np.full(30, -90.0)), _seed(np.full(30, -30.0))]}
+    ).runs("chapter6-phi1", "quick")
     fig, ax = plt.subplots()
     for bounds in (None, (0.0, 1.0)):
-        shaded(ax, three, "violation_share", "case2", bounds=bounds)     # 2/3 +- 0.47: above 1 unclipped
+        shaded(ax, three, "violation_share", "case2", bounds=bounds)  # 2/3 +- 0.47: above 1 unclipped
     unclipped, clipped = (c.get_paths()[0].vertices[:, 1] for c in ax.collections)
     assert unclipped.max() > 1.1 and clipped.max() == 1.0 and clipped.min() >= 0.0
     plt.close(fig)

@@ -1,4 +1,5 @@
 """The classical baseline: plant (3.14), reward (3.2), DARE and its gain."""
+
 import math
 
 import numpy as np
@@ -29,7 +30,7 @@ def test_batched_step_equals_one_at_a_time():
     x, a = rng.normal(size=(7, 2)), rng.uniform(-1, 1, 7)
     xi = np.column_stack([rng.uniform(0, 1, 7), rng.uniform(5, 50, 7)])
     batched = plant.step(x, a, xi)
-    single = np.vstack([plant.step(x[i:i + 1], a[i:i + 1], xi[i:i + 1]) for i in range(7)])
+    single = np.vstack([plant.step(x[i : i + 1], a[i : i + 1], xi[i : i + 1]) for i in range(7)])
     np.testing.assert_array_equal(batched, single)
 
 

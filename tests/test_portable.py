@@ -6,6 +6,7 @@ without AVX2, FMA or AVX-512 as numpy, torch's ATen, MKL, OpenBLAS, glibc's libm
 see it. chapter3-lqr exercises numpy, OpenBLAS (the Riccati solve) and libm (the pendulum's sine);
 chapter4-pendulum-latest torch (DDPG's networks, MKL products, ATen kernels) and numba (RK4).
 """
+
 import json
 import os
 import subprocess
@@ -32,10 +33,15 @@ def numbers(tmp_path, name: str, mode: str, emulate: dict) -> dict:
     db, out = tmp_path / f"{name}.db", tmp_path / f"{name}.json"
     env = {**os.environ, **emulate}
     base = [sys.executable, "-m", "ctlrl", "--db", str(db)]
-    subprocess.run([*base, "run", *EXPERIMENTS, "--profile", "smoke", "-q", "--arithmetic", mode], env=env,
-                   check=True, capture_output=True)
-    subprocess.run([*base, "export", "--format", "json", "--profile", "smoke", "--out", str(out)], check=True,
-                   capture_output=True)
+    subprocess.run(
+        [*base, "run", *EXPERIMENTS, "--profile", "smoke", "-q", "--arithmetic", mode],
+        env=env,
+        check=True,
+        capture_output=True,
+    )
+    subprocess.run(
+        [*base, "export", "--format", "json", "--profile", "smoke", "--out", str(out)], check=True, capture_output=True
+    )
     doc = json.loads(out.read_text())
     assert {r["experiment"] for r in doc["runs"]} == set(EXPERIMENTS)
     return {(r["experiment"], r["variant"]): (r["summary"], r["curves"], r["evaluations"]) for r in doc["runs"]}
@@ -52,8 +58,14 @@ def test_portable_numbers_do_not_move_on_a_weaker_cpu_while_native_ones_do(tmp_p
 
 
 def test_the_environment_lays_the_pins_and_widens_a_glibc_mask():
-    env = arithmetic.environment("portable", {"GLIBC_TUNABLES": "glibc.malloc.check=0:glibc.cpu.hwcaps=-SSE4_2",
-                                              "ATEN_CPU_CAPABILITY": "avx2", "PATH": "/bin"})
+    env = arithmetic.environment(
+        "portable",
+        {
+            "GLIBC_TUNABLES": "glibc.malloc.check=0:glibc.cpu.hwcaps=-SSE4_2",
+            "ATEN_CPU_CAPABILITY": "avx2",
+            "PATH": "/bin",
+        },
+    )
     assert env["ATEN_CPU_CAPABILITY"] == "default" and env["MKL_CBWR"] == "COMPATIBLE,STRICT"
     assert env["PATH"] == "/bin"
     malloc, hwcaps = env["GLIBC_TUNABLES"].split(":")

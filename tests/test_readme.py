@@ -1,6 +1,7 @@
 """README and docs/ state what the code does: the settings table (docs/choices.md) matches the resolved
 configs, the claims tables (docs/claims.md) and README's per-chapter table are what `ctlrl verify --format
 markdown` prints for the committed references, and README stays a short front door."""
+
 from pathlib import Path
 
 import pytest
@@ -42,11 +43,13 @@ def test_the_claims_tables_are_the_verify_output(source, monkeypatch):
     fix = f"ctlrl verify --from {source} --format markdown --into FILE --allow-missing"
     text = claims.markdown(verdicts, profile, source, results)
     assert readme.block(CLAIMS, readme.claims_block(profile, Path(source))) == text, (
-        f"docs/claims.md's table of {source} is stale: {fix.replace('FILE', 'docs/claims.md')}")
+        f"docs/claims.md's table of {source} is stale: {fix.replace('FILE', 'docs/claims.md')}"
+    )
     chapters = readme.block(README, readme.claims_block(profile, Path(source), "chapters"))
     if source == REFERENCES[0]:  # README's results table reads the quick reference
         assert chapters == claims.chapter_table(verdicts, profile, source, results), (
-            f"README's results table is stale: {fix.replace('FILE', 'README.md')}")
+            f"README's results table is stale: {fix.replace('FILE', 'README.md')}"
+        )
 
 
 def test_the_readme_is_a_short_front_door():
@@ -62,4 +65,5 @@ def test_the_cross_cpu_spread_the_docs_state_is_the_smoke_references():
     natives = sorted(k for k, m in data["machines"].items() if "cpu" in m)
     assert len(natives) >= 2, "the smoke reference should hold two CPU types' native runs"
     assert readme.block(page, f"spread:{source}") == reference.spread_table(data, *natives[:2]), (
-        "docs/reproducibility.md's spread table is stale: regenerate it with reference.spread_table")
+        "docs/reproducibility.md's spread table is stale: regenerate it with reference.spread_table"
+    )

@@ -1,5 +1,6 @@
 """A reference file holds several machine types: export adds or replaces only its own machine type's runs,
 the check compares a run only with the run of its own machine type, readers say which machine's run they use."""
+
 import json
 
 from ctlrl import reference, spec
@@ -13,9 +14,17 @@ KA, KB = machine_key(A), machine_key(B)
 
 def run(variant: str, machine: str, score: float) -> dict:
     (r,) = spec.load()["chapter3-lqr"].runs("smoke", variants=[variant])
-    return {"experiment": "chapter3-lqr", "variant": variant, "seed": 0, "run_id": r.id, "machine": machine,
-            "summary": {"good_fraction": score}, "curves": {}, "evaluations": {"points": {}, "metrics": {}},
-            "system": {}}
+    return {
+        "experiment": "chapter3-lqr",
+        "variant": variant,
+        "seed": 0,
+        "run_id": r.id,
+        "machine": machine,
+        "summary": {"good_fraction": score},
+        "curves": {},
+        "evaluations": {"points": {}, "metrics": {}},
+        "system": {},
+    }
 
 
 def doc(machines: dict, runs: list[dict]) -> dict:
@@ -48,8 +57,9 @@ def test_the_check_compares_each_run_only_with_its_own_machine_types_run():
 
 def test_readers_take_the_files_main_machine_where_both_have_a_run_and_say_so(tmp_path):
     path = tmp_path / "ref.json"
-    path.write_text(json.dumps(doc({KA: A, KB: B}, [run("nominal", KA, 0.1), run("nominal", KB, 0.2),
-                                                    run("matched", KB, 0.3)])))
+    path.write_text(
+        json.dumps(doc({KA: A, KB: B}, [run("nominal", KA, 0.1), run("nominal", KB, 0.2), run("matched", KB, 0.3)]))
+    )
     results = ReferenceResults(path)
     got = {r.variant: (r.machine, r.summary["good_fraction"]) for r in results.runs("chapter3-lqr", "smoke")}
     assert got == {"nominal": (KB, 0.2), "matched": (KB, 0.3)}  # B holds more runs: its nominal is read
@@ -57,7 +67,11 @@ def test_readers_take_the_files_main_machine_where_both_have_a_run_and_say_so(tm
 
 
 def test_a_format_1_file_reads_as_one_machine_type():
-    old = {"profile": "smoke", "machine": A, "runs": [{k: v for k, v in run("nominal", "", 0.1).items()
-                                                        if k != "machine"}], "failed": []}
+    old = {
+        "profile": "smoke",
+        "machine": A,
+        "runs": [{k: v for k, v in run("nominal", "", 0.1).items() if k != "machine"}],
+        "failed": [],
+    }
     new = reference.normalised(old)
     assert new["machines"] == {KA: A} and [r["machine"] for r in new["runs"]] == [KA]

@@ -1,4 +1,5 @@
 """Skipping by config hash, crash and Ctrl-C recovery, failed runs, copies: the driver's promises."""
+
 import copy
 import os
 import signal
@@ -15,8 +16,9 @@ from ctlrl.store import Store
 def numbers(store):
     """Everything a figure or claim could read, per run (experiment/variant/seed)."""
     data = reference.build(store, spec.load(), "smoke")
-    return {(r["experiment"], r["variant"], r["seed"]): (r["summary"], r["curves"], r["evaluations"])
-            for r in data["runs"]}
+    return {
+        (r["experiment"], r["variant"], r["seed"]): (r["summary"], r["curves"], r["evaluations"]) for r in data["runs"]
+    }
 
 
 def smoke_runs():
@@ -84,8 +86,9 @@ def test_a_driver_killed_with_sigkill_is_resumed_by_the_next_command_at_once(tmp
     expected = uninterrupted(tmp_path)
     db = tmp_path / "r.db"
     cmd = [sys.executable, "-m", "ctlrl", "--db", str(db), "run", "chapter3-lqr", "--profile", "smoke", "-q", "-j", "2"]
-    driver = subprocess.Popen(cmd, env={**os.environ, "CTLRL_FAULT": "pause@3"}, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL)
+    driver = subprocess.Popen(
+        cmd, env={**os.environ, "CTLRL_FAULT": "pause@3"}, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     deadline = time.time() + 120
     while time.time() < deadline:  # both workers have written their third checkpoint and sleep
         if db.exists():
@@ -108,8 +111,11 @@ SHARED = ["chapter3-lqr", "chapter4-pendulum-latest"]  # 4 runs, one after anoth
 @pytest.fixture(scope="module")
 def computed_alone(tmp_path_factory):
     db = tmp_path_factory.mktemp("alone") / "alone.db"
-    subprocess.run([sys.executable, "-m", "ctlrl", "--db", str(db), "run", *SHARED, "--profile", "smoke", "-q"],
-                   check=True, capture_output=True)
+    subprocess.run(
+        [sys.executable, "-m", "ctlrl", "--db", str(db), "run", *SHARED, "--profile", "smoke", "-q"],
+        check=True,
+        capture_output=True,
+    )
     return numbers(Store(db))
 
 
@@ -216,9 +222,13 @@ def test_schema_1_database_is_migrated_with_work_keys(tmp_path):
     db = tmp_path / "r.db"
     store = Store(db)
     runner.execute(store, runner.plan(store, smoke_runs()), show_progress=False)
-    for sql in ("DROP INDEX idx_runs_work_key_status", "ALTER TABLE runs DROP COLUMN work_key",
-                "ALTER TABLE runs DROP COLUMN copied_from", "ALTER TABLE runs DROP COLUMN threads",
-                "UPDATE meta SET value = '1' WHERE key = 'schema_version'"):
+    for sql in (
+        "DROP INDEX idx_runs_work_key_status",
+        "ALTER TABLE runs DROP COLUMN work_key",
+        "ALTER TABLE runs DROP COLUMN copied_from",
+        "ALTER TABLE runs DROP COLUMN threads",
+        "UPDATE meta SET value = '1' WHERE key = 'schema_version'",
+    ):
         store.db.execute(sql)
     store.close()
     migrated = Store(db)
@@ -228,14 +238,21 @@ def test_schema_1_database_is_migrated_with_work_keys(tmp_path):
 
 
 def test_independent_experiments_share_a_stage():
-    stages = [{e.name for e in st} for st in spec.load().stages(
-        ["chapter3-case1", "chapter3-lqr", "chapter3-pretrain", "chapter3-grid", "chapter5-td3"])]
+    stages = [
+        {e.name for e in st}
+        for st in spec.load().stages(
+            ["chapter3-case1", "chapter3-lqr", "chapter3-pretrain", "chapter3-grid", "chapter5-td3"]
+        )
+    ]
     assert stages == [{"chapter3-lqr", "chapter3-pretrain", "chapter5-td3"}, {"chapter3-grid", "chapter3-case1"}]
     with_deps = [sorted({r.experiment for r in st}) for st in spec.load().select(["chapter3-case1"], "smoke")]
     # the selected stage-1 sources read the networks of the pre-training runs: a stage of their own between
     # those and stage 2
-    assert with_deps == [["chapter3-authors", "chapter3-pretrain", "chapter3-pretrain-l2-spread"],
-                         ["chapter3-pretrain-selected", "chapter3-pretrain-spread-selected"], ["chapter3-case1"]]
+    assert with_deps == [
+        ["chapter3-authors", "chapter3-pretrain", "chapter3-pretrain-l2-spread"],
+        ["chapter3-pretrain-selected", "chapter3-pretrain-spread-selected"],
+        ["chapter3-case1"],
+    ]
     alone = spec.load().select(["chapter3-case1"], "smoke", with_dependencies=False)
     assert [{r.experiment for r in st} for st in alone] == [{"chapter3-case1"}]
 
@@ -264,6 +281,7 @@ def test_more_processes_than_cores_is_warned_about(tmp_path, monkeypatch):
 def test_tasks_flush_subnormal_floats(tmp_path):
     """Subnormals take the CPU's slow path (a trained TD3 update ran at half speed); tasks flush them."""
     import torch
+
     torch.set_flush_denormal(False)  # an earlier test's task may have turned it on in this process
     tiny = torch.tensor([1e-40], dtype=torch.float32)
     assert (tiny * 1.0).item() != 0.0

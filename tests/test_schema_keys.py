@@ -4,6 +4,7 @@ For each key of each environment system's schema and of each training algorithm'
 protocol they share), the test changes the key's value (in a context where the key applies, e.g.
 `s` with the output-based state) and asserts that the first steps' numbers differ.
 """
+
 import hashlib
 
 import numpy as np
@@ -22,19 +23,41 @@ SYSTEM_CONTEXT = {
     "xi-pendulum": {"x2_limit": ({}, 0.5), "xi2_ramp": ({}, [5.5, 40.0, 10]), "x0_spread": ({}, [1.0, 0.5])},
     "ncs-pendulum": {"s": ({"state": "output"}, 2), "tau": ({"state": "extended"}, 3)},
     "ncs-lorenz": {"s": ({"state": "output"}, 2), "tau": ({"state": "extended"}, 3)},
-    "stl-robot": {"stl_reward": ({"mdp": "tau-c"}, "normalised"), "d": ({"mdp": "tau-d"}, 4),
-                  "formula": ({}, EASY_FORMULA), "d_ca": ({}, "random"), "beta": ({"formula": EASY_FORMULA}, 3.0)},
+    "stl-robot": {
+        "stl_reward": ({"mdp": "tau-c"}, "normalised"),
+        "d": ({"mdp": "tau-d"}, 4),
+        "formula": ({}, EASY_FORMULA),
+        "d_ca": ({}, "random"),
+        "beta": ({"formula": EASY_FORMULA}, 3.0),
+    },
 }
 ALGO_CONTEXT = {
-    "noise_theta": ({"noise": "ou"}, 0.5), "noise_sigma": ({"noise": "gaussian"}, 0.6),
-    "smoothing_clip": ({"smoothing_sigma": 3.0}, 0.1), "learning_starts": ({}, 30), "warmup_steps": ({}, 15),
-    "replay_capacity": ({}, 12), "l_stl": ({}, 0.5),
+    "noise_theta": ({"noise": "ou"}, 0.5),
+    "noise_sigma": ({"noise": "gaussian"}, 0.6),
+    "smoothing_clip": ({"smoothing_sigma": 3.0}, 0.1),
+    "learning_starts": ({}, 30),
+    "warmup_steps": ({}, 15),
+    "replay_capacity": ({}, 12),
+    "l_stl": ({}, 0.5),
     "noise": ({}, "gaussian"),
-    "kappa_kp": ({"multiplier": "pid"}, 0.5), "kappa_ki": ({"multiplier": "pid"}, 1e-3),
-    "kappa_kd": ({"multiplier": "pid"}, 0.5),  # the Chapter 4 schedules first differ from 'ou' at episode 50 / 401 (test_agents.py)
+    "kappa_kp": ({"multiplier": "pid"}, 0.5),
+    "kappa_ki": ({"multiplier": "pid"}, 1e-3),
+    "kappa_kd": (
+        {"multiplier": "pid"},
+        0.5,
+    ),  # the Chapter 4 schedules first differ from 'ou' at episode 50 / 401 (test_agents.py)
 }
-LAGRANGIAN = {"kappa_lr", "kappa0", "pretrain_updates", "handover_updates", "l_stl", "multiplier", "kappa_kp",
-              "kappa_ki", "kappa_kd"}
+LAGRANGIAN = {
+    "kappa_lr",
+    "kappa0",
+    "pretrain_updates",
+    "handover_updates",
+    "l_stl",
+    "multiplier",
+    "kappa_kp",
+    "kappa_ki",
+    "kappa_kd",
+}
 
 
 def _changed(field, value, key):
@@ -43,7 +66,7 @@ def _changed(field, value, key):
         return next(c for c in field.choices if c != value)
     if field.kind == "bool":
         return not value
-    if field.kind == "int" or isinstance(value, int) and not isinstance(value, bool):
+    if field.kind == "int" or (isinstance(value, int) and not isinstance(value, bool)):
         return (value or 0) + 3
     if field.kind in ("float", "angle"):
         return 0.5 if value is None else value * 1.5 + 0.1
@@ -92,8 +115,9 @@ def test_every_system_key_changes_the_environment(name, key):
     current = resolve_params(SYSTEMS[name].params, base, "params")[key]
     if value is None:
         value = _changed(field, current, key)
-    assert _env_numbers(name, base) != _env_numbers(name, {**base, key: value}), \
+    assert _env_numbers(name, base) != _env_numbers(name, {**base, key: value}), (
         f"system {name}: changing {key} from {current!r} to {value!r} changed nothing"
+    )
 
 
 class _Record:
@@ -161,7 +185,15 @@ def test_every_protocol_key_changes_what_is_stored(key):
     system, sp, params, protocol = _setting(job, key)
     if key in ("eval_episodes", "eval_seed"):  # they matter where initial states are drawn, not fixed
         system, sp = "ncs-pendulum", {"tau": 3, "episode_steps": 20}
-    value = {"eval_x0": ["pi/2", 0.0], "record_trajectories": 1, "eval_steps": 7, "eval_every": 20,
-             "checkpoint_every": 30, "eval_episodes": 3, "eval_seed": 7}[key]
-    assert _train_numbers(job, system, sp, params, protocol) != \
-        _train_numbers(job, system, sp, params, {**protocol, key: value}), f"protocol.{key} changed nothing"
+    value = {
+        "eval_x0": ["pi/2", 0.0],
+        "record_trajectories": 1,
+        "eval_steps": 7,
+        "eval_every": 20,
+        "checkpoint_every": 30,
+        "eval_episodes": 3,
+        "eval_seed": 7,
+    }[key]
+    assert _train_numbers(job, system, sp, params, protocol) != _train_numbers(
+        job, system, sp, params, {**protocol, key: value}
+    ), f"protocol.{key} changed nothing"

@@ -1,4 +1,5 @@
 """Validation of experiments.yaml: each error class names the file, the YAML path and what was expected."""
+
 import copy
 
 import pytest
@@ -84,10 +85,10 @@ def test_profile_that_changes_the_method(experiments, shipped):
 def test_a_variant_profile_applies_after_the_experiments_and_changes_sizes_only(experiments, shipped):
     cat = spec.load()
     resolve = cat["chapter6-phi1"].resolve
-    assert resolve("case2", "quick")["agent"]["params"]["pretrain_updates"] == 140000   # K_pre halved with the steps
+    assert resolve("case2", "quick")["agent"]["params"]["pretrain_updates"] == 140000  # K_pre halved with the steps
     assert resolve("case2", "paper")["agent"]["params"]["pretrain_updates"] == 290000
     assert resolve("case1", "quick")["agent"]["params"]["pretrain_updates"] == 0
-    assert resolve("case2", "quick")["protocol"]["steps"] == 300000                     # the experiment's profile too
+    assert resolve("case2", "quick")["protocol"]["steps"] == 300000  # the experiment's profile too
     exp = shipped["experiments"]["chapter6-phi1"] = copy.deepcopy(shipped["experiments"]["chapter6-phi1"])
     exp["variants"]["case2"]["profiles"] = {"quick": {"agent": {"params": {"actor_lr": 1e-3}}}}
     e = error_of(experiments, shipped)
@@ -96,9 +97,14 @@ def test_a_variant_profile_applies_after_the_experiments_and_changes_sizes_only(
 
 
 def test_profile_may_change_sizes(experiments, shipped):
-    shipped["experiments"]["chapter3-case1"] = copy.deepcopy(shipped["experiments"]["chapter3-case1"])  # YAML merges share
-    shipped["experiments"]["chapter3-case1"]["profiles"]["quick"] = {"protocol": {"steps": 10}, "seeds": 2,
-                                                                     "grid": {"xi1": {"num": 2}}}
+    shipped["experiments"]["chapter3-case1"] = copy.deepcopy(
+        shipped["experiments"]["chapter3-case1"]
+    )  # YAML merges share
+    shipped["experiments"]["chapter3-case1"]["profiles"]["quick"] = {
+        "protocol": {"steps": 10},
+        "seeds": 2,
+        "grid": {"xi1": {"num": 2}},
+    }
     cfg = spec.load(experiments(shipped))["chapter3-case1"].resolve("default", "quick")
     assert cfg["protocol"]["steps"] == 10 and cfg["seeds"] == [0, 1] and len(cfg["grid"]["xi1"]) == 2
 
@@ -143,8 +149,10 @@ def test_variant_may_not_override_description(experiments, shipped):
 
 
 def test_angles_parse_without_eval():
-    from ctlrl.schema import FieldError, parse_angle
     import math
+
+    from ctlrl.schema import FieldError, parse_angle
+
     assert parse_angle("pi") == math.pi and parse_angle("-pi/2") == -math.pi / 2 and parse_angle("2*pi") == 2 * math.pi
     with pytest.raises(FieldError):
         parse_angle("__import__('os')")
@@ -170,7 +178,9 @@ def test_loading_specs_and_the_cli_imports_no_torch_numba_or_matplotlib():
     import subprocess
     import sys
 
-    code = ("import sys, ctlrl.cli, ctlrl.spec; ctlrl.spec.load(); "
-            "print(sorted(m for m in ('torch', 'numba', 'matplotlib') if m in sys.modules))")
+    code = (
+        "import sys, ctlrl.cli, ctlrl.spec; ctlrl.spec.load(); "
+        "print(sorted(m for m in ('torch', 'numba', 'matplotlib') if m in sys.modules))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"

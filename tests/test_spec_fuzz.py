@@ -1,6 +1,7 @@
 """Malformed experiments files: `ctlrl list` and `ctlrl show` answer exit 0 or exit 2 naming the file, never a
 traceback. Hypothesis mutates the shipped file line by line (delete, duplicate, replace a value by a
 list, a mapping, a string, a number or null) and feeds the result to both commands."""
+
 from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
@@ -29,8 +30,17 @@ def _mutate(lines: list[str], kind: str, i: int, value: str) -> list[str]:
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(st.lists(st.tuples(st.sampled_from(["delete", "duplicate", "replace"]),
-                          st.integers(0, len(SHIPPED) - 1), st.sampled_from(VALUES)), min_size=1, max_size=3))
+@given(
+    st.lists(
+        st.tuples(
+            st.sampled_from(["delete", "duplicate", "replace"]),
+            st.integers(0, len(SHIPPED) - 1),
+            st.sampled_from(VALUES),
+        ),
+        min_size=1,
+        max_size=3,
+    )
+)
 def test_a_mutated_experiments_file_is_exit_0_or_2_with_the_file_named(tmp_path, mutations):
     lines = SHIPPED
     for kind, i, value in mutations:
@@ -40,8 +50,9 @@ def test_a_mutated_experiments_file_is_exit_0_or_2_with_the_file_named(tmp_path,
     runner = CliRunner()
     for args in (["list"], ["show", "chapter5-td3", "--profile", "smoke"], ["show", "chapter3-case1"]):
         result = runner.invoke(app, ["--experiments", str(path), *args])
-        assert result.exception is None or isinstance(result.exception, SystemExit), \
+        assert result.exception is None or isinstance(result.exception, SystemExit), (
             f"{args}: {type(result.exception).__name__}: {result.exception}\n{''.join(lines)}"
+        )
         assert result.exit_code in (0, 2), (args, result.output)
         if result.exit_code == 2 and args == ["list"]:
             assert str(path) in " ".join(result.output.split()) or "experiments.yaml" in result.output, result.output
@@ -55,8 +66,13 @@ def _bad_paths(root: Path) -> dict[str, Path]:
     (root / "a-file").write_text("not a directory\n")
     (root / "a-dir").mkdir()
     (root / "junk.json").write_text("{not json")
-    return {"missing": root / "missing" / "x.json", "under a file": root / "a-file" / "x.json",
-            "a directory": root / "a-dir", "not json": root / "junk.json", "unwritable": Path("/proc/ctlrl-x/y")}
+    return {
+        "missing": root / "missing" / "x.json",
+        "under a file": root / "a-file" / "x.json",
+        "a directory": root / "a-dir",
+        "not json": root / "junk.json",
+        "unwritable": Path("/proc/ctlrl-x/y"),
+    }
 
 
 # (command, option, the kinds of bad path it is given); --db and --experiments are global options
@@ -70,8 +86,11 @@ PATH_ARGUMENTS = [
     (["plot", "--fig", "lqr", "--from", "results/reference/smoke.json", "--out"], None, ["under a file", "unwritable"]),
     (["export", "--profile", "smoke", "--out"], None, ["under a file", "a directory", "unwritable"]),
     (["export", "--profile", "smoke", "--reference", "--out"], None, ["under a file", "a directory", "unwritable"]),
-    (["run", "chapter3-lqr", "--profile", "smoke", "--executor", "ray", "--artifacts"], None,
-     ["under a file", "unwritable"]),
+    (
+        ["run", "chapter3-lqr", "--profile", "smoke", "--executor", "ray", "--artifacts"],
+        None,
+        ["under a file", "unwritable"],
+    ),
 ]
 
 
@@ -81,8 +100,12 @@ def test_every_path_argument_given_a_bad_path_exits_2_naming_it_and_writes_nothi
     monkeypatch.chdir(Path(__file__).resolve().parent.parent)
     runner = CliRunner()
     good_db = tmp_path / "good.db"
-    assert runner.invoke(app, ["--db", str(good_db), "run", "chapter3-lqr", "--profile", "smoke",
-                               "--variant", "nominal", "-q"]).exit_code == 0
+    assert (
+        runner.invoke(
+            app, ["--db", str(good_db), "run", "chapter3-lqr", "--profile", "smoke", "--variant", "nominal", "-q"]
+        ).exit_code
+        == 0
+    )
     bad = _bad_paths(tmp_path / "bad")
     before = sorted(p.name for p in (tmp_path / "bad").rglob("*"))
     for command, option, kinds in PATH_ARGUMENTS:

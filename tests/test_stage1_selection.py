@@ -1,5 +1,6 @@
 """Stage 1 with selection (chapter3-pretrain-selected): the kept network is the best of its candidates
 on its own virtual system, and each selection experiment scores on the system its candidates trained on."""
+
 import shutil
 
 import numpy as np
@@ -12,8 +13,13 @@ from ctlrl.jobs import ALGORITHMS
 from ctlrl.store import Store
 
 
-@pytest.mark.parametrize("selection, trained", [("chapter3-pretrain-selected", "chapter3-pretrain"),
-                                                 ("chapter3-pretrain-spread-selected", "chapter3-pretrain-l2-spread")])
+@pytest.mark.parametrize(
+    "selection, trained",
+    [
+        ("chapter3-pretrain-selected", "chapter3-pretrain"),
+        ("chapter3-pretrain-spread-selected", "chapter3-pretrain-l2-spread"),
+    ],
+)
 def test_every_selection_scores_on_the_system_its_candidates_trained_on(selection, trained):
     cat = spec.load()
     selected, pretrain = cat[selection], cat[trained]
@@ -22,8 +28,9 @@ def test_every_selection_scores_on_the_system_its_candidates_trained_on(selectio
         mine, theirs = selected.resolve(v, "quick"), pretrain.resolve(v, "quick")
         assert mine["agent"]["params"]["pretrained"] == v and mine["agent"]["params"]["pretrain"] == trained
         assert {(e, s) for e, _, s in ALGORITHMS[selected.algo].requires(mine)} == {(trained, s) for s in (0, 1, 2)}
-        assert [mine["system"]["params"][k] for k in ("xi1", "xi2", "x0")] == \
-               [theirs["system"]["params"][k] for k in ("xi1", "xi2", "x0")]
+        assert [mine["system"]["params"][k] for k in ("xi1", "xi2", "x0")] == [
+            theirs["system"]["params"][k] for k in ("xi1", "xi2", "x0")
+        ]
 
 
 def test_the_kept_network_is_the_best_candidate_on_its_own_system(pretrained, tmp_path, monkeypatch):
@@ -31,8 +38,11 @@ def test_the_kept_network_is_the_best_candidate_on_its_own_system(pretrained, tm
     shutil.copytree(pretrained, work)
     monkeypatch.chdir(work)
     args = ["--db", "results/ctlrl.db", "--experiments", str(work / "experiments.yaml")]
-    result = CliRunner().invoke(app, [*args, "run", "chapter3-pretrain-selected", "--variant", "v5", "--profile",
-                                      "smoke", "-q"], catch_exceptions=False)
+    result = CliRunner().invoke(
+        app,
+        [*args, "run", "chapter3-pretrain-selected", "--variant", "v5", "--profile", "smoke", "-q"],
+        catch_exceptions=False,
+    )
     assert result.exit_code == 0, result.output
     store = Store(work / "results" / "ctlrl.db")
     data = reference.build(store, spec.load(work / "experiments.yaml"), "smoke")
@@ -43,5 +53,7 @@ def test_the_kept_network_is_the_best_candidate_on_its_own_system(pretrained, tm
     assert seeds == [0.0, 1.0, 2.0] and len(set(scores.tolist())) == 3  # three different networks competed
     assert run["summary"]["own_system_score"] == scores.max()
     assert run["summary"]["chosen_seed"] == seeds[int(np.argmax(scores))]
-    pretrain_seeds = {r["seed"] for r in data["runs"] if r["experiment"] == "chapter3-pretrain" and r["variant"] == "v5"}
+    pretrain_seeds = {
+        r["seed"] for r in data["runs"] if r["experiment"] == "chapter3-pretrain" and r["variant"] == "v5"
+    }
     assert pretrain_seeds == {0, 1, 2}

@@ -1,4 +1,5 @@
 """The STL engine: parser, semantics (5.2)/(5.3), horizon (5.4), rewards, flags (5.17)-(5.23)."""
+
 import math
 
 import numpy as np
@@ -9,8 +10,7 @@ from hypothesis import strategies as st
 from ctlrl import stl
 from ctlrl.stl.evaluate import sliding
 
-CH5 = ("G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & "
-       "F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))")
+CH5 = "G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))"
 FIG52 = "G[0,10] (F[0,3] (-2.5 <= x <= 0) & F[0,3] (0 <= x <= 2.5))"
 
 
@@ -24,7 +24,9 @@ def test_chapter5_formula_horizon_and_tau():
     assert phi.horizon == 999
     t = stl.task(phi)
     assert (t.tau, t.Te, t.T, t.outer, len(t.subformulae)) == (100, 900, 999, "G", 2)
-    phi2 = stl.parse("F[0,450] (G[0,49] (3.5 <= x <= 4.5 & 3.5 <= y <= 4.5) | G[0,49] (3.5 <= x <= 4.5 & 1.5 <= y <= 2.5))")
+    phi2 = stl.parse(
+        "F[0,450] (G[0,49] (3.5 <= x <= 4.5 & 3.5 <= y <= 4.5) | G[0,49] (3.5 <= x <= 4.5 & 1.5 <= y <= 2.5))"
+    )
     assert stl.task(phi2).tau == 50 and stl.task(phi2).outer == "F"
 
 
@@ -37,18 +39,21 @@ def test_affine_terms_and_chained_ranges():
     assert stl.parse("2 x + (y) > -0.5", signals=("x", "y")) == stl.parse("2*x + y > -0.5", signals=("x", "y"))
 
 
-@pytest.mark.parametrize("text, column, words", [
-    ("G[0,5] (x <= ", 14, "expected a number or a signal name"),
-    ("x <= 1 &", 9, "expected a number or a signal name"),
-    ("G[5,2] (x <= 1)", 6, "reversed interval"),
-    ("F[-1,2] (x <= 1)", 4, "negative bound"),
-    ("G[0,2.5] (x <= 1)", 5, "non-negative integer"),
-    ("speed <= 1", 1, "unknown signal 'speed'"),
-    ("x <= 1 )", 8, "expected '&', '|'"),
-    ("1 <= 2", 1, "no signal"),
-    ("0 <= x >= 1", 8, "chained comparison"),
-    ("x <= 1 # y", 8, "unexpected character"),
-])
+@pytest.mark.parametrize(
+    "text, column, words",
+    [
+        ("G[0,5] (x <= ", 14, "expected a number or a signal name"),
+        ("x <= 1 &", 9, "expected a number or a signal name"),
+        ("G[5,2] (x <= 1)", 6, "reversed interval"),
+        ("F[-1,2] (x <= 1)", 4, "negative bound"),
+        ("G[0,2.5] (x <= 1)", 5, "non-negative integer"),
+        ("speed <= 1", 1, "unknown signal 'speed'"),
+        ("x <= 1 )", 8, "expected '&', '|'"),
+        ("1 <= 2", 1, "no signal"),
+        ("0 <= x >= 1", 8, "chained comparison"),
+        ("x <= 1 # y", 8, "unexpected character"),
+    ],
+)
 def test_syntax_errors_name_the_column(text, column, words):
     with pytest.raises(stl.STLSyntaxError) as info:
         stl.parse(text)
@@ -60,13 +65,13 @@ def test_syntax_errors_name_the_column(text, column, words):
 def test_hand_computed_robustness_of_each_operator():
     x = traj1(1.0, 3.0, 2.0, 0.5)
     P = stl.parse("x <= 2.5", ("x",))
-    assert P.robustness(x, 0) == 1.5 and P.robustness(x, 1) == -0.5          # y - h(x)
+    assert P.robustness(x, 0) == 1.5 and P.robustness(x, 1) == -0.5  # y - h(x)
     assert stl.parse("x >= 2.5", ("x",)).robustness(x, 1) == 0.5
     assert stl.parse("!(x <= 2.5)", ("x",)).robustness(x, 0) == -1.5
     assert stl.parse("x <= 2.5 & x >= 0.75", ("x",)).robustness(x, 0) == 0.25  # min(1.5, 0.25)
     assert stl.parse("x <= 0.5 | x >= 0.75", ("x",)).robustness(x, 0) == 0.25  # max(-0.5, 0.25)
-    assert stl.parse("G[1,3] (x <= 2.5)", ("x",)).robustness(x, 0) == -0.5     # min(-0.5, 0.5, 2)
-    assert stl.parse("F[1,3] (x <= 2.5)", ("x",)).robustness(x, 0) == 2.0      # max
+    assert stl.parse("G[1,3] (x <= 2.5)", ("x",)).robustness(x, 0) == -0.5  # min(-0.5, 0.5, 2)
+    assert stl.parse("F[1,3] (x <= 2.5)", ("x",)).robustness(x, 0) == 2.0  # max
     assert stl.parse("F[0,1] G[0,1] (x >= 1)", ("x",)).robustness(x, 0) == 1.0  # max(min(0,2), min(2,1))
     assert stl.parse("G[0,1] (x >= 1)", ("x",)).satisfied(x, 1) is True
 
@@ -91,10 +96,10 @@ def test_sliding_window_matches_naive():
     rng = np.random.default_rng(0)
     x = rng.normal(size=(3, 37))
     for w in (1, 2, 5, 36, 37):
-        naive = np.stack([x[:, t:t + w].min(-1) for t in range(37 - w + 1)], -1)
+        naive = np.stack([x[:, t : t + w].min(-1) for t in range(37 - w + 1)], -1)
         np.testing.assert_array_equal(sliding(x, w, True), naive)
         b = x > 0
-        naive_any = np.stack([b[:, t:t + w].any(-1) for t in range(37 - w + 1)], -1)
+        naive_any = np.stack([b[:, t : t + w].any(-1) for t in range(37 - w + 1)], -1)
         np.testing.assert_array_equal(sliding(b, w, False), naive_any)
 
 
@@ -141,8 +146,8 @@ def test_fig_5_7_flags_of_F_2_7_and_F_0_7():
     phi = stl.parse("G[0,10] (F[2,7] (x >= 0) & F[0,7] (x >= 0.2))", ("x",))
     subs = stl.task(phi).subformulae
     window = traj1(0.3, -1, -1, 0.1, -1, -1, -1, -1)[:, 0]
-    f1 = stl.flag_values(subs[0], window >= 0)        # latest l in [2, 7] with x >= 0 is 3
-    f2 = stl.flag_values(subs[1], window >= 0.2)      # latest l in [0, 7] with x >= 0.2 is 0
+    f1 = stl.flag_values(subs[0], window >= 0)  # latest l in [2, 7] with x >= 0 is 3
+    f2 = stl.flag_values(subs[1], window >= 0.2)  # latest l in [0, 7] with x >= 0.2 is 0
     assert f1 == pytest.approx((3 - 2 + 1) / 6) and f2 == pytest.approx(1 / 8)
     np.testing.assert_allclose(stl.transform_flags([f1, f2]), [2 / 6 - 0.5, 1 / 8 - 0.5])
     assert np.isneginf(stl.flag_values(subs[1], window >= 5.0))
@@ -173,16 +178,24 @@ SIGS = ("x", "y")
 
 
 def formulas(max_bound=3):
-    preds = st.builds(lambda a, b, c, op: stl.parse(f"{a}*x + {b}*y {op} {c}", SIGS) if (a or b) else
-                      stl.parse(f"x {op} {c}", SIGS),
-                      st.integers(-2, 2), st.integers(-2, 2), st.integers(-3, 3), st.sampled_from(["<=", "<", ">=", ">"]))
+    preds = st.builds(
+        lambda a, b, c, op: stl.parse(f"{a}*x + {b}*y {op} {c}", SIGS) if (a or b) else stl.parse(f"x {op} {c}", SIGS),
+        st.integers(-2, 2),
+        st.integers(-2, 2),
+        st.integers(-3, 3),
+        st.sampled_from(["<=", "<", ">=", ">"]),
+    )
     bounds = st.tuples(st.integers(0, max_bound), st.integers(0, max_bound)).map(sorted)
-    return st.recursive(preds, lambda kids: st.one_of(
-        st.builds(stl.Not, kids),
-        st.builds(stl.And, kids, kids),
-        st.builds(stl.Or, kids, kids),
-        st.builds(lambda ab, k, op: stl.Temporal(op, ab[0], ab[1], k), bounds, kids, st.sampled_from("GF")),
-    ), max_leaves=6)
+    return st.recursive(
+        preds,
+        lambda kids: st.one_of(
+            st.builds(stl.Not, kids),
+            st.builds(stl.And, kids, kids),
+            st.builds(stl.Or, kids, kids),
+            st.builds(lambda ab, k, op: stl.Temporal(op, ab[0], ab[1], k), bounds, kids, st.sampled_from("GF")),
+        ),
+        max_leaves=6,
+    )
 
 
 trajs = st.integers(0, 2**32 - 1).map(lambda s: np.round(np.random.default_rng(s).uniform(-3, 3, (3, 20, 2)) * 4) / 4)
@@ -209,11 +222,13 @@ sub_bodies = st.sampled_from(["x >= 0", "x <= 0.5 & y >= -1", "!(y > 1)", "x + y
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.tuples(st.sampled_from("GF"), st.integers(0, 6), sub_bodies), min_size=1, max_size=3),
-       st.integers(0, 2**32 - 1))
+@given(
+    st.lists(st.tuples(st.sampled_from("GF"), st.integers(0, 6), sub_bodies), min_size=1, max_size=3),
+    st.integers(0, 2**32 - 1),
+)
 def test_incremental_flags_equal_flags_recomputed_from_the_window(parts, seed):
     """(5.20)-(5.23) against (5.17)-(5.19) after every step, sub-formulae ending below tau - 1 included."""
-    te = [6, 4, 5][:len(parts)]
+    te = [6, 4, 5][: len(parts)]
     subs = [f"{op}[{min(ts, e)},{e}] ({body})" for (op, ts, body), e in zip(parts, te)]
     phi = stl.parse("G[0,30] (" + " & ".join(subs) + ")", SIGS)
     t = stl.task(phi)

@@ -65,9 +65,20 @@ def test_the_regression_check_reads_a_stored_nan_as_nan():
     from ctlrl import reference
 
     def doc(values):
-        return {"profile": "smoke", "machine": {"cpu": "m"},
-                "runs": [{"experiment": "e", "variant": "v", "seed": 0, "summary": {},
-                          "curves": {"return_satisfying": {"step": [1, 2], "value": values}}, "evaluations": {}}]}
+        return {
+            "profile": "smoke",
+            "machine": {"cpu": "m"},
+            "runs": [
+                {
+                    "experiment": "e",
+                    "variant": "v",
+                    "seed": 0,
+                    "summary": {},
+                    "curves": {"return_satisfying": {"step": [1, 2], "value": values}},
+                    "evaluations": {},
+                }
+            ],
+        }
 
     compared, diffs = reference.compare(doc([None, -3.0]), doc([None, -3.0]))
     assert len(compared) == 1 and diffs == []

@@ -1,4 +1,5 @@
 """Plants, RK4, delays, extended states, rewards, Appendix A and the Gymnasium API."""
+
 import math
 import warnings
 
@@ -9,9 +10,9 @@ from scipy.integrate import solve_ivp
 
 import ctlrl  # noqa: F401  (registers the environments)
 from ctlrl import stl
-from ctlrl.envs import NCSEnv, STLRobotEnv, XiPendulumEnv
-from ctlrl.envs import rewards
-from ctlrl.systems import continuous, linear_reconstruction as lr
+from ctlrl.envs import NCSEnv, STLRobotEnv, XiPendulumEnv, rewards
+from ctlrl.systems import continuous
+from ctlrl.systems import linear_reconstruction as lr
 from ctlrl.systems.delays import ActionDelay, Chapter4Delays, repair_order, sample_random_ca
 from ctlrl.systems.rk4 import ActionQueue
 
@@ -28,16 +29,21 @@ def run_period(plant, x, u0, arrivals, actions, periods=1):
     return x[0], u[0]
 
 
-@pytest.mark.parametrize("plant, x0, u", [
-    (continuous.pendulum(), [2.0, -1.0], [0.7]),
-    (continuous.lorenz(), [9.0, -9.0, 18.0], [1.5, -3.0]),
-])
+@pytest.mark.parametrize(
+    "plant, x0, u",
+    [
+        (continuous.pendulum(), [2.0, -1.0], [0.7]),
+        (continuous.lorenz(), [9.0, -9.0, 18.0], [1.5, -3.0]),
+    ],
+)
 def test_rk4_matches_solve_ivp(plant, x0, u):
     x, _ = run_period(plant, x0, u, [], [], periods=16)  # 1 s of 1024 RK4 sub-steps
+
     def f(t, y):
         out = np.zeros(plant.n_x)
         plant.deriv(y, np.array(u, float), plant.params, out)
         return out
+
     ref = solve_ivp(f, (0, 1.0), x0, rtol=1e-12, atol=1e-12, method="DOP853").y[:, -1]
     np.testing.assert_allclose(x, ref, rtol=1e-8, atol=1e-8)
 
@@ -46,8 +52,10 @@ def test_input_switches_exactly_at_the_arrival_substep():
     p = continuous.pendulum()
     x, u = run_period(p, [0.3, 0.0], [0.0], arrivals=[10], actions=[[1.5]])
     assert u[0] == 1.5
+
     def f(uval):
         return lambda t, y: [y[1], 9.81 * math.sin(y[0]) - 0.05 * y[1] + uval]
+
     mid = solve_ivp(f(0.0), (0, 10 * continuous.DELTA), [0.3, 0.0], rtol=1e-12, atol=1e-13).y[:, -1]
     ref = solve_ivp(f(1.5), (10 * continuous.DELTA, continuous.PERIOD), mid, rtol=1e-12, atol=1e-13).y[:, -1]
     np.testing.assert_allclose(x, ref, atol=1e-11)
@@ -146,12 +154,15 @@ def test_extended_state_4_5_contents():
     assert obs.shape == (1, 3 + 12) and np.all(obs[0, :3] == 0.5)  # y_{<0} = y_0
 
 
-@pytest.mark.parametrize("make", [
-    lambda seeds: NCSEnv(seeds, plant="pendulum"),
-    lambda seeds: NCSEnv(seeds, plant="lorenz", state="output", s=3),
-    lambda seeds: STLRobotEnv(seeds),
-    lambda seeds: STLRobotEnv(seeds, d_sc=5, d_ca="random"),
-])
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda seeds: NCSEnv(seeds, plant="pendulum"),
+        lambda seeds: NCSEnv(seeds, plant="lorenz", state="output", s=3),
+        lambda seeds: STLRobotEnv(seeds),
+        lambda seeds: STLRobotEnv(seeds, d_sc=5, d_ca="random"),
+    ],
+)
 def test_batched_stepping_equals_each_element_alone_and_is_deterministic(make):
     seeds = [0, 1, 2]
     batch = make(seeds)
@@ -164,7 +175,7 @@ def test_batched_stepping_equals_each_element_alone_and_is_deterministic(make):
         a = rng.uniform(-1, 1, (3, batch.act_dim))
         out = batch.step(a)
         np.testing.assert_array_equal(out[0], again.step(a)[0])
-        singles = [e.step(a[i:i + 1]) for i, e in enumerate(alone)]
+        singles = [e.step(a[i : i + 1]) for i, e in enumerate(alone)]
         np.testing.assert_array_equal(out[0], np.vstack([s[0] for s in singles]))
         np.testing.assert_array_equal(out[1], np.concatenate([s[1] for s in singles]))
 
@@ -181,20 +192,28 @@ def test_stl_env_tracks_the_task_robustness_of_the_whole_trajectory():
     assert trunc.all() and env.episode_steps == stl.task(stl.parse(phi)).T
     traj = np.stack(xs, axis=1)
     np.testing.assert_allclose(info["task_robustness"], stl.parse(phi).robustness(traj))
-    dims = {(m, p): STLRobotEnv([0], mdp=m, preprocess=p).obs_dim for m in ("tau", "tau-d", "tau-c") for p in (True, False)}
-    assert dims == {("tau", True): 5, ("tau", False): 300, ("tau-d", True): 25, ("tau-d", False): 320,
-                    ("tau-c", True): 5, ("tau-c", False): 300}
+    dims = {
+        (m, p): STLRobotEnv([0], mdp=m, preprocess=p).obs_dim for m in ("tau", "tau-d", "tau-c") for p in (True, False)
+    }
+    assert dims == {
+        ("tau", True): 5,
+        ("tau", False): 300,
+        ("tau-d", True): 25,
+        ("tau-d", False): 320,
+        ("tau-c", True): 5,
+        ("tau-c", False): 300,
+    }
 
 
 def test_rewards_by_hand():
     x, a = np.array([[0.5, -2.0]]), np.array([[1.5]])
-    assert rewards.pendulum_latest(x, a)[0] == pytest.approx(-(0.5 + 0.1 * 4.0) - 2.25)           # (4.11)
+    assert rewards.pendulum_latest(x, a)[0] == pytest.approx(-(0.5 + 0.1 * 4.0) - 2.25)  # (4.11)
     past = np.full((1, 10, 1), 0.5)
     assert rewards.pendulum_extended(x, past, a)[0] == pytest.approx(-(0.5 + 0.4) - 2.25 - 0.05 * 10 * 0.5)
     xl, al, xn = np.zeros((1, 3)), np.array([[1.0, -2.0]]), np.array([[0.5, 0.0, -0.1]])
     assert rewards.lorenz_latest(xl, al, xn)[0] == pytest.approx(-(0.5 + 0 + 8 * 0.1) - (1.5 * 1 + 2.5 * 4))  # (4.13)
-    assert rewards.area(np.array([[0.2, 3.0, 0], [2.0, 2.0, 0]])).tolist() == pytest.approx([-0.3, 0.0])      # (6.25)
-    assert rewards.fuel(np.array([[0.5, -1.0]]))[0] == -1.25                                                 # (6.26)
+    assert rewards.area(np.array([[0.2, 3.0, 0], [2.0, 2.0, 0]])).tolist() == pytest.approx([-0.3, 0.0])  # (6.25)
+    assert rewards.fuel(np.array([[0.5, -1.0]]))[0] == -1.25  # (6.26)
 
 
 def test_chapter3_ramp_and_batched_xi():
@@ -228,9 +247,12 @@ def test_appendix_a_reconstruction_is_exact_on_the_linearised_pendulum():
         lr.reconstruction_matrices(Ad, Bd, C, 1)
 
 
-@pytest.mark.parametrize("env_id", ["ctlrl/XiPendulum-v0", "ctlrl/NCSPendulum-v0", "ctlrl/NCSLorenz-v0", "ctlrl/STLRobot-v0"])
+@pytest.mark.parametrize(
+    "env_id", ["ctlrl/XiPendulum-v0", "ctlrl/NCSPendulum-v0", "ctlrl/NCSLorenz-v0", "ctlrl/STLRobot-v0"]
+)
 def test_gymnasium_env_checker(env_id):
     from gymnasium.utils.env_checker import check_env
+
     env = gym.make(env_id)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -243,14 +265,14 @@ def test_xi_pendulum_spread_starts_draw_per_element_and_yield_to_an_explicit_x0(
     spread = [math.pi, 2.0]
     batch = XiPendulumEnv([3, 7], xi=(1.0, 5.0), x0_spread=spread)
     alone = XiPendulumEnv([7], xi=(1.0, 5.0), x0_spread=spread)
-    starts = [batch.reset()[:, 2].copy() for _ in range(50)]     # x2 of each start
+    starts = [batch.reset()[:, 2].copy() for _ in range(50)]  # x2 of each start
     assert np.all(np.abs(np.array(starts)) <= 2.0) and np.ptp(np.array(starts)) > 1.0
     for _ in range(50):
         alone.reset()
     for _ in range(3):
         batch.reset(mask=np.array([False, True]))
         alone.reset()
-        assert np.array_equal(batch.x[1], alone.x[0])            # element 7 draws what it draws alone
+        assert np.array_equal(batch.x[1], alone.x[0])  # element 7 draws what it draws alone
     assert np.all(np.abs(batch.x[:, 0]) <= math.pi)
     assert np.allclose(batch.reset(x0=[math.pi, 0.0])[:, 1], -1.0)  # cos(pi): the explicit x0 (evaluation) wins
     assert set(batch.streams()) == {"x0"} and XiPendulumEnv([0], xi=(1.0, 5.0)).streams() == {}

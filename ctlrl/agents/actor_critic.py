@@ -7,6 +7,7 @@ switches live in HyperParams. With ``hp.lagrangian`` the critic ensemble has a s
 initial states (agents/multiplier.py, or its PID form). The Lagrangian actor and kappa read
 min(Q1, Q2) of a twin critic (TD3-Lagrangian, the authors' code).
 """
+
 from __future__ import annotations
 
 import copy
@@ -75,14 +76,19 @@ class DeterministicActorCritic(Agent):
         self.actor_opt = BatchedAdam(self.actor.parameters(), hp.actor_lr)
         self.critic_opt = BatchedAdam(self.critics.net.parameters(), hp.critic_lr)
         self.multiplier = Multiplier(self.K, self.lag, device)
-        self.generators = [torch.Generator(device=device).manual_seed(member_seed(s, "target-smoothing"))
-                           for s in seeds]
+        self.generators = [
+            torch.Generator(device=device).manual_seed(member_seed(s, "target-smoothing")) for s in seeds
+        ]
         self.state_tensors = self.multiplier.attach(self)
         self.updates = 0
 
     def modules(self):
-        return {"actor": self.actor, "actor_target": self.actor_target, "critic": self.critics.net,
-                "critic_target": self.critics.target}
+        return {
+            "actor": self.actor,
+            "actor_target": self.actor_target,
+            "critic": self.critics.net,
+            "critic_target": self.critics.target,
+        }
 
     def optimisers(self):
         return {"actor": self.actor_opt, "critic": self.critic_opt, "kappa": self.kappa_opt}
@@ -112,11 +118,11 @@ class DeterministicActorCritic(Agent):
             a_next = self.policy(nxt, target=True)
             if hp.smoothing_sigma > 0:
                 a_next = (a_next + self._smoothing(a_next.shape)).clamp(-hp.act_scale, hp.act_scale)
-            q_next = self.critics(nxt, a_next, target=True).min(dim=2).values          # [K, heads, B]
+            q_next = self.critics(nxt, a_next, target=True).min(dim=2).values  # [K, heads, B]
             rewards = [batch["reward"][..., 0]] + ([batch["stl_reward"][..., 0]] if self.lag else [])
             target = torch.stack([r + hp.gamma * not_done * q_next[:, h] for h, r in enumerate(rewards)], 1)
-        q = self.critics(obs, act)                                                    # [K, heads, copies, B]
-        critic_loss = per_member_mse(q, target.unsqueeze(2).expand_as(q))             # (2.23)/(2.25)/(6.7)/(6.8)
+        q = self.critics(obs, act)  # [K, heads, copies, B]
+        critic_loss = per_member_mse(q, target.unsqueeze(2).expand_as(q))  # (2.23)/(2.25)/(6.7)/(6.8)
         self.critic_opt.zero_grad()
         critic_loss.sum().backward()
         self.critic_opt.step()
@@ -131,7 +137,7 @@ class DeterministicActorCritic(Agent):
             if self.lag:
                 objective = (1 - w) * q_pi[:, 1] + w * (q_pi[:, 0] + self.kappa[:, None] * q_pi[:, 1])  # (6.19)/(6.10)
             else:
-                objective = q_pi[:, 0]                                                 # (2.24)
+                objective = q_pi[:, 0]  # (2.24)
             actor_loss = -objective.mean(1)
             self.actor_opt.zero_grad()
             actor_loss.sum().backward()

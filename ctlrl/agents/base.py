@@ -1,9 +1,9 @@
 """What every batched agent shares: hyper-parameters, tensors in and out, per-seed losses."""
+
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
 
 import numpy as np
 import torch
@@ -17,10 +17,10 @@ class Lagrangian:
     l_stl: float
     kappa_lr: float
     kappa0: float
-    pretrain_updates: int          # K_pre of Algorithms 5, 7, 8
-    handover_updates: int          # > 0: blend the actor objective from pre-training to fine-tuning (Remark of 6.4.3)
-    multiplier: str                # gradient ((6.11)/(6.17)) | pid (agents/multiplier.py)
-    kappa_kp: float                # PID gains (pid only)
+    pretrain_updates: int  # K_pre of Algorithms 5, 7, 8
+    handover_updates: int  # > 0: blend the actor objective from pre-training to fine-tuning (Remark of 6.4.3)
+    multiplier: str  # gradient ((6.11)/(6.17)) | pid (agents/multiplier.py)
+    kappa_kp: float  # PID gains (pid only)
     kappa_ki: float
     kappa_kd: float
 
@@ -35,19 +35,19 @@ class HyperParams:
     hidden: list[int] = field(default_factory=lambda: [256, 256])
     actor_lr: float = 3e-4
     critic_lr: float = 3e-4
-    lr: list[float] | float = 3e-4       # NAF: one rate, or one per member
+    lr: list[float] | float = 3e-4  # NAF: one rate, or one per member
     gamma: float = 0.99
-    tau: float = 0.005                   # soft update rate (2.18)
-    twin: bool = True                    # double Q (off for Fig. 6.15)
-    smoothing_sigma: float = 0.0         # TD3 target smoothing (2.26)
+    tau: float = 0.005  # soft update rate (2.18)
+    twin: bool = True  # double Q (off for Fig. 6.15)
+    smoothing_sigma: float = 0.0  # TD3 target smoothing (2.26)
     smoothing_clip: float = 0.5
     policy_delay: int = 1
-    act_scale: float = 1.0               # tanh x act_scale
-    alpha0: float = 1.0                  # SAC
+    act_scale: float = 1.0  # tanh x act_scale
+    alpha0: float = 1.0  # SAC
     alpha_lr: float = 3e-4
     target_entropy: float | None = None  # SAC H0 (default -act_dim)
     grad_clip: float | None = None
-    mu_penalty: float = 0.0              # NAF: L2 on mu's pre-activation (the project's, beyond the text)
+    mu_penalty: float = 0.0  # NAF: L2 on mu's pre-activation (the project's, beyond the text)
     lagrangian: Lagrangian | None = None
 
 

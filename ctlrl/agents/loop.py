@@ -4,16 +4,18 @@ Act (batched over members), step the batched environment, store, update every st
 the protocol's schedule with a fixed evaluation set and the deterministic policy, report curves,
 and checkpoint at episode boundaries (weights, optimisers, replay, random streams, counters) so
 that a resumed run continues exactly. A member whose episode ends before the others' begins its
-next one at once (only a step at which every member is at a boundary may checkpoint). A member whose loss becomes NaN or infinite is reported as
-failed; the others go on (members share no parameters).
+next one at once (only a step at which every member is at a boundary may checkpoint). A member
+whose loss becomes NaN or infinite is reported as failed; the others go on (members share no parameters).
 """
+
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 import torch
+
 from ..envs.streams import Stream
 from .noise import SCHEDULES, GaussianNoise, OUNoise
 from .replay import Replay
@@ -24,23 +26,31 @@ class LoopConfig:
     steps: int
     batch_size: int = 64
     replay_capacity: int = 100_000
-    warmup_steps: int = 0            # uniformly random actions before this step
+    warmup_steps: int = 0  # uniformly random actions before this step
     learning_starts: int = 0
     updates_per_step: int = 1
     eval_every: int = 10_000
     checkpoint_every: int = 10_000
-    noise: str = "ou"                # ou | ou-4.9 | ou-4.10 | gaussian | none (SAC explores by itself)
+    noise: str = "ou"  # ou | ou-4.9 | ou-4.10 | gaussian | none (SAC explores by itself)
     noise_sigma: float = 0.3
     noise_theta: float = 0.15
-    init_states: int = 2000          # tau-CMDP: initial states drawn for the kappa loss (6.11)/(6.17) before training
-    record_trajectories: int = 0     # final policy: store this many evaluation trajectories
+    init_states: int = 2000  # tau-CMDP: initial states drawn for the kappa loss (6.11)/(6.17) before training
+    record_trajectories: int = 0  # final policy: store this many evaluation trajectories
 
 
 class Trainer:
     """The loop's state; ``run`` drives it to cfg.steps, reporting through a RunContext."""
 
-    def __init__(self, agent, env, cfg: LoopConfig, evaluate: Callable, seeds: list[int], device: str = "cpu",
-                 initial: Callable[[int], np.ndarray] | None = None):
+    def __init__(
+        self,
+        agent,
+        env,
+        cfg: LoopConfig,
+        evaluate: Callable,
+        seeds: list[int],
+        device: str = "cpu",
+        initial: Callable[[int], np.ndarray] | None = None,
+    ):
         self.agent, self.env, self.cfg, self.evaluate, self.seeds = agent, env, cfg, evaluate, seeds
         self.lagrangian = getattr(agent, "lag", None) is not None
         fields = {"obs": env.obs_dim, "action": env.act_dim, "reward": 1, "next_obs": env.obs_dim, "done": 1}
@@ -51,8 +61,9 @@ class Trainer:
         self.init_states = None
         if self.lagrangian:  # (6.11)/(6.17)'s initial states: cfg.init_states draws of p0, then each episode's start
             episodes = cfg.steps // env.episode_steps + 1
-            self.init_states = Replay(seeds, cfg.init_states + episodes, {"obs": env.obs_dim}, device,
-                                      purpose="initial-states")
+            self.init_states = Replay(
+                seeds, cfg.init_states + episodes, {"obs": env.obs_dim}, device, purpose="initial-states"
+            )
             if initial is not None:
                 self.init_states.extend(obs=initial(cfg.init_states))
         if cfg.noise.startswith("ou"):
@@ -69,13 +80,18 @@ class Trainer:
 
     # -- checkpoints ------------------------------------------------------------------------------
     def state(self) -> dict:
-        return {"agent": self.agent.state(), "replay": self.replay.state(),
-                "init_states": self.init_states.state() if self.init_states else {},
-                "env": {k: s.state() for k, s in self.env.streams().items()},
-                "noise": self.noise.state() if self.noise else {},
-                "random_actions": self.random_actions.state(),
-                "losses": {k: torch.from_numpy(np.stack(v)) for k, v in self._losses.items()},
-                "step": self.step, "episode": self.episode, "failed": sorted(self.failed)}
+        return {
+            "agent": self.agent.state(),
+            "replay": self.replay.state(),
+            "init_states": self.init_states.state() if self.init_states else {},
+            "env": {k: s.state() for k, s in self.env.streams().items()},
+            "noise": self.noise.state() if self.noise else {},
+            "random_actions": self.random_actions.state(),
+            "losses": {k: torch.from_numpy(np.stack(v)) for k, v in self._losses.items()},
+            "step": self.step,
+            "episode": self.episode,
+            "failed": sorted(self.failed),
+        }
 
     def load(self, state: dict) -> None:
         self.agent.load(state["agent"])
@@ -103,7 +119,9 @@ class Trainer:
         """Begin new episodes for the members in ``mask`` only (their episodes ended apart from the
         others', e.g. at |x2| > x2_limit): member i then does exactly what it does alone."""
         if self.init_states:
-            raise RuntimeError("a Lagrangian learner's initial-state buffer needs the episodes of a batch to end together")
+            raise RuntimeError(
+                "a Lagrangian learner's initial-state buffer needs the episodes of a batch to end together"
+            )
         self.obs = self.env.reset(mask)
         if self.noise:
             self.noise.reset(mask)
@@ -137,8 +155,15 @@ class Trainer:
         pts = {"episode": episode.ravel().astype(float).tolist(), "t": t.ravel().astype(float).tolist()}
         for i in range(len(self.seeds)):
             if i not in self.failed:
-                ctx.evaluations(i, pts, {f"{name}{j}": v[i, :, :, j].ravel().tolist()
-                                         for name, v in traj.items() for j in range(v.shape[3])})
+                ctx.evaluations(
+                    i,
+                    pts,
+                    {
+                        f"{name}{j}": v[i, :, :, j].ravel().tolist()
+                        for name, v in traj.items()
+                        for j in range(v.shape[3])
+                    },
+                )
 
     def run(self, ctx) -> dict[int, dict[str, float]]:
         """Train to cfg.steps; returns the last evaluation per surviving seed."""
@@ -162,7 +187,9 @@ class Trainer:
             self.obs = nxt
             self.step += 1
             done = terminated | truncated
-            episode_over = bool(done.all())  # every member at a boundary: the next step begins episodes (and may checkpoint)
+            episode_over = bool(
+                done.all()
+            )  # every member at a boundary: the next step begins episodes (and may checkpoint)
             if done.any() and not episode_over:
                 self._restart(done)
             if self.step >= cfg.learning_starts and self.replay.size >= cfg.batch_size:
@@ -179,8 +206,13 @@ class Trainer:
                     curve[f"train/{name}"] = np.ascontiguousarray(np.stack(vals).T).mean(1).tolist()
                 self._losses = {}
                 ctx.curve(self.step, curve)
-                ctx.progress(self.step, cfg.steps, **{k: float(np.nanmean(v)) for k, v in last_eval.items()
-                                                      if np.isfinite(np.asarray(v, float)).any()})
+                ctx.progress(
+                    self.step,
+                    cfg.steps,
+                    **{
+                        k: float(np.nanmean(v)) for k, v in last_eval.items() if np.isfinite(np.asarray(v, float)).any()
+                    },
+                )
             elif self.step % 500 == 0:
                 ctx.progress(self.step, cfg.steps)
         if not last_eval:  # resumed from the final checkpoint of a run that died before it was recorded
@@ -188,5 +220,8 @@ class Trainer:
         if self.cfg.record_trajectories:
             self._record(ctx, self.evaluate(self.agent, record=self.cfg.record_trajectories)["trajectories"])
         ctx.checkpoint(self.step, self.state())  # the trained networks, for experiments that load them
-        return {i: {k: float(np.asarray(v)[i]) for k, v in last_eval.items()}
-                for i in range(len(self.seeds)) if i not in self.failed}
+        return {
+            i: {k: float(np.asarray(v)[i]) for k, v in last_eval.items()}
+            for i in range(len(self.seeds))
+            if i not in self.failed
+        }

@@ -3,6 +3,7 @@
 The classical baseline a control engineer would try first on Chapter 3: minimise
 sum_k x_k' Q x_k + a_k' R a_k, the negative of the reward (3.2), for x' = A x + B a.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,8 +13,9 @@ class RiccatiDidNotConverge(RuntimeError):
     pass
 
 
-def solve_dare(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray,
-               tol: float = 1e-12, max_iter: int = 100_000) -> np.ndarray:
+def solve_dare(
+    A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, tol: float = 1e-12, max_iter: int = 100_000
+) -> np.ndarray:
     """Solve P = Q + A'PA - A'PB (R + B'PB)^-1 B'PA by fixed-point iteration, batched.
 
     A: [N, n, n], B: [N, n, m], Q: [n, n], R: [m, m]. Returns P: [N, n, n].

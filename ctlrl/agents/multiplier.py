@@ -11,6 +11,7 @@ Delta = l_STL - Q_s(z0, a0) (the STL value short of its threshold):
 where I starts at kappa0 / K_I (so kappa starts at kappa0) and Delta_prev is the previous update's
 violation. kappa = 0 is kept as log kappa = log(1e-8) (exp: 1e-8), the agents read exp(log kappa).
 """
+
 from __future__ import annotations
 
 import math
@@ -49,8 +50,11 @@ class Multiplier:
         if lag.multiplier == "pid":
             delta = lag.l_stl - q_s
             self.integral.copy_((self.integral + delta).clamp(min=0.0))
-            kappa = (lag.kappa_kp * delta + lag.kappa_ki * self.integral
-                     + lag.kappa_kd * (delta - self.previous).clamp(min=0.0)).clamp(min=KAPPA_FLOOR)
+            kappa = (
+                lag.kappa_kp * delta
+                + lag.kappa_ki * self.integral
+                + lag.kappa_kd * (delta - self.previous).clamp(min=0.0)
+            ).clamp(min=KAPPA_FLOOR)
             self.previous.copy_(delta)
             with torch.no_grad():
                 self.log_kappa.copy_(kappa.log())

@@ -10,6 +10,7 @@ once the replayed actions sit at the bounds: Adam moves it at full speed however
 slope, so mu ends at +-1 on every state with no gradient left (Chapter 3's v1, v5, v6 on some
 seeds, median |pre| 87-206 where the authors' networks stay under 7; README, Chapter 3 reading).
 """
+
 from __future__ import annotations
 
 import copy
@@ -32,7 +33,7 @@ class NAF(Agent):
         self.target = copy.deepcopy(self.net)
         self.opt = BatchedAdam(self.net.parameters(), torch.as_tensor(hp.lr, dtype=torch.float32))
         self.tril = torch.tril_indices(act_dim, act_dim).to(device)
-        self.diag = (self.tril[0] == self.tril[1])
+        self.diag = self.tril[0] == self.tril[1]
         self.updates = 0
 
     def modules(self):
@@ -47,8 +48,8 @@ class NAF(Agent):
 
     def _heads(self, out: torch.Tensor):
         v = out[..., 0]
-        mu = self.hp.act_scale * torch.tanh(out[..., 1:1 + self.act_dim])
-        entries = out[..., 1 + self.act_dim:]
+        mu = self.hp.act_scale * torch.tanh(out[..., 1 : 1 + self.act_dim])
+        entries = out[..., 1 + self.act_dim :]
         entries = torch.where(self.diag, torch.exp(entries), entries)
         L = torch.zeros(*out.shape[:-1], self.act_dim, self.act_dim, device=out.device, dtype=out.dtype)
         L[..., self.tril[0], self.tril[1]] = entries
@@ -73,16 +74,16 @@ class NAF(Agent):
     def update(self, batch):
         with torch.no_grad():
             v_next, _, _ = self.heads(batch["next_obs"], self.target)
-            target = batch["reward"][..., 0] + self.hp.gamma * (1 - batch["done"][..., 0]) * v_next   # (2.21)
+            target = batch["reward"][..., 0] + self.hp.gamma * (1 - batch["done"][..., 0]) * v_next  # (2.21)
         out = self.net(batch["obs"])
         loss = per_member_mse(self._q(self._heads(out), batch["action"]), target)
         if self.hp.mu_penalty > 0:
-            loss = loss + self.hp.mu_penalty * out[..., 1:1 + self.act_dim].pow(2).flatten(1).mean(1)
+            loss = loss + self.hp.mu_penalty * out[..., 1 : 1 + self.act_dim].pow(2).flatten(1).mean(1)
         self.opt.zero_grad()
         loss.sum().backward()
         if self.hp.grad_clip is not None:
             self.opt.clip_grad_norm(self.hp.grad_clip)
         self.opt.step()
-        soft_update(self.target, self.net, self.hp.tau)                                            # (2.18)
+        soft_update(self.target, self.net, self.hp.tau)  # (2.18)
         self.updates += 1
         return {"q_loss": loss.detach()}

@@ -5,9 +5,11 @@ is initialised from its own generator (seeded by ``member_seeds[i]``), exactly a
 ``torch.nn.Linear`` stack would be (U(-1/sqrt(in), 1/sqrt(in)) for weights and biases), so
 member i does not depend on which other members share the tensor.
 """
+
 from __future__ import annotations
 
 import hashlib
+import itertools
 
 import torch
 from torch import nn
@@ -57,8 +59,9 @@ class BatchedMLP(nn.Module):
 
     def __init__(self, member_seeds: list[int], sizes: list[int]):
         super().__init__()
-        self.layers = nn.ModuleList(BatchedLinear(member_seeds, a, b, 7919 * i)
-                                    for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:])))
+        self.layers = nn.ModuleList(
+            BatchedLinear(member_seeds, a, b, 7919 * i) for i, (a, b) in enumerate(itertools.pairwise(sizes))
+        )
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         for i, layer in enumerate(self.layers):

@@ -1,5 +1,6 @@
 """Exploration noise: the discrete Ornstein-Uhlenbeck process (Secs. 3.3, 4.3, 5.5) with the Chapter 4
 schedules (4.9)/(4.10), and Gaussian noise."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -74,6 +75,10 @@ def constant_schedule(episode: int, sigma: float) -> tuple[float, float]:
 # The ``noise`` choices of the training loop: the process and, for Chapter 4, its schedule over episodes
 # (1-based, as the text counts them). "Weight the generated noise" is read as scaling the OU process's
 # output eps'_k = w eps_k, not its state: the process itself runs with p_N alone (README notes).
-SCHEDULES = {"ou": constant_schedule, "ou-4.9": pendulum_schedule, "ou-4.10": lorenz_schedule,
-             "gaussian": constant_schedule}
+SCHEDULES = {
+    "ou": constant_schedule,
+    "ou-4.9": pendulum_schedule,
+    "ou-4.10": lorenz_schedule,
+    "gaussian": constant_schedule,
+}
 NOISES = (*SCHEDULES, "none")

@@ -4,11 +4,11 @@ Adam is element-wise, so one optimiser over the stacked tensors is K optimisers;
 learning rate may differ per member ([K], e.g. the per-system rates of Sec. 3.3). Gradient
 clipping, when used, is per member (its own global norm), never across members.
 """
+
 from __future__ import annotations
 
 import torch
 from torch.optim.adam import adam as adam_update
-
 
 ALIGN = 64  # elements: a multiple of every SIMD width torch's fused kernels use for float32
 
@@ -33,8 +33,11 @@ class BatchedAdam:
         top = float(self.lr.max())
         aligned = [p for p in self.params if (p.numel() // K) % ALIGN == 0]
         rest = [p for p in self.params if (p.numel() // K) % ALIGN != 0]
-        self.inner = [torch.optim.Adam(group, lr=top, betas=betas, eps=eps, **kind)
-                      for group, kind in ((aligned, {"fused": True}), (rest, {"foreach": True})) if group]
+        self.inner = [
+            torch.optim.Adam(group, lr=top, betas=betas, eps=eps, **kind)
+            for group, kind in ((aligned, {"fused": True}), (rest, {"foreach": True}))
+            if group
+        ]
         self._ratio = [(self.lr / top).to(p.dtype).view(-1, *[1] * (p.dim() - 1)) for p in self.params]
 
     def zero_grad(self) -> None:
@@ -52,10 +55,23 @@ class BatchedAdam:
             opt.step()
             return
         states = [opt.state[p] for p in params]
-        adam_update(params, [p.grad for p in params], [s["exp_avg"] for s in states],
-                    [s["exp_avg_sq"] for s in states], [], [s["step"] for s in states],
-                    foreach=group["foreach"], fused=group["fused"], amsgrad=False, beta1=group["betas"][0],
-                    beta2=group["betas"][1], lr=group["lr"], weight_decay=0.0, eps=group["eps"], maximize=False)
+        adam_update(
+            params,
+            [p.grad for p in params],
+            [s["exp_avg"] for s in states],
+            [s["exp_avg_sq"] for s in states],
+            [],
+            [s["step"] for s in states],
+            foreach=group["foreach"],
+            fused=group["fused"],
+            amsgrad=False,
+            beta1=group["betas"][0],
+            beta2=group["betas"][1],
+            lr=group["lr"],
+            weight_decay=0.0,
+            eps=group["eps"],
+            maximize=False,
+        )
 
     @torch.no_grad()
     def clip_grad_norm(self, max_norm: float) -> torch.Tensor:

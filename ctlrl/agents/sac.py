@@ -5,6 +5,7 @@ Tanh-squashed Gaussian actor (reparameterised), twin critics unless ``hp.twin`` 
 ``hp.lagrangian`` the STL-reward critics estimate J_STL; during pre-training the actor follows
 (6.20) and V_s keeps the entropy term, afterwards (6.16) and V_s = E[Q_s] (6.15).
 """
+
 from __future__ import annotations
 
 import math
@@ -36,8 +37,7 @@ class SAC(Agent):
         self.alpha_opt = BatchedAdam([self.log_alpha], hp.alpha_lr)
         self.multiplier = Multiplier(self.K, self.lag, device)
         self.target_entropy = -float(act_dim) if hp.target_entropy is None else hp.target_entropy
-        self.generators = [torch.Generator(device=device).manual_seed(member_seed(s, "policy-sampling"))
-                           for s in seeds]
+        self.generators = [torch.Generator(device=device).manual_seed(member_seed(s, "policy-sampling")) for s in seeds]
         self.state_tensors = ("log_alpha", *self.multiplier.attach(self))
         self.updates = 0
 
@@ -62,7 +62,7 @@ class SAC(Agent):
     def sample(self, x: torch.Tensor, deterministic: bool = False):
         """Action [K, B, m] and log pi(a|x) [K, B] with the tanh change of variables."""
         out = self.actor(x)
-        mean, log_std = out[..., :self.act_dim], out[..., self.act_dim:].clamp(LOG_STD_MIN, LOG_STD_MAX)
+        mean, log_std = out[..., : self.act_dim], out[..., self.act_dim :].clamp(LOG_STD_MIN, LOG_STD_MAX)
         if deterministic:
             return self.hp.act_scale * torch.tanh(mean), None
         std = log_std.exp()
@@ -85,10 +85,12 @@ class SAC(Agent):
         w = phase_weight(self.updates, self.lag)
         with torch.no_grad():
             a_next, logp_next = self.sample(nxt)
-            q_next = self.critics(nxt, a_next, target=True).min(dim=2).values        # [K, heads, B]
-            targets = [batch["reward"][..., 0] + hp.gamma * not_done * (q_next[:, 0] - alpha * logp_next)]  # (2.29)/(6.14)
+            q_next = self.critics(nxt, a_next, target=True).min(dim=2).values  # [K, heads, B]
+            targets = [
+                batch["reward"][..., 0] + hp.gamma * not_done * (q_next[:, 0] - alpha * logp_next)
+            ]  # (2.29)/(6.14)
             if self.lag:
-                v_s = q_next[:, 1] - (1 - w) * alpha * logp_next                          # (6.20) text, then (6.15)
+                v_s = q_next[:, 1] - (1 - w) * alpha * logp_next  # (6.20) text, then (6.15)
                 targets.append(batch["stl_reward"][..., 0] + hp.gamma * not_done * v_s)
             target = torch.stack(targets, 1)
         q = self.critics(obs, act)
@@ -101,9 +103,9 @@ class SAC(Agent):
         with self.critics.frozen():
             q_pi = self.critics(obs, a_pi).min(dim=2).values
         if self.lag:
-            value = (1 - w) * q_pi[:, 1] + w * (q_pi[:, 0] + self.kappa[:, None] * q_pi[:, 1])   # (6.20)/(6.16)
+            value = (1 - w) * q_pi[:, 1] + w * (q_pi[:, 0] + self.kappa[:, None] * q_pi[:, 1])  # (6.20)/(6.16)
         else:
-            value = q_pi[:, 0]                                                                  # (2.30)
+            value = q_pi[:, 0]  # (2.30)
         actor_loss = (alpha * logp - value).mean(1)
         self.actor_opt.zero_grad()
         actor_loss.sum().backward()

@@ -5,13 +5,14 @@ is ctlrl's number, ``baseline`` the comparison measured in the same process (a p
 per-element loop over the same equations, or a peer library), ``ratio`` value / baseline
 (higher is better for rates).
 """
+
 from __future__ import annotations
 
 import os
 import resource
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from typing import Callable
 
 from ..errors import UsageError
 
@@ -37,6 +38,7 @@ def bench(group: str):
     def register(fn):
         BENCHES.setdefault(group, []).append(fn)
         return fn
+
     return register
 
 

@@ -1,5 +1,6 @@
 """Training throughput of the batched agents (seed-steps per second, one update per step, 2 x 256
 networks) against Stable-Baselines3's SAC/TD3/DDPG on the same environment, in the same run."""
+
 from __future__ import annotations
 
 import time
@@ -10,8 +11,10 @@ from ..jobs.train import ALGORITHM_JOBS
 from . import bench, rate, record
 
 ALGOS = ("ddpg", "td3", "sac", "naf")
-STEPS = 200     # timed steps per repetition (best of REPEATS, as for every ctlrl bench)
+STEPS = 200  # timed steps per repetition (best of REPEATS, as for every ctlrl bench)
 REPEATS = 3
+
+
 class _Quiet:
     resume = None
 
@@ -31,9 +34,12 @@ class _Quiet:
 def _trainer(algo: str, k: int, batch: int, device: str = "cpu"):
     """A K-seed trainer on the Chapter 3 pendulum, its buffer filled and warmed up."""
     job = ALGORITHM_JOBS[algo]
-    config = job.make_config("xi-pendulum", {"xi1": 0.95, "xi2": 30.0},
-                             {"hidden": [256, 256], "batch_size": batch, "replay_capacity": 10_000},
-                             {"steps": batch + 50, "eval_every": 10**9, "eval_episodes": 1, "checkpoint_every": 10**9})
+    config = job.make_config(
+        "xi-pendulum",
+        {"xi1": 0.95, "xi2": 30.0},
+        {"hidden": [256, 256], "batch_size": batch, "replay_capacity": 10_000},
+        {"steps": batch + 50, "eval_every": 10**9, "eval_episodes": 1, "checkpoint_every": 10**9},
+    )
     trainer = job().build(config, list(range(k)), device)
     trainer.evaluate = lambda agent: {}
     trainer.run(_Quiet())
@@ -64,8 +70,19 @@ def sb3_rate(algo: str, batch: int) -> float | None:
         return None
     env = gym.make("ctlrl/XiPendulum-v0")
     cls = {"ddpg": sb3.DDPG, "td3": sb3.TD3, "sac": sb3.SAC}[algo]
-    model = cls("MlpPolicy", env, policy_kwargs={"net_arch": [256, 256]}, batch_size=batch, learning_starts=batch,
-                train_freq=1, gradient_steps=1, buffer_size=10_000, verbose=0, device="cpu", seed=0)
+    model = cls(
+        "MlpPolicy",
+        env,
+        policy_kwargs={"net_arch": [256, 256]},
+        batch_size=batch,
+        learning_starts=batch,
+        train_freq=1,
+        gradient_steps=1,
+        buffer_size=10_000,
+        verbose=0,
+        device="cpu",
+        seed=0,
+    )
     model.set_logger(Logger(folder=None, output_formats=[]))  # SB3's default makes a /tmp/SB3-<time> folder per learn
     model.learn(total_timesteps=batch + 50)
     best = 0.0
@@ -84,8 +101,15 @@ def training_throughput() -> list:
         for algo in ALGOS:
             for k in (1, 10):
                 peer = peers[algo]
-                out.append(record(f"agents/{algo}/k{k}/b{batch}", ctlrl_rate(algo, k, batch), "seed-steps/s", peer,
-                                  f"SB3 {algo.upper()}" if peer else ""))
+                out.append(
+                    record(
+                        f"agents/{algo}/k{k}/b{batch}",
+                        ctlrl_rate(algo, k, batch),
+                        "seed-steps/s",
+                        peer,
+                        f"SB3 {algo.upper()}" if peer else "",
+                    )
+                )
     return out
 
 
@@ -108,6 +132,7 @@ def stage2_grid() -> list:
                 a = learner.greedy(obs)
                 learner.update(obs, a, r, obs)
             return n * G
+
         return go
 
     batched = rate(steps(450))
@@ -128,5 +153,7 @@ def sac_update_profile(top: int = 10) -> list:
         _advance(trainer, 100)
     ops = sorted(prof.key_averages(), key=lambda e: e.self_cpu_time_total, reverse=True)
     whole = sum(e.self_cpu_time_total for e in ops) / 100
-    return [record(f"agents-profile/sac/k10/b64/{e.key}", e.self_cpu_time_total / 100, "us/step", whole,
-                   "the whole step") for e in ops[:top]]
+    return [
+        record(f"agents-profile/sac/k10/b64/{e.key}", e.self_cpu_time_total / 100, "us/step", whole, "the whole step")
+        for e in ops[:top]
+    ]

@@ -1,4 +1,5 @@
 """STL: whole-trajectory robustness and the per-step reward + flags, against RTAMT when installed."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -6,8 +7,7 @@ import numpy as np
 from .. import stl
 from . import bench, rate, record
 
-CH5 = ("G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & "
-       "F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))")
+CH5 = "G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))"
 _R1 = "(x>=3.75) and (x<=5) and (y>=3.75) and (y<=5)"
 _R2 = "(x>=3.75) and (x<=5) and (y>=1.25) and (y<=2.5)"
 RTAMT_CH5 = f"always[0,900]((eventually[0,99]({_R1})) and (eventually[0,99]({_R2})))"
@@ -42,8 +42,15 @@ def trajectory_robustness() -> list:
         if abs(theirs - ours) > 1e-9:
             raise AssertionError(f"RTAMT and ctlrl disagree on the Chapter 5 robustness: {theirs} vs {ours}")
         peer = rate(lambda: (spec.evaluate(data), 1)[1])
-    return [record("stl/robustness/ch5/T1000", rate(lambda: (phi.robustness(traj), 1)[1]), "trajectories/s",
-                   peer, "RTAMT offline")]
+    return [
+        record(
+            "stl/robustness/ch5/T1000",
+            rate(lambda: (phi.robustness(traj), 1)[1]),
+            "trajectories/s",
+            peer,
+            "RTAMT offline",
+        )
+    ]
 
 
 @bench("stl")
@@ -65,12 +72,21 @@ def step_reward_and_flags() -> list:
         peer = None
         spec = _rtamt_spec(RTAMT_INNER, online=True) if b == 1 else None
         if spec is not None:
+
             def theirs(n=64):
                 for _ in range(n):
                     k = counter["k"] = counter["k"] + 1
                     spec.update(k, [("x", float(states[k % 256, 0, 0])), ("y", float(states[k % 256, 0, 1]))])
                 return n
+
             peer = rate(theirs)
-        out.append(record(f"stl/step-reward-flags/ch5/b{b}", rate(ours), "env-steps/s", peer,
-                          "RTAMT online (reward only)" if peer else ""))
+        out.append(
+            record(
+                f"stl/step-reward-flags/ch5/b{b}",
+                rate(ours),
+                "env-steps/s",
+                peer,
+                "RTAMT online (reward only)" if peer else "",
+            )
+        )
     return out

@@ -1,4 +1,5 @@
 """Environment steps per second of the plants, batched against a per-element Python loop."""
+
 from __future__ import annotations
 
 import math
@@ -50,12 +51,19 @@ def _loop_rk4_period(name: str, x: list, u: list, params) -> list:
     d = continuous.DELTA
     if name == "pendulum":
         g, kap = params
+
         def f(s):
             return [s[1], g * math.sin(s[0]) - kap * s[1] + u[0]]
     else:
         p1, p2, p3 = params
+
         def f(s):
-            return [p1 * (s[1] - s[0]) + u[0], -s[0] * s[2] + p2 * s[0] - s[1] + 2 * u[0], s[0] * s[1] - p3 * s[2] + 3 * u[1]]
+            return [
+                p1 * (s[1] - s[0]) + u[0],
+                -s[0] * s[2] + p2 * s[0] - s[1] + 2 * u[0],
+                s[0] * s[1] - p3 * s[2] + 3 * u[1],
+            ]
+
     for _ in range(continuous.SUBSTEPS):
         k1 = f(x)
         k2 = f([a + 0.5 * d * b for a, b in zip(x, k1)])
@@ -79,8 +87,18 @@ def chapter4_rk4() -> list:
             def batched(periods=20):
                 y, v = x.copy(), u.copy()
                 for _ in range(periods):
-                    plant_.period(y, v, t0, continuous.SUBSTEPS, continuous.DELTA, plant_.params,
-                                  q.time, q.action, q.head, q.count)
+                    plant_.period(
+                        y,
+                        v,
+                        t0,
+                        continuous.SUBSTEPS,
+                        continuous.DELTA,
+                        plant_.params,
+                        q.time,
+                        q.action,
+                        q.head,
+                        q.count,
+                    )
                 return periods * k
 
             rows = [(x[i].tolist(), u[i].tolist()) for i in range(min(k, 10))]
@@ -92,8 +110,9 @@ def chapter4_rk4() -> list:
                         xi = _loop_rk4_period(plant_.name, xi, ui, params)
                 return periods * len(rows)
 
-            out.append(record(f"systems/{plant_.name}-rk4/k{k}", rate(batched), "env-periods/s", rate(loop),
-                              "python loop"))
+            out.append(
+                record(f"systems/{plant_.name}-rk4/k{k}", rate(batched), "env-periods/s", rate(loop), "python loop")
+            )
     return out
 
 

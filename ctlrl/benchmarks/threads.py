@@ -4,6 +4,7 @@ Target (issue 18): beside one busy core a task keeps at least 0.5 of its alone s
 policy's record sets the thread count as tasks do (threads.py); the fixed 2-thread record shows
 what the policy avoids (OpenMP's barrier waiting for the taken core).
 """
+
 from __future__ import annotations
 
 import subprocess
@@ -36,8 +37,15 @@ def shared_core() -> list:
         busy.wait()
     name = f"threads/{ALGO}-k{K}-b{BATCH}"
     alone_name = f"the same task alone ({n_alone} thread{'s' if n_alone > 1 else ''})"
-    out = [record(f"{name}/beside-busy-core ({n_busy} thread{'s' if n_busy > 1 else ''})", policy, "seed-steps/s",
-                  alone, alone_name)]
+    out = [
+        record(
+            f"{name}/beside-busy-core ({n_busy} thread{'s' if n_busy > 1 else ''})",
+            policy,
+            "seed-steps/s",
+            alone,
+            alone_name,
+        )
+    ]
     if two is not None:
         out.append(record(f"{name}/beside-busy-core (2 threads fixed)", two, "seed-steps/s", alone, alone_name))
     return out

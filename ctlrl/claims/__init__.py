@@ -10,17 +10,24 @@ never ``holds``); ``no data``; ``control fails`` (a claim that something fails h
 its positive control, a claim showing the same pipeline can succeed, holds); ``error`` (the
 check itself broke: a bug, never a scientific result).
 """
+
 from __future__ import annotations
 
 import re
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 from ..results import MissingRuns, Results
 
 HOLDS, FAILS, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR = (
-    "holds", "does not hold", "partial", "no data", "control fails", "error")
+    "holds",
+    "does not hold",
+    "partial",
+    "no data",
+    "control fails",
+    "error",
+)
 STATUSES = (HOLDS, FAILS, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR)
 
 
@@ -38,9 +45,14 @@ class Measurement:
     missing: tuple[str, ...] = ()
 
     def as_dict(self) -> dict:
-        return {"holds": bool(self.holds), "values": dict(self.values),
-                "comparison": self.comparison, "threshold": self.threshold, "seeds": dict(self.seeds),
-                "missing": list(self.missing)}
+        return {
+            "holds": bool(self.holds),
+            "values": dict(self.values),
+            "comparison": self.comparison,
+            "threshold": self.threshold,
+            "seeds": dict(self.seeds),
+            "missing": list(self.missing),
+        }
 
 
 @dataclass(frozen=True)
@@ -48,11 +60,11 @@ class Claim:
     id: str
     figure: str
     text: str
-    source: str                    # a dissertation section, or 'beyond the dissertation'
-    experiments: tuple[str, ...]   # what it reads (its scope); empty: what its figure draws (experiments.yaml)
+    source: str  # a dissertation section, or 'beyond the dissertation'
+    experiments: tuple[str, ...]  # what it reads (its scope); empty: what its figure draws (experiments.yaml)
     check: Callable[[Results, str], Measurement]
-    control: str | None = None     # a claim that something fails: the claim showing the pipeline can succeed
-    chapter: int = 0               # from its module, claims/chapterN.py
+    control: str | None = None  # a claim that something fails: the claim showing the pipeline can succeed
+    chapter: int = 0  # from its module, claims/chapterN.py
 
     def reads(self, catalog) -> tuple[str, ...]:
         """The experiments this claim reads: those named at registration, else those its figure draws."""
@@ -64,7 +76,7 @@ class Verdict:
     claim: Claim
     status: str
     measurement: Measurement | None = None
-    message: str = ""              # no data: how to make the runs; error: the exception; control: its status
+    message: str = ""  # no data: how to make the runs; error: the exception; control: its status
     experiments: tuple[str, ...] = ()  # what it read (Claim.reads)
 
     @property
@@ -83,10 +95,18 @@ class Verdict:
         return out
 
     def as_dict(self) -> dict:
-        return {"id": self.claim.id, "figure": self.claim.figure, "chapter": self.claim.chapter,
-                "text": self.claim.text, "source": self.claim.source, "experiments": list(self.experiments),
-                "control": self.claim.control, "status": self.status, "message": self.message,
-                "measurement": self.measurement.as_dict() if self.measurement else None}
+        return {
+            "id": self.claim.id,
+            "figure": self.claim.figure,
+            "chapter": self.claim.chapter,
+            "text": self.claim.text,
+            "source": self.claim.source,
+            "experiments": list(self.experiments),
+            "control": self.claim.control,
+            "status": self.status,
+            "message": self.message,
+            "measurement": self.measurement.as_dict() if self.measurement else None,
+        }
 
 
 def _fmt(v: float) -> str:
@@ -98,9 +118,17 @@ def _fmt(v: float) -> str:
 CLAIMS: dict[str, Claim] = {}
 
 
-def claim(id: str, figure: str, text: str, source: str, experiments: tuple[str, ...] = (),
-          control: str | None = None, chapter: int | None = None):
+def claim(
+    id: str,
+    figure: str,
+    text: str,
+    source: str,
+    experiments: tuple[str, ...] = (),
+    control: str | None = None,
+    chapter: int | None = None,
+):
     """Register a claim; its chapter is its module's (claims/chapterN.py) unless given."""
+
     def register(fn):
         if id in CLAIMS:
             raise ValueError(f"claim {id!r} registered twice")
@@ -108,19 +136,29 @@ def claim(id: str, figure: str, text: str, source: str, experiments: tuple[str, 
         ch = chapter if chapter is not None else int(found.group(1)) if found else 0
         CLAIMS[id] = Claim(id, figure, text, source, tuple(experiments), fn, control, ch)
         return fn
+
     return register
 
 
-def in_scope(results: Results, profile: str, chapter: int | None = None, figure: str | None = None,
-             experiments: list[str] | None = None) -> list[Claim]:
+def in_scope(
+    results: Results,
+    profile: str,
+    chapter: int | None = None,
+    figure: str | None = None,
+    experiments: list[str] | None = None,
+) -> list[Claim]:
     """The claims a verification covers: those of the chapter, the figure or the named experiments;
     with none of these, those reading any experiment that has a run in ``results``."""
     if chapter is None and figure is None and not experiments:
         present = results.experiments(profile)
         return [c for c in CLAIMS.values() if present & set(c.reads(results.catalog))]
-    return [c for c in CLAIMS.values()
-            if (chapter is None or c.chapter == chapter) and (figure is None or c.figure == figure)
-            and (not experiments or set(experiments) & set(c.reads(results.catalog)))]
+    return [
+        c
+        for c in CLAIMS.values()
+        if (chapter is None or c.chapter == chapter)
+        and (figure is None or c.figure == figure)
+        and (not experiments or set(experiments) & set(c.reads(results.catalog)))
+    ]
 
 
 def judge(claim_: Claim, results: Results, profile: str) -> Verdict:
@@ -128,12 +166,17 @@ def judge(claim_: Claim, results: Results, profile: str) -> Verdict:
     try:
         m = claim_.check(results, profile)
     except MissingRuns as err:
-        return Verdict(claim_, NO_DATA, message="run: " + "; ".join(f"ctlrl run {e}" for e in err.experiments),
-                       experiments=reads)
+        return Verdict(
+            claim_, NO_DATA, message="run: " + "; ".join(f"ctlrl run {e}" for e in err.experiments), experiments=reads
+        )
     except Exception as err:  # a broken check is reported as broken, never as a result
         where = traceback.extract_tb(err.__traceback__)[-1]
-        return Verdict(claim_, ERROR, message=f"{type(err).__name__}: {err} ({where.filename.split('/')[-1]}:"
-                                              f"{where.lineno})", experiments=reads)
+        return Verdict(
+            claim_,
+            ERROR,
+            message=f"{type(err).__name__}: {err} ({where.filename.split('/')[-1]}:{where.lineno})",
+            experiments=reads,
+        )
     if m.missing:
         return Verdict(claim_, PARTIAL, m, experiments=reads)
     return Verdict(claim_, HOLDS if m.holds else FAILS, m, experiments=reads)
@@ -156,8 +199,13 @@ def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) 
         if c.control is not None and v.status == HOLDS:
             control = verdict(CLAIMS[c.control])
             if control.status != HOLDS:
-                v = Verdict(c, CONTROL_FAILS, v.measurement,
-                            f"its positive control {c.control} is '{control.status}'", v.experiments)
+                v = Verdict(
+                    c,
+                    CONTROL_FAILS,
+                    v.measurement,
+                    f"its positive control {c.control} is '{control.status}'",
+                    v.experiments,
+                )
             else:
                 v = Verdict(c, HOLDS, v.measurement, f"positive control {c.control} holds", v.experiments)
         out.append(v)
@@ -167,10 +215,10 @@ def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) 
 @dataclass
 class Summary:
     counts: dict[str, int] = field(default_factory=dict)
-    controlled: int = 0     # failure claims that hold with a holding control
+    controlled: int = 0  # failure claims that hold with a holding control
 
     @classmethod
-    def of(cls, verdicts: list[Verdict]) -> "Summary":
+    def of(cls, verdicts: list[Verdict]) -> Summary:
         s = cls({st: sum(v.status == st for v in verdicts) for st in STATUSES})
         s.controlled = sum(v.status == HOLDS and v.claim.control is not None for v in verdicts)
         return s
@@ -185,8 +233,10 @@ class Summary:
 
     def line(self) -> str:
         rest = ", ".join(f"{n} {st}" for st, n in self.counts.items() if n and st != HOLDS)
-        return (f"{self.counts[HOLDS]} of {self.total} hold, {self.controlled} of them failure claims with a "
-                f"holding control" + (f"; {rest}" if rest else ""))
+        return (
+            f"{self.counts[HOLDS]} of {self.total} hold, {self.controlled} of them failure claims with a "
+            f"holding control" + (f"; {rest}" if rest else "")
+        )
 
     def exit_code(self, allow_missing: bool = False) -> int:
         """0 every claim holds; 1 one does not hold, its control fails, or a check broke; 3 claims without
@@ -208,34 +258,47 @@ def _runs_from(results) -> str:
 
 def markdown(verdicts: list[Verdict], profile: str, source: str, results=None) -> str:
     """The claims table as Markdown (docs/claims.md's tables are this output)."""
-    rows = [f"Claims at `{profile}`, from `{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)}", "",
-            "| claim | fig | measured | status |", "|---|---|---|---|"]
+    rows = [
+        f"Claims at `{profile}`, from `{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)}",
+        "",
+        "| claim | fig | measured | status |",
+        "|---|---|---|---|",
+    ]
     for v in verdicts:
         text = f"**{v.claim.id}**: {v.claim.text} ({v.claim.source})"
-        rows.append("| " + " | ".join(x.replace("|", "\\|") for x in (text, v.claim.figure, v.measured, v.status)) + " |")
+        rows.append(
+            "| " + " | ".join(x.replace("|", "\\|") for x in (text, v.claim.figure, v.measured, v.status)) + " |"
+        )
     return "\n".join(rows) + "\n"
 
 
-CHAPTER_TITLES = {3: "Deep Q-Learning with a Simulator for Stabilization",  # the dissertation's chapter titles
-                  4: "Application of DRL to NCSs with Uncertain Network Delays",
-                  5: "DRL for STL Tasks under Uncertain Network Delays",
-                  6: "DRL under STL Constraints Using Lagrangian Relaxation"}
+CHAPTER_TITLES = {
+    3: "Deep Q-Learning with a Simulator for Stabilization",  # the dissertation's chapter titles
+    4: "Application of DRL to NCSs with Uncertain Network Delays",
+    5: "DRL for STL Tasks under Uncertain Network Delays",
+    6: "DRL under STL Constraints Using Lagrangian Relaxation",
+}
 
 
-def chapter_table(verdicts: list[Verdict], profile: str, source: str, results=None,
-                  link: str = "docs/claims.md") -> str:
+def chapter_table(
+    verdicts: list[Verdict], profile: str, source: str, results=None, link: str = "docs/claims.md"
+) -> str:
     """README's results table: one row per chapter, the count of each status that occurs, and a link to
     the claims and readings."""
     present = [s for s in STATUSES if any(v.status == s for v in verdicts)]
-    rows = [f"Claims at `{profile}` (profile settings: [docs/experiments.md](docs/experiments.md)), from "
-            f"`{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)}", "",
-            "| chapter | claims | " + " | ".join(present) + " | details |",
-            "|---|---|" + "---|" * len(present) + "---|"]
+    rows = [
+        f"Claims at `{profile}` (profile settings: [docs/experiments.md](docs/experiments.md)), from "
+        f"`{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)}",
+        "",
+        "| chapter | claims | " + " | ".join(present) + " | details |",
+        "|---|---|" + "---|" * len(present) + "---|",
+    ]
     for chapter in sorted({v.claim.chapter for v in verdicts}):
         mine = [v for v in verdicts if v.claim.chapter == chapter]
         counts = " | ".join(str(sum(v.status == s for v in mine)) for s in present)
-        rows.append(f"| {chapter}: {CHAPTER_TITLES.get(chapter, '')} | {len(mine)} | {counts} | "
-                    f"[claims and reading]({link}) |")
+        rows.append(
+            f"| {chapter}: {CHAPTER_TITLES.get(chapter, '')} | {len(mine)} | {counts} | [claims and reading]({link}) |"
+        )
     return "\n".join(rows) + "\n"
 
 

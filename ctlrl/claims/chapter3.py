@@ -7,6 +7,7 @@ with the best of 3 seeds per system kept (id + ``/selected``; ``selected``, ``ca
 and on the same selection over the project's revised pre-training, L2 on mu's pre-activation and spread
 starts (id + ``/spread``; ``spread``, ``case1-spread``, ...), see experiments.yaml.
 """
+
 from __future__ import annotations
 
 import functools
@@ -20,9 +21,12 @@ from . import Measurement, claim
 GOOD = f"> {GOOD_SCORE:.0f}"
 SETTLED = 0.05  # ||x|| below which the state is at x* (Figs 3.7-3.14)
 SHARE = 0.8  # Figs 3.10/3.11 show one run; the claims ask this share of the noise seeds (fixed before the runs)
-SOURCES = {"reproduced": "the project's pre-training", "authors": "the authors' published networks",
-           "selected": "the project's pre-training, best of 3 seeds per system",
-           "spread": "the project's pre-training with L2 on mu and spread starts, best of 3 seeds per system"}
+SOURCES = {
+    "reproduced": "the project's pre-training",
+    "authors": "the authors' published networks",
+    "selected": "the project's pre-training, best of 3 seeds per system",
+    "spread": "the project's pre-training with L2 on mu and spread starts, best of 3 seeds per system",
+}
 
 
 def _v(stage1: str, base: str | None = None) -> str:
@@ -33,16 +37,26 @@ def _v(stage1: str, base: str | None = None) -> str:
     return base if stage1 == "reproduced" else f"{base}-{stage1}"
 
 
-def stage1_claim(id: str, figure: str, text: str, source: str, experiments: tuple[str, ...], control: str | None = None):
+def stage1_claim(
+    id: str, figure: str, text: str, source: str, experiments: tuple[str, ...], control: str | None = None
+):
     """Register ``fn(results, profile, stage1)`` as one claim per stage-1 source; the control of
     each is the control's claim on the same source."""
+
     def register(fn):
         for stage1, what in SOURCES.items():
             suffix = "" if stage1 == "reproduced" else "/" + stage1
-            claim(id + suffix, figure, f"{text} [stage 1: {what}]", source, experiments,
-                  control=None if control is None else control + suffix, chapter=3)(
-                functools.partial(fn, stage1=stage1))
+            claim(
+                id + suffix,
+                figure,
+                f"{text} [stage 1: {what}]",
+                source,
+                experiments,
+                control=None if control is None else control + suffix,
+                chapter=3,
+            )(functools.partial(fn, stage1=stage1))
         return fn
+
     return register
 
 
@@ -87,49 +101,79 @@ def _end(run) -> float:
 
 
 # -- the classical baseline (beyond the dissertation) ------------------------------------------------
-@claim("lqr-identification-error", "lqr",
-       "Identification error degrades a model-based design: an LQR designed on one nominal model does "
-       "well (G > -2000) on fewer Xi_plot systems than an LQR matched to each system",
-       "Sec. 3.1 premise, tested on the classical baseline", ("chapter3-lqr",))
+@claim(
+    "lqr-identification-error",
+    "lqr",
+    "Identification error degrades a model-based design: an LQR designed on one nominal model does "
+    "well (G > -2000) on fewer Xi_plot systems than an LQR matched to each system",
+    "Sec. 3.1 premise, tested on the classical baseline",
+    ("chapter3-lqr",),
+)
 def _lqr_identification_error(results, profile):
-    runs, missing = _some(results, profile, {"nominal": ("chapter3-lqr", "nominal"),
-                                             "matched": ("chapter3-lqr", "matched")})
+    runs, missing = _some(
+        results, profile, {"nominal": ("chapter3-lqr", "nominal"), "matched": ("chapter3-lqr", "matched")}
+    )
     values = {f"{n} good fraction": r.summary["good_fraction"] for n, r in runs.items()}
     holds = not missing and values["nominal good fraction"] < values["matched good fraction"]
     return Measurement(holds, values, "nominal < matched", {n: 1 for n in runs}, missing=missing)
 
 
-@claim("lqr-not-everywhere", "lqr",
-       "No saturated linear controller does well on all of Xi_plot from (pi, 0): even the matched LQR "
-       "fails, and only where xi2 < 10, which is what the learned controllers of Chapter 3 must do better",
-       "beyond the dissertation", ("chapter3-lqr",))
+@claim(
+    "lqr-not-everywhere",
+    "lqr",
+    "No saturated linear controller does well on all of Xi_plot from (pi, 0): even the matched LQR "
+    "fails, and only where xi2 < 10, which is what the learned controllers of Chapter 3 must do better",
+    "beyond the dissertation",
+    ("chapter3-lqr",),
+)
 def _lqr_not_everywhere(results, profile):
     matched = _one(results, "chapter3-lqr", profile, "matched")
     s, xi2 = matched.evaluation("score"), matched.axis("xi2")
     bad = s <= GOOD_SCORE
     worst_bad_xi2 = float(xi2[bad].max()) if bad.any() else float("nan")
-    return Measurement(bool(bad.any() and worst_bad_xi2 < 10.0),
-                       {"systems failed": int(bad.sum()), "of": len(s), "largest xi2 failed": worst_bad_xi2},
-                       "systems failed > 0 and largest xi2 failed < 10", {"matched": 1}, threshold=10.0)
+    return Measurement(
+        bool(bad.any() and worst_bad_xi2 < 10.0),
+        {"systems failed": int(bad.sum()), "of": len(s), "largest xi2 failed": worst_bad_xi2},
+        "systems failed > 0 and largest xi2 failed < 10",
+        {"matched": 1},
+        threshold=10.0,
+    )
 
 
 # -- stage 1: the pre-trained networks -------------------------------------------------------------
-@stage1_claim("3.3-actions-near-zero", "3.3", "All 8 pre-trained policies give actions near 0 at the target x* = 0 "
-              "(|mu_j*(0)| < 0.1)", "Sec. 3.3", ("chapter3-policy-maps",))
+@stage1_claim(
+    "3.3-actions-near-zero",
+    "3.3",
+    "All 8 pre-trained policies give actions near 0 at the target x* = 0 (|mu_j*(0)| < 0.1)",
+    "Sec. 3.3",
+    ("chapter3-policy-maps",),
+)
 def _c33(results, profile, stage1):
     run = _one(results, "chapter3-policy-maps", profile, _v(stage1))
     mu0 = {k.split("/")[0]: v for k, v in run.summary.items() if k.endswith("mu_at_origin")}
     worst = max(mu0, key=lambda k: abs(mu0[k]))
-    return Measurement(all(abs(v) < 0.1 for v in mu0.values()), {f"max |mu_j*(0)| ({worst})": abs(mu0[worst])},
-                       "max |mu_j*(0)| < 0.1", {"policy maps": 1}, threshold=0.1)
+    return Measurement(
+        all(abs(v) < 0.1 for v in mu0.values()),
+        {f"max |mu_j*(0)| ({worst})": abs(mu0[worst])},
+        "max |mu_j*(0)| < 0.1",
+        {"policy maps": 1},
+        threshold=0.1,
+    )
 
 
-@stage1_claim("3.4-near-own-system", "3.4", "Each pre-trained policy mu_j* does well (G > -2000) on the grid "
-              "system nearest its own xi(j), and not everywhere", "Sec. 3.3, Fig. 3.4", ("chapter3-grid",))
+@stage1_claim(
+    "3.4-near-own-system",
+    "3.4",
+    "Each pre-trained policy mu_j* does well (G > -2000) on the grid system nearest its own xi(j), and not everywhere",
+    "Sec. 3.3, Fig. 3.4",
+    ("chapter3-grid",),
+)
 def _c34a(results, profile, stage1):
     run = _one(results, "chapter3-grid", profile, _v(stage1))
     xi1, xi2, values, ok = run.axis("xi1"), run.axis("xi2"), {}, True
-    stage1_algo = {"reproduced": "naf", "authors": "naf-published", "selected": "naf-select", "spread": "naf-select"}[stage1]
+    stage1_algo = {"reproduced": "naf", "authors": "naf-published", "selected": "naf-select", "spread": "naf-select"}[
+        stage1
+    ]
     for name, p in variant_systems(results, "3.4", profile, stage1_algo).items():  # each basis's own xi
         a, b = p["xi1"], p["xi2"]
         s = run.evaluation(f"score_{name}")
@@ -137,16 +181,24 @@ def _c34a(results, profile, stage1):
         frac = float(np.mean(s > GOOD_SCORE))
         ok &= bool(s[near] > GOOD_SCORE and frac < 1.0)
         values[f"{name} G near"], values[f"{name} good"] = float(s[near]), frac
-    return Measurement(ok, values, f"every G near {GOOD} and every good fraction < 1",
-                       {"grid": 1}, threshold=GOOD_SCORE)
+    return Measurement(
+        ok, values, f"every G near {GOOD} and every good fraction < 1", {"grid": 1}, threshold=GOOD_SCORE
+    )
 
 
-@stage1_claim("3.4-large-xi2", "3.4", "mu_3* .. mu_8* do well where xi2 > 35 (at least 90% of those systems)",
-              "Sec. 3.3.1, Fig. 3.4", ("chapter3-grid",))
+@stage1_claim(
+    "3.4-large-xi2",
+    "3.4",
+    "mu_3* .. mu_8* do well where xi2 > 35 (at least 90% of those systems)",
+    "Sec. 3.3.1, Fig. 3.4",
+    ("chapter3-grid",),
+)
 def _c34b(results, profile, stage1):
     run = _one(results, "chapter3-grid", profile, _v(stage1))
-    fr = {f"{n} good where xi2 > 35": _good(run, f"score_{n}", lambda a, b: b > 35)[0]
-          for n in ("v3", "v4", "v5", "v6", "v7", "v8")}
+    fr = {
+        f"{n} good where xi2 > 35": _good(run, f"score_{n}", lambda a, b: b > 35)[0]
+        for n in ("v3", "v4", "v5", "v6", "v7", "v8")
+    }
     return Measurement(all(v >= 0.9 for v in fr.values()), fr, "every value >= 0.9", {"grid": 1}, threshold=0.9)
 
 
@@ -157,70 +209,131 @@ def _fractions(results, profile, stage1: str, cases: dict[str, str], where=None,
     return values, {n: 1 for n in runs}, missing
 
 
-@stage1_claim("3.6-cases-1-5-everywhere", "3.6", "Cases 1 and 5 do well on every system of Xi_plot",
-              "Sec. 3.3.1, Fig. 3.6", ("chapter3-case1", "chapter3-case5"))
+@stage1_claim(
+    "3.6-cases-1-5-everywhere",
+    "3.6",
+    "Cases 1 and 5 do well on every system of Xi_plot",
+    "Sec. 3.3.1, Fig. 3.6",
+    ("chapter3-case1", "chapter3-case5"),
+)
 def _c36a(results, profile, stage1):
-    values, seeds, missing = _fractions(results, profile, stage1, {"case 1": "chapter3-case1", "case 5": "chapter3-case5"})
-    return Measurement(all(v == 1.0 for v in values.values()), values, "every good fraction == 1", seeds,
-                       threshold=1.0, missing=missing)
+    values, seeds, missing = _fractions(
+        results, profile, stage1, {"case 1": "chapter3-case1", "case 5": "chapter3-case5"}
+    )
+    return Measurement(
+        all(v == 1.0 for v in values.values()),
+        values,
+        "every good fraction == 1",
+        seeds,
+        threshold=1.0,
+        missing=missing,
+    )
 
 
-@stage1_claim("3.6-case2-small-xi2", "3.6", "Case 2 ({Q5..Q8}) fails where xi2 < 10 (at most 20% good there) and "
-              "does well elsewhere (at least 90%)", "Sec. 3.3.1, Fig. 3.6", ("chapter3-case2",))
+@stage1_claim(
+    "3.6-case2-small-xi2",
+    "3.6",
+    "Case 2 ({Q5..Q8}) fails where xi2 < 10 (at most 20% good there) and does well elsewhere (at least 90%)",
+    "Sec. 3.3.1, Fig. 3.6",
+    ("chapter3-case2",),
+)
 def _c36b(results, profile, stage1):
     run = _one(results, "chapter3-case2", profile, _v(stage1))
     lo, _ = _good(run, where=lambda a, b: b < 10)
     hi, _ = _good(run, where=lambda a, b: b >= 10)
-    return Measurement(lo <= 0.2 and hi >= 0.9, {"good where xi2 < 10": lo, "good where xi2 >= 10": hi},
-                       "xi2 < 10: <= 0.2; xi2 >= 10: >= 0.9", {"case 2": 1})
+    return Measurement(
+        lo <= 0.2 and hi >= 0.9,
+        {"good where xi2 < 10": lo, "good where xi2 >= 10": hi},
+        "xi2 < 10: <= 0.2; xi2 >= 10: >= 0.9",
+        {"case 2": 1},
+    )
 
 
-@stage1_claim("3.6-cases-3-4-fail-somewhere", "3.6", "Cases 3 and 4 fail on some systems (good fraction < 1)",
-              "Sec. 3.3.1, Fig. 3.6", ("chapter3-case3", "chapter3-case4"), control="3.6-cases-1-5-everywhere")
+@stage1_claim(
+    "3.6-cases-3-4-fail-somewhere",
+    "3.6",
+    "Cases 3 and 4 fail on some systems (good fraction < 1)",
+    "Sec. 3.3.1, Fig. 3.6",
+    ("chapter3-case3", "chapter3-case4"),
+    control="3.6-cases-1-5-everywhere",
+)
 def _c36c(results, profile, stage1):
-    values, seeds, missing = _fractions(results, profile, stage1, {"case 3": "chapter3-case3", "case 4": "chapter3-case4"})
-    return Measurement(all(v < 1.0 for v in values.values()), values, "every good fraction < 1", seeds,
-                       threshold=1.0, missing=missing)
+    values, seeds, missing = _fractions(
+        results, profile, stage1, {"case 3": "chapter3-case3", "case 4": "chapter3-case4"}
+    )
+    return Measurement(
+        all(v < 1.0 for v in values.values()), values, "every good fraction < 1", seeds, threshold=1.0, missing=missing
+    )
 
 
-@stage1_claim("3.7-case1-stabilises", "3.7", "Case 1 stabilises xi = (0.95, 5.5) at x* (||x_1000|| < 0.05)",
-              "Fig. 3.7", ("chapter3-response",))
+@stage1_claim(
+    "3.7-case1-stabilises",
+    "3.7",
+    "Case 1 stabilises xi = (0.95, 5.5) at x* (||x_1000|| < 0.05)",
+    "Fig. 3.7",
+    ("chapter3-response",),
+)
 def _c37(results, profile, stage1):
     end = _end(_one(results, "chapter3-response", profile, _v(stage1, "case1")))
     return Measurement(end < SETTLED, {"||x|| at the end": end}, "< 0.05", {"case 1": 1}, threshold=SETTLED)
 
 
-@stage1_claim("3.8-case2-does-not", "3.8", "Case 2 does not stabilise xi = (0.95, 5.5) (||x_1000|| >= 0.05)",
-              "Fig. 3.8", ("chapter3-response",), control="3.7-case1-stabilises")
+@stage1_claim(
+    "3.8-case2-does-not",
+    "3.8",
+    "Case 2 does not stabilise xi = (0.95, 5.5) (||x_1000|| >= 0.05)",
+    "Fig. 3.8",
+    ("chapter3-response",),
+    control="3.7-case1-stabilises",
+)
 def _c38(results, profile, stage1):
     end = _end(_one(results, "chapter3-response", profile, _v(stage1, "case2")))
     return Measurement(end >= SETTLED, {"||x|| at the end": end}, ">= 0.05", {"case 2": 1}, threshold=SETTLED)
 
 
-@stage1_claim("3.9-q12-fails-large-xi2", "3.9", "{Q1, Q2} fails where xi2 > 35 (at most 20% good there)",
-              "Fig. 3.9a", ("chapter3-set-q12",), control="3.9-q124-everywhere")
+@stage1_claim(
+    "3.9-q12-fails-large-xi2",
+    "3.9",
+    "{Q1, Q2} fails where xi2 > 35 (at most 20% good there)",
+    "Fig. 3.9a",
+    ("chapter3-set-q12",),
+    control="3.9-q124-everywhere",
+)
 def _c39a(results, profile, stage1):
     f, _ = _good(_one(results, "chapter3-set-q12", profile, _v(stage1)), where=lambda a, b: b > 35)
     return Measurement(f <= 0.2, {"good where xi2 > 35": f}, "<= 0.2", {"{Q1, Q2}": 1}, threshold=0.2)
 
 
-@stage1_claim("3.9-q124-everywhere", "3.9", "{Q1, Q2, Q4} does well on every system of Xi_plot", "Fig. 3.9b",
-              ("chapter3-set-q124",))
+@stage1_claim(
+    "3.9-q124-everywhere",
+    "3.9",
+    "{Q1, Q2, Q4} does well on every system of Xi_plot",
+    "Fig. 3.9b",
+    ("chapter3-set-q124",),
+)
 def _c39b(results, profile, stage1):
     f, _ = _good(_one(results, "chapter3-set-q124", profile, _v(stage1)))
     return Measurement(f == 1.0, {"good fraction": f}, "== 1", {"{Q1, Q2, Q4}": 1}, threshold=1.0)
 
 
-@stage1_claim("3.9-all8-except-one", "3.9", "All 8 basis functions do well everywhere except at (0.95, 5.5)",
-              "Fig. 3.9c", ("chapter3-set-all8",))
+@stage1_claim(
+    "3.9-all8-except-one",
+    "3.9",
+    "All 8 basis functions do well everywhere except at (0.95, 5.5)",
+    "Fig. 3.9c",
+    ("chapter3-set-all8",),
+)
 def _c39c(results, profile, stage1):
     run = _one(results, "chapter3-set-all8", profile, _v(stage1))
     s, xi1, xi2 = run.evaluation("score"), run.axis("xi1"), run.axis("xi2")
     bad = s <= GOOD_SCORE
     at = np.isclose(xi1, 0.95) & np.isclose(xi2, 5.5)
-    return Measurement(bool(at.any() and bad[at].all() and not bad[~at].any()),
-                       {"fails at (0.95, 5.5)": int(bad[at].sum()), "fails elsewhere": int(bad[~at].sum())},
-                       "fails at (0.95, 5.5) == 1 and elsewhere == 0", {"all 8": 1})
+    return Measurement(
+        bool(at.any() and bad[at].all() and not bad[~at].any()),
+        {"fails at (0.95, 5.5)": int(bad[at].sum()), "fails elsewhere": int(bad[~at].sum())},
+        "fails at (0.95, 5.5) == 1 and elsewhere == 0",
+        {"all 8": 1},
+    )
 
 
 # -- time-varying systems and plain NAF ------------------------------------------------------------
@@ -229,12 +342,20 @@ def _share(runs, passes) -> tuple[float, int]:
     return float(np.mean([bool(passes(*r.curve("norm"))) for r in runs])), len(runs)
 
 
-@stage1_claim("3.10-adapts-rising", "3.10", f"With xi2 rising 5 -> 50, stage 2 ends stabilised (||x_1000|| < 0.05) "
-              f"on at least {SHARE:.0%} of the noise seeds", "Sec. 3.3.2, Fig. 3.10", ("chapter3-varying",))
+@stage1_claim(
+    "3.10-adapts-rising",
+    "3.10",
+    f"With xi2 rising 5 -> 50, stage 2 ends stabilised (||x_1000|| < 0.05) on at least {SHARE:.0%} of the noise seeds",
+    "Sec. 3.3.2, Fig. 3.10",
+    ("chapter3-varying",),
+)
 def _c310(results, profile, stage1):
-    share, n = _share(_all(results, "chapter3-varying", profile, _v(stage1, "rising")), lambda k, norm: norm[-1] < SETTLED)
-    return Measurement(share >= SHARE, {"share of seeds ending below 0.05": share}, f">= {SHARE}", {"rising": n},
-                       threshold=SHARE)
+    share, n = _share(
+        _all(results, "chapter3-varying", profile, _v(stage1, "rising")), lambda k, norm: norm[-1] < SETTLED
+    )
+    return Measurement(
+        share >= SHARE, {"share of seeds ending below 0.05": share}, f">= {SHARE}", {"rising": n}, threshold=SHARE
+    )
 
 
 def _leaves_and_returns(k, norm) -> bool:
@@ -244,27 +365,51 @@ def _leaves_and_returns(k, norm) -> bool:
     return mid.max() >= SETTLED and norm[-1] < SETTLED
 
 
-@stage1_claim("3.11-leaves-and-returns", "3.11", f"With xi2 falling 50 -> 5, ||x|| exceeds 0.05 between k = 200 and "
-              f"700, then returns below it, on at least {SHARE:.0%} of the noise seeds", "Sec. 3.3.2, Fig. 3.11",
-              ("chapter3-varying",))
+@stage1_claim(
+    "3.11-leaves-and-returns",
+    "3.11",
+    f"With xi2 falling 50 -> 5, ||x|| exceeds 0.05 between k = 200 and "
+    f"700, then returns below it, on at least {SHARE:.0%} of the noise seeds",
+    "Sec. 3.3.2, Fig. 3.11",
+    ("chapter3-varying",),
+)
 def _c311(results, profile, stage1):
     share, n = _share(_all(results, "chapter3-varying", profile, _v(stage1, "falling")), _leaves_and_returns)
-    return Measurement(share >= SHARE, {"share of seeds leaving and returning": share}, f">= {SHARE}", {"falling": n},
-                       threshold=SHARE)
+    return Measurement(
+        share >= SHARE, {"share of seeds leaving and returning": share}, f">= {SHARE}", {"falling": n}, threshold=SHARE
+    )
 
 
-@claim("3.12-plain-naf-fails", "3.12", "Plain NAF without pre-training does not stabilise (0.95, 5.5) within 1000 "
-       "steps (||x_1000|| >= 0.05)", "Sec. 3.3.3, Fig. 3.12", ("chapter3-plain-naf",), control="3.4-near-own-system")
+@claim(
+    "3.12-plain-naf-fails",
+    "3.12",
+    "Plain NAF without pre-training does not stabilise (0.95, 5.5) within 1000 steps (||x_1000|| >= 0.05)",
+    "Sec. 3.3.3, Fig. 3.12",
+    ("chapter3-plain-naf",),
+    control="3.4-near-own-system",
+)
 def _c312(results, profile):
     end = _end(_one(results, "chapter3-plain-naf", profile, "scratch"))
     return Measurement(end >= SETTLED, {"||x|| at the end": end}, ">= 0.05", {"scratch": 1}, threshold=SETTLED)
 
 
-@stage1_claim("3.13-3.14-plain-naf-does-not-adapt", "3.13", "Plain NAF started from theta_Q2 (xi2 rising) and "
-              "from theta_Q4 (xi2 falling) does not adapt: not stabilised at k = 1000", "Sec. 3.3.3, Figs 3.13/3.14",
-              ("chapter3-plain-naf",), control="3.4-near-own-system")
+@stage1_claim(
+    "3.13-3.14-plain-naf-does-not-adapt",
+    "3.13",
+    "Plain NAF started from theta_Q2 (xi2 rising) and "
+    "from theta_Q4 (xi2 falling) does not adapt: not stabilised at k = 1000",
+    "Sec. 3.3.3, Figs 3.13/3.14",
+    ("chapter3-plain-naf",),
+    control="3.4-near-own-system",
+)
 def _c313(results, profile, stage1):
     runs, missing = _some(results, profile, {v: ("chapter3-plain-naf", _v(stage1, v)) for v in ("rising", "falling")})
     values = {f"{v}: ||x|| at the end": _end(r) for v, r in runs.items()}
-    return Measurement(all(e >= SETTLED for e in values.values()), values, "every value >= 0.05",
-                       {v: 1 for v in runs}, threshold=SETTLED, missing=missing)
+    return Measurement(
+        all(e >= SETTLED for e in values.values()),
+        values,
+        "every value >= 0.05",
+        {v: 1 for v in runs},
+        threshold=SETTLED,
+        missing=missing,
+    )

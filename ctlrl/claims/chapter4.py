@@ -11,6 +11,7 @@ same environments (no learning), with no delays unless said: the pendulum left h
 -9.87; an energy-pumping swing-up with a PD catch (|u| <= 2) -2.63, and the same controller under the
 random delays -9.29 (it never catches the pendulum); the uncontrolled Lorenz system -28.25.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,16 +19,20 @@ import numpy as np
 from ..results import MissingRuns, feeding, last_means
 from . import Measurement, claim
 
-LAST = 50                     # episodes at the end of a run that make its final value
+LAST = 50  # episodes at the end of a run that make its final value
 METRIC = "average_latest_reward"
-LEARNS = {"pendulum": -4.0,   # swings up and holds within ~ a third of the episode (hand swing-up: -2.63)
-          "lorenz": -10.0}    # about a third of the uncontrolled system's -28.25 or better
+LEARNS = {
+    "pendulum": -4.0,  # swings up and holds within ~ a third of the episode (hand swing-up: -2.63)
+    "lorenz": -10.0,
+}  # about a third of the uncontrolled system's -28.25 or better
 MARGIN = {"pendulum": 1.0, "lorenz": 3.0}  # "reaches the level of": at most this much below it
-SETTLE_S = 5.0                # the time response is judged over its last 5 s
-SETTLED = {"pendulum": 0.1,   # max ||[x1, x2]|| (angle wrapped) over the last 5 s
-           "lorenz": 0.5}     # max distance from its own mean over the last 5 s (an equilibrium, unknown)
-SHARE = 2 / 3                 # a time-response claim holds when at least this share of the seeds settle
-DELTA = 2.0**-4               # sampling period: the recorded trajectories are one point per period
+SETTLE_S = 5.0  # the time response is judged over its last 5 s
+SETTLED = {
+    "pendulum": 0.1,  # max ||[x1, x2]|| (angle wrapped) over the last 5 s
+    "lorenz": 0.5,
+}  # max distance from its own mean over the last 5 s (an equilibrium, unknown)
+SHARE = 2 / 3  # a time-response claim holds when at least this share of the seeds settle
+DELTA = 2.0**-4  # sampling period: the recorded trajectories are one point per period
 
 
 def _plant(runs) -> str:
@@ -52,23 +57,33 @@ def _variants(results, profile, experiment: str, *variants) -> list:
 def _learns(name: str, runs) -> Measurement:
     plant = _plant(runs)
     m, s = final(runs)
-    return Measurement(m >= LEARNS[plant], {f"{name} final": m, f"{name} std": s},
-                       f"final >= {LEARNS[plant]}", {name: len(runs)}, threshold=LEARNS[plant])
+    return Measurement(
+        m >= LEARNS[plant],
+        {f"{name} final": m, f"{name} std": s},
+        f"final >= {LEARNS[plant]}",
+        {name: len(runs)},
+        threshold=LEARNS[plant],
+    )
 
 
 def _below(low_name: str, low, high_name: str, high) -> tuple[bool, dict, dict]:
     """Whether group ``low`` ends below ``high`` by more than their spreads together (std + std)."""
     (a, sa), (b, sb) = final(low), final(high)
-    return b - a > sa + sb, {f"{low_name} final": a, f"{low_name} std": sa, f"{high_name} final": b,
-                             f"{high_name} std": sb}, {low_name: len(low), high_name: len(high)}
+    return (
+        b - a > sa + sb,
+        {f"{low_name} final": a, f"{low_name} std": sa, f"{high_name} final": b, f"{high_name} std": sb},
+        {low_name: len(low), high_name: len(high)},
+    )
 
 
 # -- Figs 4.6 and 4.9: the latest state only, no delays vs random delays ----------------------------------
+
 
 def _no_delay_learns(experiment):
     def check(results, profile):
         (runs,) = _variants(results, profile, experiment, "no-delay")
         return _learns("no delays", runs)
+
     return check
 
 
@@ -77,21 +92,35 @@ def _delays_fail(experiment):
         nd, d = _variants(results, profile, experiment, "no-delay", "delays")
         ok, values, seeds = _below("delays", d, "no delays", nd)
         return Measurement(ok, values, "no delays - delays > std(no delays) + std(delays)", seeds)
+
     return check
 
 
-for _fig, _exp, _plant_name, _sec in (("4.6", "chapter4-pendulum-latest", "pendulum", "Sec. 4.3.1, Fig. 4.6"),
-                                      ("4.9", "chapter4-lorenz-latest", "Lorenz", "Sec. 4.3.1, Fig. 4.9")):
-    claim(f"{_fig}-no-delay-learns", _fig,
-          f"{_plant_name}, latest state only, no delays: the policy learns (final average reward (4.11)/(4.13) "
-          f"at least {LEARNS[_plant_name.lower()]})", _sec, experiments=(_exp,))(_no_delay_learns(_exp))
-    claim(f"{_fig}-delays-fail", _fig,
-          f"{_plant_name}, latest state only, random delays: it ends clearly below the no-delay policy (by more "
-          f"than the two spreads together)", _sec, experiments=(_exp,),
-          control=f"{_fig}-no-delay-learns")(_delays_fail(_exp))
+for _fig, _exp, _plant_name, _sec in (
+    ("4.6", "chapter4-pendulum-latest", "pendulum", "Sec. 4.3.1, Fig. 4.6"),
+    ("4.9", "chapter4-lorenz-latest", "Lorenz", "Sec. 4.3.1, Fig. 4.9"),
+):
+    claim(
+        f"{_fig}-no-delay-learns",
+        _fig,
+        f"{_plant_name}, latest state only, no delays: the policy learns (final average reward (4.11)/(4.13) "
+        f"at least {LEARNS[_plant_name.lower()]})",
+        _sec,
+        experiments=(_exp,),
+    )(_no_delay_learns(_exp))
+    claim(
+        f"{_fig}-delays-fail",
+        _fig,
+        f"{_plant_name}, latest state only, random delays: it ends clearly below the no-delay policy (by more "
+        f"than the two spreads together)",
+        _sec,
+        experiments=(_exp,),
+        control=f"{_fig}-no-delay-learns",
+    )(_delays_fail(_exp))
 
 
 # -- Figs 4.7 and 4.10: the extended state under delays reaches the no-delay level ----------------------
+
 
 def _extended_reaches(extended, latest):
     def check(results, profile):
@@ -101,23 +130,33 @@ def _extended_reaches(extended, latest):
         (nd,) = _variants(results, profile, latest, "no-delay")
         plant = _plant(ext)
         (a, sa), (b, sb) = final(ext), final(nd)
-        return Measurement(a >= b - MARGIN[plant], {"extended, delays final": a, "extended std": sa,
-                                                     "latest, no delays final": b, "latest std": sb},
-                           f"extended >= no delays - {MARGIN[plant]}", {"extended": len(ext), "no delays": len(nd)},
-                           threshold=MARGIN[plant])
+        return Measurement(
+            a >= b - MARGIN[plant],
+            {"extended, delays final": a, "extended std": sa, "latest, no delays final": b, "latest std": sb},
+            f"extended >= no delays - {MARGIN[plant]}",
+            {"extended": len(ext), "no delays": len(nd)},
+            threshold=MARGIN[plant],
+        )
+
     return check
 
 
 for _fig, _ext, _lat, _name, _sec in (
-        ("4.7", "chapter4-pendulum-extended", "chapter4-pendulum-latest", "Pendulum", "Sec. 4.3.1, Fig. 4.7"),
-        ("4.10", "chapter4-lorenz-extended", "chapter4-lorenz-latest", "Lorenz", "Sec. 4.3.1, Fig. 4.10")):
-    claim(f"{_fig}-extended-learns", _fig,
-          f"{_name} under random delays with the extended state (tau = 10) reaches the no-delay latest-state level "
-          f"(at most {MARGIN[_name.lower()]} below it, on (4.11)/(4.13))", _sec,
-          experiments=(_ext, _lat))(_extended_reaches(_ext, _lat))
+    ("4.7", "chapter4-pendulum-extended", "chapter4-pendulum-latest", "Pendulum", "Sec. 4.3.1, Fig. 4.7"),
+    ("4.10", "chapter4-lorenz-extended", "chapter4-lorenz-latest", "Lorenz", "Sec. 4.3.1, Fig. 4.10"),
+):
+    claim(
+        f"{_fig}-extended-learns",
+        _fig,
+        f"{_name} under random delays with the extended state (tau = 10) reaches the no-delay latest-state level "
+        f"(at most {MARGIN[_name.lower()]} below it, on (4.11)/(4.13))",
+        _sec,
+        experiments=(_ext, _lat),
+    )(_extended_reaches(_ext, _lat))
 
 
 # -- Figs 4.8, 4.11, 4.14, 4.16: the time response of the learned policy ends at an equilibrium -----------
+
 
 def settle_distance(run) -> float:
     """Over the last SETTLE_S of the stored response: the pendulum's max ||[x1, x2]|| (angle wrapped), or the
@@ -127,7 +166,7 @@ def settle_distance(run) -> float:
         raise ValueError(f"{run.experiment}/{run.variant} seed {run.seed} has no stored time response")
     episode = run.axis("episode")
     x = np.stack([run.evaluation(f"state{j}") for j in range(n)], -1)[episode == 0]
-    tail = x[-int(round(SETTLE_S / DELTA)):]
+    tail = x[-round(SETTLE_S / DELTA) :]
     if run.system.get("name") == "ncs-lorenz":
         return float(np.linalg.norm(tail - tail.mean(0), axis=1).max())
     return float(np.linalg.norm(tail, axis=1).max())
@@ -141,46 +180,78 @@ def _settles(experiment, variant):
         plant = _plant(runs)
         d = {f"seed {r.seed}": settle_distance(r) for r in runs}
         share = float(np.mean([v <= SETTLED[plant] for v in d.values()]))
-        return Measurement(share >= SHARE, {**d, "share settled": share},
-                           f"share of seeds with distance <= {SETTLED[plant]} over the last {SETTLE_S:g} s >= "
-                           f"{SHARE:.2f}", {experiment: len(runs)}, threshold=SETTLED[plant])
+        return Measurement(
+            share >= SHARE,
+            {**d, "share settled": share},
+            f"share of seeds with distance <= {SETTLED[plant]} over the last {SETTLE_S:g} s >= {SHARE:.2f}",
+            {experiment: len(runs)},
+            threshold=SETTLED[plant],
+        )
+
     return check
 
 
 for _fig, _exp, _var, _what in (
-        ("4.8", "chapter4-pendulum-extended", None, "pendulum, extended state: ends at [0, 0]"),
-        ("4.11", "chapter4-lorenz-extended", None, "Lorenz, extended state: settles at an equilibrium"),
-        ("4.14", "chapter4-pendulum-output", "s2", "pendulum, output-based s = 2: ends at [0, 0]"),
-        ("4.16", "chapter4-lorenz-output", "s3", "Lorenz, output-based s = 3: settles at an equilibrium")):
-    claim(f"{_fig}-response-settles", _fig,
-          f"The time response of the learned policy ({_what}): over the last {SETTLE_S:g} s the "
-          f"{'state norm' if 'pendulum' in _what else 'distance from its mean'} stays below "
-          f"{SETTLED['pendulum' if 'pendulum' in _what else 'lorenz']} for at least two thirds of the seeds",
-          f"Sec. 4.3, Fig. {_fig}", experiments=(_exp,))(_settles(_exp, _var))
+    ("4.8", "chapter4-pendulum-extended", None, "pendulum, extended state: ends at [0, 0]"),
+    ("4.11", "chapter4-lorenz-extended", None, "Lorenz, extended state: settles at an equilibrium"),
+    ("4.14", "chapter4-pendulum-output", "s2", "pendulum, output-based s = 2: ends at [0, 0]"),
+    ("4.16", "chapter4-lorenz-output", "s3", "Lorenz, output-based s = 3: settles at an equilibrium"),
+):
+    claim(
+        f"{_fig}-response-settles",
+        _fig,
+        f"The time response of the learned policy ({_what}): over the last {SETTLE_S:g} s the "
+        f"{'state norm' if 'pendulum' in _what else 'distance from its mean'} stays below "
+        f"{SETTLED['pendulum' if 'pendulum' in _what else 'lorenz']} for at least two thirds of the seeds",
+        f"Sec. 4.3, Fig. {_fig}",
+        experiments=(_exp,),
+    )(_settles(_exp, _var))
 
 
 # -- Fig. 4.12: the number of past actions -----------------------------------------------------------------
 
+
 def _tau_runs(results, profile, experiment):
-    return dict(zip(("4", "6", "8", "10", "16"),
-                    _variants(results, profile, experiment, "tau4", "tau6", "tau8", "tau10", "tau16")))
+    return dict(
+        zip(
+            ("4", "6", "8", "10", "16"),
+            _variants(results, profile, experiment, "tau4", "tau6", "tau8", "tau10", "tau16"),
+        )
+    )
 
 
-@claim("4.12-long-tau-learns", "4.12", f"With tau = 8 and tau = 16 past actions the pendulum learns as well as "
-       f"with tau = 10 (each at most {MARGIN['pendulum']} below it on (4.11)), and tau = 10 learns "
-       f"(at least {LEARNS['pendulum']})", "Sec. 4.3.2, Fig. 4.12", experiments=("chapter4-pendulum-tau",))
+@claim(
+    "4.12-long-tau-learns",
+    "4.12",
+    f"With tau = 8 and tau = 16 past actions the pendulum learns as well as "
+    f"with tau = 10 (each at most {MARGIN['pendulum']} below it on (4.11)), and tau = 10 learns "
+    f"(at least {LEARNS['pendulum']})",
+    "Sec. 4.3.2, Fig. 4.12",
+    experiments=("chapter4-pendulum-tau",),
+)
 def _c412_long(results, profile):
     runs = _tau_runs(results, profile, "chapter4-pendulum-tau")
     f = {t: final(runs[t]) for t in ("8", "10", "16")}
     ok = f["10"][0] >= LEARNS["pendulum"] and all(f[t][0] >= f["10"][0] - MARGIN["pendulum"] for t in ("8", "16"))
     values = {f"tau {t} final": m for t, (m, _) in f.items()} | {f"tau {t} std": s for t, (_, s) in f.items()}
-    return Measurement(ok, values, f"tau 10 >= {LEARNS['pendulum']} and tau 8, 16 >= tau 10 - {MARGIN['pendulum']}",
-                       {f"tau {t}": len(runs[t]) for t in f}, threshold=MARGIN["pendulum"])
+    return Measurement(
+        ok,
+        values,
+        f"tau 10 >= {LEARNS['pendulum']} and tau 8, 16 >= tau 10 - {MARGIN['pendulum']}",
+        {f"tau {t}": len(runs[t]) for t in f},
+        threshold=MARGIN["pendulum"],
+    )
 
 
-@claim("4.12-short-tau-fails", "4.12", "With tau = 4 and tau = 6 past actions (fewer than the delays' mean "
-       "8 Delta) the pendulum ends clearly below each of tau = 8, 10 and 16 (by more than the two spreads together)",
-       "Sec. 4.3.2, Fig. 4.12", experiments=("chapter4-pendulum-tau",), control="4.12-long-tau-learns")
+@claim(
+    "4.12-short-tau-fails",
+    "4.12",
+    "With tau = 4 and tau = 6 past actions (fewer than the delays' mean "
+    "8 Delta) the pendulum ends clearly below each of tau = 8, 10 and 16 (by more than the two spreads together)",
+    "Sec. 4.3.2, Fig. 4.12",
+    experiments=("chapter4-pendulum-tau",),
+    control="4.12-long-tau-learns",
+)
 def _c412_short(results, profile):
     runs = _tau_runs(results, profile, "chapter4-pendulum-tau")
     ok, values, seeds = True, {}, {}
@@ -195,10 +266,12 @@ def _c412_short(results, profile):
 
 # -- Figs 4.13 and 4.15: output-based states ----------------------------------------------------------------
 
+
 def _output_learns(experiment, good):
     def check(results, profile):
         (runs,) = _variants(results, profile, experiment, good)
         return _learns(f"s = {good[1:]}", runs)
+
     return check
 
 
@@ -207,27 +280,44 @@ def _output_s0_fails(experiment, good):
         bad, g = _variants(results, profile, experiment, "s0", good)
         ok, values, seeds = _below("s = 0", bad, f"s = {good[1:]}", g)
         return Measurement(ok, values, f"s = {good[1:]} - s = 0 > std + std", seeds)
+
     return check
 
 
-for _fig, _exp, _good, _name in (("4.13", "chapter4-pendulum-output", "s2", "Pendulum, y = x1"),
-                                 ("4.15", "chapter4-lorenz-output", "s3", "Lorenz, y = [x1, 0.1 x3]")):
+for _fig, _exp, _good, _name in (
+    ("4.13", "chapter4-pendulum-output", "s2", "Pendulum, y = x1"),
+    ("4.15", "chapter4-lorenz-output", "s3", "Lorenz, y = [x1, 0.1 x3]"),
+):
     _plant_key = "lorenz" if "Lorenz" in _name else "pendulum"
-    claim(f"{_fig}-s{_good[1:]}-learns", _fig,
-          f"{_name}, output-based state under random delays with s = {_good[1:]} past outputs: the policy learns "
-          f"(final (4.11)/(4.13) at least {LEARNS[_plant_key]})", f"Sec. 4.3.3, Fig. {_fig}",
-          experiments=(_exp,))(_output_learns(_exp, _good))
-    claim(f"{_fig}-s0-fails", _fig,
-          f"{_name}, output-based state with s = 0 (no past outputs): it ends clearly below s = {_good[1:]}",
-          f"Sec. 4.3.3, Fig. {_fig}", experiments=(_exp,), control=f"{_fig}-s{_good[1:]}-learns")(
-        _output_s0_fails(_exp, _good))
+    claim(
+        f"{_fig}-s{_good[1:]}-learns",
+        _fig,
+        f"{_name}, output-based state under random delays with s = {_good[1:]} past outputs: the policy learns "
+        f"(final (4.11)/(4.13) at least {LEARNS[_plant_key]})",
+        f"Sec. 4.3.3, Fig. {_fig}",
+        experiments=(_exp,),
+    )(_output_learns(_exp, _good))
+    claim(
+        f"{_fig}-s0-fails",
+        _fig,
+        f"{_name}, output-based state with s = 0 (no past outputs): it ends clearly below s = {_good[1:]}",
+        f"Sec. 4.3.3, Fig. {_fig}",
+        experiments=(_exp,),
+        control=f"{_fig}-s{_good[1:]}-learns",
+    )(_output_s0_fails(_exp, _good))
 
 
 # -- Beyond the dissertation: the tau study with TD3 and SAC ----------------------------------------------
 
-@claim("4.12-algorithms", "4.12-algorithms", f"The extended state, not DDPG, carries the result: with each of "
-       f"DDPG, TD3 and SAC, tau = 10 learns (at least {LEARNS['pendulum']} on (4.11)) and tau = 4 ends clearly "
-       f"below tau = 10", "beyond the dissertation (Remark of Sec. 4.2.3)")
+
+@claim(
+    "4.12-algorithms",
+    "4.12-algorithms",
+    f"The extended state, not DDPG, carries the result: with each of "
+    f"DDPG, TD3 and SAC, tau = 10 learns (at least {LEARNS['pendulum']} on (4.11)) and tau = 4 ends clearly "
+    f"below tau = 10",
+    "beyond the dissertation (Remark of Sec. 4.2.3)",
+)
 def _c412_algorithms(results, profile):
     ok, values, seeds, missing = True, {}, {}, []
     for exp, runs in feeding(results, "4.12-algorithms", profile):
@@ -241,5 +331,11 @@ def _c412_algorithms(results, profile):
         seeds.update(s)
     if not values:
         raise MissingRuns([exp.name for exp in results.catalog.feeding("4.12-algorithms")], profile, results.source)
-    return Measurement(ok, values, f"per algorithm: tau 10 >= {LEARNS['pendulum']} and tau 10 - tau 4 > std + std",
-                       seeds, threshold=LEARNS["pendulum"], missing=tuple(missing))
+    return Measurement(
+        ok,
+        values,
+        f"per algorithm: tau 10 >= {LEARNS['pendulum']} and tau 10 - tau 4 > std + std",
+        seeds,
+        threshold=LEARNS["pendulum"],
+        missing=tuple(missing),
+    )

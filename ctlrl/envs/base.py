@@ -5,6 +5,7 @@ observations [K, obs_dim]; ``step(actions [K, act_dim])`` returns (obs, reward, 
 truncated, info) with arrays over K. Environment i draws its randomness from streams seeded by
 ``seeds[i]`` alone, so it behaves the same in any batch.
 """
+
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
@@ -18,8 +19,8 @@ class BatchedEnv(ABC):
     """What a run needs from an environment, declared on the class: ``params`` (experiments.yaml's
     ``system.params``, with their defaults: the one home of each default), ``grid_axes`` (the parameters
     a grid may sweep as one batch), ``from_params`` (the constructor from those parameters), and the
-    evaluation protocol: ``evaluation_metrics``, ``discounted_metrics`` and ``averaged_metrics``. The trainer and the spec
-    loader name no environment (envs/registry.py)."""
+    evaluation protocol: ``evaluation_metrics``, ``discounted_metrics`` and ``averaged_metrics``. The
+    trainer and the spec loader name no environment (envs/registry.py)."""
 
     obs_dim: int
     act_dim: int
@@ -41,14 +42,14 @@ class BatchedEnv(ABC):
         return resolve_params(cls.params, params, cls.__name__)
 
     @classmethod
-    def from_params(cls, seeds, **params) -> "BatchedEnv":
+    def from_params(cls, seeds, **params) -> BatchedEnv:
         """The batch of environments of one resolved ``system.params`` (the default: keyword for keyword)."""
         return cls(seeds, **params)
 
     member_params: tuple[str, ...] = ()  # params that may differ between the members of one batch
 
     @classmethod
-    def from_members(cls, seeds, members: list[dict]) -> "BatchedEnv":
+    def from_members(cls, seeds, members: list[dict]) -> BatchedEnv:
         """One environment per seed, member i at resolved params ``members[i]``, which may differ only in
         ``member_params`` (a batch of variants, e.g. the 8 virtual systems of Chapter 3)."""
         if any(m != members[0] for m in members):

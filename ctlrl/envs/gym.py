@@ -6,6 +6,7 @@
 Keyword arguments are the system's ``params`` (experiments.yaml's ``system.params``); their
 defaults are each chapter's main setting, and an unknown one raises at ``make``.
 """
+
 from __future__ import annotations
 
 import gymnasium
@@ -24,8 +25,9 @@ class GymEnv(gymnasium.Env):
         self._params = self._system.entry.resolve(params)
         self._env = self._system.make([0], self._params)
         self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (self._env.obs_dim,), np.float32)
-        self.action_space = gymnasium.spaces.Box(self._env.action_low.astype(np.float32),
-                                                 self._env.action_high.astype(np.float32), dtype=np.float32)
+        self.action_space = gymnasium.spaces.Box(
+            self._env.action_low.astype(np.float32), self._env.action_high.astype(np.float32), dtype=np.float32
+        )
 
     @property
     def batched(self):
@@ -49,5 +51,10 @@ class GymEnv(gymnasium.Env):
 def register(system) -> None:
     """Register one ctlrl system under its ``gym_id`` (envs/registry.py calls this for every system that has one)."""
     if system.gym_id not in gymnasium.registry:
-        gymnasium.register(id=system.gym_id, entry_point=GymEnv, kwargs={"system": system.name},
-                           max_episode_steps=None, disable_env_checker=False)
+        gymnasium.register(
+            id=system.gym_id,
+            entry_point=GymEnv,
+            kwargs={"system": system.name},
+            max_episode_steps=None,
+            disable_env_checker=False,
+        )

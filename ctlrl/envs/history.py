@@ -1,4 +1,5 @@
 """Fixed-length histories of actions, outputs or states for K environments (newest first)."""
+
 from __future__ import annotations
 
 import numpy as np

@@ -5,6 +5,7 @@ and ``output`` (4.6) z_k = [y_k..y_{k-s}, a_{k-1}..a_{k-(tau+s)}]. One step is o
 period Delta = 2^-4: 64 RK4 sub-steps of 2^-10 during which the held input switches exactly at
 the sub-step where a delayed action arrives (4.3); u = 0 until the first action arrives.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -54,8 +55,9 @@ class NCSEnv(BatchedEnv):
         self.actions = History(K, n_past, p.n_u)
         self.outputs = History(K, s + 1 if state == "output" else 0, p.output(np.zeros((1, p.n_x))).shape[1])
         enc_dim = p.encode(np.zeros((1, p.n_x))).shape[1]
-        self.obs_dim = (self.outputs.length * self.outputs.items.shape[2] if state == "output" else enc_dim) \
-            + n_past * p.n_u
+        self.obs_dim = (
+            self.outputs.length * self.outputs.items.shape[2] if state == "output" else enc_dim
+        ) + n_past * p.n_u
         self.delays = Chapter4Delays(K, enabled=cfg["delays"])
         self.queue = ActionQueue(K, p.n_u)
         self.x = np.zeros((K, p.n_x))
@@ -98,8 +100,18 @@ class NCSEnv(BatchedEnv):
         arrival = self.delays.arrival(self.k, self._eps.draw())
         self.queue.push(arrival, a)
         q = self.queue
-        self.plant.period(self.x, self.u, self.k * self._substeps, self._substeps, self._delta, self.plant.params,
-                          q.time, q.action, q.head, q.count)
+        self.plant.period(
+            self.x,
+            self.u,
+            self.k * self._substeps,
+            self._substeps,
+            self._delta,
+            self.plant.params,
+            q.time,
+            q.action,
+            q.head,
+            q.count,
+        )
         self.actions.push(a)
         x_after = self.observed
         if self.outputs.length:
@@ -122,7 +134,7 @@ class NCSEnv(BatchedEnv):
 
     def _latest_reward(self, x, a, x_next) -> np.ndarray:
         if self.plant.name == "pendulum":
-            return rewards.pendulum_latest(x, a)                                   # (4.11)
+            return rewards.pendulum_latest(x, a)  # (4.11)
         return rewards.lorenz_latest(self.plant.encode(x), a, self.plant.encode(x_next))  # (4.13)
 
     def _reward(self, x, past, outputs, a, x_next) -> np.ndarray:
@@ -133,12 +145,12 @@ class NCSEnv(BatchedEnv):
             x, x_next = self.plant.encode(x), self.plant.encode(x_next)
         if plant == "pendulum":
             if kind == "latest":
-                return rewards.pendulum_latest(x, a)                           # (4.11)
+                return rewards.pendulum_latest(x, a)  # (4.11)
             if kind == "extended":
-                return rewards.pendulum_extended(x, past, a)                   # (4.12)/(4.15)
-            return rewards.pendulum_output(outputs, past, a)                   # (4.17)
+                return rewards.pendulum_extended(x, past, a)  # (4.12)/(4.15)
+            return rewards.pendulum_output(outputs, past, a)  # (4.17)
         if kind == "latest":
-            return rewards.lorenz_latest(x, a, x_next)                         # (4.13)
+            return rewards.lorenz_latest(x, a, x_next)  # (4.13)
         if kind == "extended":
-            return rewards.lorenz_extended(x, past, a, x_next)                 # (4.14)
-        return rewards.lorenz_output(outputs, past, a, self.outputs.items)     # (4.19)
+            return rewards.lorenz_extended(x, past, a, x_next)  # (4.14)
+        return rewards.lorenz_output(outputs, past, a, self.outputs.items)  # (4.19)

@@ -7,6 +7,7 @@ A system is an environment class (its parameter schema, constructor and evaluati
 declared on the class, envs/base.py) with fixed constructor ``kwargs``; ``make`` builds a batch from
 a resolved ``system`` block. A new plant is one class and one ``register`` call.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -40,8 +41,9 @@ class System:
 SYSTEMS: dict[str, System] = {}
 
 
-def register(name: str, entry: type[BatchedEnv], description: str, kwargs: dict | None = None,
-             gym_id: str | None = None) -> System:
+def register(
+    name: str, entry: type[BatchedEnv], description: str, kwargs: dict | None = None, gym_id: str | None = None
+) -> System:
     if name in SYSTEMS:
         raise ValueError(f"system {name!r} is registered already")
     SYSTEMS[name] = system = System(name, entry, description, dict(kwargs or {}), gym_id)

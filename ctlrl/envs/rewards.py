@@ -3,6 +3,7 @@
 m(v) = max(|v|, v^2) is the penalty shape of Chapter 4. Arguments are raw quantities (angles
 and positions as the plant has them), never the network encodings.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -50,8 +51,9 @@ def lorenz_extended(x: np.ndarray, past_actions: np.ndarray, a: np.ndarray, x_ne
 def lorenz_output(outputs: np.ndarray, past_actions: np.ndarray, a: np.ndarray, outputs_next: np.ndarray) -> np.ndarray:
     """(4.19): -sum over the s+1 output slots of (m(dy1) + 8 m(dy2)) - 0.15 sum m(past actions) - action terms."""
     d = outputs_next - outputs
-    return (-(m(d[..., 0]) + 8.0 * m(d[..., 1])).sum(axis=1) - 0.15 * m(past_actions).sum(axis=(1, 2))
-            - _lorenz_action(a))
+    return (
+        -(m(d[..., 0]) + 8.0 * m(d[..., 1])).sum(axis=1) - 0.15 * m(past_actions).sum(axis=(1, 2)) - _lorenz_action(a)
+    )
 
 
 def area(x: np.ndarray, low: float = 0.5, high: float = 4.5) -> np.ndarray:

@@ -8,6 +8,7 @@ With ``preprocess`` the window is replaced by the latest state and the flags (Al
 Algorithm 6), plus the extra past states of Table 5.1 when a sub-formula ends before tau - 1.
 Network inputs shift x, y by -2.5 (Sec. 5.5); rewards use the raw state.
 """
+
 from __future__ import annotations
 
 import functools
@@ -24,8 +25,7 @@ from .base import BatchedEnv
 from .history import History
 from .streams import Stream
 
-CH5_FORMULA = ("G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & "
-               "F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))")
+CH5_FORMULA = "G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))"
 MDPS = ("tau", "tau-d", "tau-c")
 SIGNALS = ("x", "y", "theta")  # the names a formula uses for the robot's state
 SHIFT = np.array([2.5, 2.5, 0.0])
@@ -157,9 +157,9 @@ class STLRobotEnv(BatchedEnv):
 
     def step(self, action):
         a = self.clip_action(action)
-        rho = self.monitor.robustness()          # the window before the step (Algorithm 4)
+        rho = self.monitor.robustness()  # the window before the step (Algorithm 4)
         s = self._stl_reward(rho)
-        control = rewards.chapter6(self.x, a)    # (6.24) on x_k = z[tau-1] and a_k
+        control = rewards.chapter6(self.x, a)  # (6.24) on x_k = z[tau-1] and a_k
         d_ca = sample_random_ca(self._ca.draw()[:, 0]) if self.random_ca else None
         self.delay.send(self.k, a, d_ca)
         u = self.delay.input(self.k)
@@ -173,7 +173,12 @@ class STLRobotEnv(BatchedEnv):
         reduce = np.minimum if self.task.outer == "G" else np.maximum
         self.window_min = np.where(counts, reduce(self.window_min, after), self.window_min)
         truncated = self.k >= self.episode_steps
-        info = {"x": self.x.copy(), "u": u, "stl_reward": s, "window_robustness": rho,
-                "task_robustness": self.window_min.copy()}
+        info = {
+            "x": self.x.copy(),
+            "u": u,
+            "stl_reward": s,
+            "window_robustness": rho,
+            "task_robustness": self.window_min.copy(),
+        }
         reward = control if self.mdp == "tau-c" else s
         return self.observation(), reward, np.zeros(self.batch, bool), truncated, info

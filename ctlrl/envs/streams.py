@@ -5,6 +5,7 @@ delays, ...), spawned from its own seed, so element i of a batch of K draws exac
 would draw alone, and turning one source of randomness on or off never shifts another.
 Draws come from pre-drawn blocks [K, block, n]; the loop over K happens once per block.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -17,7 +18,7 @@ BLOCK = 1024
 def purpose_words(purpose: str) -> list[int]:
     """The whole purpose, hashed (sha256) into eight 32-bit words: distinct purposes never share a stream."""
     digest = hashlib.sha256(purpose.encode()).digest()
-    return [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 32, 4)]
+    return [int.from_bytes(digest[i : i + 4], "little") for i in range(0, 32, 4)]
 
 
 class Stream:
@@ -59,8 +60,11 @@ class Stream:
         """Everything needed to continue the stream exactly, as tensors and ints (checkpoints load weights_only)."""
         import torch  # here, not at the top: environments load without torch (spec loading, ``ctlrl list``)
 
-        return {"gens": [g.bit_generator.state for g in self.gens], "buf": torch.from_numpy(self._buf.copy()),
-                "pos": torch.from_numpy(self._pos.copy())}
+        return {
+            "gens": [g.bit_generator.state for g in self.gens],
+            "buf": torch.from_numpy(self._buf.copy()),
+            "pos": torch.from_numpy(self._pos.copy()),
+        }
 
     def load(self, state: dict) -> None:
         for g, s in zip(self.gens, state["gens"]):

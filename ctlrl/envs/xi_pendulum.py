@@ -5,13 +5,15 @@ parameter linearly from start to end over steps 0..until_k and holds it (Figs 3.
 ``x0_spread`` = [a, b] starts each episode at x1 ~ U(-a, a), x2 ~ U(-b, b) from element i's own
 stream (the project's, for stage-1 studies; the text starts at (pi, 0)).
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from ..schema import Field, FieldError, _check_type as check_type
+from ..schema import Field, FieldError
+from ..schema import _check_type as check_type
 from ..systems import xi_pendulum as plant
 from .base import BatchedEnv
 from .streams import Stream
@@ -40,14 +42,29 @@ class XiPendulumEnv(BatchedEnv):
         "episode_steps": Field("int", 1000),
         "xi2_ramp": Field("list[float]", [], doc="[start, end, until_k]: xi2 moves linearly (Figs 3.10/3.11)"),
         "x2_limit": Field("float", 0.0, doc="> 0: a training episode also ends when |x2| exceeds it"),
-        "x0_spread": Field("list[angle]", [], check=_spread, added=True,
-                           doc="[a, b]: episodes start at x1 ~ U(-a, a), x2 ~ U(-b, b) (the project's; "
-                               "empty: at x0); an explicit x0 (evaluation) overrides it"),
+        "x0_spread": Field(
+            "list[angle]",
+            [],
+            check=_spread,
+            added=True,
+            doc="[a, b]: episodes start at x1 ~ U(-a, a), x2 ~ U(-b, b) (the project's; "
+            "empty: at x0); an explicit x0 (evaluation) overrides it",
+        ),
     }
     grid_axes = ("xi1", "xi2")
 
-    def __init__(self, seeds, xi, x0=(math.pi, 0.0), episode_steps: int = 1000, xi_ramp=None,
-                 x2_limit: float = 0.0, g: float = plant.G, dt: float = plant.DT, x0_spread=()):
+    def __init__(
+        self,
+        seeds,
+        xi,
+        x0=(math.pi, 0.0),
+        episode_steps: int = 1000,
+        xi_ramp=None,
+        x2_limit: float = 0.0,
+        g: float = plant.G,
+        dt: float = plant.DT,
+        x0_spread=(),
+    ):
         super().__init__(seeds)
         self.spread = np.asarray(x0_spread, float)
         self._x0 = Stream(self.seeds, "xi-pendulum-x0", "uniform", 2, -1.0, 1.0) if len(self.spread) else None
@@ -101,7 +118,7 @@ class XiPendulumEnv(BatchedEnv):
 
     def step(self, action):
         a = self.clip_action(action)[:, 0]
-        r = plant.reward(self.x, a)                      # (3.2) on (x_k, a_k)
+        r = plant.reward(self.x, a)  # (3.2) on (x_k, a_k)
         self.x = plant.step(self.x, a, self.xi(), self.g, self.dt)  # (3.14)
         self.k += 1
         truncated = self.k >= self.episode_steps

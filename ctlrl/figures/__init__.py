@@ -3,27 +3,28 @@
 Which experiments (and variants) a figure draws, and their legend labels, is experiments.yaml's
 ``figures:`` and ``label:`` keys (``results.feeding``); drawing code names no experiment.
 """
+
 from __future__ import annotations
 
 import csv
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from ..errors import UsageError  # noqa: E402
-from ..results import MissingRuns, Results, feeding  # noqa: E402  (MissingRuns: what figures raise)
+from ..errors import UsageError
+from ..results import MissingRuns, Results, feeding
 
 
 @dataclass(frozen=True)
 class FigureDef:
     number: str
     title: str
-    draw: Callable[[Results, str], "plt.Figure"]
+    draw: Callable[[Results, str], plt.Figure]
 
 
 FIGURES: dict[str, FigureDef] = {}
@@ -35,17 +36,18 @@ def figure(number: str, title: str):
             raise ValueError(f"figure {number!r} registered twice")
         FIGURES[number] = FigureDef(number, title, fn)
         return fn
+
     return register
 
 
 def drawn(results: Results, number: str, profile: str, algo: str | None = None):
     """``feeding`` of figure ``number``, only the experiments running ``algo`` when given; MissingRuns when
     none of them has a finished run (the message names them all)."""
-    parts = [(exp, runs) for exp, runs in feeding(results, number, profile)
-             if algo is None or exp.algo == algo]
+    parts = [(exp, runs) for exp, runs in feeding(results, number, profile) if algo is None or exp.algo == algo]
     if not any(runs for _, runs in parts):
-        raise MissingRuns([exp.name for exp, _ in parts] or [f"(no experiment declares figure {number})"],
-                          profile, results.source)
+        raise MissingRuns(
+            [exp.name for exp, _ in parts] or [f"(no experiment declares figure {number})"], profile, results.source
+        )
     return parts
 
 

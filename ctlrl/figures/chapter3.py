@@ -1,4 +1,5 @@
 """Chapter 3 figures: policy maps, score maps over Xi_plot, time responses with w_j(k)."""
+
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -12,14 +13,21 @@ from .grids import VMAX, VMIN, draw_score_grid
 
 def _lqr_runs(results, number: str, profile: str) -> list[tuple[str, RunResult]]:
     """The LQR baseline panels a figure declares, when that experiment has been run (extra panels, never required)."""
-    return [(exp.variant_label(v), runs[0]) for exp, by_v in feeding(results, number, profile)
-            if exp.algo == "lqr" for v, runs in by_v.items()]
+    return [
+        (exp.variant_label(v), runs[0])
+        for exp, by_v in feeding(results, number, profile)
+        if exp.algo == "lqr"
+        for v, runs in by_v.items()
+    ]
 
 
 def _bases(results, number: str, profile: str) -> dict[str, tuple[float, float]]:
     """The xi of each stage-1 network a figure draws: the variants of its stage-1 experiments."""
-    return {v: (p["xi1"], p["xi2"]) for algo in ("naf", "naf-published", "naf-select")
-            for v, p in variant_systems(results, number, profile, algo).items()}
+    return {
+        v: (p["xi1"], p["xi2"])
+        for algo in ("naf", "naf-published", "naf-select")
+        for v, p in variant_systems(results, number, profile, algo).items()
+    }
 
 
 def _basis_title(name: str, xi: dict) -> str:
@@ -31,8 +39,12 @@ def _by_source(results, number: str, profile: str, algo: str) -> list[tuple[str,
     (the stage-1 sources in rows), experiments in their experiments.yaml order; MissingRuns if none ran."""
     parts = drawn(results, number, profile, algo)
     variants = list(dict.fromkeys(v for exp, _ in parts for v in exp.feeds(number)))
-    return [(exp.variant_label(v), by_v[v][0] if v in by_v else None, exp)
-            for v in variants for exp, by_v in parts if v in exp.feeds(number)]
+    return [
+        (exp.variant_label(v), by_v[v][0] if v in by_v else None, exp)
+        for v in variants
+        for exp, by_v in parts
+        if v in exp.feeds(number)
+    ]
 
 
 def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, cols: int = 4):
@@ -47,7 +59,7 @@ def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, co
             ax.set_yticks([])
             continue
         mesh = draw_score_grid(ax, run, name, metric)
-    for ax in list(axes.flat)[len(panels):]:
+    for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     fig.colorbar(mesh, ax=axes.ravel().tolist(), label=f"score G (3.15), clipped to [{VMIN:g}, {VMAX:g}]")
     fig.suptitle(title, fontsize=11)
@@ -57,16 +69,22 @@ def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, co
 @figure("lqr", "Saturated LQR on (3.14) linearised at 0: score (3.15) over Xi_plot")
 def lqr_grid(results, profile):
     drawn(results, "lqr", profile)
-    return _grid_figure([(t, r, "score") for t, r in _lqr_runs(results, "lqr", profile)],
-                        f"Classical baseline ({profile})", cols=2)
+    return _grid_figure(
+        [(t, r, "score") for t, r in _lqr_runs(results, "lqr", profile)], f"Classical baseline ({profile})", cols=2
+    )
 
 
 @figure("3.3", "Policies mu_j* learned on the virtual systems, over the state plane, per stage-1 source")
 def policy_maps(results, profile):
     xi = _bases(results, "3.3", profile)
     sources = [(label, run) for label, run, _ in _by_source(results, "3.3", profile, "naf-policy-map")]
-    panels = [(label, run, name[3:]) for label, run in sources if run is not None
-              for name in run.metrics if name.startswith("mu_")]
+    panels = [
+        (label, run, name[3:])
+        for label, run in sources
+        if run is not None
+        for name in run.metrics
+        if name.startswith("mu_")
+    ]
     rows = -(-len(panels) // 4)
     fig, axes = plt.subplots(rows, 4, figsize=(16, 3.3 * rows), squeeze=False)
     fig.subplots_adjust(hspace=0.6)
@@ -81,7 +99,7 @@ def policy_maps(results, profile):
         ax.set_title(f"{label}: {_basis_title(name, xi)}", fontsize=8)
         ax.set_xlabel("x1")
         ax.set_ylabel("x2")
-    for ax in list(axes.flat)[len(panels):]:
+    for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     fig.colorbar(im, ax=axes.ravel().tolist(), label="action")
     fig.suptitle(f"Fig. 3.3: pre-trained policies ({profile})")
@@ -91,9 +109,13 @@ def policy_maps(results, profile):
 @figure("3.4", "Scores of the pre-trained policies over Xi_plot, per stage-1 source (+ LQR baseline panels)")
 def pretrained_scores(results, profile):
     xi = _bases(results, "3.4", profile)
-    panels = [(f"{label}: {_basis_title(m[6:], xi)}", run, m)
-              for label, run, _ in _by_source(results, "3.4", profile, "naf-score") if run is not None
-              for m in run.metrics if m.startswith("score_")]
+    panels = [
+        (f"{label}: {_basis_title(m[6:], xi)}", run, m)
+        for label, run, _ in _by_source(results, "3.4", profile, "naf-score")
+        if run is not None
+        for m in run.metrics
+        if m.startswith("score_")
+    ]
     panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.4", profile)]
     return _grid_figure(panels, f"Fig. 3.4: G(mu_j* | xi) over Xi_plot ({profile})")
 
@@ -101,13 +123,20 @@ def pretrained_scores(results, profile):
 def _stage2_panels(results, number: str, profile: str) -> list[tuple[str, RunResult | None, str]]:
     """One panel per stage-2 experiment and stage-1 source of the figure (a row per source); one without
     a finished run is a panel saying so (None), unless all are (MissingRuns)."""
-    return [(f"{exp.label or exp.name}, {label}", run, "score")
-            for label, run, exp in _by_source(results, number, profile, "linear-q")]
+    return [
+        (f"{exp.label or exp.name}, {label}", run, "score")
+        for label, run, exp in _by_source(results, number, profile, "linear-q")
+    ]
 
 
 def _row(method: str, experiment: str, s: np.ndarray) -> dict:
-    return {"method": method, "experiment": experiment, "good_fraction": float(np.mean(s > GOOD_SCORE)),
-            "worst_score": float(s.min()), "points": len(s)}
+    return {
+        "method": method,
+        "experiment": experiment,
+        "good_fraction": float(np.mean(s > GOOD_SCORE)),
+        "worst_score": float(s.min()),
+        "points": len(s),
+    }
 
 
 def coverage_rows(results, profile) -> list[dict]:
@@ -117,13 +146,19 @@ def coverage_rows(results, profile) -> list[dict]:
     for number in ("3.6", "3.9"):
         for exp, by_v in feeding(results, number, profile):
             if exp.algo == "linear-q":
-                rows += [_row(f"stage 2, {exp.label or exp.name}, {exp.variant_label(v)}", exp.name,
-                              r.evaluation("score")) for v, runs in by_v.items() for r in runs]
+                rows += [
+                    _row(f"stage 2, {exp.label or exp.name}, {exp.variant_label(v)}", exp.name, r.evaluation("score"))
+                    for v, runs in by_v.items()
+                    for r in runs
+                ]
     for exp, by_v in feeding(results, "3.4", profile):
         if exp.algo == "naf-score":
-            rows += [_row(f"pre-trained mu_{m[7:]}*, {exp.variant_label(v)}", exp.name, r.evaluation(m))
-                     for v, runs in by_v.items() for r in runs
-                     for m in sorted(k for k in r.metrics if k.startswith("score_"))]
+            rows += [
+                _row(f"pre-trained mu_{m[7:]}*, {exp.variant_label(v)}", exp.name, r.evaluation(m))
+                for v, runs in by_v.items()
+                for r in runs
+                for m in sorted(k for k in r.metrics if k.startswith("score_"))
+            ]
     rows += [_row(title, r.experiment, r.evaluation("score")) for title, r in _lqr_runs(results, "3.6", profile)]
     return rows
 
@@ -141,18 +176,26 @@ def stage1_training(results, profile):
         for i, (exp, by_v) in enumerate(parts):
             for run in by_v.get(name, []):
                 steps, g = run.curve("total_reward")
-                ax.plot(steps, g, color=colours[i % len(colours)], ls=("-", "--", ":", "-.")[run.seed % 4],
-                        marker=".", label=f"{exp.label or exp.name}, seed {run.seed}")
+                ax.plot(
+                    steps,
+                    g,
+                    color=colours[i % len(colours)],
+                    ls=("-", "--", ":", "-.")[run.seed % 4],
+                    marker=".",
+                    label=f"{exp.label or exp.name}, seed {run.seed}",
+                )
         ax.axhline(GOOD_SCORE, color="0.5", lw=0.7, ls="--")
         ax.set_yscale("symlog", linthresh=100.0)
         ax.set_title(_basis_title(name, xi), fontsize=9)
         ax.set_xlabel("steps")
         ax.set_ylabel("G on its own system")
     axes[0, 0].legend(fontsize=6)
-    for ax in list(axes.flat)[len(names):]:
+    for ax in list(axes.flat)[len(names) :]:
         ax.axis("off")
-    fig.suptitle(f"Stage-1 training: score G (3.15) from (pi, 0) on its own system; dashed grey: G = {GOOD_SCORE:g} "
-                 f"({profile})", fontsize=10)
+    fig.suptitle(
+        f"Stage-1 training: score G (3.15) from (pi, 0) on its own system; dashed grey: G = {GOOD_SCORE:g} ({profile})",
+        fontsize=10,
+    )
     fig.tight_layout()
     return fig
 

@@ -6,6 +6,7 @@ experiment trains on ((4.11)-(4.19), as the dissertation plots it) and (b) the l
 claims read (b)). A time response draws each seed's stored rollout of its final policy from the
 evaluation initial state: the sensed state and the input held at the actuator against t.
 """
+
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -15,8 +16,10 @@ from ..systems.continuous import PERIOD
 from . import MissingRuns, drawn, figure
 from .curves import shaded
 
-METRICS = (("average_reward", "(a) average reward it learns on"),
-           ("average_latest_reward", "(b) average latest-state reward (4.11)/(4.13)"))
+METRICS = (
+    ("average_reward", "(a) average reward it learns on"),
+    ("average_latest_reward", "(b) average latest-state reward (4.11)/(4.13)"),
+)
 
 
 def _episode_steps(runs) -> int:
@@ -40,11 +43,15 @@ def _learning(results, profile, number: str):
 
 
 def _response(results, profile, number: str):
-    runs = [r for _, by_v in drawn(results, number, profile) for rs in by_v.values() for r in rs
-            if "state0" in r.metrics]
+    runs = [
+        r for _, by_v in drawn(results, number, profile) for rs in by_v.values() for r in rs if "state0" in r.metrics
+    ]
     if not runs:
-        raise MissingRuns([exp.name for exp, _ in drawn(results, number, profile)], profile,
-                          f"{results.source} (no stored time response)")
+        raise MissingRuns(
+            [exp.name for exp, _ in drawn(results, number, profile)],
+            profile,
+            f"{results.source} (no stored time response)",
+        )
     names = [k for k in ("state0", "state1", "state2", "input0", "input1") if k in runs[0].metrics]
     fig, axes = plt.subplots(len(names), 1, figsize=(7, 1.9 * len(names)), sharex=True, squeeze=False)
     for run in runs:
@@ -61,23 +68,33 @@ def _response(results, profile, number: str):
     axes[-1, 0].set_xlabel("t [s]")
     axes[0, 0].legend(fontsize=7, ncol=4)
     first_run = runs[0]
-    fig.suptitle(f"Fig. {number}: {first_run.experiment}/{first_run.variant}, final policy from the evaluation "
-                 f"initial state ({profile})", fontsize=9)
+    fig.suptitle(
+        f"Fig. {number}: {first_run.experiment}/{first_run.variant}, final policy from the evaluation "
+        f"initial state ({profile})",
+        fontsize=9,
+    )
     fig.tight_layout()
     return fig
 
 
-for _number, _title in (("4.6", "Pendulum, latest state only: no delays vs random delays"),
-                        ("4.7", "Pendulum, extended state (tau = 10) under random delays"),
-                        ("4.9", "Lorenz, latest state only: no delays vs random delays"),
-                        ("4.10", "Lorenz, extended state (tau = 10) under random delays"),
-                        ("4.12", "Pendulum, extended state with tau = 4, 6, 8, 10, 16"),
-                        ("4.13", "Pendulum, output-based state y = x1: s = 0 vs s = 2"),
-                        ("4.15", "Lorenz, output-based state y = [x1, 0.1 x3]: s = 0 vs s = 3"),
-                        ("4.12-algorithms", "The tau study with DDPG, TD3 and SAC (beyond the dissertation)")):
+for _number, _title in (
+    ("4.6", "Pendulum, latest state only: no delays vs random delays"),
+    ("4.7", "Pendulum, extended state (tau = 10) under random delays"),
+    ("4.9", "Lorenz, latest state only: no delays vs random delays"),
+    ("4.10", "Lorenz, extended state (tau = 10) under random delays"),
+    ("4.12", "Pendulum, extended state with tau = 4, 6, 8, 10, 16"),
+    ("4.13", "Pendulum, output-based state y = x1: s = 0 vs s = 2"),
+    ("4.15", "Lorenz, output-based state y = [x1, 0.1 x3]: s = 0 vs s = 3"),
+    ("4.12-algorithms", "The tau study with DDPG, TD3 and SAC (beyond the dissertation)"),
+):
     figure(_number, f"Learning curves: {_title}")(lambda results, profile, n=_number: _learning(results, profile, n))
 
-for _number, _title in (("4.8", "pendulum, extended state"), ("4.11", "Lorenz, extended state"),
-                        ("4.14", "pendulum, output-based, s = 2"), ("4.16", "Lorenz, output-based, s = 3")):
+for _number, _title in (
+    ("4.8", "pendulum, extended state"),
+    ("4.11", "Lorenz, extended state"),
+    ("4.14", "pendulum, output-based, s = 2"),
+    ("4.16", "Lorenz, output-based, s = 3"),
+):
     figure(_number, f"Time response of the learned policy: {_title}")(
-        lambda results, profile, n=_number: _response(results, profile, n))
+        lambda results, profile, n=_number: _response(results, profile, n)
+    )

@@ -1,4 +1,5 @@
 """Chapter 5 figures: learning curves and success rates (mean +- std over seeds), trajectories."""
+
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -85,21 +86,32 @@ def trajectories(results, profile):
             continue
         boxes.append(box)
         (x0, x1), (y0, y1) = [np.clip(box.get(c, (-np.inf, np.inf)), -100, 100) for c in ("x", "y")]
-        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color=next(colours), alpha=0.25,
-                                   label=f"{sub.op}[{sub.ts},{sub.te}] ({sub.body})"))
+        ax.add_patch(
+            plt.Rectangle(
+                (x0, y0),
+                x1 - x0,
+                y1 - y0,
+                color=next(colours),
+                alpha=0.25,
+                label=f"{sub.op}[{sub.ts},{sub.te}] ({sub.body})",
+            )
+        )
     for e in np.unique(ep):
         traj = states[ep == e]
-        rho = task.inner.robustness_signal(traj)           # windows ending at t = tau-1 .. T
+        rho = task.inner.robustness_signal(traj)  # windows ending at t = tau-1 .. T
         colour = np.array(["0.7"] * (task.tau - 1) + ["tab:green" if v >= 0 else "tab:red" for v in rho])
         ax.plot(traj[:, 0], traj[:, 1], color="0.6", lw=0.5, zorder=1)
-        ax.scatter(traj[:, 0], traj[:, 1], c=colour[:len(traj)], s=2, zorder=2)
-        ax.plot(*traj[0, :2], "k^", ms=4, zorder=3)                 # the initial state
+        ax.scatter(traj[:, 0], traj[:, 1], c=colour[: len(traj)], s=2, zorder=2)
+        ax.plot(*traj[0, :2], "k^", ms=4, zorder=3)  # the initial state
     for axis, col, set_lim in ((0, "x", ax.set_xlim), (1, "y", ax.set_ylim)):
         values = np.concatenate([states[:, axis]] + [[v for v in box.get(col, ()) if np.isfinite(v)] for box in boxes])
         set_lim(values.min() - 0.25, values.max() + 0.25)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.legend(fontsize=6, loc="lower right")
-    ax.set_title(f"{run.experiment} seed {run.seed}, {len(np.unique(ep))} trajectories: green where the window "
-                 f"ending there satisfies the task, red where not ({profile})", fontsize=7)
+    ax.set_title(
+        f"{run.experiment} seed {run.seed}, {len(np.unique(ep))} trajectories: green where the window "
+        f"ending there satisfies the task, red where not ({profile})",
+        fontsize=7,
+    )
     return fig

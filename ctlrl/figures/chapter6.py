@@ -7,6 +7,7 @@ of the 100 evaluation trajectories that violate the formula, and the mean discou
 that satisfy it (per step the mean over the seeds that have any; gaps where no seed has). Bands of
 shares are clipped to [0, 1].
 """
+
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -14,11 +15,16 @@ import matplotlib.pyplot as plt
 from . import drawn, figure
 from .curves import shaded
 
-TITLES = {"return": "discounted reward sum", "stl_return": "discounted STL-reward sum", "kappa": "kappa",
-          "success_rate": "success rate", "violation_share": "share of trajectories violating the formula",
-          "return_satisfying": "discounted reward sum of the satisfying trajectories"}
+TITLES = {
+    "return": "discounted reward sum",
+    "stl_return": "discounted STL-reward sum",
+    "kappa": "kappa",
+    "success_rate": "success rate",
+    "violation_share": "share of trajectories violating the formula",
+    "return_satisfying": "discounted reward sum of the satisfying trajectories",
+}
 TRADE_OFF = ("violation_share", "return_satisfying")
-SHARES = {"violation_share": (0.0, 1.0), "success_rate": (0.0, 1.0)}   # the range a shaded band is clipped to
+SHARES = {"violation_share": (0.0, 1.0), "success_rate": (0.0, 1.0)}  # the range a shaded band is clipped to
 
 
 def pretrain_end(exp, variant: str, profile: str) -> int | None:
@@ -36,8 +42,14 @@ def _curves(results, profile, number: str, metrics: tuple[str, ...]):
         for exp, by_v in parts:
             for variant, runs in by_v.items():
                 label = exp.variant_label(variant)
-                line = shaded(ax, runs, metric, f"{exp.label or exp.name}: {label}" if several else label,
-                              bounds=SHARES.get(metric), skip_nan=metric == "return_satisfying")
+                line = shaded(
+                    ax,
+                    runs,
+                    metric,
+                    f"{exp.label or exp.name}: {label}" if several else label,
+                    bounds=SHARES.get(metric),
+                    skip_nan=metric == "return_satisfying",
+                )
                 k_pre = pretrain_end(exp, variant, profile)
                 if k_pre:
                     ax.axvline(k_pre, color=line.get_color(), ls=":", lw=1)
@@ -53,16 +65,17 @@ def _curves(results, profile, number: str, metrics: tuple[str, ...]):
 
 
 for _number, _metrics, _title in (
-        ("6.5", ("return",), "Phi1, SAC-Lagrangian, Case 1 vs Case 2: reward"),
-        ("6.6", ("stl_return",), "Phi1: STL reward"),
-        ("6.7", ("kappa",), "Phi1: the Lagrange multiplier kappa"),
-        ("6.8", ("success_rate",), "Phi1: success rate"),
-        ("6.9", ("return",), "Phi2, Case 1 vs Case 2: reward"),
-        ("6.10", ("stl_return",), "Phi2: normalised STL reward"),
-        ("6.11", ("success_rate",), "Phi2: success rate"),
-        ("6.12", ("return", "stl_return"), "Phi1 Case 2, with vs without pre-processing"),
-        ("6.13", ("return",), "Phi1 Case 2, DDPG-, TD3-, SAC-Lagrangian: reward"),
-        ("6.14", ("stl_return",), "Phi1 Case 2, DDPG-, TD3-, SAC-Lagrangian: STL reward"),
-        ("6.15", ("return", "stl_return"), "Phi1 Case 2, SAC-Lagrangian with vs without double Q"),
-        ("6.5-pid", ("stl_return", "kappa"), "Phi1, kappa by gradient (6.17) vs PID Lagrangian (beyond the dissertation)")):
+    ("6.5", ("return",), "Phi1, SAC-Lagrangian, Case 1 vs Case 2: reward"),
+    ("6.6", ("stl_return",), "Phi1: STL reward"),
+    ("6.7", ("kappa",), "Phi1: the Lagrange multiplier kappa"),
+    ("6.8", ("success_rate",), "Phi1: success rate"),
+    ("6.9", ("return",), "Phi2, Case 1 vs Case 2: reward"),
+    ("6.10", ("stl_return",), "Phi2: normalised STL reward"),
+    ("6.11", ("success_rate",), "Phi2: success rate"),
+    ("6.12", ("return", "stl_return"), "Phi1 Case 2, with vs without pre-processing"),
+    ("6.13", ("return",), "Phi1 Case 2, DDPG-, TD3-, SAC-Lagrangian: reward"),
+    ("6.14", ("stl_return",), "Phi1 Case 2, DDPG-, TD3-, SAC-Lagrangian: STL reward"),
+    ("6.15", ("return", "stl_return"), "Phi1 Case 2, SAC-Lagrangian with vs without double Q"),
+    ("6.5-pid", ("stl_return", "kappa"), "Phi1, kappa by gradient (6.17) vs PID Lagrangian (beyond the dissertation)"),
+):
     figure(_number, _title)(lambda results, profile, n=_number, m=_metrics: _curves(results, profile, n, m))

@@ -1,4 +1,5 @@
 """Score maps over a parameter grid, as in Figs 3.4, 3.6 and 3.9 (colour scale -4000 to -50)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -21,8 +22,9 @@ def score_grid(run: RunResult, metric: str = "score") -> tuple[np.ndarray, np.nd
 def draw_score_grid(ax, run: RunResult, title: str, metric: str = "score"):
     """One panel: xi2 across, xi1 up, score as colour, cells with G <= -2000 marked with a dot."""
     u1, u2, grid = score_grid(run, metric)
-    mesh = ax.pcolormesh(_edges(u2), _edges(u1), np.clip(grid, VMIN, VMAX), vmin=VMIN, vmax=VMAX,
-                         cmap="viridis", shading="flat")
+    mesh = ax.pcolormesh(
+        _edges(u2), _edges(u1), np.clip(grid, VMIN, VMAX), vmin=VMIN, vmax=VMAX, cmap="viridis", shading="flat"
+    )
     bad = np.argwhere(grid <= GOOD_SCORE)
     if len(bad):
         ax.plot(u2[bad[:, 1]], u1[bad[:, 0]], "r.", ms=3, label="G <= -2000")

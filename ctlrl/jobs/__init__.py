@@ -7,6 +7,7 @@ A job turns a task (one or more seeds of one variant, run together as a batch) i
 per-grid-point evaluations, checkpoints and a summary per seed, reported through a
 ``RunContext``; it never touches the database.
 """
+
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
@@ -46,7 +47,7 @@ class Job(ABC):
         member computes exactly what it computes alone."""
         return config["variant"]
 
-    @classmethod
+    @classmethod  # noqa: B027  (a hook with no default checks, not an abstract method)
     def check_config(cls, config: dict) -> None:
         """Cross-field checks on a resolved config; raise schema.FieldError('path: message')."""
 

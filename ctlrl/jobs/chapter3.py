@@ -10,6 +10,7 @@
 The pre-trained networks arrive as the final checkpoints of the chapter3-pretrain runs.
 The learners (torch) are imported inside ``run``: the spec loader imports this module for the schemas.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -26,8 +27,12 @@ from ..systems import xi_pendulum as plant
 from . import Diverged, Job
 from .lqr_grid import grid_points
 
-STAGE1 = {"reproduced": "chapter3-pretrain", "authors": "chapter3-authors", "selected": "chapter3-pretrain-selected",
-          "spread": "chapter3-pretrain-spread-selected"}
+STAGE1 = {
+    "reproduced": "chapter3-pretrain",
+    "authors": "chapter3-authors",
+    "selected": "chapter3-pretrain-selected",
+    "spread": "chapter3-pretrain-spread-selected",
+}
 """Where the basis networks come from: the project's own NAF pre-training (seed 0), the authors' published
 networks, the project's pre-training with the best of several seeds per virtual system kept, or the same
 selection over the project's revised pre-training (L2 on mu's pre-activation, spread starts)."""
@@ -41,11 +46,15 @@ def _names(value):
 
 
 def _stage1_field():
-    return Field("str", "reproduced", choices=tuple(STAGE1),
-                 doc=f"the basis networks: {STAGE1['reproduced']} (the project's pre-training), "
-                     f"{STAGE1['authors']} (the authors' published networks), {STAGE1['selected']} "
-                     f"(the project's pre-training, best of several seeds per virtual system) or {STAGE1['spread']} "
-                     f"(the same selection over chapter3-pretrain-l2-spread)")
+    return Field(
+        "str",
+        "reproduced",
+        choices=tuple(STAGE1),
+        doc=f"the basis networks: {STAGE1['reproduced']} (the project's pre-training), "
+        f"{STAGE1['authors']} (the authors' published networks), {STAGE1['selected']} "
+        f"(the project's pre-training, best of several seeds per virtual system) or {STAGE1['spread']} "
+        f"(the same selection over chapter3-pretrain-l2-spread)",
+    )
 
 
 def load_basis(task, names: list[str]):
@@ -84,12 +93,18 @@ def published_network(file: str, directory: Path = AUTHORS_DIR) -> dict:
     sums = dict(reversed(line.split()) for line in (directory / "SHA256SUMS").read_text().splitlines() if line.strip())
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     if sums.get(file) != digest:
-        raise ValueError(f"{path}: SHA-256 {digest} does not match SHA256SUMS ({sums.get(file)}); "
-                         f"restore the authors' file (SOURCE.md)")
+        raise ValueError(
+            f"{path}: SHA-256 {digest} does not match SHA256SUMS ({sums.get(file)}); "
+            f"restore the authors' file (SOURCE.md)"
+        )
     theirs = torch.load(path, weights_only=True)
     layers = [(theirs[f"linear{i}.weight"], theirs[f"linear{i}.bias"]) for i in range(1, 5)]
-    layers.append((torch.cat([theirs[h + ".weight"] for h in ("V", "mu", "L")]),
-                   torch.cat([theirs[h + ".bias"] for h in ("V", "mu", "L")])))
+    layers.append(
+        (
+            torch.cat([theirs[h + ".weight"] for h in ("V", "mu", "L")]),
+            torch.cat([theirs[h + ".bias"] for h in ("V", "mu", "L")]),
+        )
+    )
     out = {}
     for i, (w, b) in enumerate(layers):
         out[f"layers.{i}.weight"] = w.T.contiguous()[None].float()
@@ -105,7 +120,7 @@ def _member_network(task, key: str) -> dict:
     found = task.inputs[key]
     state = torch.load(found["path"], weights_only=True)
     member = state["runs"].index(found["run"]) if "runs" in state else state["seeds"].index(int(key.rsplit("/", 1)[1]))
-    return {k: v[member:member + 1] for k, v in state["job"]["agent"]["net/net"].items()}
+    return {k: v[member : member + 1] for k, v in state["job"]["agent"]["net/net"].items()}
 
 
 def points(xi: np.ndarray) -> dict[str, list[float]]:
@@ -115,15 +130,20 @@ def points(xi: np.ndarray) -> dict[str, list[float]]:
 def greedy_policies(basis, systems: int):
     """All K policies mu_j*(x) of the basis at once as one numpy policy on states x [K * systems, 2],
     block j (rows j*systems .. (j+1)*systems - 1) following mu_j*."""
+
     def policy(x):
         obs = np.stack([np.sin(x[:, 0]), np.cos(x[:, 0]), x[:, 1]], -1).reshape(basis.K, systems, 3)
         return basis.act(obs, explore=False)[..., 0].reshape(-1)
+
     return policy
 
 
 def score_summary(score: np.ndarray, prefix: str = "") -> dict[str, float]:
-    return {f"{prefix}good_fraction": float(np.mean(score > plant.GOOD_SCORE)), f"{prefix}worst_score": float(score.min()),
-            f"{prefix}median_score": float(np.median(score))}
+    return {
+        f"{prefix}good_fraction": float(np.mean(score > plant.GOOD_SCORE)),
+        f"{prefix}worst_score": float(score.min()),
+        f"{prefix}median_score": float(np.median(score)),
+    }
 
 
 class _Basis(Job):
@@ -140,8 +160,10 @@ class _Basis(Job):
 class NAFScoreJob(_Basis):
     name = "naf-score"
     deterministic = True
-    params = {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
-              "stage1": _stage1_field()}
+    params = {
+        "basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
+        "stage1": _stage1_field(),
+    }
     protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15)")}
 
     def run(self, task, ctx):
@@ -151,7 +173,9 @@ class NAFScoreJob(_Basis):
         x0 = np.tile(task.config["system"]["params"]["x0"], (N * G, 1))
         policy = greedy_policies(basis, G)  # every policy on every system: one batch of N x G rollouts
         sp = task.config["system"]["params"]
-        x, total = plant.rollout_score(policy, np.tile(xi, (N, 1)), x0, task.config["protocol"]["steps"], sp["g"], sp["dt"])
+        x, total = plant.rollout_score(
+            policy, np.tile(xi, (N, 1)), x0, task.config["protocol"]["steps"], sp["g"], sp["dt"]
+        )
         scores = (total + plant.terminal_reward(policy, x)).reshape(N, G)
         metrics, summary = {}, {}
         for j, name in enumerate(names):
@@ -165,8 +189,12 @@ class NAFScoreJob(_Basis):
 class NAFPolicyMapJob(_Basis):
     name = "naf-policy-map"
     deterministic = True
-    params = {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
-              "stage1": _stage1_field(), "x2_max": Field("float", 8.0), "resolution": Field("int", 61, size=True)}
+    params = {
+        "basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
+        "stage1": _stage1_field(),
+        "x2_max": Field("float", 8.0),
+        "resolution": Field("int", 61, size=True),
+    }
     protocol = {}
 
     def run(self, task, ctx):
@@ -202,8 +230,9 @@ class PublishedNAFJob(Job):
         net.net.load_state_dict(state)
         sp, steps = task.config["system"]["params"], task.config["protocol"]["steps"]
         policy = greedy_policies(net, 1)
-        x, total = plant.rollout_score(policy, np.array([[sp["xi1"], sp["xi2"]]]), np.array([sp["x0"]]), steps,
-                                       sp["g"], sp["dt"])
+        x, total = plant.rollout_score(
+            policy, np.array([[sp["xi1"], sp["xi2"]]]), np.array([sp["x0"]]), steps, sp["g"], sp["dt"]
+        )
         score = float((total + plant.terminal_reward(policy, x))[0])
         ctx.curve(steps, {"return": [score]})
         ctx.checkpoint(steps, {"agent": {"net/net": state}})
@@ -222,11 +251,18 @@ class SelectedNAFJob(Job):
     name = "naf-select"
     deterministic = True
     systems = ("xi-pendulum",)
-    params = {"pretrained": Field("str", required=True, doc="the variant (virtual system) of `pretrain` whose seeds compete"),
-              "candidates": Field("list[int]", [0, 1, 2], size=True,
-                                  doc="the seeds of `pretrain` that compete (a size: smoke may run fewer)"),
-              "pretrain": Field("str", PRETRAIN, added=True,
-                                doc="the stage-1 training experiment whose runs compete (NAF networks of its layout)")}
+    params = {
+        "pretrained": Field("str", required=True, doc="the variant (virtual system) of `pretrain` whose seeds compete"),
+        "candidates": Field(
+            "list[int]", [0, 1, 2], size=True, doc="the seeds of `pretrain` that compete (a size: smoke may run fewer)"
+        ),
+        "pretrain": Field(
+            "str",
+            PRETRAIN,
+            added=True,
+            doc="the stage-1 training experiment whose runs compete (NAF networks of its layout)",
+        ),
+    }
     protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15) on its own system")}
 
     @classmethod
@@ -247,16 +283,27 @@ class SelectedNAFJob(Job):
         nets.net.load_state_dict({k: torch.cat([st[k] for st in states]) for k in states[0]})
         policy = greedy_policies(nets, 1)  # candidate j on row j, each on the one own system
         K = len(seeds)
-        x, total = plant.rollout_score(policy, np.tile([[sp["xi1"], sp["xi2"]]], (K, 1)), np.tile([sp["x0"]], (K, 1)),
-                                       task.config["protocol"]["steps"], sp["g"], sp["dt"])
+        x, total = plant.rollout_score(
+            policy,
+            np.tile([[sp["xi1"], sp["xi2"]]], (K, 1)),
+            np.tile([sp["x0"]], (K, 1)),
+            task.config["protocol"]["steps"],
+            sp["g"],
+            sp["dt"],
+        )
         scores = total + plant.terminal_reward(policy, x)
         best = int(np.argmax(scores))
         ctx.curve(task.config["protocol"]["steps"], {"return": [float(scores[best])]})
         ctx.evaluations(0, {"seed": [float(s) for s in seeds]}, {"own_system_score": scores.tolist()})
         ctx.checkpoint(task.config["protocol"]["steps"], {"agent": {"net/net": states[best]}})
         ctx.progress(1, 1)
-        return {0: {"own_system_score": float(scores[best]), "chosen_seed": float(seeds[best]),
-                    "final_norm": float(np.linalg.norm(x[best]))}}
+        return {
+            0: {
+                "own_system_score": float(scores[best]),
+                "chosen_seed": float(seeds[best]),
+                "final_norm": float(np.linalg.norm(x[best])),
+            }
+        }
 
 
 NOISES = ("decay", "gated", "gated-hold")
@@ -264,9 +311,13 @@ NOISES = ("decay", "gated", "gated-hold")
 
 def _noise_params():
     return {
-        "noise": Field("str", "decay", choices=NOISES,
-                       doc="decay: (3.17) 0.1 N(0,1) scaled to 0 over 400 steps; gated: 0.1 N(0,1) while ||x|| >= 0.05, "
-                           "0 below (the text); gated-hold: below 0.05 the last sample is kept (the authors' code)"),
+        "noise": Field(
+            "str",
+            "decay",
+            choices=NOISES,
+            doc="decay: (3.17) 0.1 N(0,1) scaled to 0 over 400 steps; gated: 0.1 N(0,1) while ||x|| >= 0.05, "
+            "0 below (the text); gated-hold: below 0.05 the last sample is kept (the authors' code)",
+        ),
         "noise_scale": Field("float", 0.1),
         "noise_until": Field("int", 400),
         "gate": Field("float", 0.05),
@@ -313,11 +364,19 @@ class LinearQJob(_Basis):
     """
 
     name = "linear-q"
-    params = {"basis": Field("names", ["v1", "v2", "v3", "v4"], check=_names),
-              "alpha": Field("float", 5e-5), "eta": Field("float", 1e-7), "eps_w": Field("float", 1e-9),
-              "gamma": Field("float", 0.99), "stage1": _stage1_field(), **_noise_params()}
-    protocol = {"steps": Field("int", 1000, size=True, doc="K of Algorithm 1"),
-                "trace": Field("bool", False, doc="store x, a and w_j at every step (single-system runs)")}
+    params = {
+        "basis": Field("names", ["v1", "v2", "v3", "v4"], check=_names),
+        "alpha": Field("float", 5e-5),
+        "eta": Field("float", 1e-7),
+        "eps_w": Field("float", 1e-9),
+        "gamma": Field("float", 0.99),
+        "stage1": _stage1_field(),
+        **_noise_params(),
+    }
+    protocol = {
+        "steps": Field("int", 1000, size=True, doc="K of Algorithm 1"),
+        "trace": Field("bool", False, doc="store x, a and w_j at every step (single-system runs)"),
+    }
 
     def run(self, task, ctx):
         from ..agents.stage2 import LinearQ
@@ -328,13 +387,14 @@ class LinearQJob(_Basis):
         S, G = len(seeds), len(xi)
         streams = [s * 100_003 + g for s in seeds for g in range(G)]  # G < 100_003: one stream per (seed, system)
         ramp = ("xi2", *sp["xi2_ramp"]) if sp["xi2_ramp"] else None
-        env = XiPendulumEnv(streams, xi=np.tile(xi, (S, 1)), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp,
-                            g=sp["g"], dt=sp["dt"])
+        env = XiPendulumEnv(
+            streams, xi=np.tile(xi, (S, 1)), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp, g=sp["g"], dt=sp["dt"]
+        )
         learner = LinearQ(basis, S * G, alpha=p["alpha"], gamma=p["gamma"], eta=p["eta"], eps_w=p["eps_w"])
         noise = Exploration(p, streams, "stage2-noise")
         obs = env.reset()
         online = np.zeros(S * G)
-        for k in range(steps + 1):                       # Algorithm 1: k = 0..K
+        for k in range(steps + 1):  # Algorithm 1: k = 0..K
             x = env.x.copy()
             a = np.clip(learner.greedy(obs)[:, 0] + noise(k, x), -1, 1)
             if cfg["protocol"]["trace"]:
@@ -355,16 +415,26 @@ class LinearQJob(_Basis):
         for i in range(S):
             mine = slice(i * G, (i + 1) * G)
             fallbacks = learner.fallbacks[mine]
-            ctx.evaluations(i, points(xi), {
-                "score": online[mine].tolist(), "final_policy_score": final[mine].tolist(),
-                "final_norm": norm[mine].tolist(), "fallback_solves": fallbacks.astype(float).tolist(),
-                "kept_steps": learner.kept[mine].astype(float).tolist(),
-                **{f"w_{n}": w[mine, j].tolist() for j, n in enumerate(p["basis"])}})
-            out[i] = {**score_summary(online[mine]), **score_summary(final[mine], "final_policy/"),
-                      "settled_fraction": float(np.mean(norm[mine] < 0.05)),
-                      "fallback_solves": float(fallbacks.sum()),
-                      "fallback_systems": float(np.count_nonzero(fallbacks)),
-                      "kept_steps": float(learner.kept[mine].sum())}
+            ctx.evaluations(
+                i,
+                points(xi),
+                {
+                    "score": online[mine].tolist(),
+                    "final_policy_score": final[mine].tolist(),
+                    "final_norm": norm[mine].tolist(),
+                    "fallback_solves": fallbacks.astype(float).tolist(),
+                    "kept_steps": learner.kept[mine].astype(float).tolist(),
+                    **{f"w_{n}": w[mine, j].tolist() for j, n in enumerate(p["basis"])},
+                },
+            )
+            out[i] = {
+                **score_summary(online[mine]),
+                **score_summary(final[mine], "final_policy/"),
+                "settled_fraction": float(np.mean(norm[mine] < 0.05)),
+                "fallback_solves": float(fallbacks.sum()),
+                "fallback_systems": float(np.count_nonzero(fallbacks)),
+                "kept_steps": float(learner.kept[mine].sum()),
+            }
         return out
 
     @staticmethod
@@ -375,6 +445,7 @@ class LinearQJob(_Basis):
         def policy(x):
             obs = np.stack([np.sin(x[:, 0]), np.cos(x[:, 0]), x[:, 1]], -1)
             return learner.greedy(obs)[:, 0]
+
         x, total = plant.rollout_score(policy, xi, np.tile(sp["x0"], (len(xi), 1)), steps, g=sp["g"], dt=sp["dt"])
         learner.fallbacks = counted
         return total + plant.terminal_reward(policy, x)
@@ -391,10 +462,18 @@ class NAFOnlineJob(_Basis):
         """No: a transition is kept only when its action is within [-1, 1] (the authors' code), so the
         seeds' buffers fill at different rates, and the batched Adam steps all members together."""
         return False
-    params = {"init_from": Field("str", "", doc="a chapter3-pretrain variant to start from; empty: random"),
-              "lr": Field("float", 5e-5), "batch_size": Field("int", 128), "gamma": Field("float", 0.99),
-              "tau": Field("float", 0.005), "grad_clip": Field("float", 1.0), "hidden": Field("list[int]", [128] * 4),
-              "stage1": _stage1_field(), **_noise_params()}
+
+    params = {
+        "init_from": Field("str", "", doc="a chapter3-pretrain variant to start from; empty: random"),
+        "lr": Field("float", 5e-5),
+        "batch_size": Field("int", 128),
+        "gamma": Field("float", 0.99),
+        "tau": Field("float", 0.005),
+        "grad_clip": Field("float", 1.0),
+        "hidden": Field("list[int]", [128] * 4),
+        "stage1": _stage1_field(),
+        **_noise_params(),
+    }
     protocol = {"steps": Field("int", 1000, size=True), "trace": Field("bool", True)}
 
     def run(self, task, ctx):
@@ -407,8 +486,9 @@ class NAFOnlineJob(_Basis):
         cfg, p = task.config, task.config["agent"]["params"]
         sp, steps, seeds = cfg["system"]["params"], cfg["protocol"]["steps"], task.seeds
         ramp = ("xi2", *sp["xi2_ramp"]) if sp["xi2_ramp"] else None
-        env = XiPendulumEnv(seeds, xi=(sp["xi1"], sp["xi2"]), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp,
-                            g=sp["g"], dt=sp["dt"])
+        env = XiPendulumEnv(
+            seeds, xi=(sp["xi1"], sp["xi2"]), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp, g=sp["g"], dt=sp["dt"]
+        )
         hp = HyperParams(hidden=p["hidden"], lr=p["lr"], gamma=p["gamma"], tau=p["tau"], grad_clip=p["grad_clip"])
         agent = NAF(seeds, env.obs_dim, env.act_dim, hp, task.device)
         if p["init_from"]:

@@ -7,6 +7,7 @@ Design choices (README, "Choices"): undiscounted infinite-horizon LQR; ``design`
 fixed (xi1, xi2), the controller a control engineer with one identified model would deploy on
 every real system, or ``matched``, each grid system's own xi (perfect identification).
 """
+
 from __future__ import annotations
 
 import itertools
@@ -23,8 +24,11 @@ from . import Diverged, Job
 def _design(value):
     if value == "matched":
         return value
-    if (isinstance(value, list) and len(value) == 2
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
+    if (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+    ):
         return [float(v) for v in value]
     raise FieldError(f"expected 'matched' or a model [xi1, xi2] to design on, got {value!r}")
 
@@ -42,8 +46,11 @@ class LQRGridJob(Job):
     version = 1
     deterministic = True
     systems = ("xi-pendulum",)
-    params = {"design": Field("design", [0.5, 27.5], check=_design,
-                              doc="'matched' or [xi1, xi2] of the model the gain is designed on")}
+    params = {
+        "design": Field(
+            "design", [0.5, 27.5], check=_design, doc="'matched' or [xi1, xi2] of the model the gain is designed on"
+        )
+    }
     protocol = {
         "steps": Field("int", 1000, size=True, doc="K of the score (3.15): rewards k = 0..K"),
         "checkpoint_every": Field("int", 100, size=True, doc="steps between checkpoints and curve points"),
@@ -80,8 +87,9 @@ class LQRGridJob(Job):
             score, step = score + partial, step + chunk
             if not np.all(np.isfinite(x)):
                 raise Diverged(f"state became non-finite at step {step}")
-            ctx.curve(step, {"settled_fraction": [settled] * n_seeds,
-                             "mean_partial_score": [float(score.mean())] * n_seeds})
+            ctx.curve(
+                step, {"settled_fraction": [settled] * n_seeds, "mean_partial_score": [float(score.mean())] * n_seeds}
+            )
             import torch  # checkpoints are torch files (weights_only); the spec loader imports this module without it
 
             ctx.checkpoint(step, {"x": torch.from_numpy(x), "score": torch.from_numpy(score)})
@@ -98,6 +106,14 @@ class LQRGridJob(Job):
             "points": float(len(xi)),
         }
         for member in range(len(task.runs)):
-            ctx.evaluations(member, points, {"score": final.tolist(), "final_norm": norm.tolist(),
-                                           "gain_k1": K[:, 0].tolist(), "gain_k2": K[:, 1].tolist()})
+            ctx.evaluations(
+                member,
+                points,
+                {
+                    "score": final.tolist(),
+                    "final_norm": norm.tolist(),
+                    "gain_k1": K[:, 0].tolist(),
+                    "gain_k2": K[:, 1].tolist(),
+                },
+            )
         return {member: dict(summary) for member in range(len(task.runs))}

@@ -10,6 +10,7 @@ task, the discounted STL-reward sum of a tau-CMDP). The trainer names no environ
 The learners (torch) are imported when a run is built, not here: the spec loader reads these
 classes for their schemas only.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -25,10 +26,14 @@ from . import Job
 def _rates(value):
     if isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0:
         return [float(value)]
-    if isinstance(value, list) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0
-                                                 for v in value):
+    if (
+        isinstance(value, list)
+        and value
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0 for v in value)
+    ):
         return [float(v) for v in value]
     raise FieldError(f"expected a positive learning rate or a list of them (one per seed), got {value!r}")
+
 
 LOOP_PARAMS = {  # what the training loop reads, for every algorithm (agents/loop.py LoopConfig)
     "batch_size": Field("int", 64),
@@ -36,7 +41,9 @@ LOOP_PARAMS = {  # what the training loop reads, for every algorithm (agents/loo
     "warmup_steps": Field("int", 0, size=True, doc="uniformly random actions first"),
     "learning_starts": Field("int", 0, size=True),
     "updates_per_step": Field("int", 1),
-    "noise": Field("str", "ou", choices=NOISES, doc="ou | ou-4.9 | ou-4.10 (OU with the Chapter 4 schedules) | gaussian | none"),
+    "noise": Field(
+        "str", "ou", choices=NOISES, doc="ou | ou-4.9 | ou-4.10 (OU with the Chapter 4 schedules) | gaussian | none"
+    ),
     "noise_sigma": Field("float", 0.3),
     "noise_theta": Field("float", 0.15, doc="OU only"),
 }
@@ -46,8 +53,13 @@ LAGRANGIAN_PARAMS = {  # the tau-CMDP form (Sec. 6.4), read when l_stl is set
     "kappa0": Field("float", 1.0),
     "pretrain_updates": Field("int", 0, size=True, doc="K_pre: updates on the STL reward only"),
     "handover_updates": Field("int", 0, size=True, doc="updates over which the objective moves smoothly"),
-    "multiplier": Field("str", "gradient", choices=("gradient", "pid"), added=True,
-                        doc="kappa's update: gradient (6.11)/(6.17), or PID (Stooke et al. 2020; agents/multiplier.py)"),
+    "multiplier": Field(
+        "str",
+        "gradient",
+        choices=("gradient", "pid"),
+        added=True,
+        doc="kappa's update: gradient (6.11)/(6.17), or PID (Stooke et al. 2020; agents/multiplier.py)",
+    ),
     "kappa_kp": Field("float", 0.05, added=True, doc="PID: proportional gain on l_STL - Q_s"),
     "kappa_ki": Field("float", 5e-6, added=True, doc="PID: integral gain (per update)"),
     "kappa_kd": Field("float", 0.0, added=True, doc="PID: gain on the rise of the violation"),
@@ -55,9 +67,13 @@ LAGRANGIAN_PARAMS = {  # the tau-CMDP form (Sec. 6.4), read when l_stl is set
 
 
 def _actor_critic(actor_lr, critic_lr, tau) -> dict:
-    return {"hidden": Field("list[int]", [256, 256], doc="hidden layer sizes"),
-            "actor_lr": Field("float", actor_lr), "critic_lr": Field("float", critic_lr),
-            "gamma": Field("float", 0.99), "tau": Field("float", tau, doc="soft target update rate (2.18)")}
+    return {
+        "hidden": Field("list[int]", [256, 256], doc="hidden layer sizes"),
+        "actor_lr": Field("float", actor_lr),
+        "critic_lr": Field("float", critic_lr),
+        "gamma": Field("float", 0.99),
+        "tau": Field("float", tau, doc="soft target update rate (2.18)"),
+    }
 
 
 PROTOCOL = {
@@ -68,7 +84,9 @@ PROTOCOL = {
     "eval_x0": Field("list[angle]", [], doc="fixed initial state for evaluation (Ch. 3/4); empty: draw from p0"),
     "checkpoint_every": Field("int", 10_000, size=True),
     "eval_steps": Field("int", 0, doc="episode length of evaluation; 0: the training episode length"),
-    "record_trajectories": Field("int", 0, size=True, doc="store this many trajectories of the final policy (Fig. 5.11)"),
+    "record_trajectories": Field(
+        "int", 0, size=True, doc="store this many trajectories of the final policy (Fig. 5.11)"
+    ),
 }
 
 
@@ -99,7 +117,7 @@ def evaluator(systems: list[dict], seeds: list[int], protocol: dict, gamma: floa
         traj = [{k: v.reshape(K, E, -1)[:, :keep].copy() for k, v in env.recorded().items()}] if keep else []
         for _ in range(env.episode_steps):
             a = agent.act(obs.reshape(K, E, -1), explore=False).reshape(K * E, -1)
-            obs, r, term, trunc, info = env.step(a)
+            obs, r, _, _, info = env.step(a)
             if keep:
                 traj.append({k: v.reshape(K, E, -1)[:, :keep].copy() for k, v in env.recorded().items()})
             ret += disc * r
@@ -109,9 +127,14 @@ def evaluator(systems: list[dict], seeds: list[int], protocol: dict, gamma: floa
             for key, metric in env.averaged_metrics().items():
                 averaged[metric] += info[key]
             disc *= gamma
-        per_episode = {"return": ret, "total_reward": total, "average_reward": total / env.episode_steps,
-                       **extra, **{m: v / env.episode_steps for m, v in averaged.items()},
-                       **env.evaluation_metrics(info)}
+        per_episode = {
+            "return": ret,
+            "total_reward": total,
+            "average_reward": total / env.episode_steps,
+            **extra,
+            **{m: v / env.episode_steps for m, v in averaged.items()},
+            **env.evaluation_metrics(info),
+        }
         out = {name: np.asarray(v, float).reshape(K, E).mean(1) for name, v in per_episode.items()}
         if env.discounted_metrics() and "success_rate" in per_episode:  # a constrained task (Sec. 6.4): the trade-off
             met = np.asarray(per_episode["success_rate"]).reshape(K, E) > 0.5
@@ -171,10 +194,16 @@ class TrainJob(Job):
         p = config["agent"]["params"]
         if not free_system or any(isinstance(p[k], list) and len(p[k]) != 1 for k in cls.member_params):
             return super().batch_key(config)
-        shared = {**config, "seed": None, "inputs": None,
-                  "system": {**config["system"], "params": {k: v for k, v in config["system"]["params"].items()
-                                                            if k not in free_system}},
-                  "agent": {**config["agent"], "params": {k: v for k, v in p.items() if k not in cls.member_params}}}
+        shared = {
+            **config,
+            "seed": None,
+            "inputs": None,
+            "system": {
+                **config["system"],
+                "params": {k: v for k, v in config["system"]["params"].items() if k not in free_system},
+            },
+            "agent": {**config["agent"], "params": {k: v for k, v in p.items() if k not in cls.member_params}},
+        }
         return "members:" + work_key(shared)
 
     @classmethod
@@ -185,17 +214,22 @@ class TrainJob(Job):
                 raise FieldError(f"protocol.{key}: must be at least 1, got {proto[key]}")
         system = config["system"]
         if p.get("l_stl") is not None and not envs.lookup(system["name"]).entry.constrained(system["params"]):
-            raise FieldError(f"agent.params.l_stl: the Lagrangian form needs a constrained MDP (a second reward, "
-                             f"Sec. 6.4); system {system['name']!r} with these params is not one")
+            raise FieldError(
+                f"agent.params.l_stl: the Lagrangian form needs a constrained MDP (a second reward, "
+                f"Sec. 6.4); system {system['name']!r} with these params is not one"
+            )
 
     @classmethod
     def make_config(cls, system: str, system_params: dict, params: dict, protocol: dict) -> dict:
         """A resolved run config from partial parameters, defaults filled from the schemas (for code and benches)."""
         from ..schema import resolve_params
 
-        return {"system": {"name": system, "params": envs.lookup(system).entry.resolve(system_params)},
-                "agent": {"algo": cls.name, "params": resolve_params(cls.params, params, "params")},
-                "protocol": resolve_params(cls.protocol, protocol, "protocol"), "grid": {}}
+        return {
+            "system": {"name": system, "params": envs.lookup(system).entry.resolve(system_params)},
+            "agent": {"algo": cls.name, "params": resolve_params(cls.params, params, "params")},
+            "protocol": resolve_params(cls.protocol, protocol, "protocol"),
+            "grid": {},
+        }
 
     @classmethod
     def hyperparams(cls, params: dict, act_scale: float):
@@ -224,12 +258,22 @@ class TrainJob(Job):
         env = envs.make(systems, seeds)
         hp = self.hyperparams(p, float(env.action_high[0]))
         agent = self.agent_class()(seeds, env.obs_dim, env.act_dim, hp, device)
-        loop = LoopConfig(steps=config["protocol"]["steps"], eval_every=config["protocol"]["eval_every"],
-                          checkpoint_every=config["protocol"]["checkpoint_every"],
-                          record_trajectories=config["protocol"]["record_trajectories"],
-                          **{k: p[k] for k in LOOP_PARAMS})
-        return Trainer(agent, env, loop, evaluator(systems, seeds, config["protocol"], hp.gamma), seeds, device,
-                       initial=lambda n: initial_observations(systems, seeds, n))
+        loop = LoopConfig(
+            steps=config["protocol"]["steps"],
+            eval_every=config["protocol"]["eval_every"],
+            checkpoint_every=config["protocol"]["checkpoint_every"],
+            record_trajectories=config["protocol"]["record_trajectories"],
+            **{k: p[k] for k in LOOP_PARAMS},
+        )
+        return Trainer(
+            agent,
+            env,
+            loop,
+            evaluator(systems, seeds, config["protocol"], hp.gamma),
+            seeds,
+            device,
+            initial=lambda n: initial_observations(systems, seeds, n),
+        )
 
     def run(self, task, ctx):
         return self.build(task.config, task.seeds, task.device, [r.config for r in task.runs]).run(ctx)
@@ -240,13 +284,20 @@ class NAFJob(TrainJob):
 
     name = "naf"
     agent = "naf:NAF"
-    params = {"hidden": Field("list[int]", [128, 128, 128, 128], doc="hidden layer sizes"),
-              "lr": Field("rates", 1e-4, check=_rates, doc="one rate, or one per seed"),
-              "gamma": Field("float", 0.99), "tau": Field("float", 0.005, doc="soft target update rate (2.18)"),
-              "grad_clip": Field("float", None, doc="per-member gradient norm clip; none: no clipping"),
-              "mu_penalty": Field("float", 0.0, added=True,
-                                  doc="L2 weight on mu's pre-activation (the project's, beyond the text); 0: the text's loss"),
-              **LOOP_PARAMS}
+    params = {
+        "hidden": Field("list[int]", [128, 128, 128, 128], doc="hidden layer sizes"),
+        "lr": Field("rates", 1e-4, check=_rates, doc="one rate, or one per seed"),
+        "gamma": Field("float", 0.99),
+        "tau": Field("float", 0.005, doc="soft target update rate (2.18)"),
+        "grad_clip": Field("float", None, doc="per-member gradient norm clip; none: no clipping"),
+        "mu_penalty": Field(
+            "float",
+            0.0,
+            added=True,
+            doc="L2 weight on mu's pre-activation (the project's, beyond the text); 0: the text's loss",
+        ),
+        **LOOP_PARAMS,
+    }
 
 
 class DDPGJob(TrainJob):
@@ -263,10 +314,15 @@ class TD3Job(TrainJob):
 
     name = "td3"
     agent = "actor_critic:DeterministicActorCritic"
-    params = {**_actor_critic(3e-4, 3e-4, 0.01), "twin": Field("bool", True, doc="double Q"),
-              "smoothing_sigma": Field("float", 0.2, doc="target smoothing (2.26)"),
-              "smoothing_clip": Field("float", 0.5), "policy_delay": Field("int", 2),
-              **LOOP_PARAMS, **LAGRANGIAN_PARAMS}
+    params = {
+        **_actor_critic(3e-4, 3e-4, 0.01),
+        "twin": Field("bool", True, doc="double Q"),
+        "smoothing_sigma": Field("float", 0.2, doc="target smoothing (2.26)"),
+        "smoothing_clip": Field("float", 0.5),
+        "policy_delay": Field("int", 2),
+        **LOOP_PARAMS,
+        **LAGRANGIAN_PARAMS,
+    }
 
 
 class SACJob(TrainJob):
@@ -274,11 +330,16 @@ class SACJob(TrainJob):
 
     name = "sac"
     agent = "sac:SAC"
-    params = {**_actor_critic(3e-4, 3e-4, 0.01), "twin": Field("bool", True, doc="double Q"),
-              "alpha0": Field("float", 1.0), "alpha_lr": Field("float", 3e-4),
-              "target_entropy": Field("float", None, doc="H0; none: minus the action dimension"),
-              **LOOP_PARAMS, "noise": Field("str", "none", choices=NOISES),
-              **LAGRANGIAN_PARAMS}
+    params = {
+        **_actor_critic(3e-4, 3e-4, 0.01),
+        "twin": Field("bool", True, doc="double Q"),
+        "alpha0": Field("float", 1.0),
+        "alpha_lr": Field("float", 3e-4),
+        "target_entropy": Field("float", None, doc="H0; none: minus the action dimension"),
+        **LOOP_PARAMS,
+        "noise": Field("str", "none", choices=NOISES),
+        **LAGRANGIAN_PARAMS,
+    }
 
 
 ALGORITHM_JOBS = {job.name: job for job in (NAFJob, DDPGJob, TD3Job, SACJob)}

@@ -5,6 +5,7 @@ node evaluates itself over a time range (``Formula.evaluate_range``). Temporal o
 the van Herk / Gil-Werman sliding-window algorithm: O(T) per window size, no Python loop over
 time steps or batch elements.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -36,4 +37,4 @@ def sliding(x: np.ndarray, width: int, take_min: bool) -> np.ndarray:
     prefix = ufunc.accumulate(xb, axis=-1).reshape(padded.shape)
     suffix = ufunc.accumulate(xb[..., ::-1], axis=-1)[..., ::-1].reshape(padded.shape)
     m = n - width + 1
-    return ufunc(suffix[..., :m], prefix[..., width - 1:width - 1 + m])
+    return ufunc(suffix[..., :m], prefix[..., width - 1 : width - 1 + m])

@@ -3,6 +3,7 @@
 A formula is an immutable tree over named signals. ``robustness`` and ``satisfied`` accept a
 trajectory of shape (T, n) or a batch (B, T, n) and are vectorised over time and batch.
 """
+
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
@@ -26,10 +27,10 @@ class Formula(ABC):
     def horizon(self) -> int:
         """hrz(phi) of (5.4): the number of steps after t the formula looks at."""
 
-    def children(self) -> tuple["Formula", ...]:
+    def children(self) -> tuple[Formula, ...]:
         return ()
 
-    def predicates(self) -> list["Predicate"]:
+    def predicates(self) -> list[Predicate]:
         """The distinct predicates of the tree, in first-seen order."""
         seen: list[Predicate] = []
         stack = [self]
@@ -62,14 +63,18 @@ class Formula(ABC):
     def _prepare(self, traj, t: int) -> tuple[np.ndarray, dict]:
         traj = np.asarray(traj, dtype=float)
         if traj.ndim not in (2, 3) or traj.shape[-1] != len(self.signals):
-            raise STLError(f"expected a trajectory of shape (T, {len(self.signals)}) or (B, T, {len(self.signals)}) "
-                           f"for signals {self.signals}, got {traj.shape}")
+            raise STLError(
+                f"expected a trajectory of shape (T, {len(self.signals)}) or (B, T, {len(self.signals)}) "
+                f"for signals {self.signals}, got {traj.shape}"
+            )
         if t < 0:
             raise STLError(f"t must be >= 0, got {t}")
         need = t + self.horizon + 1
         if traj.shape[-2] < need:
-            raise STLError(f"the trajectory has {traj.shape[-2]} steps but evaluating at t = {t} needs "
-                           f"t + horizon + 1 = {need} (horizon {self.horizon})")
+            raise STLError(
+                f"the trajectory has {traj.shape[-2]} steps but evaluating at t = {t} needs "
+                f"t + horizon + 1 = {need} (horizon {self.horizon})"
+            )
         preds = self.predicates()
         return evaluate.predicate_margins(traj, preds), {p: i for i, p in enumerate(preds)}
 
@@ -91,13 +96,13 @@ class Formula(ABC):
         return self.evaluate_range(margins, index, 0, margins.shape[-2] - self.horizon, False)
 
     # -- operators for building formulas in Python ----------------------------------------
-    def __and__(self, other: "Formula") -> "Formula":
+    def __and__(self, other: Formula) -> Formula:
         return And(self, other)
 
-    def __or__(self, other: "Formula") -> "Formula":
+    def __or__(self, other: Formula) -> Formula:
         return Or(self, other)
 
-    def __invert__(self) -> "Formula":
+    def __invert__(self) -> Formula:
         return Not(self)
 
 
@@ -127,7 +132,7 @@ class Predicate(Formula):
         return self.op in ("<=", "<")
 
     def evaluate_range(self, margins, index, start, length, boolean):
-        m = margins[..., start:start + length, index[self]]
+        m = margins[..., start : start + length, index[self]]
         if boolean:
             return _COMPARE[self.op](m, 0.0)
         return -m if self.upper else m
@@ -195,8 +200,10 @@ class _Binary(Formula):
         return (self.left, self.right)
 
     def evaluate_range(self, margins, index, start, length, boolean):
-        return self._combine(self.left.evaluate_range(margins, index, start, length, boolean),
-                             self.right.evaluate_range(margins, index, start, length, boolean))
+        return self._combine(
+            self.left.evaluate_range(margins, index, start, length, boolean),
+            self.right.evaluate_range(margins, index, start, length, boolean),
+        )
 
     def __str__(self) -> str:
         return f"{_wrap(self.left, type(self))} {self._symbol} {_wrap(self.right)}"
@@ -269,4 +276,3 @@ def axis_box(body: Formula) -> dict[str, tuple[float, float]] | None:
         lo, hi = box.setdefault(p.signals[i], [-np.inf, np.inf])
         box[p.signals[i]] = [lo, min(hi, bound)] if p.upper else [max(lo, bound), hi]
     return {k: (lo, hi) for k, (lo, hi) in box.items()}
-

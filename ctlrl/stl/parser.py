@@ -9,6 +9,7 @@ Grammar (loosest first)::
     affine    := ['-'] term (('+' | '-') ['-'] term)*
     term      := NUMBER ['*' NAME] | NAME | NUMBER NAME
 """
+
 from __future__ import annotations
 
 import re
@@ -16,13 +17,16 @@ from dataclasses import dataclass
 
 from .formula import OPS, And, Formula, Not, Or, Predicate, Temporal
 
-_TOKEN = re.compile(r"""
+_TOKEN = re.compile(
+    r"""
     (?P<ws>\s+)
   | (?P<num>(\d+\.\d*|\.\d+|\d+)([eE][-+]?\d+)?)
   | (?P<op><=|>=|<|>)
   | (?P<name>[A-Za-z_][A-Za-z_0-9]*)
   | (?P<punct>[!&|()\[\],+\-*])
-""", re.VERBOSE)
+""",
+    re.VERBOSE,
+)
 
 
 class STLSyntaxError(ValueError):
@@ -110,8 +114,9 @@ class _Parser:
             close = self.tok
             self.expect("]", "']' closing the interval")
             if a > b:
-                raise STLSyntaxError(f"reversed interval [{a},{b}]: the start must not exceed the end",
-                                     self.text, close.col)
+                raise STLSyntaxError(
+                    f"reversed interval [{a},{b}]: the start must not exceed the end", self.text, close.col
+                )
             return Temporal(tok.value, a, b, self.unary())
         if tok.value == "(" and self._paren_is_formula():
             self.i += 1
@@ -131,8 +136,11 @@ class _Parser:
                 depth -= 1
                 if depth == 0:
                     return not (self.toks[j + 1].kind == "op")
-            elif depth == 1 and (t.kind == "op" or t.value in ("&", "|", "!") or
-                                 (t.value in ("G", "F") and self.toks[j + 1].value == "[")):
+            elif depth == 1 and (
+                t.kind == "op"
+                or t.value in ("&", "|", "!")
+                or (t.value in ("G", "F") and self.toks[j + 1].value == "[")
+            ):
                 return True
             j += 1
         return True
@@ -213,8 +221,9 @@ class _Parser:
         if tok.kind != "name":
             self.fail("expected a signal name after '*'")
         if tok.value not in self.signals:
-            raise STLSyntaxError(f"unknown signal {tok.value!r}; the signals are {', '.join(self.signals)}",
-                                 self.text, tok.col)
+            raise STLSyntaxError(
+                f"unknown signal {tok.value!r}; the signals are {', '.join(self.signals)}", self.text, tok.col
+            )
         self.i += 1
         return self.signals.index(tok.value)
 

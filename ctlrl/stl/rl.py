@@ -6,6 +6,7 @@ environments and gives, every step and without a Python loop over the batch, the
 robustness, the STL reward (5.15)/(5.16) and the transformed flags (5.19) with their one-step
 updates (5.20)-(5.23).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -67,8 +68,10 @@ def task(phi: Formula) -> Task:
         elif isinstance(node, Temporal) and not node.child.is_temporal:
             subs.append(SubFormula(node.op, node.a, node.b, node.child))
         else:
-            raise STLError(f"the inner formula must combine sub-formulae G[ts,te] / F[ts,te] of non-temporal "
-                           f"formulae with & and | (5.1); {node} does not fit")
+            raise STLError(
+                f"the inner formula must combine sub-formulae G[ts,te] / F[ts,te] of non-temporal "
+                f"formulae with & and | (5.1); {node} does not fit"
+            )
 
     collect(phi.child)
     return Task(phi, phi.child, phi.op, phi.b, phi.child.horizon + 1, tuple(subs))
@@ -116,7 +119,7 @@ def flag_values(sub: SubFormula, sat: np.ndarray) -> np.ndarray:
     ``sat`` [..., tau] holds x^tau[l] |= varphi_i for l = 0..tau-1; the result is in
     (0, 1] or -inf (max of the empty set).
     """
-    seg = sat[..., sub.ts:sub.te + 1]
+    seg = sat[..., sub.ts : sub.te + 1]
     width = sub.te - sub.ts + 1
     if sub.op == "F":  # the latest l in [ts, te] with x[l] |= varphi: (l - ts + 1) / width
         hit = seg.any(axis=-1)
@@ -179,8 +182,7 @@ def _combine_fn(node: Formula, subs: tuple[SubFormula, ...]):
 
 def _closed(node: Formula) -> bool:
     """No negation and no strict comparison: then x |= node exactly when its robustness >= 0."""
-    return all(not isinstance(n, Not) and not (isinstance(n, Predicate) and n.op in ("<", ">"))
-               for n in node.walk())
+    return all(not isinstance(n, Not) and not (isinstance(n, Predicate) and n.op in ("<", ">")) for n in node.walk())
 
 
 class STLMonitor:
@@ -223,8 +225,10 @@ class STLMonitor:
         groups: dict = {}
         for j, s in enumerate(subs):
             groups.setdefault((s.ts, s.te + 1, np.minimum if s.op == "G" else np.maximum), []).append(j)
-        self._groups = [(a, b, red, slice(None) if cols == list(range(len(subs))) else np.array(cols))
-                        for (a, b, red), cols in groups.items()]
+        self._groups = [
+            (a, b, red, slice(None) if cols == list(range(len(subs))) else np.array(cols))
+            for (a, b, red), cols in groups.items()
+        ]
         self._te = np.array([s.te for s in subs])
         self._cols = np.arange(len(subs))
         self._newest = bool(np.all(self._te == self.tau - 1))
@@ -253,7 +257,7 @@ class STLMonitor:
         return rob, sat
 
     def _window(self, buf: np.ndarray) -> np.ndarray:
-        return buf[:, :, self.i + 1:self.i + 1 + self.tau]
+        return buf[:, :, self.i + 1 : self.i + 1 + self.tau]
 
     def _window_sat(self) -> np.ndarray:
         return self._window(self.rob) >= 0 if self.sat is None else self._window(self.sat)
@@ -277,11 +281,11 @@ class STLMonitor:
             lo = self.i + 1
             if len(self._groups) == 1:
                 a, b, red, _ = self._groups[0]
-                values = red.reduce(self.rob[:, :, lo + a:lo + b], axis=-1)
+                values = red.reduce(self.rob[:, :, lo + a : lo + b], axis=-1)
             else:
                 values = np.empty(self.fhat.shape)
                 for a, b, red, cols in self._groups:
-                    values[:, cols] = red.reduce(self.rob[:, cols, lo + a:lo + b], axis=-1)
+                    values[:, cols] = red.reduce(self.rob[:, cols, lo + a : lo + b], axis=-1)
             self._rho = self._combine(values)
         return self._rho
 
@@ -306,7 +310,7 @@ class STLMonitor:
             entering = self.rob[:, self._cols, self.i + 1 + self._te] >= 0
         else:
             entering = self.sat[:, self._cols, self.i + 1 + self._te]
-        if self._ops == "F":    # (5.21)/(5.23)
+        if self._ops == "F":  # (5.21)/(5.23)
             self.fhat = np.where(entering, 0.5, np.maximum(self.fhat - self._step, -0.5))
         elif self._ops == "G":  # (5.20)/(5.22)
             self.fhat = np.where(entering, np.minimum(self.fhat + self._step, 0.5), -0.5)

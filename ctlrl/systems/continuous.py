@@ -1,4 +1,5 @@
 """The Chapter 4 plants in continuous time: pendulum (4.7) and Lorenz (4.8), with outputs (4.16)/(4.18)."""
+
 from __future__ import annotations
 
 import math
@@ -64,5 +65,6 @@ def pendulum(g: float = 9.81, kappa: float = 0.05) -> Plant:
 
 
 def lorenz(p1: float = 10.0, p2: float = 28.0, p3: float = 8.0 / 3.0) -> Plant:
-    return Plant("lorenz", lorenz_deriv, (p1, p2, p3), 3, 2, 7.0, (-15.0, -15.0, 10.0), (15.0, 15.0, 50.0),
-                 (9.0, -9.0, 18.0))
+    return Plant(
+        "lorenz", lorenz_deriv, (p1, p2, p3), 3, 2, 7.0, (-15.0, -15.0, 10.0), (15.0, 15.0, 50.0), (9.0, -9.0, 18.0)
+    )

@@ -3,13 +3,15 @@
 Chapter 4 delays are integer numbers of RK4 sub-steps delta (tau = eps delta, eps ~ DU(192, 320)
 for Delta = 2^-4, delta = 2^-10), so an action's arrival falls exactly on a sub-step.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 
-def repair_order(eps_sc: np.ndarray, eps_ca: np.ndarray, prev_sc: np.ndarray, prev_ca: np.ndarray,
-                 period: int, first: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def repair_order(
+    eps_sc: np.ndarray, eps_ca: np.ndarray, prev_sc: np.ndarray, prev_ca: np.ndarray, period: int, first: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Appendix C: keep outputs and actions in order, in sub-steps (period = Delta / delta).
 
     Condition 1 needs tau_sc,k+1 >= tau_sc,k - Delta; if a sample breaks it, tau_sc,k+1 =
@@ -41,8 +43,9 @@ class Chapter4Delays:
         k = np.asarray(k, dtype=np.int64)
         if not self.enabled:
             return k * self.period
-        sc, ca = repair_order(eps[:, 0].astype(np.int64), eps[:, 1].astype(np.int64),
-                              self.prev_sc, self.prev_ca, self.period, k == 0)
+        sc, ca = repair_order(
+            eps[:, 0].astype(np.int64), eps[:, 1].astype(np.int64), self.prev_sc, self.prev_ca, self.period, k == 0
+        )
         self.prev_sc, self.prev_ca = sc, ca
         return k * self.period + sc + ca
 

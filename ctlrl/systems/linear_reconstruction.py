@@ -1,4 +1,5 @@
 """Appendix A: the state of an observable linear system from past inputs and outputs, x_k = M_u u + M_y y (A-10)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -28,15 +29,15 @@ def reconstruction_matrices(Ad: np.ndarray, Bd: np.ndarray, Cd: np.ndarray, s: i
     n, m = Bd.shape
     p = Cd.shape[0]
     powers = [np.linalg.matrix_power(Ad, i) for i in range(s + 1)]
-    Mc = np.hstack([powers[i] @ Bd for i in range(s)])                      # [B, AB, ..., A^{s-1}B]
-    Mo = np.vstack([Cd @ powers[s - 1 - r] for r in range(s)])              # rows y_{k-1} .. y_{k-s}
+    Mc = np.hstack([powers[i] @ Bd for i in range(s)])  # [B, AB, ..., A^{s-1}B]
+    Mo = np.vstack([Cd @ powers[s - 1 - r] for r in range(s)])  # rows y_{k-1} .. y_{k-s}
     T = np.zeros((s * p, s * m))
-    for r in range(s):          # y_{k-1-r} depends on u_{k-2-r}, ..., u_{k-s}
+    for r in range(s):  # y_{k-1-r} depends on u_{k-2-r}, ..., u_{k-s}
         for c in range(r + 1, s):
-            T[r * p:(r + 1) * p, c * m:(c + 1) * m] = Cd @ powers[c - r - 1] @ Bd
+            T[r * p : (r + 1) * p, c * m : (c + 1) * m] = Cd @ powers[c - r - 1] @ Bd
     if np.linalg.matrix_rank(Mo) < n:
         raise ValueError(f"s = {s} is below the observability index: M_o has rank {np.linalg.matrix_rank(Mo)} < {n}")
-    Mo_plus = np.linalg.solve(Mo.T @ Mo, Mo.T)                               # (A-8)
+    Mo_plus = np.linalg.solve(Mo.T @ Mo, Mo.T)  # (A-8)
     My = powers[s] @ Mo_plus
     Mu = Mc - powers[s] @ Mo_plus @ T
     return Mu, My

@@ -4,6 +4,7 @@ Compiled with numba: a control period of the Chapter 4 plants is 64 RK4 sub-step
 delta = 2^-10 per environment, which numpy cannot do fast for small batches (per-call
 overhead dominates), so the loop over sub-steps and environments runs compiled.
 """
+
 from __future__ import annotations
 
 import numpy as np

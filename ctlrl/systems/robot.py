@@ -1,10 +1,11 @@
 """The two-wheeled robot of Chapters 5 and 6, (5.24)/(6.21), batched."""
+
 from __future__ import annotations
 
 import numpy as np
 
-DT = 0.1          # Delta
-NOISE = 0.01      # Delta_w = 0.01 I_3
+DT = 0.1  # Delta
+NOISE = 0.01  # Delta_w = 0.01 I_3
 
 
 def step(x: np.ndarray, u: np.ndarray, noise: np.ndarray, dt: float = DT, noise_scale: float = NOISE) -> np.ndarray:

@@ -3,6 +3,7 @@
 Every function takes arrays with a leading batch axis: a batch of B systems, each with its own
 xi, steps in one call. The 450 systems of Xi_plot are one batch.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,7 +13,6 @@ DT = 2.0**-4
 R1 = np.diag([1.0, 0.1])  # reward weights of (3.2), Sec. 3.3
 R2 = 10.0
 GOOD_SCORE = -2000.0  # "performs well" iff G > -2000 (Sec. 3.3)
-
 
 
 def wrap_angle(theta: np.ndarray) -> np.ndarray:

@@ -682,6 +682,25 @@ def _reference_file(path: Path, option: str) -> dict:
         raise UsageError(f"{option} {path}: not a ctlrl reference file ({type(e).__name__}: {e})") from None
 
 
+@app.command()
+@guarded
+def report(
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    from_file: Path | None = typer.Option(None, "--from", help="a reference file instead of the database"),
+    out_dir: Path = typer.Option(Path("docs") / "report", "--out", help="where the pages and figures go"),
+    images: bool = typer.Option(True, "--images/--no-images", help="draw the figures (PNG for the web)"),
+):
+    """Write the stored results as Markdown: an index and one page per chapter with its figures, their
+    captions, the verdicts of their claims and the chapter's reading (docs/readings/chapterN.md)."""
+    from . import report as rp
+
+    paths.writable_dir(out_dir, "--out")
+    results, profile = _results(profile, from_file)
+    written = rp.write(results, profile, str(from_file or results.source), out_dir, images=images)
+    for p in written:
+        out.print(f"wrote {p}")
+
+
 # -- bench -------------------------------------------------------------------------------------
 @app.command()
 @guarded

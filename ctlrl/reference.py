@@ -240,64 +240,64 @@ def compare(ref: dict, new: dict) -> tuple[list[str], list[str]]:
     return compared, diffs
 
 
-def spread(data: dict, a: str, b: str) -> dict[str, float]:
-    """Per run held by both machine types ``a`` and ``b``: the largest relative difference over every
-    number it stores (0.0: bit-identical), |x - y| / max(|x|, |y|), a NaN on one side only counting 1."""
+def spread(data: dict, a: str, b: str) -> dict[str, list[float]]:
+    """Per run held by both machine types ``a`` and ``b``: the relative difference |x - y| / max(|x|, |y|) of
+    each summary value (the numbers claims read; 0.0: the same bits; a NaN or infinity on one side only: 1)."""
     data = normalised(data)
-    runs = {
-        m: {f"{r['experiment']}/{r['variant']}/seed{r['seed']}": r for r in of_machine(data, m)["runs"]} for m in (a, b)
-    }
-
-    def values(obj):
-        if isinstance(obj, dict):
-            for k in sorted(obj):
-                yield from values(obj[k])
-        elif isinstance(obj, list):
-            for v in obj:
-                yield from values(v)
-        elif isinstance(obj, (int, float, type(None))) and not isinstance(obj, bool):
-            yield _num(obj)
-
+    runs = {m: {_label(r): r for r in of_machine(data, m)["runs"]} for m in (a, b)}
     out = {}
     for name in sorted(set(runs[a]) & set(runs[b])):
-        worst = 0.0
-        xs = list(values({p: runs[a][name][p] for p in ("summary", "curves", "evaluations")}))
-        ys = list(values({p: runs[b][name][p] for p in ("summary", "curves", "evaluations")}))
-        if len(xs) != len(ys):
-            out[name] = math.inf
-            continue
-        for x, y in zip(xs, ys):
+        xa, xb = runs[a][name]["summary"], runs[b][name]["summary"]
+        diffs = []
+        for k in sorted(set(xa) & set(xb)):
+            x, y = _num(xa[k]), _num(xb[k])
             if _same(x, y):
-                continue
-            if math.isnan(x) or math.isnan(y) or math.isinf(x) or math.isinf(y):
-                worst = max(worst, 1.0)
+                diffs.append(0.0)
+            elif not (math.isfinite(x) and math.isfinite(y)):
+                diffs.append(1.0)
             else:
-                worst = max(worst, abs(x - y) / max(abs(x), abs(y)))
-        out[name] = worst
+                diffs.append(abs(x - y) / max(abs(x), abs(y)))
+        out[name] = diffs
     return out
 
 
+def _label(r: dict) -> str:
+    return f"{r['experiment']}/{r['variant']}/seed{r['seed']}"
+
+
 def spread_table(data: dict, a: str, b: str) -> str:
-    """Markdown: per experiment, how far machine types ``a`` and ``b`` stand apart on the runs both hold
-    (runs bit-identical, median and largest relative difference of a run's numbers; reference.spread)."""
+    """Markdown: per experiment, how far machine types ``a`` and ``b`` stand apart on the summary values of the
+    runs both hold (reference.spread): how many are the same bits, the median and the 90th percentile of the
+    relative differences."""
     data = normalised(data)
     per_run = spread(data, a, b)
     by_exp: dict[str, list[float]] = {}
-    for name, worst in per_run.items():
-        by_exp.setdefault(name.split("/")[0], []).append(worst)
+    for name, diffs in per_run.items():
+        by_exp.setdefault(name.split("/")[0], []).extend(diffs)
+    every = sorted(d for diffs in per_run.values() for d in diffs)
     label = lambda k: data["machines"][k].get("cpu") or k  # noqa: E731
     lines = [
-        f"Runs held by both {label(a)} (`{a}`) and {label(b)} (`{b}`): {len(per_run)}, "
-        f"bit-identical: {sum(v == 0.0 for v in per_run.values())}.",
+        f"{label(a)} (`{a}`) against {label(b)} (`{b}`): {len(per_run)} runs held by both, {len(every)} summary "
+        f"values, {sum(d == 0.0 for d in every)} of them the same bits; median relative difference "
+        f"{_quantile(every, 0.5):.2g}, 90th percentile {_quantile(every, 0.9):.2g}.",
         "",
-        "| experiment | runs | bit-identical | median of the largest relative difference | largest |",
+        "| experiment | summary values | same bits | median relative difference | 90th percentile |",
         "|---|---|---|---|---|",
     ]
     for exp, vals in sorted(by_exp.items()):
         vals = sorted(vals)
-        median = vals[len(vals) // 2] if len(vals) % 2 else (vals[len(vals) // 2 - 1] + vals[len(vals) // 2]) / 2
-        lines.append(f"| `{exp}` | {len(vals)} | {sum(v == 0.0 for v in vals)} | {median:.2g} | {vals[-1]:.2g} |")
+        lines.append(
+            f"| `{exp}` | {len(vals)} | {sum(v == 0.0 for v in vals)} | {_quantile(vals, 0.5):.2g} | "
+            f"{_quantile(vals, 0.9):.2g} |"
+        )
     return "\n".join(lines) + "\n"
+
+
+def _quantile(sorted_values: list[float], q: float) -> float:
+    """The q-quantile of sorted values by the nearest rank (NaN for none)."""
+    if not sorted_values:
+        return math.nan
+    return sorted_values[min(len(sorted_values) - 1, max(0, math.ceil(q * len(sorted_values)) - 1))]
 
 
 LONG_COLUMNS = [

@@ -67,3 +67,5 @@ def test_the_cross_cpu_spread_the_docs_state_is_the_smoke_references():
     assert readme.block(page, f"spread:{source}") == reference.spread_table(data, *natives[:2]), (
         "docs/reproducibility.md's spread table is stale: regenerate it with reference.spread_table"
     )
+    summary = readme.block(README, f"spread-summary:{source}")
+    assert summary == reference.spread_table(data, *natives[:2]).split("\n")[0] + "\n", "README's spread line is stale"

@@ -57,14 +57,26 @@ def lookup(number: str) -> FigureDef:
     return FIGURES[number]
 
 
-def render(fig_def: FigureDef, results: Results, profile: str, out_dir: Path) -> list[Path]:
-    """Draw one figure and write it as PNG and PDF; returns the paths written."""
+def file_stem(number: str, profile: str) -> str:
+    return f"fig-{number.replace('.', '_')}-{profile}"
+
+
+def render(
+    fig_def: FigureDef,
+    results: Results,
+    profile: str,
+    out_dir: Path,
+    formats: tuple[str, ...] = ("png", "pdf"),
+    dpi: int = 150,
+) -> list[Path]:
+    """Draw one figure and write it in ``formats`` (PNG and PDF at 150 dpi; the report's web images are PNG at
+    a lower dpi); returns the paths written."""
     fig = fig_def.draw(results, profile)
     out_dir.mkdir(parents=True, exist_ok=True)
-    stem = f"fig-{fig_def.number.replace('.', '_')}-{profile}"
-    paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.pdf"]
+    stem = file_stem(fig_def.number, profile)
+    paths = [out_dir / f"{stem}.{ext}" for ext in formats]
     for p in paths:
-        fig.savefig(p, dpi=150, bbox_inches="tight")
+        fig.savefig(p, dpi=dpi, bbox_inches="tight")
     for name, rows in getattr(fig, "_ctlrl_tables", {}).items():  # tables a figure carries, e.g. Fig. 3.6's coverage
         path = out_dir / f"{stem}-{name}.csv"
         with path.open("w", newline="") as f:

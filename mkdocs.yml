@@ -1,0 +1,31 @@
+# pip install -e '.[docs]' && mkdocs build --strict: the report and the docs pages as a site (plain
+# MkDocs theme: no dependency beyond mkdocs, and these pages are text, tables and images)
+site_name: ctlrl
+docs_dir: docs
+site_dir: build/site
+strict: true
+nav:
+  - Report: report/index.md
+  - Chapters:
+      - Chapter 3: report/chapter3.md
+      - Chapter 4: report/chapter4.md
+      - Chapter 5: report/chapter5.md
+      - Chapter 6: report/chapter6.md
+  - Claims: claims.md
+  - Experiments: experiments.md
+  - Choices: choices.md
+  - Reproducibility: reproducibility.md
+  - Results database: store.md
+  - Speed: speed.md
+  - Ray cluster: cluster.md
+  - Extending: extending.md
+  - Layout: layout.md
+  - Status: status.md
+not_in_nav: |
+  readings/*.md
+validation:
+  links:
+    not_found: warn
+    anchors: warn
+    absolute_links: warn
+    unrecognized_links: warn

@@ -1,0 +1,74 @@
+"""The committed report (docs/report/) is what `ctlrl report --from results/reference/quick.json` writes now;
+its images exist, are readable and sized for the web; with the docs extra, the site builds strictly."""
+
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from ctlrl import report
+from ctlrl.figures import FIGURES
+from ctlrl.results import ReferenceResults
+
+REPO = Path(__file__).resolve().parent.parent
+SOURCE = "results/reference/quick.json"
+COMMITTED = REPO / "docs" / "report"
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory, monkeypatch_module):
+    monkeypatch_module.chdir(REPO)
+    out = tmp_path_factory.mktemp("report")
+    report.write(ReferenceResults(SOURCE), "quick", SOURCE, out, images=False)
+    return out
+
+
+@pytest.fixture(scope="module")
+def monkeypatch_module():
+    mp = pytest.MonkeyPatch()
+    yield mp
+    mp.undo()
+
+
+def test_the_committed_pages_are_what_the_report_writes_now(generated):
+    pages = sorted(p.name for p in generated.glob("*.md"))
+    assert pages == ["chapter3.md", "chapter4.md", "chapter5.md", "chapter6.md", "index.md"]
+    for name in pages:
+        assert (COMMITTED / name).read_text() == (generated / name).read_text(), (
+            f"docs/report/{name} is stale: ctlrl report --from {SOURCE}"
+        )
+
+
+def test_every_figure_the_project_draws_is_on_a_page_with_a_readable_image():
+    from PIL import Image
+
+    text = "".join((COMMITTED / f"chapter{n}.md").read_text() for n in (3, 4, 5, 6))
+    images = re.findall(r"!\[[^\]]*\]\((figures/[^)]+\.png)\)", text)
+    assert {f"## Fig. {n}" in text for n in FIGURES} == {True}
+    assert len(images) == len(FIGURES)  # the quick reference draws every figure
+    for rel in images:
+        path = COMMITTED / rel
+        assert path.stat().st_size < 300_000, f"{rel}: too large for a web page"
+        with Image.open(path) as im:
+            im.verify()
+            assert min(im.size) > 100
+
+
+def test_a_reading_is_included_as_written(generated):
+    reading = (REPO / "docs" / "readings" / "chapter6.md").read_text().strip()
+    assert reading in (generated / "chapter6.md").read_text()
+
+
+def test_the_site_builds_with_strict_links(tmp_path):
+    pytest.importorskip("mkdocs")
+    shutil.copytree(REPO / "docs", tmp_path / "docs")
+    shutil.copy(REPO / "mkdocs.yml", tmp_path / "mkdocs.yml")
+    proc = subprocess.run(
+        ["mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stderr

@@ -80,6 +80,12 @@ class Arithmetic(str, Enum):
     portable = "portable"
 
 
+class CheckArithmetic(str, Enum):
+    auto = "auto"
+    native = "native"
+    portable = "portable"
+
+
 class ExecutorKind(str, Enum):
     process = "process"
     ray = "ray"
@@ -619,12 +625,12 @@ def check(
     profile: Profile = typer.Option("smoke"),
     reference: Path | None = typer.Option(None, help="reference file (default results/reference/PROFILE.json)"),
     jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (the numbers do not depend on it)"),
-    arithmetic: Arithmetic = typer.Option(
-        Arithmetic.portable,
+    arithmetic: CheckArithmetic = typer.Option(
+        CheckArithmetic.auto,
         "--arithmetic",
-        help="portable: bit-identical on every x86-64 CPU (arithmetic.py); "
-        "native: this machine type's own arithmetic, compared with "
-        "the reference's runs of the same machine type",
+        help="portable: bit-identical on every x86-64 CPU (arithmetic.py, about half the speed); native: this "
+        "machine type's own arithmetic, against the reference's runs of the same machine type; auto: native "
+        "where the reference holds this machine type, else portable",
     ),
 ):
     """Rerun every experiment (or NAMES and what they load) at PROFILE into a temporary database and
@@ -635,6 +641,9 @@ def check(
     profile = profile.value
     path = reference or ref.reference_path(profile)
     stored = _reference_file(path, "--reference")
+    if arithmetic == CheckArithmetic.auto:  # exact either way; native where it can be is twice as fast
+        native_here = machine_key(run_machine({})) in stored["machines"]
+        arithmetic = CheckArithmetic.native if native_here else CheckArithmetic.portable
     execution = {"arithmetic": arithmetic.value}
     mine = machine_key(run_machine(execution))
     if mine not in stored["machines"]:

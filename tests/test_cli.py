@@ -73,7 +73,9 @@ def test_run_plot_verify_export_check(cli, tmp_path):
 
     result = cli("check", "chapter3-lqr", "--profile", "smoke", "--arithmetic", "native")
     assert result.exit_code == 0 and "OK" in result.output and "bit for bit" in result.output
-    result = cli("check", "chapter3-lqr", "--profile", "smoke")  # the file holds no portable runs
+    result = cli("check", "chapter3-lqr", "--profile", "smoke")  # auto: this machine type is in the file
+    assert result.exit_code == 0 and "native arithmetic" in result.output
+    result = cli("check", "chapter3-lqr", "--profile", "smoke", "--arithmetic", "portable")  # no portable runs
     assert result.exit_code == 2 and "no runs of this machine type with portable arithmetic" in result.output
 
     doc = json.loads(ref_file.read_text())

@@ -2,14 +2,14 @@
 committed smoke reference, which tests/test_job_seeds.py ties to both), networks and checkpoints that
 travel as bytes, and a Ray worker killed mid-task that leaves its run resumable to the same numbers."""
 
-import json
 from pathlib import Path
 
 import pytest
 
 ray = pytest.importorskip("ray", reason="the Ray extra is not installed (pip install -e '.[ray]')")
 
-from ctlrl import reference, spec  # noqa: E402
+from ctlrl import reference, runner, spec  # noqa: E402
+from ctlrl.provenance import machine_key, run_machine  # noqa: E402
 from ctlrl.store import Store  # noqa: E402
 from ctlrl.worker import FAULT_ENV  # noqa: E402
 
@@ -40,12 +40,21 @@ def _numbers(db: Path, experiments: set[str]) -> dict:
     }
 
 
-def _reference(experiments: set[str]) -> dict:
-    doc = json.loads(SMOKE.read_text())
+def _reference(experiments: set[str], tmp_path: Path) -> dict:
+    """This machine type's native numbers of ``experiments``: the smoke reference's where it holds this machine
+    type, else computed here by the inline executor (so no CPU model is needed)."""
+    doc = reference.load(SMOKE)
+    mine = machine_key(run_machine({}))
+    if mine not in doc["machines"]:
+        store = Store(tmp_path / "inline.db")
+        for specs in spec.load().select(sorted(experiments), "smoke"):
+            runner.execute(store, runner.plan(store, specs), show_progress=False)
+        store.close()
+        return _numbers(tmp_path / "inline.db", experiments)
     return {
         r["run_id"]: (r["summary"], r["curves"], r["evaluations"])
         for r in doc["runs"]
-        if r["experiment"] in experiments
+        if r["experiment"] in experiments and r["machine"] == mine
     }
 
 
@@ -70,7 +79,7 @@ def test_ray_stores_the_numbers_of_the_other_executors(local_ray, cli):
     )
     assert result.exit_code == 0, result.output
     names = {"chapter3-case1", "chapter3-authors", "chapter5-td3"}
-    got, want = _numbers(cli.db, names), _reference(names)
+    got, want = _numbers(cli.db, names), _reference(names, cli.db.parent)
     assert got and set(got) <= set(want)
     assert all(got[k] == want[k] for k in got)
     store = Store(cli.db)
@@ -90,7 +99,7 @@ def test_a_killed_ray_worker_leaves_its_run_resumable_to_the_same_numbers(local_
     monkeypatch.delenv(FAULT_ENV)
     result = cli(*args)  # resumes from the checkpoint that reached the driver
     assert result.exit_code == 0, result.output
-    got, want = _numbers(cli.db, {"chapter5-td3"}), _reference({"chapter5-td3"})
+    got, want = _numbers(cli.db, {"chapter5-td3"}), _reference({"chapter5-td3"}, cli.db.parent)
     assert len(got) == 1 and all(got[k] == want[k] for k in got)
 
 
@@ -110,7 +119,7 @@ def test_with_a_shared_artifacts_directory_checkpoints_are_written_there(local_r
         "-q",
     )
     assert result.exit_code == 0, result.output
-    got, want = _numbers(cli.db, {"chapter4-pendulum-latest"}), _reference({"chapter4-pendulum-latest"})
+    got, want = _numbers(cli.db, {"chapter4-pendulum-latest"}), _reference({"chapter4-pendulum-latest"}, tmp_path)
     assert len(got) == 1 and all(got[k] == want[k] for k in got)
     store = Store(cli.db)
     (row,) = store.runs(experiment="chapter4-pendulum-latest", profile="smoke")

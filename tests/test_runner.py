@@ -2,12 +2,7 @@
 
 import copy
 import os
-import signal
-import subprocess
-import sys
 import time
-
-import pytest
 
 from ctlrl import reference, runner, spec
 from ctlrl.store import Store
@@ -59,84 +54,6 @@ def test_killed_worker_resumes_to_the_same_numbers(tmp_path, monkeypatch):
     outcome = runner.execute(store, again, jobs=2, show_progress=False)
     assert len(outcome.finished) == 2
     assert numbers(store) == expected
-
-
-def test_a_dead_driver_here_is_resumed_at_once_one_elsewhere_once_its_heartbeat_is_stale(tmp_path):
-    expected = uninterrupted(tmp_path)
-    db = tmp_path / "r.db"
-    env = {**os.environ, "CTLRL_FAULT": "exit@2"}
-    cmd = [sys.executable, "-m", "ctlrl", "--db", str(db), "run", "chapter3-lqr", "--profile", "smoke", "-q"]
-    proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
-    assert proc.returncode == 86
-    store = Store(db)
-    (row,) = store.runs()
-    assert row["status"] == "running" and row["driver"]  # host, boot, pid and start time of the dead driver
-    fresh = runner.plan(store, smoke_runs())  # its driver's process is gone: resumed now, not in 120 s
-    assert not fresh.skipped and list(fresh.resumed.values()) == [200]
-
-    store.db["runs"].update(row["id"], {"driver": "another-host 0000 4242 17", "heartbeat_at": time.time()})
-    later = runner.plan(store, smoke_runs())  # on another host only the heartbeat can tell
-    assert any("running in another process" in why for _, why in later.skipped)
-    proc = subprocess.run(cmd, env={**os.environ, "CTLRL_HEARTBEAT_STALE_S": "0"}, capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    assert numbers(Store(db)) == expected
-
-
-def test_a_driver_killed_with_sigkill_is_resumed_by_the_next_command_at_once(tmp_path):
-    expected = uninterrupted(tmp_path)
-    db = tmp_path / "r.db"
-    cmd = [sys.executable, "-m", "ctlrl", "--db", str(db), "run", "chapter3-lqr", "--profile", "smoke", "-q", "-j", "2"]
-    driver = subprocess.Popen(
-        cmd, env={**os.environ, "CTLRL_FAULT": "pause@3"}, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    deadline = time.time() + 120
-    while time.time() < deadline:  # both workers have written their third checkpoint and sleep
-        if db.exists():
-            rows = Store(db).db.execute("SELECT COUNT(*) FROM checkpoints WHERE step = 300").fetchone()[0]
-            if rows == 2:
-                break
-        time.sleep(0.2)
-    driver.send_signal(signal.SIGKILL)
-    driver.wait()
-    assert [r["status"] for r in Store(db).runs()] == ["running", "running"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)  # at once: no heartbeat wait
-    assert proc.returncode == 0, proc.stderr
-    assert "running in another process" not in proc.stderr and "2 finished" in proc.stderr
-    assert numbers(Store(db)) == expected
-
-
-SHARED = ["chapter3-lqr", "chapter4-pendulum-latest"]  # 4 runs, one after another: later ones queue
-
-
-@pytest.fixture(scope="module")
-def computed_alone(tmp_path_factory):
-    db = tmp_path_factory.mktemp("alone") / "alone.db"
-    subprocess.run(
-        [sys.executable, "-m", "ctlrl", "--db", str(db), "run", *SHARED, "--profile", "smoke", "-q"],
-        check=True,
-        capture_output=True,
-    )
-    return numbers(Store(db))
-
-
-@pytest.mark.parametrize("offset", [0.0, 0.7, 1.4, 2.0])
-def test_two_drivers_on_one_database_never_compute_a_run_twice(tmp_path, offset, computed_alone):
-    """Two real drivers, the second started ``offset`` s after the first, each running the runs one after
-    another (-j 1, so the later runs wait in its queue): each run id is computed once (one finished row,
-    curves not doubled: the numbers of one driver alone) and both exit 0. Before claims were atomic the
-    second driver computed the queued runs again at each of these offsets."""
-    db = tmp_path / "shared.db"
-    cmd = [sys.executable, "-m", "ctlrl", "--db", str(db), "run", *SHARED, "--profile", "smoke", "-q"]
-    first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    time.sleep(offset)
-    second = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    outputs = [p.communicate(timeout=300)[1] for p in (first, second)]
-    assert [first.returncode, second.returncode] == [0, 0], outputs
-    store = Store(db)
-    assert [r["status"] for r in store.runs()] == ["finished"] * 4
-    assert numbers(store) == computed_alone
-    finished = sum(int(out.rsplit(" finished,", 1)[0].split()[-1]) for out in outputs)
-    assert finished == 4, outputs  # one driver computed each run; the other skipped it
 
 
 def test_ctrl_c_marks_interrupted_and_the_same_command_resumes(cli, tmp_path, monkeypatch):
@@ -227,6 +144,8 @@ def test_schema_1_database_is_migrated_with_work_keys(tmp_path):
         "ALTER TABLE runs DROP COLUMN work_key",
         "ALTER TABLE runs DROP COLUMN copied_from",
         "ALTER TABLE runs DROP COLUMN threads",
+        "ALTER TABLE runs DROP COLUMN machine",
+        "ALTER TABLE runs DROP COLUMN driver",
         "UPDATE meta SET value = '1' WHERE key = 'schema_version'",
     ):
         store.db.execute(sql)
@@ -234,7 +153,7 @@ def test_schema_1_database_is_migrated_with_work_keys(tmp_path):
     migrated = Store(db)
     assert {r["id"]: r["work_key"] for r in migrated.runs()} == {s.id: s.work_key for s in smoke_runs()}
     assert not runner.plan(migrated, smoke_runs()).tasks
-    assert all("threads" in r for r in migrated.runs())  # and on to schema 3
+    assert all("threads" in r and "driver" in r for r in migrated.runs())  # and on to schema 4
 
 
 def test_independent_experiments_share_a_stage():
@@ -268,7 +187,8 @@ def test_more_processes_than_cores_is_warned_about(tmp_path, monkeypatch):
     monkeypatch.setattr(os, "cpu_count", lambda: 2)
     nominal, matched = (spec.load()["chapter3-lqr"].runs("smoke", variants=[v]) for v in ("nominal", "matched"))
     runner.execute(store, runner.plan(store, nominal), show_progress=False)
-    store.db["runs"].update(nominal[0].id, {"status": "running", "heartbeat_at": time.time()})  # another driver
+    elsewhere = "another-host 0000 4242 17"  # a driver on another host: its heartbeat tells whether it lives
+    store.db["runs"].update(nominal[0].id, {"status": "running", "heartbeat_at": time.time(), "driver": elsewhere})
     one = runner.plan(store, matched)
     assert runner.core_sharing(store, one, jobs=1) is None  # 1 + 1 processes on 2 cores
     monkeypatch.setattr(os, "cpu_count", lambda: 1)

@@ -592,7 +592,13 @@ def verify(
         table = Table(title=f"claims ({profile}) from {results.source}")
         for col in ("claim", "fig", "measured", "status"):
             table.add_column(col, overflow="fold")
-        colour = {cl.HOLDS: "green", cl.FAILS: "red", cl.CONTROL_FAILS: "red", cl.ERROR: "magenta"}
+        colour = {
+            cl.HOLDS: "green",
+            cl.FAILS: "red",
+            cl.UNDECIDED: "yellow",
+            cl.CONTROL_FAILS: "red",
+            cl.ERROR: "magenta",
+        }
         unmade = [v for v in verdicts if v.status == cl.NO_DATA] if from_file is None and not show_missing else []
         for v in verdicts:
             if v in unmade:

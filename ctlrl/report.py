@@ -22,6 +22,10 @@ from .results import Results
 
 WEB_DPI = 60  # the report's images: a page of 10 figures loads in well under a second
 READINGS = Path("docs") / "readings"
+BANDS = (
+    "*Curves:* the mean over seeds; the shaded band its 95% Student-t interval, the interval the verdicts "
+    "read (clipped to [0, 1] for rates); a curve of one seed has no band. The legend gives the seeds."
+)
 
 
 def captions() -> dict[str, str]:
@@ -124,6 +128,8 @@ def chapter_page(chapter: int, entries: list[FigureEntry], profile: str, reading
         if e.has_data:
             alt = e.fdef.title.replace("[", "(").replace("]", ")")  # brackets would end Markdown's alt text
             lines.append(f"![Fig. {number}: {alt}](figures/{file_stem(number, profile)}.png)")
+            if chapter >= 4:
+                lines += ["", BANDS]
         else:
             lines.append(f"Not drawn: no runs at `{profile}` (`ctlrl plot --fig {number}` names the command).")
         lines.append("")

@@ -242,18 +242,28 @@ def variant_systems(results: Results, figure: str, profile: str, algo: str) -> d
     }
 
 
-def mean_std(runs: list[RunResult], metric: str, skip_nan: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Curves of one metric across seeds, on the steps every seed has: (steps, mean, std). With ``skip_nan``
-    a step's mean is over the seeds that have a value there (NaN only where none has)."""
+def mean_interval(
+    runs: list[RunResult], metric: str, skip_nan: bool = False
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Curves of one metric across seeds, on the steps every seed has: (steps, mean, half-width of the 95%
+    Student-t interval of the mean (ddof 1; NaN below two seeds), seeds counted): the interval the verdicts
+    use (claims/rule.py). With ``skip_nan`` a step's mean is over the seeds that have a value there (NaN only
+    where none has)."""
+    from .claims.rule import CONFIDENCE, t_quantile
+
     curves = [r.curve(metric) for r in runs]
     common = sorted(set.intersection(*(set(s.tolist()) for s, _ in curves)))
     values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves], dtype=float)
     if not skip_nan:
-        return np.array(common), values.mean(0), values.std(0)
-    seen = np.isfinite(values).any(0)
-    m, s = np.full(len(common), np.nan), np.full(len(common), np.nan)
-    m[seen], s[seen] = np.nanmean(values[:, seen], 0), np.nanstd(values[:, seen], 0)
-    return np.array(common), m, s
+        values = np.where(np.isnan(values).any(0), np.nan, values)  # a NaN anywhere: NaN there, as a plain mean
+    n = np.isfinite(values).sum(0)
+    m, half = np.full(len(common), np.nan), np.full(len(common), np.nan)
+    seen, spread = n > 0, n > 1
+    m[seen] = np.nanmean(values[:, seen], 0)
+    if spread.any():
+        q = np.array([t_quantile((1 + CONFIDENCE) / 2, k - 1) for k in n[spread]])
+        half[spread] = q * np.nanstd(values[:, spread], 0, ddof=1) / np.sqrt(n[spread])
+    return np.array(common), m, half, n
 
 
 def last_means(runs: list[RunResult], metric: str, n: int) -> np.ndarray:

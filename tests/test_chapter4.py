@@ -130,10 +130,18 @@ def _response(x_of_t):
 def test_a_response_claim_reads_the_last_five_seconds(settles):
     decay = (lambda t: [math.pi * math.exp(-t), 0.0]) if settles else (lambda t: [0.3 * math.sin(t), 0.0])
     results = Synthetic(
-        {("chapter4-pendulum-extended", "default"): [-2.0, -2.0, -2.0]},
+        {("chapter4-pendulum-extended", "default"): [-2.0] * 10},
         {("chapter4-pendulum-extended", "default"): _response(decay)},
     )
-    assert _judge("4.8-response-settles", results).holds is settles
+    # 10 of 10 seeds: the Wilson interval [0.72, 1] clears 2/3; 0 of 10: [0, 0.28] is below it
+    assert _judge("4.8-response-settles", results).status == ("holds" if settles else "does not hold")
+    few = Synthetic(
+        {("chapter4-pendulum-extended", "default"): [-2.0] * 3},
+        {("chapter4-pendulum-extended", "default"): _response(decay)},
+    )
+    m = _judge("4.8-response-settles", few)  # 3 of 3 settle: [0.44, 1] straddles 2/3
+    assert m.status == ("undecided" if settles else "does not hold")
+    assert m.tests[0].seeds_to_decide == (8 if settles else None)
 
 
 def test_a_lorenz_response_settles_at_any_point_not_only_the_origin():
@@ -141,7 +149,7 @@ def test_a_lorenz_response_settles_at_any_point_not_only_the_origin():
     chaotic = _response(lambda t: [10 * math.sin(3 * t), 10 * math.cos(2 * t), 25 + 8 * math.sin(t)])
     for response, expected in ((still, True), (chaotic, False)):
         results = Synthetic(
-            {("chapter4-lorenz-extended", "default"): [-3.0, -3.0, -3.0]},
+            {("chapter4-lorenz-extended", "default"): [-3.0] * 10},
             {("chapter4-lorenz-extended", "default"): response},
         )
         assert _judge("4.11-response-settles", results).holds is expected

@@ -7,7 +7,18 @@ from pathlib import Path
 import pytest
 
 from ctlrl import claims
-from ctlrl.claims import CONTROL_FAILS, ERROR, HOLDS, NO_DATA, PARTIAL, Measurement, Summary, evaluate
+from ctlrl.claims import (
+    CONTROL_FAILS,
+    ERROR,
+    HOLDS,
+    NO_DATA,
+    PARTIAL,
+    UNDECIDED,
+    Measurement,
+    Summary,
+    evaluate,
+)
+from ctlrl.claims.rule import exact
 from ctlrl.results import ReferenceResults
 
 SMOKE = Path(__file__).resolve().parents[1] / "results" / "reference" / "smoke.json"
@@ -41,10 +52,12 @@ def test_a_claim_about_both_algorithms_measured_on_one_is_partial(tmp_path):
 def test_claims_are_data_rendered_into_text():
     v = _verdicts(ReferenceResults(SMOKE))["3.6-cases-1-5-everywhere"]
     d = v.as_dict()["measurement"]
-    assert set(d["values"]) == {"case 1 good fraction", "case 5 good fraction"} and d["threshold"] == 1.0
-    assert d["comparison"] == "every good fraction == 1" and d["seeds"] == {"case 1": 1, "case 5": 1}
-    for name in d["values"]:
-        assert name in v.measured
+    assert [t["name"] for t in d["tests"]] == ["case 1 good fraction", "case 5 good fraction"]
+    assert all(t["threshold"] == 1.0 and t["sense"] == ">=" and len(t["per_seed"]) == 1 for t in d["tests"])
+    assert d["comparison"] == "every good fraction == 1"
+    assert v.status == UNDECIDED and all(t["status"] == UNDECIDED for t in d["tests"])  # one seed each
+    for t in d["tests"]:
+        assert t["name"] in v.measured and "one seed" in v.measured
 
 
 def test_an_empty_reference_verifies_nothing_and_never_exits_0(tmp_path, cli):
@@ -87,7 +100,7 @@ def test_a_failure_claim_holds_only_with_its_control(monkeypatch):
     for control_holds, expected in ((True, HOLDS), (False, CONTROL_FAILS)):
 
         def check(r, p, holds=control_holds):
-            return Measurement(holds, {"x": 1.0}, "x == 1", {"run": 1})
+            return Measurement((exact("x", 1.0 if holds else 0.0, 1.0, ">="),), "x == 1")
 
         ctl = claims.CLAIMS[fails.control]
         monkeypatch.setitem(
@@ -102,7 +115,7 @@ def test_a_failure_claim_holds_only_with_its_control(monkeypatch):
                 fails.text,
                 fails.source,
                 fails.experiments,
-                lambda r, p: Measurement(True, {"y": 0.0}, "y == 0", {"run": 1}),
+                lambda r, p: Measurement((exact("y", 0.0, 0.0, "<="),), "y == 0"),
                 fails.control,
             ),
         )

@@ -154,3 +154,28 @@ def test_variants_batched_as_members_compute_what_each_computes_alone(tmp_path, 
     assert members.keys() == batched.keys() and len(members) == 3
     for run_id in members:
         assert members[run_id] == batched[run_id], f"run {run_id} differs batched with other variants"
+
+
+@pytest.mark.parametrize(
+    ("experiment", "variant"),
+    [("chapter6-td3", "case2"), ("chapter6-pid", "case1")],
+    ids=["td3-lagrangian-pretrained", "sac-lagrangian-pid"],
+)
+def test_the_lagrangian_learners_fix_their_numbers_whatever_j_threads_and_seeds(
+    experiment, variant, tmp_path, monkeypatch
+):
+    """kappa, the initial-state buffer, the PID state and the two-phase switch: seeds 0-1 as one batch in
+    this process with two torch threads store what each seed computes alone in a worker process."""
+    one, two = tmp_path / "j1", tmp_path / "j2"
+    for workdir in (one, two):
+        workdir.mkdir()
+        _experiments_file(workdir)
+    together = _store_numbers(one, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "1", "--threads", "2")
+    apart = _store_numbers(two, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "2", "--threads", "1")
+    assert together.keys() == apart.keys() and len(together) == 2
+    for run_id in together:
+        assert together[run_id] == apart[run_id], f"{experiment}/{variant} run {run_id} differs"
+    (s0, *first), (s1, *second) = together.values()
+    assert s0 != s1 and first != second
+    kappa = [curves["kappa"]["value"] for _, _, curves, _ in together.values()]
+    assert all(len(set(k)) > 1 for k in kappa)  # kappa moved: the fine-tuning phase was reached

@@ -5,18 +5,18 @@ import numpy as np
 import pytest
 import torch
 
-from ctlrl.agents.actor_critic import DeterministicActorCritic
+from ctlrl.agents.actor_critic import Critics, DeterministicActorCritic
 from ctlrl.agents.base import HyperParams, Lagrangian
 from ctlrl.agents.sac import SAC
 
 L_STL = -40.0
 
 
-def _agent(kind: str, multiplier: str = "gradient", pretrain: int = 0):
+def _agent(kind: str, multiplier: str = "gradient", pretrain: int = 0, kappa0: float = 1.0):
     lag = Lagrangian(
         l_stl=L_STL,
         kappa_lr=1e-2,
-        kappa0=1.0,
+        kappa0=kappa0,
         pretrain_updates=pretrain,
         handover_updates=0,
         multiplier=multiplier,
@@ -86,6 +86,78 @@ def test_pre_training_never_updates_kappa(kind):
     assert torch.equal(agent.kappa, torch.ones(2))
     agent.update(batch)  # the first fine-tuning update moves it
     assert not torch.equal(agent.kappa, torch.ones(2))
+
+
+class _KnownCritics(Critics):
+    """Critics with a known answer: Q_r = a, Q_s = -a (head 0 rewards, head 1 STL, as the targets stack them);
+    the target critics answer 0. The zero term keeps the critic update's graph."""
+
+    def __call__(self, obs, act, target: bool = False):
+        K, B, _ = obs.shape
+        if target:
+            return torch.zeros(K, self.heads, self.copies, B)
+        a = act.sum(-1)
+        zero = 0.0 * sum(p.sum() for p in self.net.parameters())
+        return torch.stack([a, -a], 1)[:, :, None].expand(K, 2, self.copies, B) + zero
+
+
+def _batch(seed: int = 0):
+    g = torch.Generator().manual_seed(seed)
+    return {
+        "obs": torch.randn(2, 8, 2, generator=g),
+        "action": torch.rand(2, 8, 1, generator=g) * 2 - 1,
+        "reward": torch.randn(2, 8, 1, generator=g),
+        "stl_reward": torch.randn(2, 8, 1, generator=g),
+        "next_obs": torch.randn(2, 8, 2, generator=g),
+        "done": torch.zeros(2, 8, 1),
+        "init_obs": torch.randn(2, 8, 2, generator=g),
+    }
+
+
+@pytest.mark.parametrize("kind", ["ddpg", "td3", "sac"])
+def test_the_two_phase_actor_objective(kind):
+    """Pre-training maximises Q_s alone ((6.19)/(6.20)): the action falls (Q_s = -a) whatever Q_r says;
+    fine-tuning maximises Q_r + kappa Q_s ((6.10)/(6.16)): with kappa = 0.1 the action rises, with kappa = 10
+    it falls. Swapping the reward and STL heads, or dropping kappa, fails one of the three."""
+    moves = {}
+    for phase, pretrain, kappa0 in (("pre", 100, 0.1), ("fine, small kappa", 0, 0.1), ("fine, large kappa", 0, 10.0)):
+        agent = _agent(kind, pretrain=pretrain, kappa0=kappa0)
+        agent.critics.__class__ = _KnownCritics
+        batch = _batch()
+        before = agent.act(batch["obs"].numpy())
+        for _ in range(2):  # TD3 updates its actor every second update
+            agent.update({k: v for k, v in batch.items() if k != "init_obs"})  # kappa itself held still
+        moves[phase] = float((agent.act(batch["obs"].numpy()) - before).mean())
+    assert moves["pre"] < 0 and moves["fine, small kappa"] > 0 and moves["fine, large kappa"] < 0, moves
+
+
+def test_sac_entropy_enters_the_stl_value_only_in_pre_training(monkeypatch):
+    """V_s (Sec. 6.4): in pre-training the STL critic's target carries SAC's entropy term (the actor then
+    maximises Q_s with entropy, (6.20)); in fine-tuning it is (6.15), s + gamma V_s- without it. The reward
+    head's target (6.14) carries it always. Target critics answer 0 here, so the entropy term is all there is."""
+    import ctlrl.agents.sac as sac_module
+
+    seen = {}
+    real = sac_module.per_member_mse
+
+    def spy(q, target):
+        seen["target"] = target[:, :, 0].detach().clone()
+        return real(q, target)
+
+    monkeypatch.setattr(sac_module, "per_member_mse", spy)
+    for phase, pretrain in (("pre", 100), ("fine", 0)):
+        agent = _agent("sac", pretrain=pretrain)
+        agent.critics.__class__ = _KnownCritics
+        batch = _batch()
+        agent.update(batch)
+        t = seen["target"]  # [K, heads, B]
+        reward_entropy = t[:, 0] - batch["reward"][..., 0]
+        stl_entropy = t[:, 1] - batch["stl_reward"][..., 0]
+        assert reward_entropy.abs().min() > 0  # -gamma alpha log pi, always
+        if phase == "pre":
+            assert torch.allclose(stl_entropy, reward_entropy)
+        else:
+            assert torch.equal(stl_entropy, torch.zeros_like(stl_entropy))
 
 
 def test_the_initial_state_buffer_holds_draws_of_p0_and_each_episode_start():
@@ -169,35 +241,44 @@ def _seed(stl, n=30, **extra):
 def test_case2_sooner_is_judged_per_seed():
     from ctlrl.claims import CLAIMS
 
-    early, late, never = (np.r_[np.full(k, -90.0), np.full(30 - k, -30.0)] for k in (5, 20, 30))
+    early, late, later, never = (np.r_[np.full(k, -90.0), np.full(30 - k, -30.0)] for k in (5, 20, 22, 30))
     check = CLAIMS["6.6-case2-sooner"].check
     holds = Curves(
         {
-            ("chapter6-phi1", "case1"): [_seed(late), _seed(never)],
-            ("chapter6-phi1", "case2"): [_seed(early), _seed(early)],
+            ("chapter6-phi1", "case1"): [_seed(late), _seed(never), _seed(later)],
+            ("chapter6-phi1", "case2"): [_seed(early), _seed(early), _seed(early)],
         }
     )
     m = check(holds, "quick")
-    assert m.holds and m.values["seed 1 Case 1 first step"] == float("inf")
-    assert m.values["Case 1 violating"] == 0.5 and m.values["Case 2 violating"] == 0.0  # the trade-off, beside
+    (t,) = m.tests
+    # paired per seed; never reaching is censored at the last step + one interval (310000), not inf
+    assert t.values == (150000.0, 250000.0, 170000.0) and m.status == "holds"
+    assert m.values["Case 1 never reaches (seeds)"] == 1
+    assert m.values["Case 1 violating"] == pytest.approx(1 / 3) and m.values["Case 2 violating"] == 0.0
     assert m.values["Case 2 reward if satisfied"] == -3.0
     fails = Curves(
         {
-            ("chapter6-phi1", "case1"): [_seed(early), _seed(never)],
-            ("chapter6-phi1", "case2"): [_seed(late), _seed(early)],
+            ("chapter6-phi1", "case1"): [_seed(early), _seed(early), _seed(early)],
+            ("chapter6-phi1", "case2"): [_seed(late), _seed(later), _seed(never)],
         }
     )
-    assert not check(fails, "quick").holds
+    assert check(fails, "quick").status == "does not hold"
+    one = Curves({("chapter6-phi1", "case1"): [_seed(late)], ("chapter6-phi1", "case2"): [_seed(early)]})
+    assert check(one, "quick").status == "undecided"  # one seed a side decides nothing
+    nobody = Curves({("chapter6-phi1", v): [_seed(never), _seed(never)] for v in ("case1", "case2")})
+    assert check(nobody, "quick").tests[0].undecidable  # neither reaches: nothing to compare
 
 
 def test_ddpg_below_needs_its_control_and_reads_the_final_evaluations():
     from ctlrl.claims import CLAIMS
 
-    below = Curves({("chapter6-ddpg", "case2"): [_seed(np.full(30, -70.0))]})
+    below = Curves({("chapter6-ddpg", "case2"): [_seed(np.full(30, v)) for v in (-70.0, -72.0, -69.0)]})
     assert CLAIMS["6.14-ddpg-below"].check(below, "quick").holds
     assert CLAIMS["6.14-ddpg-below"].control == "6.14-td3-sac-above"
-    above = Curves({("chapter6-ddpg", "case2"): [_seed(np.r_[np.full(25, -70.0), np.full(5, -30.0)])]})
-    assert not CLAIMS["6.14-ddpg-below"].check(above, "quick").holds
+    tail = [_seed(np.r_[np.full(25, -70.0), np.full(5, v)]) for v in (-30.0, -31.0, -29.0)]
+    assert (
+        CLAIMS["6.14-ddpg-below"].check(Curves({("chapter6-ddpg", "case2"): tail}), "quick").status == "does not hold"
+    )
 
 
 def test_the_trade_off_panels_average_the_seeds_that_have_a_value_and_keep_shares_in_range():
@@ -207,7 +288,7 @@ def test_the_trade_off_panels_average_the_seeds_that_have_a_value_and_keep_share
     import matplotlib.pyplot as plt
 
     from ctlrl.figures.curves import shaded
-    from ctlrl.results import mean_std
+    from ctlrl.results import mean_interval
 
     runs = Curves(
         {
@@ -217,9 +298,10 @@ def test_the_trade_off_panels_average_the_seeds_that_have_a_value_and_keep_share
             ]
         }
     ).runs("chapter6-phi1", "quick")
-    _, m, _ = mean_std(runs, "return_satisfying", skip_nan=True)
+    _, m, _, n = mean_interval(runs, "return_satisfying", skip_nan=True)
     assert np.isnan(m[:10]).all() and (m[10:] == -3.0).all()  # one seed satisfies from step 11 on: its value
-    assert np.isnan(mean_std(runs, "return_satisfying")[1][10:20]).all()  # the plain mean would leave a gap there
+    assert (n[:10] == 0).all() and (n[10:20] == 1).all() and (n[20:] == 2).all()
+    assert np.isnan(mean_interval(runs, "return_satisfying")[1][10:20]).all()  # the plain mean would leave a gap there
     three = Curves(
         {("chapter6-phi1", "case2"): [_seed(np.full(30, -90.0)), _seed(np.full(30, -90.0)), _seed(np.full(30, -30.0))]}
     ).runs("chapter6-phi1", "quick")

@@ -1,14 +1,22 @@
 """Each dissertation claim as a check over stored numbers, registered per chapter like figures.
 
-A check reads a ``Results`` view (database or reference file) and returns a ``Measurement``:
-the measured values, the comparison with its threshold, the runs (seeds) counted and the parts
-of what the claim names that have no runs. The verdict and the text of the claims table are
-rendered from that data, never written by the check.
+A check reads a ``Results`` view (database or reference file) and returns a ``Measurement``: the
+``Test``s it makes (per-seed values of the quantity compared with the claim's threshold, claims/rule.py),
+context numbers beside them, and the parts of what the claim names that have no runs. The verdict and
+the text of the claims table are rendered from that data, never written by the check.
 
-Statuses: ``holds``; ``does not hold``; ``partial`` (measured on part of what the claim names:
-never ``holds``); ``no data``; ``control fails`` (a claim that something fails holds only when
-its positive control, a claim showing the same pipeline can succeed, holds); ``error`` (the
-check itself broke: a bug, never a scientific result).
+Every test is read by one rule (claims/rule.py, fixed before the runs that judge it): a 95% interval
+over seeds (Student-t for a mean, Welch for a difference of two groups, Wilson for a share of seeds)
+entirely on the claimed side of the threshold holds, entirely on the other side does not hold, and
+anything else, or fewer than two seeds on a side, is undecided with the seeds that would likely decide.
+
+Statuses: ``holds``; ``does not hold``; ``undecided`` (the interval straddles the threshold, or one seed
+on a side); ``out of budget`` (the claim's settings cannot show it, for a reason that follows from the
+method and the settings, computed from the config and never from the results); ``partial`` (measured on
+part of what the claim names: never ``holds``); ``no data``; ``control fails`` (a claim that something
+fails holds only when its positive control, a claim showing the same pipeline can succeed, holds: when
+the control does not hold; an undecided control leaves the claim undecided); ``error`` (the check itself
+broke: a bug, never a scientific result).
 """
 
 from __future__ import annotations
@@ -19,40 +27,54 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ..results import MissingRuns, Results
+from .rule import FAILS, HOLDS, UNDECIDED, Test, combine, fmt
 
-HOLDS, FAILS, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR = (
-    "holds",
-    "does not hold",
+PARTIAL, OUT_OF_BUDGET, NO_DATA, CONTROL_FAILS, ERROR = (
     "partial",
+    "out of budget",
     "no data",
     "control fails",
     "error",
 )
-STATUSES = (HOLDS, FAILS, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR)
+STATUSES = (HOLDS, FAILS, UNDECIDED, OUT_OF_BUDGET, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR)
 
 
 @dataclass(frozen=True)
 class Measurement:
-    """What a check measured. ``values`` are the numbers named in ``comparison`` (which states the
-    threshold); ``seeds`` counts the runs each value is over; ``missing`` names the parts of the
-    claim without runs (then the verdict is ``partial``)."""
+    """What a check measured: its ``tests`` (read by claims/rule.py), the ``comparison`` they make in
+    words, ``values`` shown beside them (trade-offs, context: never judged), and ``missing``, the parts
+    of the claim without runs (then the verdict is ``partial``)."""
 
-    holds: bool
-    values: dict[str, float]
+    tests: tuple[Test, ...]
     comparison: str
-    seeds: dict[str, int]
-    threshold: float | None = None
+    values: dict[str, float] = field(default_factory=dict)
     missing: tuple[str, ...] = ()
+
+    @property
+    def status(self) -> str:
+        return combine([t.status for t in self.tests])
+
+    @property
+    def holds(self) -> bool:
+        return self.status == HOLDS
+
+    @property
+    def seeds(self) -> dict[str, int]:
+        return {t.name: len(t.values) + len(t.baseline) for t in self.tests}
 
     def as_dict(self) -> dict:
         return {
-            "holds": bool(self.holds),
-            "values": dict(self.values),
+            "status": self.status,
             "comparison": self.comparison,
-            "threshold": self.threshold,
-            "seeds": dict(self.seeds),
+            "tests": [t.as_dict() for t in self.tests],
+            "values": dict(self.values),
             "missing": list(self.missing),
         }
+
+
+def per_seed(runs, values) -> dict[int, float]:
+    """{seed: value} for runs and their aligned values (a check's per-seed numbers for a Test)."""
+    return {r.seed: float(v) for r, v in zip(runs, values, strict=True)}
 
 
 @dataclass(frozen=True)
@@ -65,6 +87,7 @@ class Claim:
     check: Callable[[Results, str], Measurement]
     control: str | None = None  # a claim that something fails: the claim showing the pipeline can succeed
     chapter: int = 0  # from its module, claims/chapterN.py
+    budget: Callable[[Results, str], str | None] | None = None  # the settings' reason it cannot show, or None
 
     def reads(self, catalog) -> tuple[str, ...]:
         """The experiments this claim reads: those named at registration, else those its figure draws."""
@@ -85,9 +108,9 @@ class Verdict:
         if self.measurement is None:
             return self.message
         m = self.measurement
-        values = ", ".join(f"{k} {_fmt(v)}" for k, v in m.values.items())
-        seeds = ", ".join(f"{k}: {n}" for k, n in m.seeds.items())
-        out = f"{values} (test: {m.comparison}; runs counted: {seeds})"
+        out = "; ".join(t.describe() for t in m.tests) + f" (test: {m.comparison}; 95% intervals over seeds)"
+        if m.values:
+            out += "; beside it: " + ", ".join(f"{k} {fmt(v)}" for k, v in m.values.items())
         if m.missing:
             out += f"; no runs of {', '.join(m.missing)}"
         if self.message:
@@ -109,12 +132,6 @@ class Verdict:
         }
 
 
-def _fmt(v: float) -> str:
-    if isinstance(v, int):
-        return str(v)
-    return f"{v:.0f}" if abs(v) >= 100 else f"{v:.3g}" if abs(v) < 0.01 and v != 0 else f"{v:.2f}"
-
-
 CLAIMS: dict[str, Claim] = {}
 
 
@@ -126,15 +143,17 @@ def claim(
     experiments: tuple[str, ...] = (),
     control: str | None = None,
     chapter: int | None = None,
+    budget: Callable[[Results, str], str | None] | None = None,
 ):
-    """Register a claim; its chapter is its module's (claims/chapterN.py) unless given."""
+    """Register a claim; its chapter is its module's (claims/chapterN.py) unless given. ``budget`` returns
+    why the profile's settings cannot show the claim (from the config alone), or None."""
 
     def register(fn):
         if id in CLAIMS:
             raise ValueError(f"claim {id!r} registered twice")
         found = re.search(r"chapter(\d+)$", fn.__module__)
         ch = chapter if chapter is not None else int(found.group(1)) if found else 0
-        CLAIMS[id] = Claim(id, figure, text, source, tuple(experiments), fn, control, ch)
+        CLAIMS[id] = Claim(id, figure, text, source, tuple(experiments), fn, control, ch, budget)
         return fn
 
     return register
@@ -179,12 +198,15 @@ def judge(claim_: Claim, results: Results, profile: str) -> Verdict:
         )
     if m.missing:
         return Verdict(claim_, PARTIAL, m, experiments=reads)
-    return Verdict(claim_, HOLDS if m.holds else FAILS, m, experiments=reads)
+    reason = claim_.budget(results, profile) if claim_.budget else None
+    if reason:
+        return Verdict(claim_, OUT_OF_BUDGET, m, reason, experiments=reads)
+    return Verdict(claim_, m.status, m, experiments=reads)
 
 
 def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) -> list[Verdict]:
-    """Verdicts of ``claims`` (default: all registered); a failure claim whose positive control does
-    not hold is ``control fails``."""
+    """Verdicts of ``claims`` (default: all registered); a failure claim that holds is ``control fails``
+    when its positive control does not hold, and ``undecided`` when the control is not decided."""
     claims = list(CLAIMS.values()) if claims is None else claims
     cache: dict[str, Verdict] = {}
 
@@ -201,7 +223,7 @@ def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) 
             if control.status != HOLDS:
                 v = Verdict(
                     c,
-                    CONTROL_FAILS,
+                    UNDECIDED if control.status in (UNDECIDED, OUT_OF_BUDGET, PARTIAL) else CONTROL_FAILS,
                     v.measurement,
                     f"its positive control {c.control} is '{control.status}'",
                     v.experiments,
@@ -240,12 +262,14 @@ class Summary:
 
     def exit_code(self, allow_missing: bool = False) -> int:
         """0 every claim holds; 1 one does not hold, its control fails, or a check broke; 3 claims without
-        data or measured in part (0 with allow_missing), and always when nothing was measured."""
+        data, measured in part, undecided or out of budget (0 with allow_missing), and always when nothing
+        was measured."""
         if self.measured == 0:
             return 3 if not self.counts[ERROR] else 1
         if self.counts[FAILS] or self.counts[CONTROL_FAILS] or self.counts[ERROR]:
             return 1
-        if (self.counts[NO_DATA] or self.counts[PARTIAL]) and not allow_missing:
+        open_ = self.counts[NO_DATA] + self.counts[PARTIAL] + self.counts[UNDECIDED] + self.counts[OUT_OF_BUDGET]
+        if open_ and not allow_missing:
             return 3
         return 0
 

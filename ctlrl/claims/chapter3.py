@@ -6,6 +6,12 @@ pre-training (id as is; variants ``reproduced``, ``case1``, ...), on the authors
 with the best of 3 seeds per system kept (id + ``/selected``; ``selected``, ``case1-selected``, ...),
 and on the same selection over the project's revised pre-training, L2 on mu's pre-activation and spread
 starts (id + ``/spread``; ``spread``, ``case1-spread``, ...), see experiments.yaml.
+
+Under the interval rule (claims/rule.py) a quantity of one training run is a one-seed test, so
+``undecided`` whatever its value: the figures of the chapter are one run each, and one run cannot tell the
+method from its seed. Numbers no training seed moves are ``exact`` tests, read as they are: the LQR
+baseline, and the authors' published networks evaluated on the grid (3.3, 3.4 ``/authors``). The noise-
+seed claims (3.10, 3.11) are shares of seeds with a Wilson interval.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ import numpy as np
 from ..results import MissingRuns, Results, by_variant, require, variant_systems
 from ..systems.xi_pendulum import GOOD_SCORE
 from . import Measurement, claim
+from .rule import exact, mean, share
 
 GOOD = f"> {GOOD_SCORE:.0f}"
 SETTLED = 0.05  # ||x|| below which the state is at x* (Figs 3.7-3.14)
@@ -100,6 +107,12 @@ def _end(run) -> float:
     return float(run.values("norm")[-1])
 
 
+def _test(name: str, run, value: float, threshold: float, sense: str, fixed: bool = False):
+    """A test of one run's number: ``exact`` when no training seed moves it (``fixed``), else a one-seed
+    mean (undecided by the rule)."""
+    return exact(name, value, threshold, sense) if fixed else mean(name, {run.seed: value}, threshold, sense)
+
+
 # -- the classical baseline (beyond the dissertation) ------------------------------------------------
 @claim(
     "lqr-identification-error",
@@ -114,8 +127,19 @@ def _lqr_identification_error(results, profile):
         results, profile, {"nominal": ("chapter3-lqr", "nominal"), "matched": ("chapter3-lqr", "matched")}
     )
     values = {f"{n} good fraction": r.summary["good_fraction"] for n, r in runs.items()}
-    holds = not missing and values["nominal good fraction"] < values["matched good fraction"]
-    return Measurement(holds, values, "nominal < matched", {n: 1 for n in runs}, missing=missing)
+    tests = (
+        ()
+        if missing
+        else (
+            exact(
+                "matched - nominal good fraction",
+                values["matched good fraction"] - values["nominal good fraction"],
+                0.0,
+                ">",
+            ),
+        )
+    )
+    return Measurement(tests, "nominal < matched (the LQR is exact: no seed)", values, missing=missing)
 
 
 @claim(
@@ -132,11 +156,9 @@ def _lqr_not_everywhere(results, profile):
     bad = s <= GOOD_SCORE
     worst_bad_xi2 = float(xi2[bad].max()) if bad.any() else float("nan")
     return Measurement(
-        bool(bad.any() and worst_bad_xi2 < 10.0),
-        {"systems failed": int(bad.sum()), "of": len(s), "largest xi2 failed": worst_bad_xi2},
-        "systems failed > 0 and largest xi2 failed < 10",
-        {"matched": 1},
-        threshold=10.0,
+        (exact("systems failed", int(bad.sum()), 0, ">"), exact("largest xi2 failed", worst_bad_xi2, 10.0, "<")),
+        "systems failed > 0 and largest xi2 failed < 10 (exact: no seed)",
+        {"of": len(s)},
     )
 
 
@@ -152,13 +174,8 @@ def _c33(results, profile, stage1):
     run = _one(results, "chapter3-policy-maps", profile, _v(stage1))
     mu0 = {k.split("/")[0]: v for k, v in run.summary.items() if k.endswith("mu_at_origin")}
     worst = max(mu0, key=lambda k: abs(mu0[k]))
-    return Measurement(
-        all(abs(v) < 0.1 for v in mu0.values()),
-        {f"max |mu_j*(0)| ({worst})": abs(mu0[worst])},
-        "max |mu_j*(0)| < 0.1",
-        {"policy maps": 1},
-        threshold=0.1,
-    )
+    test = _test(f"max |mu_j*(0)| ({worst})", run, abs(mu0[worst]), 0.1, "<", fixed=stage1 == "authors")
+    return Measurement((test,), "max |mu_j*(0)| < 0.1")
 
 
 @stage1_claim(
@@ -170,7 +187,7 @@ def _c33(results, profile, stage1):
 )
 def _c34a(results, profile, stage1):
     run = _one(results, "chapter3-grid", profile, _v(stage1))
-    xi1, xi2, values, ok = run.axis("xi1"), run.axis("xi2"), {}, True
+    xi1, xi2, tests = run.axis("xi1"), run.axis("xi2"), []
     stage1_algo = {"reproduced": "naf", "authors": "naf-published", "selected": "naf-select", "spread": "naf-select"}[
         stage1
     ]
@@ -179,11 +196,12 @@ def _c34a(results, profile, stage1):
         s = run.evaluation(f"score_{name}")
         near = np.argmin((xi1 - a) ** 2 + ((xi2 - b) / 45) ** 2)
         frac = float(np.mean(s > GOOD_SCORE))
-        ok &= bool(s[near] > GOOD_SCORE and frac < 1.0)
-        values[f"{name} G near"], values[f"{name} good"] = float(s[near]), frac
-    return Measurement(
-        ok, values, f"every G near {GOOD} and every good fraction < 1", {"grid": 1}, threshold=GOOD_SCORE
-    )
+        fixed = stage1 == "authors"
+        tests += [
+            _test(f"{name} G near", run, float(s[near]), GOOD_SCORE, ">", fixed),
+            _test(f"{name} good", run, frac, 1.0, "<", fixed),
+        ]
+    return Measurement(tuple(tests), f"every G near {GOOD} and every good fraction < 1")
 
 
 @stage1_claim(
@@ -199,14 +217,14 @@ def _c34b(results, profile, stage1):
         f"{n} good where xi2 > 35": _good(run, f"score_{n}", lambda a, b: b > 35)[0]
         for n in ("v3", "v4", "v5", "v6", "v7", "v8")
     }
-    return Measurement(all(v >= 0.9 for v in fr.values()), fr, "every value >= 0.9", {"grid": 1}, threshold=0.9)
+    tests = tuple(_test(k, run, v, 0.9, ">=", fixed=stage1 == "authors") for k, v in fr.items())
+    return Measurement(tests, "every value >= 0.9")
 
 
 # -- stage 2 on Xi_plot ----------------------------------------------------------------------------
-def _fractions(results, profile, stage1: str, cases: dict[str, str], where=None, label="good fraction"):
+def _fractions(results, profile, stage1: str, cases: dict[str, str], threshold: float, sense: str):
     runs, missing = _some(results, profile, {n: (e, _v(stage1)) for n, e in cases.items()})
-    values = {f"{n} {label}": _good(r, where=where)[0] for n, r in runs.items()}
-    return values, {n: 1 for n in runs}, missing
+    return tuple(_test(f"{n} good fraction", r, _good(r)[0], threshold, sense) for n, r in runs.items()), missing
 
 
 @stage1_claim(
@@ -217,17 +235,10 @@ def _fractions(results, profile, stage1: str, cases: dict[str, str], where=None,
     ("chapter3-case1", "chapter3-case5"),
 )
 def _c36a(results, profile, stage1):
-    values, seeds, missing = _fractions(
-        results, profile, stage1, {"case 1": "chapter3-case1", "case 5": "chapter3-case5"}
+    tests, missing = _fractions(
+        results, profile, stage1, {"case 1": "chapter3-case1", "case 5": "chapter3-case5"}, 1.0, ">="
     )
-    return Measurement(
-        all(v == 1.0 for v in values.values()),
-        values,
-        "every good fraction == 1",
-        seeds,
-        threshold=1.0,
-        missing=missing,
-    )
+    return Measurement(tests, "every good fraction == 1", missing=missing)
 
 
 @stage1_claim(
@@ -241,12 +252,8 @@ def _c36b(results, profile, stage1):
     run = _one(results, "chapter3-case2", profile, _v(stage1))
     lo, _ = _good(run, where=lambda a, b: b < 10)
     hi, _ = _good(run, where=lambda a, b: b >= 10)
-    return Measurement(
-        lo <= 0.2 and hi >= 0.9,
-        {"good where xi2 < 10": lo, "good where xi2 >= 10": hi},
-        "xi2 < 10: <= 0.2; xi2 >= 10: >= 0.9",
-        {"case 2": 1},
-    )
+    tests = (_test("good where xi2 < 10", run, lo, 0.2, "<="), _test("good where xi2 >= 10", run, hi, 0.9, ">="))
+    return Measurement(tests, "xi2 < 10: <= 0.2; xi2 >= 10: >= 0.9")
 
 
 @stage1_claim(
@@ -258,12 +265,10 @@ def _c36b(results, profile, stage1):
     control="3.6-cases-1-5-everywhere",
 )
 def _c36c(results, profile, stage1):
-    values, seeds, missing = _fractions(
-        results, profile, stage1, {"case 3": "chapter3-case3", "case 4": "chapter3-case4"}
+    tests, missing = _fractions(
+        results, profile, stage1, {"case 3": "chapter3-case3", "case 4": "chapter3-case4"}, 1.0, "<"
     )
-    return Measurement(
-        all(v < 1.0 for v in values.values()), values, "every good fraction < 1", seeds, threshold=1.0, missing=missing
-    )
+    return Measurement(tests, "every good fraction < 1", missing=missing)
 
 
 @stage1_claim(
@@ -274,8 +279,8 @@ def _c36c(results, profile, stage1):
     ("chapter3-response",),
 )
 def _c37(results, profile, stage1):
-    end = _end(_one(results, "chapter3-response", profile, _v(stage1, "case1")))
-    return Measurement(end < SETTLED, {"||x|| at the end": end}, "< 0.05", {"case 1": 1}, threshold=SETTLED)
+    run = _one(results, "chapter3-response", profile, _v(stage1, "case1"))
+    return Measurement((_test("||x|| at the end", run, _end(run), SETTLED, "<"),), "< 0.05")
 
 
 @stage1_claim(
@@ -287,8 +292,8 @@ def _c37(results, profile, stage1):
     control="3.7-case1-stabilises",
 )
 def _c38(results, profile, stage1):
-    end = _end(_one(results, "chapter3-response", profile, _v(stage1, "case2")))
-    return Measurement(end >= SETTLED, {"||x|| at the end": end}, ">= 0.05", {"case 2": 1}, threshold=SETTLED)
+    run = _one(results, "chapter3-response", profile, _v(stage1, "case2"))
+    return Measurement((_test("||x|| at the end", run, _end(run), SETTLED, ">="),), ">= 0.05")
 
 
 @stage1_claim(
@@ -300,8 +305,9 @@ def _c38(results, profile, stage1):
     control="3.9-q124-everywhere",
 )
 def _c39a(results, profile, stage1):
-    f, _ = _good(_one(results, "chapter3-set-q12", profile, _v(stage1)), where=lambda a, b: b > 35)
-    return Measurement(f <= 0.2, {"good where xi2 > 35": f}, "<= 0.2", {"{Q1, Q2}": 1}, threshold=0.2)
+    run = _one(results, "chapter3-set-q12", profile, _v(stage1))
+    f, _ = _good(run, where=lambda a, b: b > 35)
+    return Measurement((_test("good where xi2 > 35", run, f, 0.2, "<="),), "<= 0.2")
 
 
 @stage1_claim(
@@ -312,8 +318,8 @@ def _c39a(results, profile, stage1):
     ("chapter3-set-q124",),
 )
 def _c39b(results, profile, stage1):
-    f, _ = _good(_one(results, "chapter3-set-q124", profile, _v(stage1)))
-    return Measurement(f == 1.0, {"good fraction": f}, "== 1", {"{Q1, Q2, Q4}": 1}, threshold=1.0)
+    run = _one(results, "chapter3-set-q124", profile, _v(stage1))
+    return Measurement((_test("good fraction", run, _good(run)[0], 1.0, ">="),), "== 1")
 
 
 @stage1_claim(
@@ -328,18 +334,17 @@ def _c39c(results, profile, stage1):
     s, xi1, xi2 = run.evaluation("score"), run.axis("xi1"), run.axis("xi2")
     bad = s <= GOOD_SCORE
     at = np.isclose(xi1, 0.95) & np.isclose(xi2, 5.5)
-    return Measurement(
-        bool(at.any() and bad[at].all() and not bad[~at].any()),
-        {"fails at (0.95, 5.5)": int(bad[at].sum()), "fails elsewhere": int(bad[~at].sum())},
-        "fails at (0.95, 5.5) == 1 and elsewhere == 0",
-        {"all 8": 1},
+    tests = (
+        _test("fails at (0.95, 5.5)", run, int(bad[at].sum()), 1, ">="),
+        _test("fails elsewhere", run, int(bad[~at].sum()), 0, "<="),
     )
+    return Measurement(tests, "fails at (0.95, 5.5) == 1 and elsewhere == 0")
 
 
 # -- time-varying systems and plain NAF ------------------------------------------------------------
-def _share(runs, passes) -> tuple[float, int]:
-    """The share of the runs (noise seeds) for which ``passes(steps, norms)`` holds, and how many there are."""
-    return float(np.mean([bool(passes(*r.curve("norm"))) for r in runs])), len(runs)
+def _share(name: str, runs, passes):
+    """The share of the runs (noise seeds) for which ``passes(steps, norms)`` holds, at least SHARE (Wilson)."""
+    return share(name, {r.seed: bool(passes(*r.curve("norm"))) for r in runs}, SHARE, ">=")
 
 
 @stage1_claim(
@@ -350,12 +355,9 @@ def _share(runs, passes) -> tuple[float, int]:
     ("chapter3-varying",),
 )
 def _c310(results, profile, stage1):
-    share, n = _share(
-        _all(results, "chapter3-varying", profile, _v(stage1, "rising")), lambda k, norm: norm[-1] < SETTLED
-    )
-    return Measurement(
-        share >= SHARE, {"share of seeds ending below 0.05": share}, f">= {SHARE}", {"rising": n}, threshold=SHARE
-    )
+    runs = _all(results, "chapter3-varying", profile, _v(stage1, "rising"))
+    test = _share("share of seeds ending below 0.05", runs, lambda k, norm: norm[-1] < SETTLED)
+    return Measurement((test,), f">= {SHARE}")
 
 
 def _leaves_and_returns(k, norm) -> bool:
@@ -374,10 +376,8 @@ def _leaves_and_returns(k, norm) -> bool:
     ("chapter3-varying",),
 )
 def _c311(results, profile, stage1):
-    share, n = _share(_all(results, "chapter3-varying", profile, _v(stage1, "falling")), _leaves_and_returns)
-    return Measurement(
-        share >= SHARE, {"share of seeds leaving and returning": share}, f">= {SHARE}", {"falling": n}, threshold=SHARE
-    )
+    runs = _all(results, "chapter3-varying", profile, _v(stage1, "falling"))
+    return Measurement((_share("share of seeds leaving and returning", runs, _leaves_and_returns),), f">= {SHARE}")
 
 
 @claim(
@@ -389,8 +389,8 @@ def _c311(results, profile, stage1):
     control="3.4-near-own-system",
 )
 def _c312(results, profile):
-    end = _end(_one(results, "chapter3-plain-naf", profile, "scratch"))
-    return Measurement(end >= SETTLED, {"||x|| at the end": end}, ">= 0.05", {"scratch": 1}, threshold=SETTLED)
+    run = _one(results, "chapter3-plain-naf", profile, "scratch")
+    return Measurement((_test("||x|| at the end", run, _end(run), SETTLED, ">="),), ">= 0.05")
 
 
 @stage1_claim(
@@ -404,12 +404,5 @@ def _c312(results, profile):
 )
 def _c313(results, profile, stage1):
     runs, missing = _some(results, profile, {v: ("chapter3-plain-naf", _v(stage1, v)) for v in ("rising", "falling")})
-    values = {f"{v}: ||x|| at the end": _end(r) for v, r in runs.items()}
-    return Measurement(
-        all(e >= SETTLED for e in values.values()),
-        values,
-        "every value >= 0.05",
-        {v: 1 for v in runs},
-        threshold=SETTLED,
-        missing=missing,
-    )
+    tests = tuple(_test(f"{v}: ||x|| at the end", r, _end(r), SETTLED, ">=") for v, r in runs.items())
+    return Measurement(tests, "every value >= 0.05", missing=missing)

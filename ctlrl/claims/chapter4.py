@@ -3,8 +3,9 @@
 Every comparison is on one scale: the average latest-state reward (4.11) (pendulum) or (4.13) (Lorenz,
 on x_k = [x1, x2, 0.1 x3]) of the evaluation rollout from [pi, 0] / [9, -9, 18] (``average_latest_reward``),
 whatever the state kind or tau, because (4.12)/(4.15)/(4.17) add terms that grow with tau and s. A run's
-final value is its mean over the last ``LAST`` evaluations (episodes); a group's is the mean over its seeds,
-its spread their standard deviation.
+final value is its mean over the last ``LAST`` evaluations (episodes); the per-seed final values are read by
+the interval rule of claims/rule.py. "Ends clearly below" is a Welch interval of the difference above 0
+(before the rule it was "by more than the two standard deviations together", a stand-in for it).
 
 The thresholds were set before any quick or paper run, from rollouts of fixed controllers through the
 same environments (no learning), with no delays unless said: the pendulum left hanging (u = 0) scores
@@ -17,7 +18,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..results import MissingRuns, feeding, last_means
-from . import Measurement, claim
+from . import Measurement, claim, per_seed
+from .rule import difference, mean, share
 
 LAST = 50  # episodes at the end of a run that make its final value
 METRIC = "average_latest_reward"
@@ -39,10 +41,9 @@ def _plant(runs) -> str:
     return "lorenz" if runs[0].system.get("name") == "ncs-lorenz" else "pendulum"
 
 
-def final(runs) -> tuple[float, float]:
-    """(mean, std) over seeds of each run's mean ``METRIC`` over its last LAST evaluations."""
-    vals = last_means(runs, METRIC, LAST)
-    return float(np.mean(vals)), float(np.std(vals))
+def final(runs) -> dict[int, float]:
+    """Per seed: the run's mean ``METRIC`` over its last LAST evaluations."""
+    return per_seed(runs, last_means(runs, METRIC, LAST))
 
 
 def _variants(results, profile, experiment: str, *variants) -> list:
@@ -54,26 +55,17 @@ def _variants(results, profile, experiment: str, *variants) -> list:
     return out
 
 
+def _learns_test(name: str, runs):
+    return mean(f"{name} final", final(runs), LEARNS[_plant(runs)], ">=")
+
+
 def _learns(name: str, runs) -> Measurement:
-    plant = _plant(runs)
-    m, s = final(runs)
-    return Measurement(
-        m >= LEARNS[plant],
-        {f"{name} final": m, f"{name} std": s},
-        f"final >= {LEARNS[plant]}",
-        {name: len(runs)},
-        threshold=LEARNS[plant],
-    )
+    return Measurement((_learns_test(name, runs),), f"final >= {LEARNS[_plant(runs)]}")
 
 
-def _below(low_name: str, low, high_name: str, high) -> tuple[bool, dict, dict]:
-    """Whether group ``low`` ends below ``high`` by more than their spreads together (std + std)."""
-    (a, sa), (b, sb) = final(low), final(high)
-    return (
-        b - a > sa + sb,
-        {f"{low_name} final": a, f"{low_name} std": sa, f"{high_name} final": b, f"{high_name} std": sb},
-        {low_name: len(low), high_name: len(high)},
-    )
+def _below(low_name: str, low, high_name: str, high):
+    """The test that group ``low`` ends below ``high``: high - low > 0 (Welch)."""
+    return difference(f"{high_name} - {low_name}", final(high), final(low), 0.0, ">")
 
 
 # -- Figs 4.6 and 4.9: the latest state only, no delays vs random delays ----------------------------------
@@ -90,8 +82,7 @@ def _no_delay_learns(experiment):
 def _delays_fail(experiment):
     def check(results, profile):
         nd, d = _variants(results, profile, experiment, "no-delay", "delays")
-        ok, values, seeds = _below("delays", d, "no delays", nd)
-        return Measurement(ok, values, "no delays - delays > std(no delays) + std(delays)", seeds)
+        return Measurement((_below("delays", d, "no delays", nd),), "no delays - delays > 0")
 
     return check
 
@@ -111,8 +102,8 @@ for _fig, _exp, _plant_name, _sec in (
     claim(
         f"{_fig}-delays-fail",
         _fig,
-        f"{_plant_name}, latest state only, random delays: it ends clearly below the no-delay policy (by more "
-        f"than the two spreads together)",
+        f"{_plant_name}, latest state only, random delays: it ends clearly below the no-delay policy (the "
+        f"difference's interval above 0)",
         _sec,
         experiments=(_exp,),
         control=f"{_fig}-no-delay-learns",
@@ -129,14 +120,8 @@ def _extended_reaches(extended, latest):
             raise MissingRuns([extended], profile, results.source)
         (nd,) = _variants(results, profile, latest, "no-delay")
         plant = _plant(ext)
-        (a, sa), (b, sb) = final(ext), final(nd)
-        return Measurement(
-            a >= b - MARGIN[plant],
-            {"extended, delays final": a, "extended std": sa, "latest, no delays final": b, "latest std": sb},
-            f"extended >= no delays - {MARGIN[plant]}",
-            {"extended": len(ext), "no delays": len(nd)},
-            threshold=MARGIN[plant],
-        )
+        test = difference("extended - latest no delays", final(ext), final(nd), -MARGIN[plant], ">=")
+        return Measurement((test,), f"extended - no delays >= -{MARGIN[plant]}")
 
     return check
 
@@ -178,14 +163,12 @@ def _settles(experiment, variant):
         if not runs:
             raise MissingRuns([experiment], profile, results.source)
         plant = _plant(runs)
-        d = {f"seed {r.seed}": settle_distance(r) for r in runs}
-        share = float(np.mean([v <= SETTLED[plant] for v in d.values()]))
+        d = {r.seed: settle_distance(r) for r in runs}
+        test = share("share of seeds settled", {s: v <= SETTLED[plant] for s, v in d.items()}, SHARE, ">=")
         return Measurement(
-            share >= SHARE,
-            {**d, "share settled": share},
+            (test,),
             f"share of seeds with distance <= {SETTLED[plant]} over the last {SETTLE_S:g} s >= {SHARE:.2f}",
-            {experiment: len(runs)},
-            threshold=SETTLED[plant],
+            {f"seed {s} distance": v for s, v in d.items()},
         )
 
     return check
@@ -231,37 +214,28 @@ def _tau_runs(results, profile, experiment):
 )
 def _c412_long(results, profile):
     runs = _tau_runs(results, profile, "chapter4-pendulum-tau")
-    f = {t: final(runs[t]) for t in ("8", "10", "16")}
-    ok = f["10"][0] >= LEARNS["pendulum"] and all(f[t][0] >= f["10"][0] - MARGIN["pendulum"] for t in ("8", "16"))
-    values = {f"tau {t} final": m for t, (m, _) in f.items()} | {f"tau {t} std": s for t, (_, s) in f.items()}
-    return Measurement(
-        ok,
-        values,
-        f"tau 10 >= {LEARNS['pendulum']} and tau 8, 16 >= tau 10 - {MARGIN['pendulum']}",
-        {f"tau {t}": len(runs[t]) for t in f},
-        threshold=MARGIN["pendulum"],
+    m = MARGIN["pendulum"]
+    tests = (_learns_test("tau 10", runs["10"]),) + tuple(
+        difference(f"tau {t} - tau 10", final(runs[t]), final(runs["10"]), -m, ">=") for t in ("8", "16")
     )
+    return Measurement(tests, f"tau 10 >= {LEARNS['pendulum']} and tau 8, 16 - tau 10 >= -{m}")
 
 
 @claim(
     "4.12-short-tau-fails",
     "4.12",
     "With tau = 4 and tau = 6 past actions (fewer than the delays' mean "
-    "8 Delta) the pendulum ends clearly below each of tau = 8, 10 and 16 (by more than the two spreads together)",
+    "8 Delta) the pendulum ends clearly below each of tau = 8, 10 and 16 (each difference's interval above 0)",
     "Sec. 4.3.2, Fig. 4.12",
     experiments=("chapter4-pendulum-tau",),
     control="4.12-long-tau-learns",
 )
 def _c412_short(results, profile):
     runs = _tau_runs(results, profile, "chapter4-pendulum-tau")
-    ok, values, seeds = True, {}, {}
-    for low in ("4", "6"):
-        for high in ("8", "10", "16"):
-            below, v, s = _below(f"tau {low}", runs[low], f"tau {high}", runs[high])
-            ok &= below
-            values.update(v)
-            seeds.update(s)
-    return Measurement(ok, values, "for tau_s in {4, 6}, tau_l in {8, 10, 16}: tau_l - tau_s > std + std", seeds)
+    tests = tuple(
+        _below(f"tau {low}", runs[low], f"tau {high}", runs[high]) for low in ("4", "6") for high in ("8", "10", "16")
+    )
+    return Measurement(tests, "for tau_s in {4, 6}, tau_l in {8, 10, 16}: tau_l - tau_s > 0")
 
 
 # -- Figs 4.13 and 4.15: output-based states ----------------------------------------------------------------
@@ -278,8 +252,7 @@ def _output_learns(experiment, good):
 def _output_s0_fails(experiment, good):
     def check(results, profile):
         bad, g = _variants(results, profile, experiment, "s0", good)
-        ok, values, seeds = _below("s = 0", bad, f"s = {good[1:]}", g)
-        return Measurement(ok, values, f"s = {good[1:]} - s = 0 > std + std", seeds)
+        return Measurement((_below("s = 0", bad, f"s = {good[1:]}", g),), f"s = {good[1:]} - s = 0 > 0")
 
     return check
 
@@ -319,23 +292,18 @@ for _fig, _exp, _good, _name in (
     "beyond the dissertation (Remark of Sec. 4.2.3)",
 )
 def _c412_algorithms(results, profile):
-    ok, values, seeds, missing = True, {}, {}, []
+    tests, missing = [], []
     for exp, runs in feeding(results, "4.12-algorithms", profile):
         label = exp.label or exp.name
         if "tau4" not in runs or "tau10" not in runs:
             missing.append(label)
             continue
-        below, v, s = _below(f"{label} tau 4", runs["tau4"], f"{label} tau 10", runs["tau10"])
-        ok &= below and final(runs["tau10"])[0] >= LEARNS["pendulum"]
-        values.update(v)
-        seeds.update(s)
-    if not values:
+        tests += [
+            _learns_test(f"{label} tau 10", runs["tau10"]),
+            _below(f"{label} tau 4", runs["tau4"], f"{label} tau 10", runs["tau10"]),
+        ]
+    if not tests:
         raise MissingRuns([exp.name for exp in results.catalog.feeding("4.12-algorithms")], profile, results.source)
     return Measurement(
-        ok,
-        values,
-        f"per algorithm: tau 10 >= {LEARNS['pendulum']} and tau 10 - tau 4 > std + std",
-        seeds,
-        threshold=LEARNS["pendulum"],
-        missing=tuple(missing),
+        tuple(tests), f"per algorithm: tau 10 >= {LEARNS['pendulum']} and tau 10 - tau 4 > 0", missing=tuple(missing)
     )

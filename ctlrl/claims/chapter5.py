@@ -1,7 +1,8 @@
 """Chapter 5 claims: tau-MDP vs tau-d-MDP, TD3 vs SAC, pre-processing, random delays.
 
 Success is the share of the 100 fixed evaluation initial states whose whole trajectory satisfies
-Phi (robustness (5.7) >= 0); a run's final value is the mean of its last ``LAST`` evaluations.
+Phi (robustness (5.7) >= 0); a run's final value is the mean of its last ``LAST`` evaluations, and each
+test reads these per-seed values by the interval rule of claims/rule.py.
 """
 
 from __future__ import annotations
@@ -9,14 +10,15 @@ from __future__ import annotations
 import numpy as np
 
 from ..results import MissingRuns, feeding, first_means, last_means
-from . import Measurement, claim
+from . import Measurement, claim, per_seed
+from .rule import difference, mean
 
 LAST = 5
 
 
-def _final(runs, metric: str = "success_rate") -> float:
-    """Mean over seeds of a metric averaged over its last LAST evaluations."""
-    return float(np.mean(last_means(runs, metric, LAST)))
+def _final(runs, metric: str = "success_rate") -> dict[int, float]:
+    """Per seed: a metric averaged over its last LAST evaluations."""
+    return per_seed(runs, last_means(runs, metric, LAST))
 
 
 def _per_algorithm(results, profile, figure: str, *variants):
@@ -50,36 +52,26 @@ def _label(results, figure: str, algo: str) -> str:
 )
 def _c513(results, profile):
     found, missing = _per_algorithm(results, profile, "5.13", "tau-mdp", "taud-mdp")
-    values, seeds, ok = {}, {}, True
-    for label, (tau, taud) in found.items():
-        a, b = _final(tau), _final(taud)
-        ok &= b >= a + 0.2
-        values[f"{label} tau-d"], values[f"{label} tau"] = b, a
-        seeds[f"{label} tau-d"], seeds[f"{label} tau"] = len(taud), len(tau)
-    return Measurement(ok, values, "tau-d >= tau + 0.2 for each algorithm", seeds, threshold=0.2, missing=missing)
+    tests = tuple(
+        difference(f"{label} tau-d - tau", _final(taud), _final(tau), 0.2, ">=") for label, (tau, taud) in found.items()
+    )
+    return Measurement(tests, "tau-d - tau >= 0.2 for each algorithm", missing=missing)
 
 
 @claim(
     "5.13-tau-flat",
     "5.13",
-    "Without past actions the success rate stays flat (never above 0.4)",
+    "Without past actions the success rate stays flat (a seed's highest evaluation at most 0.4, on the mean "
+    "over seeds)",
     "Sec. 5.5.1, Fig. 5.13",
     control="5.13-taud-above-tau",
 )
 def _c513b(results, profile):
+    # The per-seed peak's mean, not the peak over every seed: a maximum over seeds rises with their number.
     found, missing = _per_algorithm(results, profile, "5.13", "tau-mdp")
-    values = {
-        f"{label} highest tau success": max(float(r.values("success_rate").max()) for r in tau)
-        for label, (tau,) in found.items()
-    }
-    return Measurement(
-        max(values.values()) <= 0.4,
-        values,
-        "every value <= 0.4 (any seed, any evaluation)",
-        {label: len(tau) for label, (tau,) in found.items()},
-        threshold=0.4,
-        missing=missing,
-    )
+    peaks = {label: per_seed(tau, [r.values("success_rate").max() for r in tau]) for label, (tau,) in found.items()}
+    tests = tuple(mean(f"{label} tau-MDP highest success", p, 0.4, "<=") for label, p in peaks.items())
+    return Measurement(tests, "per seed the highest evaluation; their mean <= 0.4", missing=missing)
 
 
 @claim("5.13-td3-at-or-above-sac", "5.13", "TD3 does at least as well as SAC on the tau-d-MDP", "Sec. 5.5.1")
@@ -92,13 +84,8 @@ def _c513c(results, profile):
             results.source,
         )
     td3, sac = _label(results, "5.13", "td3"), _label(results, "5.13", "sac")
-    a, b = _final(found[td3][0]), _final(found[sac][0])
-    return Measurement(
-        a >= b,
-        {f"{td3} success": a, f"{sac} success": b},
-        f"{td3} >= {sac}",
-        {td3: len(found[td3][0]), sac: len(found[sac][0])},
-    )
+    test = difference(f"{td3} - {sac} success", _final(found[td3][0]), _final(found[sac][0]), 0.0, ">=")
+    return Measurement((test,), f"{td3} - {sac} >= 0 on the tau-d-MDP")
 
 
 @claim(
@@ -111,13 +98,10 @@ def _c513c(results, profile):
 )
 def _c515(results, profile):
     found, missing = _per_algorithm(results, profile, "5.15", "with", "without")
-    values, seeds, ok = {}, {}, True
-    for label, (w, wo) in found.items():
-        a, b = _final(w), _final(wo)
-        ok &= b <= a - 0.3
-        values[f"{label} with"], values[f"{label} without"] = a, b
-        seeds[f"{label} with"], seeds[f"{label} without"] = len(w), len(wo)
-    return Measurement(ok, values, "without <= with - 0.3 for each algorithm", seeds, threshold=0.3, missing=missing)
+    tests = tuple(
+        difference(f"{label} with - without", _final(w), _final(wo), 0.3, ">=") for label, (w, wo) in found.items()
+    )
+    return Measurement(tests, "with - without >= 0.3 for each algorithm", missing=missing)
 
 
 @claim(
@@ -131,12 +115,10 @@ def _c516(results, profile):
     runs = [r for _, by_v in parts for rs in by_v.values() for r in rs]
     if not runs:
         raise MissingRuns([exp.name for exp, _ in parts], profile, results.source)
-    first = float(np.mean(first_means(runs, "success_rate", 3)))
-    last = _final(runs)
+    first, last = per_seed(runs, first_means(runs, "success_rate", 3)), _final(runs)
+    rise = mean("success rise (last 5 - first 3)", {s: last[s] - first[s] for s in last}, 0.3, ">=")
     return Measurement(
-        last >= first + 0.3,
-        {"first 3 evaluations": first, f"last {LAST}": last},
-        "last >= first + 0.3",
-        {parts[0][0].label or parts[0][0].name: len(runs)},
-        threshold=0.3,
+        (rise,),
+        f"per seed: mean of the last {LAST} evaluations - mean of the first 3; their mean >= 0.3",
+        {"first 3 evaluations": float(np.mean([*first.values()])), f"last {LAST}": float(np.mean([*last.values()]))},
     )

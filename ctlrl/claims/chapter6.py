@@ -3,27 +3,33 @@
 Curves are evaluations every 1e4 steps on the same 100 initial states: the discounted reward sum
 (``return``), the discounted STL-reward sum (``stl_return``), the success rate, kappa, the share of
 trajectories violating the formula and the mean discounted reward of those satisfying it. A run's
-final value is its mean over its last ``LAST`` evaluations; a group's the mean over its seeds. Every
-measurement also reports the final violation share and reward of the satisfying trajectories of each
-group it compares, so the trade-off is read beside the means. The thresholds below were set before
-any `quick` or `paper` run (the commit history shows them with the experiments).
+final value is its mean over its last ``LAST`` evaluations; the per-seed values are read by the interval
+rule of claims/rule.py. Every measurement also reports the final violation share and reward of the
+satisfying trajectories of each group it compares, so the trade-off is read beside the means. The
+thresholds below were set before any `quick` or `paper` run (the commit history shows them with the
+experiments); the changes the interval rule brought (2026-12-17, before the runs that judge them) are
+said at each check.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import replace
+
 import numpy as np
 
-from ..results import MissingRuns, first_means, last_means, mean_std
-from . import Measurement, claim
+from ..results import MissingRuns, first_means, last_means
+from . import Measurement, claim, per_seed
+from .rule import difference, mean
 
 LAST = 5
 FIRST = 3  # "from its first evaluations": the mean of the first FIRST
-KAPPA_RATIO = 2.0  # "kappa grows well above its Case 2 value": Case 1's peak at least twice Case 2's
+KAPPA_RATIO = 2.0  # "kappa grows well above its Case 2 value": Case 1's at least twice Case 2's
 PHI2_FAR_BELOW = 17.5  # Phi2 (l_STL = 35): "far below" = at most half the threshold, at every evaluation
 PHI2_NEAR = 5.0  # "near or above 35": final at least 35 - 5
 IMPROVES = 20.0  # Phi1 STL return (range -100 .. 0): "improves" = final at least 20 above the first
 FLAT = 10.0  # "does not improve" = final at most 10 above the first
-FOLLOWS = 0.7  # "success follows the STL reward": Pearson r over every evaluation of every run
+FOLLOWS = 0.7  # "success follows the STL reward": Pearson r over a run's evaluations, mean over runs
 
 
 def _runs(results, profile, experiment: str, *variants):
@@ -34,16 +40,20 @@ def _runs(results, profile, experiment: str, *variants):
     return out
 
 
-def final(runs, metric: str) -> float:
-    return float(np.mean(last_means(runs, metric, LAST)))
+def final(runs, metric: str) -> dict[int, float]:
+    """Per seed: the mean of the last LAST evaluations."""
+    return per_seed(runs, last_means(runs, metric, LAST))
 
 
-def first(runs, metric: str) -> float:
-    return float(np.mean(first_means(runs, metric, FIRST)))
+def first(runs, metric: str) -> dict[int, float]:
+    """Per seed: the mean of the first FIRST evaluations."""
+    return per_seed(runs, first_means(runs, metric, FIRST))
 
 
-def spread(runs, metric: str) -> float:
-    return float(np.std(last_means(runs, metric, LAST)))
+def change(runs, metric: str) -> dict[int, float]:
+    """Per seed: final - first."""
+    a, b = final(runs, metric), first(runs, metric)
+    return {s: a[s] - b[s] for s in a}
 
 
 def trade_off(name: str, runs) -> dict[str, float]:
@@ -53,25 +63,52 @@ def trade_off(name: str, runs) -> dict[str, float]:
         for v in (r.values("return_satisfying") for r in runs)
     ]
     return {
-        f"{name} violating": final(runs, "violation_share"),
+        f"{name} violating": float(np.mean(last_means(runs, "violation_share", LAST))),
         f"{name} reward if satisfied": float(np.nanmean(sat)) if np.isfinite(sat).any() else float("nan"),
     }
 
 
-def first_reach(run, level: float) -> float:
-    """The first evaluation step whose STL return is at least ``level`` (inf: never)."""
-    v, steps = run.values("stl_return"), run.curve("stl_return")[0]  # no curve: an error, not "never"
-    hit = np.flatnonzero(v >= level)
-    return float(steps[hit[0]]) if len(hit) else float("inf")
+def first_reach(run, level: float, after: int = 0) -> float | None:
+    """The first evaluation step at or after ``after`` whose STL return is at least ``level`` (None: never)."""
+    steps, v = run.curve("stl_return")
+    if not len(v):
+        raise ValueError(f"{run.experiment}/{run.variant} seed {run.seed} has no 'stl_return' curve")
+    hit = np.flatnonzero((v >= level) & (steps >= after))
+    return float(steps[hit[0]]) if len(hit) else None
+
+
+def censored_reach(runs, level: float, after: int = 0) -> tuple[dict[int, float], int]:
+    """Per seed: the first reach, a seed that never reaches taking its last step + one evaluation interval
+    (a lower bound on when it would: censored); and how many seeds are censored."""
+    out, censored = {}, 0
+    for r in runs:
+        steps = r.curve("stl_return")[0]
+        hit = first_reach(r, level, after)
+        if hit is None:
+            censored += 1
+            hit = float(steps[-1] + (steps[-1] - steps[-2] if len(steps) > 1 else 0))
+        out[r.seed] = hit
+    return out, censored
+
+
+def _params(results, profile, experiment, variant) -> dict:
+    return results.catalog[experiment].resolve(variant, profile)
 
 
 def _l_stl(results, profile, experiment, variant) -> float:
-    return float(results.catalog[experiment].resolve(variant, profile)["agent"]["params"]["l_stl"])
+    return float(_params(results, profile, experiment, variant)["agent"]["params"]["l_stl"])
 
 
 def _k_pre(results, profile, experiment, variant) -> int:
-    p = results.catalog[experiment].resolve(variant, profile)["agent"]["params"]
+    """The step fine-tuning starts at: kappa's first update (6.17), the actor's switch to (6.16)."""
+    p = _params(results, profile, experiment, variant)["agent"]["params"]
     return p["pretrain_updates"] + max(p["learning_starts"], p["batch_size"])
+
+
+def kappa_at(run, step: float) -> float:
+    """kappa at ``step``, linear between evaluations."""
+    steps, v = run.curve("kappa")
+    return float(np.interp(step, steps, v))
 
 
 # -- Case 2 reaches l_STL sooner (Phi1, Phi2) ------------------------------------------------------------
@@ -81,22 +118,19 @@ def _sooner(experiment):
     def check(results, profile):
         c1, c2 = _runs(results, profile, experiment, "case1", "case2")
         level = _l_stl(results, profile, experiment, "case2")
-        by_seed = {r.seed: r for r in c1}
-        pairs = [(r.seed, first_reach(by_seed[r.seed], level), first_reach(r, level)) for r in c2 if r.seed in by_seed]
-        if not pairs:
+        (a, ca), (b, cb) = censored_reach(c1, level), censored_reach(c2, level)
+        seeds = [s for s in b if s in a]
+        if not seeds:
             raise MissingRuns([experiment], profile, f"{results.source} (no seed with both cases)")
-        ok = all(b < a for _, a, b in pairs)
-        values = {}
-        for seed, a, b in pairs:
-            values[f"seed {seed} Case 1 first step"] = a
-            values[f"seed {seed} Case 2 first step"] = b
-        values |= trade_off("Case 1", c1) | trade_off("Case 2", c2)
+        never = "no seed reaches l_STL in either case" if ca == len(a) and cb == len(b) else ""
+        test = mean("Case 1 - Case 2 first step", {s: a[s] - b[s] for s in seeds}, 0.0, ">", never)
         return Measurement(
-            ok,
-            values,
-            f"per seed: Case 2 reaches STL return >= {level:g} at an earlier evaluation than Case 1 (never = inf)",
-            {"Case 1": len(c1), "Case 2": len(c2)},
-            threshold=level,
+            (test,),
+            f"per seed (paired): Case 1's first evaluation with STL return >= {level:g} minus Case 2's > 0 "
+            f"(never: last step + one interval, a lower bound)",
+            {"Case 1 never reaches (seeds)": ca, "Case 2 never reaches (seeds)": cb}
+            | trade_off("Case 1", c1)
+            | trade_off("Case 2", c2),
         )
 
     return check
@@ -107,7 +141,7 @@ for _fig, _exp, _phi in (("6.6", "chapter6-phi1", "Phi1"), ("6.10", "chapter6-ph
         f"{_fig}-case2-sooner",
         _fig,
         f"{_phi}: with pre-training (Case 2) the STL reward first reaches l_STL "
-        f"earlier than without (Case 1), for every seed",
+        f"earlier than without (Case 1), paired by seed",
         f"Sec. 6.5.1, Fig. {_fig}",
         experiments=(_exp,),
     )(_sooner(_exp))
@@ -117,20 +151,51 @@ for _fig, _exp, _phi in (("6.6", "chapter6-phi1", "Phi1"), ("6.10", "chapter6-ph
     "6.7-case1-kappa-larger",
     "6.7",
     f"Phi1: without pre-training (Case 1) kappa grows well above its Case 2 "
-    f"value (its peak at least {KAPPA_RATIO:g}x Case 2's)",
+    f"value (at least {KAPPA_RATIO:g}x Case 2's after as many kappa updates)",
     "Sec. 6.5.1, Fig. 6.7",
     experiments=("chapter6-phi1",),
 )
 def _c67(results, profile):
+    # Compared after equal numbers of kappa updates (changed with the interval rule): by the end of a run
+    # Case 1 has had K_pre more updates, and with Adam's fixed step log kappa grows with their number.
     c1, c2 = _runs(results, profile, "chapter6-phi1", "case1", "case2")
-    peak1 = float(np.mean([r.values("kappa").max() for r in c1]))
-    peak2 = float(np.mean([r.values("kappa").max() for r in c2]))
+    s1, s2 = (_k_pre(results, profile, "chapter6-phi1", v) for v in ("case1", "case2"))
+    steps = min(float(r.curve("kappa")[0][-1]) for r in c1 + c2)
+    n = steps - max(s1, s2)
+    k1, k2 = (per_seed(g, [kappa_at(r, s + n) for r in g]) for g, s in ((c1, s1), (c2, s2)))
+    test = difference(
+        "log kappa Case 1 - Case 2",
+        {s: math.log(v) for s, v in k1.items()},
+        {s: math.log(v) for s, v in k2.items()},
+        math.log(KAPPA_RATIO),
+        ">=",
+    )
     return Measurement(
-        peak1 >= KAPPA_RATIO * peak2,
-        {"Case 1 peak kappa": peak1, "Case 2 peak kappa": peak2} | trade_off("Case 1", c1) | trade_off("Case 2", c2),
-        f"Case 1 >= {KAPPA_RATIO:g} x Case 2",
-        {"Case 1": len(c1), "Case 2": len(c2)},
-        threshold=KAPPA_RATIO,
+        (test,),
+        f"after {n:.0f} kappa updates each: log kappa Case 1 - log kappa Case 2 >= log {KAPPA_RATIO:g}",
+        {"Case 1 kappa": float(np.mean([*k1.values()])), "Case 2 kappa": float(np.mean([*k2.values()]))}
+        | trade_off("Case 1", c1)
+        | trade_off("Case 2", c2),
+    )
+
+
+def _kappa_budget(results, profile) -> str | None:
+    """6.5's mechanism (Sec. 6.5.1: kappa grows large, the STL term of (6.16) dominates, the reward falls)
+    needs kappa to reach what the dissertation's schedule lets it. Adam moves log kappa by at most about
+    its step lr per update, so after n fine-tuning updates kappa <= kappa0 e^(lr n); below the bound of the
+    paper profile's schedule (its 6e5 steps) the profile cannot show the mechanism. From the config only."""
+
+    def bound(p):
+        a = _params(results, p, "chapter6-phi1", "case1")
+        lag, n = a["agent"]["params"], a["protocol"]["steps"] - _k_pre(results, p, "chapter6-phi1", "case1")
+        return lag["kappa0"] * math.exp(lag["kappa_lr"] * n), n, lag["kappa_lr"]
+
+    (have, n, lr), (need, m, _) = bound(profile), bound("paper")
+    if have >= need:
+        return None
+    return (
+        f"after {n} kappa updates at Adam's step {lr:g} kappa can reach at most {have:.0f}, below the "
+        f"{need:.0f} the dissertation's {m} updates allow (computed from the config)"
     )
 
 
@@ -140,30 +205,33 @@ def _c67(results, profile):
     f"Phi1 Case 1: the reward falls while the STL reward rises (last {LAST} evaluations against the first {FIRST})",
     "Sec. 6.5.1, Figs 6.5/6.6",
     experiments=("chapter6-phi1",),
+    budget=_kappa_budget,
 )
 def _c65(results, profile):
     (c1,) = _runs(results, profile, "chapter6-phi1", "case1")
-    r0, r1, s0, s1 = first(c1, "return"), final(c1, "return"), first(c1, "stl_return"), final(c1, "stl_return")
-    return Measurement(
-        r1 < r0 and s1 > s0,
-        {"reward first": r0, "reward final": r1, "STL first": s0, "STL final": s1} | trade_off("Case 1", c1),
-        "reward final < first and STL final > first",
-        {"Case 1": len(c1)},
+    tests = (
+        mean("reward final - first", change(c1, "return"), 0.0, "<"),
+        mean("STL final - first", change(c1, "stl_return"), 0.0, ">"),
     )
+    return Measurement(tests, "per seed final - first: reward < 0 and STL return > 0", trade_off("Case 1", c1))
 
 
 def _follows(experiment):
     def check(results, profile):
+        # One r per run (changed with the interval rule): pooling every evaluation of both cases let
+        # Case 1's cluster at (-100, 0) carry the correlation almost by construction.
         runs = [r for group in _runs(results, profile, experiment, "case1", "case2") for r in group]
-        s = np.concatenate([r.values("stl_return") for r in runs])
-        p = np.concatenate([r.values("success_rate") for r in runs])
-        r = float(np.corrcoef(s, p)[0, 1]) if s.std() > 0 and p.std() > 0 else float("nan")
+        r_of, flat = {}, 0
+        for run in runs:
+            s, p = run.values("stl_return"), run.values("success_rate")
+            if s.std() > 0 and p.std() > 0:
+                r_of[f"{run.variant} {run.seed}"] = float(np.corrcoef(s, p)[0, 1])
+            else:
+                flat += 1
         return Measurement(
-            bool(r >= FOLLOWS),
-            {"Pearson r (success, STL return)": r, "evaluations": float(len(s))},
-            f"r >= {FOLLOWS}",
-            {experiment: len(runs)},
-            threshold=FOLLOWS,
+            (mean("Pearson r per run", r_of, FOLLOWS, ">="),),
+            f"per run (both cases): r(success, STL return) over its evaluations; their mean >= {FOLLOWS}",
+            {"runs with a constant curve (not counted)": flat},
         )
 
     return check
@@ -174,7 +242,7 @@ for _fig, _exp, _phi in (("6.8", "chapter6-phi1", "Phi1"), ("6.11", "chapter6-ph
         f"{_fig}-success-follows",
         _fig,
         f"{_phi}: the success rate follows the STL reward (correlation at least "
-        f"{FOLLOWS} over every evaluation of both cases)",
+        f"{FOLLOWS} over a run's evaluations, mean over the runs of both cases)",
         f"Sec. 6.5.1, Fig. {_fig}",
         experiments=(_exp,),
     )(_follows(_exp))
@@ -193,41 +261,30 @@ for _fig, _exp, _phi in (("6.8", "chapter6-phi1", "Phi1"), ("6.11", "chapter6-ph
 def _c610_near(results, profile):
     (c2,) = _runs(results, profile, "chapter6-phi2", "case2")
     level = _l_stl(results, profile, "chapter6-phi2", "case2") - PHI2_NEAR
-    v = final(c2, "stl_return")
-    return Measurement(
-        v >= level,
-        {"Case 2 final STL return": v} | trade_off("Case 2", c2),
-        f"final >= {level:g}",
-        {"Case 2": len(c2)},
-        threshold=level,
-    )
+    test = mean("Case 2 final STL return", final(c2, "stl_return"), level, ">=")
+    return Measurement((test,), f"final >= {level:g}", trade_off("Case 2", c2))
 
 
 @claim(
     "6.10-case1-far-below",
     "6.10",
-    f"Phi2 Case 1 stays far below l_STL = 35 (at most {PHI2_FAR_BELOW:g} at every evaluation, mean over seeds)",
+    f"Phi2 Case 1 stays far below l_STL = 35 (a seed's highest evaluation at most {PHI2_FAR_BELOW:g}, mean over seeds)",
     "Sec. 6.5.1, Fig. 6.10",
     experiments=("chapter6-phi2",),
     control="6.10-case2-near",
 )
 def _c610_below(results, profile):
+    # Per seed its highest evaluation (was: the highest point of the seeds' mean curve).
     (c1,) = _runs(results, profile, "chapter6-phi2", "case1")
-    peak = float(mean_std(c1, "stl_return")[1].max())
+    test = mean(
+        "Case 1 highest STL return", per_seed(c1, [r.values("stl_return").max() for r in c1]), PHI2_FAR_BELOW, "<="
+    )
     return Measurement(
-        peak <= PHI2_FAR_BELOW,
-        {"Case 1 highest mean STL return": peak} | trade_off("Case 1", c1),
-        f"highest <= {PHI2_FAR_BELOW:g}",
-        {"Case 1": len(c1)},
-        threshold=PHI2_FAR_BELOW,
+        (test,), f"per seed the highest evaluation; their mean <= {PHI2_FAR_BELOW:g}", trade_off("Case 1", c1)
     )
 
 
 # -- Fig. 6.12: pre-processing ------------------------------------------------------------------------------
-
-
-def _improvement(runs) -> float:
-    return final(runs, "stl_return") - first(runs, "stl_return")
 
 
 @claim(
@@ -240,14 +297,8 @@ def _improvement(runs) -> float:
 )
 def _c612_with(results, profile):
     (w,) = _runs(results, profile, "chapter6-preprocess", "with")
-    d = _improvement(w)
-    return Measurement(
-        d >= IMPROVES,
-        {"with: final - first": d} | trade_off("with", w),
-        f"final - first >= {IMPROVES:g}",
-        {"with": len(w)},
-        threshold=IMPROVES,
-    )
+    test = mean("with: STL final - first", change(w, "stl_return"), IMPROVES, ">=")
+    return Measurement((test,), f"final - first >= {IMPROVES:g}", trade_off("with", w))
 
 
 @claim(
@@ -261,14 +312,8 @@ def _c612_with(results, profile):
 )
 def _c612_without(results, profile):
     (wo,) = _runs(results, profile, "chapter6-preprocess", "without")
-    d = _improvement(wo)
-    return Measurement(
-        d <= FLAT,
-        {"without: final - first": d} | trade_off("without", wo),
-        f"final - first <= {FLAT:g}",
-        {"without": len(wo)},
-        threshold=FLAT,
-    )
+    test = mean("without: STL final - first", change(wo, "stl_return"), FLAT, "<=")
+    return Measurement((test,), f"final - first <= {FLAT:g}", trade_off("without", wo))
 
 
 # -- Figs 6.13/6.14: DDPG-, TD3-, SAC-Lagrangian ----------------------------------------------------------
@@ -303,19 +348,13 @@ def _c614_above(results, profile):
     missing = tuple(m for m in missing if m != "DDPG-Lagrangian")
     if not found:
         raise MissingRuns(["chapter6-td3", "chapter6-phi1"], profile, results.source)
-    values, ok = {}, True
+    tests, values = [], {}
     for name, (exp, runs) in found.items():
-        v = final(runs, "stl_return")
-        ok &= v >= _l_stl(results, profile, exp, "case2")
-        values |= {f"{name} final STL return": v} | trade_off(name, runs)
-    return Measurement(
-        ok,
-        values,
-        "final >= l_STL for each",
-        {n: len(r) for n, (_, r) in found.items()},
-        threshold=-40.0,
-        missing=missing,
-    )
+        tests.append(
+            mean(f"{name} final STL return", final(runs, "stl_return"), _l_stl(results, profile, exp, "case2"))
+        )
+        values |= trade_off(name, runs)
+    return Measurement(tuple(tests), "final >= l_STL for each", values, missing=missing)
 
 
 @claim(
@@ -328,15 +367,9 @@ def _c614_above(results, profile):
 )
 def _c614_below(results, profile):
     (runs,) = _runs(results, profile, "chapter6-ddpg", "case2")
-    v = final(runs, "stl_return")
     level = _l_stl(results, profile, "chapter6-ddpg", "case2")
-    return Measurement(
-        v < level,
-        {"DDPG-Lagrangian final STL return": v} | trade_off("DDPG-Lagrangian", runs),
-        f"final < {level:g}",
-        {"DDPG-Lagrangian": len(runs)},
-        threshold=level,
-    )
+    test = mean("DDPG-Lagrangian final STL return", final(runs, "stl_return"), level, "<")
+    return Measurement((test,), f"final < {level:g}", trade_off("DDPG-Lagrangian", runs))
 
 
 @claim(
@@ -349,16 +382,14 @@ def _c614_below(results, profile):
 )
 def _c613(results, profile):
     found, missing = _algorithm_runs(results, profile)
-    values, ok = {}, True
+    tests, values = [], {}
     for name, (exp, runs) in found.items():
         k_pre = _k_pre(results, profile, exp, "case2")
-        at = float(np.mean([np.interp(k_pre, r.curve("return")[0], r.values("return")) for r in runs]))
         end = final(runs, "return")
-        ok &= end > at
-        values |= {f"{name} reward at K_pre": at, f"{name} final reward": end} | trade_off(name, runs)
-    return Measurement(
-        ok, values, "final > at K_pre for each", {n: len(r) for n, (_, r) in found.items()}, missing=missing
-    )
+        at = {r.seed: float(np.interp(k_pre, r.curve("return")[0], r.values("return"))) for r in runs}
+        tests.append(mean(f"{name} final reward - at K_pre", {s: end[s] - at[s] for s in end}, 0.0, ">"))
+        values |= trade_off(name, runs)
+    return Measurement(tuple(tests), "per seed final - at K_pre > 0 for each", values, missing=missing)
 
 
 # -- Fig. 6.15: double Q --------------------------------------------------------------------------------------
@@ -368,22 +399,14 @@ def _c613(results, profile):
     "6.15-double-q-needed",
     "6.15",
     "Phi1 Case 2: without double Q, fine-tuning ends with a lower STL reward than "
-    "with it (by more than the two spreads together)",
+    "with it (the difference's interval above 0)",
     "Sec. 6.5.3, Fig. 6.15",
     experiments=("chapter6-double-q",),
 )
 def _c615(results, profile):
     dq, sq = _runs(results, profile, "chapter6-double-q", "double-q", "single-q")
-    a, b = final(dq, "stl_return"), final(sq, "stl_return")
-    gap = spread(dq, "stl_return") + spread(sq, "stl_return")
-    return Measurement(
-        a - b > gap,
-        {"double Q final STL return": a, "single Q final STL return": b, "spreads": gap}
-        | trade_off("double Q", dq)
-        | trade_off("single Q", sq),
-        "double - single > std + std",
-        {"double Q": len(dq), "single Q": len(sq)},
-    )
+    test = difference("double - single Q final STL return", final(dq, "stl_return"), final(sq, "stl_return"), 0.0, ">")
+    return Measurement((test,), "double - single > 0", trade_off("double Q", dq) | trade_off("single Q", sq))
 
 
 # -- beyond the dissertation: the PID Lagrangian ---------------------------------------------------------
@@ -392,24 +415,45 @@ def _c615(results, profile):
 @claim(
     "6.5-pid-responsive",
     "6.5-pid",
-    "With kappa from the PID Lagrangian, Phi1 reaches l_STL no later (mean first "
+    "With kappa from the PID Lagrangian, Phi1 reaches l_STL no later after fine-tuning starts (mean first "
     "evaluation over seeds) and with a lower peak kappa than with the gradient update (6.17), in Case 1 and in "
     "Case 2",
     "beyond the dissertation (Stooke, Achiam and Abbeel 2020)",
     experiments=("chapter6-phi1", "chapter6-pid"),
 )
 def _c65_pid(results, profile):
-    values, ok, seeds = {}, True, {}
+    # Changed with the interval rule: the first reach counts from fine-tuning's start (before it the PID
+    # and gradient runs are the same run), a never-reaching seed is censored, not inf (inf <= inf held
+    # whatever the PID run did), and a case where no seed of either reaches it has nothing to compare.
+    tests, values = [], {}
     for case in ("case1", "case2"):
         (grad,) = _runs(results, profile, "chapter6-phi1", case)
         (pid,) = _runs(results, profile, "chapter6-pid", case)
-        level = _l_stl(results, profile, "chapter6-pid", case)
-        reach = {k: float(np.mean([first_reach(r, level) for r in g])) for k, g in (("gradient", grad), ("PID", pid))}
-        peak = {k: float(np.mean([r.values("kappa").max() for r in g])) for k, g in (("gradient", grad), ("PID", pid))}
-        ok &= reach["PID"] <= reach["gradient"] and peak["PID"] < peak["gradient"]
-        for k in reach:
-            values[f"{case} {k} first step"] = reach[k]
-            values[f"{case} {k} peak kappa"] = peak[k]
+        level, start = _l_stl(results, profile, "chapter6-pid", case), _k_pre(results, profile, "chapter6-pid", case)
+        (g, cg), (p, cp) = censored_reach(grad, level, start), censored_reach(pid, level, start)
+        at_start = all(v <= start + 1e-9 for v in [*g.values(), *p.values()])
+        reason = (
+            "no seed of either reaches l_STL after fine-tuning starts"
+            if cg == len(g) and cp == len(p)
+            else "every seed is at l_STL when fine-tuning starts, where PID and gradient runs are the same"
+            if at_start
+            else ""
+        )
+        reach = difference(f"{case} PID - gradient first step", p, g, 0.0, "<=")
+        reach = replace(reach, undecidable=reason) if reason else reach
+        peak = difference(
+            f"{case} log peak kappa PID - gradient",
+            {r.seed: math.log(r.values("kappa").max()) for r in pid},
+            {r.seed: math.log(r.values("kappa").max()) for r in grad},
+            0.0,
+            "<",
+        )
+        tests += [reach, peak]
+        values |= {f"{case} PID never reaches (seeds)": cp, f"{case} gradient never reaches (seeds)": cg}
         values |= trade_off(f"{case} PID", pid)
-        seeds |= {f"{case} gradient": len(grad), f"{case} PID": len(pid)}
-    return Measurement(ok, values, "per case: PID first step <= gradient's and PID peak kappa < gradient's", seeds)
+    return Measurement(
+        tuple(tests),
+        "per case: PID first reach - gradient's <= 0 (from fine-tuning's start; never: censored), log peak kappa "
+        "PID - gradient < 0",
+        values,
+    )

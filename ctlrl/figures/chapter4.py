@@ -1,4 +1,4 @@
-"""Chapter 4 figures: learning curves per episode (mean +- std over seeds) and time responses of the learned policy.
+"""Chapter 4 figures: learning curves per episode (mean over seeds, 95% t-interval) and time responses.
 
 A learning-curve figure has one row per experiment it draws and two panels: (a) the average reward the
 experiment trains on ((4.11)-(4.19), as the dissertation plots it) and (b) the latest-state reward

@@ -1,4 +1,4 @@
-"""Chapter 5 figures: learning curves and success rates (mean +- std over seeds), trajectories."""
+"""Chapter 5 figures: learning curves and success rates (the mean over seeds with its 95% t-interval), trajectories."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from .curves import shaded
 
 def _panel(ax, exp, runs_by_variant: dict, metric: str, title: str, ylabel: str):
     for variant, runs in runs_by_variant.items():
-        shaded(ax, runs, metric, exp.variant_label(variant))
+        shaded(ax, runs, metric, exp.variant_label(variant), bounds=(0.0, 1.0) if metric == "success_rate" else None)
     ax.set_title(title, fontsize=10)
     ax.set_xlabel("steps")
     ax.set_ylabel(ylabel)

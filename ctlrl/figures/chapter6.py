@@ -1,4 +1,4 @@
-"""Chapter 6 figures: learning curves of the tau-CMDP (mean +- std over seeds), every one with the trade-off.
+"""Chapter 6 figures: tau-CMDP learning curves (mean over seeds, 95% t-interval), each with the trade-off.
 
 Each figure draws its metric(s) for every experiment and variant it declares (experiments.yaml), a
 vertical line where pre-training ends (K_pre, in steps: the pre-training updates after the warm-up) and

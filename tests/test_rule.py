@@ -1,0 +1,141 @@
+"""The verdict rule (claims/rule.py): intervals with known values, the three readings, one seed undecided,
+the seeds that would decide, and claims that no longer reward less data."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ctlrl.claims import CLAIMS, OUT_OF_BUDGET, evaluate
+from ctlrl.claims import rule as r
+from ctlrl.results import ReferenceResults
+
+QUICK = Path(__file__).resolve().parents[1] / "results" / "reference" / "quick.json"
+
+
+@pytest.mark.parametrize(
+    ("df", "q"), [(1, 12.706204736), (2, 4.302652730), (9, 2.262157163), (29, 2.045229642), (1e6, 1.959966)]
+)
+def test_student_t_quantiles_match_the_tables(df, q):
+    assert r.t_quantile(0.975, df) == pytest.approx(q, rel=1e-6)
+
+
+def test_wilson_interval_matches_the_formula_and_stays_in_0_1():
+    lo, hi = r.wilson(10, 10)
+    assert lo == pytest.approx(0.7225, abs=1e-4) and hi == 1.0
+    lo, hi = r.wilson(0, 3)
+    assert lo == 0.0 and hi == pytest.approx(0.5615, abs=1e-4)
+
+
+def test_a_mean_reads_holds_fails_or_undecided_by_where_its_interval_lies():
+    assert r.mean("m", {0: 1.0, 1: 1.1, 2: 0.9}, 0.5).status == r.HOLDS
+    assert r.mean("m", {0: 0.1, 1: 0.2, 2: 0.0}, 0.5).status == r.FAILS
+    wide = r.mean("m", {0: 0.1, 1: 0.9, 2: 0.6}, 0.5)
+    lo, hi = wide.interval
+    assert lo < 0.5 < hi and wide.status == r.UNDECIDED
+    # the t interval by hand: mean 0.5333, sd 0.4041, t(2) 4.3027
+    assert hi - lo == pytest.approx(2 * 4.302653 * np.std([0.1, 0.9, 0.6], ddof=1) / math.sqrt(3), rel=1e-6)
+
+
+def test_one_seed_on_a_side_is_undecided_whatever_the_number():
+    assert r.mean("m", {0: 100.0}, 0.5).status == r.UNDECIDED
+    assert r.difference("d", {0: 100.0, 1: 101.0}, {0: 0.0}, 0.0, ">").status == r.UNDECIDED
+    assert r.exact("lqr", 100.0, 0.5).status == r.HOLDS  # no seed moves an exact number
+
+
+def test_welch_interval_of_a_difference():
+    a, b = {0: 1.0, 1: 1.2, 2: 1.1}, {0: 0.0, 1: 0.5, 2: 0.3, 3: 0.1}
+    t = r.difference("d", a, b, 0.0, ">")
+    va, vb = np.var([*a.values()], ddof=1) / 3, np.var([*b.values()], ddof=1) / 4
+    df = (va + vb) ** 2 / (va**2 / 2 + vb**2 / 3)
+    half = r.t_quantile(0.975, df) * math.sqrt(va + vb)
+    assert t.interval == pytest.approx((t.estimate - half, t.estimate + half))
+    assert t.estimate == pytest.approx(1.1 - 0.225) and t.status == r.HOLDS
+
+
+def test_the_seeds_to_decide_are_the_first_n_whose_interval_clears_the_threshold():
+    t = r.mean("m", {0: -4.56, 1: -5.40, 2: -4.10}, -3.52)  # 4.7's extended state at quick
+    n = t.seeds_to_decide
+    assert t.status == r.UNDECIDED and n is not None
+    assert t._read(t._interval(n)) == r.FAILS and t._read(t._interval(n - 1)) == r.UNDECIDED
+    assert r.mean("m", {0: 0.5, 1: 0.4, 2: 0.6}, 0.5).seeds_to_decide is None  # the mean on the threshold
+
+
+def test_a_claim_of_several_tests_combines_them():
+    assert r.combine([r.HOLDS, r.HOLDS]) == r.HOLDS
+    assert r.combine([r.HOLDS, r.UNDECIDED]) == r.UNDECIDED
+    assert r.combine([r.UNDECIDED, r.FAILS]) == r.FAILS
+
+
+def test_a_flatness_claim_no_longer_fails_more_easily_with_more_seeds():
+    """5.13-tau-flat was a maximum over every seed, which rises with their number; it is now the mean of
+    the per-seed peaks, whose interval narrows instead."""
+    rng = np.random.default_rng(0)
+    peaks = rng.uniform(0.1, 0.3, 40)  # every seed's peak well under 0.4
+    few = r.mean("peak", dict(enumerate(peaks[:3])), 0.4, "<=")
+    many = r.mean("peak", dict(enumerate(peaks)), 0.4, "<=")
+    assert many.status == r.HOLDS and few.interval[1] >= many.interval[1]
+
+
+def test_verify_json_carries_per_seed_values_and_an_interval_for_every_measured_claim(cli):
+    import json
+
+    out = json.loads(cli("verify", "--from", QUICK, "--format", "json").output)
+    measured = [c for c in out["claims"] if c["measurement"]]
+    assert len(measured) >= 90
+    for c in measured:
+        for t in c["measurement"]["tests"]:
+            assert t["per_seed"], c["id"]
+            if (
+                t["kind"] != "exact"
+                and len(t["per_seed"]) >= 2
+                and t.get("baseline_per_seed", [0, 0])
+                and (len(t.get("baseline_per_seed", [0, 0])) >= 2)
+            ):
+                assert t["interval"] is not None and t["interval"][0] <= t["estimate"] <= t["interval"][1], c["id"]
+    # no verdict rests on one seed a side: every test of a holding or failing claim has two or more
+    for c in measured:
+        if c["status"] in ("holds", "does not hold"):
+            for t in c["measurement"]["tests"]:
+                if t["kind"] != "exact" and t["status"] != "undecided":
+                    assert len(t["per_seed"]) >= 2 and len(t.get("baseline_per_seed", [0, 0])) >= 2, c["id"]
+
+
+def test_6_5_is_out_of_budget_at_quick_by_the_kappa_bound_and_in_budget_at_paper():
+    results = ReferenceResults(QUICK)
+    reason = CLAIMS["6.5-case1-trades-reward"].budget(results, "quick")
+    # quick: 3e5 steps - 1e4 before the first update; kappa <= e^(1e-5 * 290000) = 18
+    assert "at most 18" in reason and "290000" in reason
+    assert CLAIMS["6.5-case1-trades-reward"].budget(results, "paper") is None
+    (v,) = evaluate(results, "quick", [CLAIMS["6.5-case1-trades-reward"]])
+    assert v.status == OUT_OF_BUDGET and v.measurement is not None  # measured, shown, not judged
+
+
+def test_a_figure_band_is_the_interval_the_verdicts_read():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ctlrl.figures.curves import shaded
+    from ctlrl.results import RunResult
+
+    def run(seed, values):
+        curve = [(1000 * (k + 1), float(v)) for k, v in enumerate(values)]
+        return RunResult("x", "v", "quick", seed, f"r{seed}", {}, {"m": curve}, {}, {})
+
+    runs = [run(0, [1.0, 2.0]), run(1, [2.0, 2.5]), run(2, [4.0, 3.0])]
+    fig, ax = plt.subplots()
+    line = shaded(ax, runs, "m", "three")
+    band = ax.collections[0].get_paths()[0].vertices[:, 1]
+    expected = r.mean("step 1000", {0: 1.0, 1: 2.0, 2: 4.0}, 0.0).interval
+    assert min(band) == pytest.approx(expected[0]) and max(band) == pytest.approx(
+        max(expected[1], r.mean("s", {0: 2.0, 1: 2.5, 2: 3.0}, 0.0).interval[1])
+    )
+    assert "3 seeds, 95% t-interval of the mean" in line.get_label()
+    fig2, ax2 = plt.subplots()
+    one = shaded(ax2, runs[:1], "m", "one")
+    assert not ax2.collections and "1 seed, no interval" in one.get_label()  # no band from one seed
+    plt.close(fig)
+    plt.close(fig2)

@@ -405,7 +405,7 @@ def export(
     format: ExportFormat = typer.Option(ExportFormat.csv, "--format"),
     profile: Profile = typer.Option(DEFAULT_PROFILE),
     out_file: Path | None = typer.Option(None, "--out", help="file to write (default: stdout)"),
-    reference: bool = typer.Option(False, "--reference", help="write results/reference/PROFILE.json"),
+    reference: bool = typer.Option(False, "--reference", help="write results/reference/PROFILE.ref.xz"),
     replace: bool = typer.Option(
         False,
         "--replace",
@@ -469,7 +469,7 @@ def _results(profile: Profile, from_file: Path | None):
     profile = profile.value
     if from_file is None:
         return StoreResults(_store(create=False), _catalog()), profile
-    paths.readable_file(from_file, "--from", hint="the committed results are results/reference/quick.json")
+    paths.readable_file(from_file, "--from", hint="the committed results are results/reference/quick.ref.xz")
     try:
         results = ReferenceResults(from_file)
         return results, results.data["profile"]
@@ -629,7 +629,7 @@ def verify(
 def check(
     names: list[str] | None = typer.Argument(None, help="only these experiments (default: all)"),
     profile: Profile = typer.Option("smoke"),
-    reference: Path | None = typer.Option(None, help="reference file (default results/reference/PROFILE.json)"),
+    reference: Path | None = typer.Option(None, help="reference file (default results/reference/PROFILE.ref.xz)"),
     jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (the numbers do not depend on it)"),
     arithmetic: CheckArithmetic = typer.Option(
         CheckArithmetic.auto,

@@ -1,28 +1,182 @@
 """Stored metrics committed to the repository, and the regression check against them.
 
-``results/reference/<profile>.json`` holds, for every finished run of that profile, its
-summary, curves and per-grid-point evaluations, as sorted, indented JSON (floats written with
-their shortest round-tripping repr, so a diff shows exactly which number moved). Each run names the
-machine type that computed it (``machines`` maps the keys to CPU, arithmetic and library versions):
-one file holds the numbers of several machine types, and the check compares a run only with the
-run of its own machine type, bit for bit.
+``results/reference/<profile>.ref.xz`` holds, for every finished run of that profile, its summary,
+curves and per-grid-point evaluations. Each run names the machine type that computed it
+(``machines`` maps the keys to CPU, arithmetic and library versions): one file holds the numbers of
+several machine types, and the check compares a run only with the run of its own machine type, bit
+for bit.
+
+Kept small (issue 31), losslessly: the file is an xz stream of a JSON header (the document with each
+list of numbers replaced by its place in a blob) and the blob, every float64 and int64 as its exact
+bits, byte-shuffled so xz finds the shared exponents (``pack``). And one run per experiment, variant and
+seed carries its arrays, the one readers take (the portable arithmetic's where there is one, else the
+main machine type's); the same run of any other machine type keeps its summary values and a SHA-256
+digest of each array (``digests``), which the bit-for-bit check compares just as well, naming the array
+that differs. ``.json`` files (format 1 or 2, plain JSON) are read as well and written where named.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
+import lzma
 import math
 from pathlib import Path
+
+import numpy as np
 
 from .provenance import machine_key
 from .results import StoreResults
 
 REFERENCE_DIR = Path("results") / "reference"
+SUFFIX = ".ref.xz"
 FORMAT = 2  # 1: one machine type per file ("machine"); 2: several ("machines"; each run names its own)
+MAGIC = b"ctlrl-reference-pack-1\n"
+NONE_BITS = 0x7FF80000DEADBEEF  # a NaN payload that stands for JSON's null (a NaN through SQLite) in the blob
+ARRAYS = ("curves", "evaluations")  # the parts of a run a digest-only run keeps as digests
 
 
 def reference_path(profile: str) -> Path:
-    return REFERENCE_DIR / f"{profile}.json"
+    return REFERENCE_DIR / f"{profile}{SUFFIX}"
+
+
+def _numbers(x) -> str | None:
+    """'i8' / 'f8' for a list of numbers (ints; or floats, ints and None), else None."""
+    if not isinstance(x, list) or not x or any(isinstance(v, bool) for v in x):
+        return None
+    if all(isinstance(v, int) for v in x):
+        return "i8"
+    if all(isinstance(v, (int, float)) or v is None for v in x):
+        return "f8"
+    return None
+
+
+def _bits(values: list, kind: str) -> np.ndarray:
+    if kind == "i8":
+        return np.asarray(values, dtype=np.int64)
+    out = np.asarray([math.nan if v is None else v for v in values], dtype=np.float64).view(np.uint64)
+    out[[i for i, v in enumerate(values) if v is None]] = NONE_BITS
+    return out
+
+
+def _unbits(a: np.ndarray, kind: str) -> list:
+    if kind == "i8":
+        return a.astype(np.int64).tolist()
+    none = a == NONE_BITS
+    values = a.view(np.float64).tolist()
+    for i in np.flatnonzero(none):
+        values[i] = None
+    return values
+
+
+def _shuffle(a: np.ndarray) -> bytes:
+    return np.frombuffer(a.tobytes(), dtype=np.uint8).reshape(-1, 8).T.tobytes()
+
+
+def _unshuffle(raw: bytes, dtype) -> np.ndarray:
+    return np.frombuffer(raw, dtype=np.uint8).reshape(8, -1).T.copy().view(dtype).ravel()
+
+
+def pack(data: dict) -> bytes:
+    """The document as an xz stream: MAGIC, the header's length, the header JSON and the shuffled blobs."""
+    blobs: dict[str, list[np.ndarray]] = {"i8": [], "f8": []}
+    sizes = {"i8": 0, "f8": 0}
+
+    def walk(x):
+        kind = _numbers(x)
+        if kind:
+            blobs[kind].append(_bits(x, kind))
+            at = sizes[kind]
+            sizes[kind] += len(x)
+            return {"$": [kind, at, len(x)]}
+        if isinstance(x, dict):
+            return {k: walk(v) for k, v in x.items()}
+        if isinstance(x, list):
+            return [walk(v) for v in x]
+        return x
+
+    header = json.dumps({"doc": walk(data), "sizes": sizes}, sort_keys=True, separators=(",", ":")).encode()
+    body = b"".join(_shuffle(np.concatenate(blobs[k])) if blobs[k] else b"" for k in ("i8", "f8"))
+    return lzma.compress(MAGIC + len(header).to_bytes(8, "little") + header + body, preset=6)
+
+
+def unpack(raw: bytes) -> dict:
+    raw = lzma.decompress(raw)
+    if not raw.startswith(MAGIC):
+        raise ValueError("an xz stream, but not a packed ctlrl reference")
+    at = len(MAGIC)
+    n = int.from_bytes(raw[at : at + 8], "little")
+    head = json.loads(raw[at + 8 : at + 8 + n])
+    start, arrays = at + 8 + n, {}
+    for kind, dtype in (("i8", np.int64), ("f8", np.uint64)):
+        size = head["sizes"][kind] * 8
+        arrays[kind] = _unshuffle(raw[start : start + size], dtype)
+        start += size
+
+    def walk(x):
+        if isinstance(x, dict):
+            if set(x) == {"$"}:
+                kind, offset, length = x["$"]
+                return _unbits(arrays[kind][offset : offset + length], kind)
+            return {k: walk(v) for k, v in x.items()}
+        if isinstance(x, list):
+            return [walk(v) for v in x]
+        return x
+
+    return walk(head["doc"])
+
+
+def digests(run: dict) -> dict[str, str]:
+    """SHA-256 of each array of a run's curves and evaluations, by its path ('curves.kappa.value'), over the
+    exact bits ``pack`` stores; a digest-only run carries these in place of the arrays."""
+    if "digests" in run:
+        return dict(run["digests"])
+    out = {}
+
+    def walk(prefix, x):
+        kind = _numbers(x)
+        if kind:
+            out[prefix] = f"{kind}:{len(x)}:" + hashlib.sha256(_bits(x, kind).tobytes()).hexdigest()
+        elif isinstance(x, dict):
+            for k in sorted(x):
+                walk(f"{prefix}.{k}", x[k])
+        elif isinstance(x, list) and not x:
+            out[prefix] = "empty"
+
+    for part in ARRAYS:
+        walk(part, run.get(part, {}))
+    return out
+
+
+def carrier_rank(r: dict, main: str) -> tuple:
+    """Which run of one experiment, variant and seed carries the arrays: portable, then the main machine."""
+    execution = r.get("execution") or {}
+    return (execution.get("arithmetic") != "portable", "device" in execution, r["machine"] != main, r["machine"])
+
+
+def main_machine(data: dict) -> str | None:
+    """The machine type with the most native CPU runs in the file (ties: the key's order)."""
+    native = [r["machine"] for r in data["runs"] if not r.get("execution")]
+    return min(set(native), key=lambda k: (-native.count(k), k)) if native else None
+
+
+def thinned(data: dict) -> dict:
+    """The document with one run per experiment, variant and seed keeping its arrays (``_rank``) and the
+    others digest-only (their summaries kept)."""
+    main = main_machine(data) or ""
+    best: dict[tuple, dict] = {}
+    for r in data["runs"]:
+        at = (r["experiment"], r["variant"], r["seed"])
+        if at not in best or carrier_rank(r, main) < carrier_rank(best[at], main):
+            best[at] = r
+    keep = {id(r) for r in best.values()}
+    runs = []
+    for r in data["runs"]:
+        if id(r) in keep or "digests" in r:
+            runs.append(r)
+        else:
+            runs.append({**{k: v for k, v in r.items() if k not in ARRAYS}, "digests": digests(r)})
+    return {**data, "runs": runs}
 
 
 def _key(r: dict) -> tuple:
@@ -47,7 +201,11 @@ def normalised(data: dict) -> dict:
 
 
 def load(path: Path) -> dict:
-    return normalised(json.loads(Path(path).read_text()))
+    """A reference file, packed (``.ref.xz``) or plain JSON, in the current format."""
+    raw = Path(path).read_bytes()
+    if raw.startswith(b"\xfd7zXZ\x00"):
+        return normalised(unpack(raw))
+    return normalised(json.loads(raw))
 
 
 def build(store, catalog, profile: str) -> dict:
@@ -172,9 +330,15 @@ def _dumps(obj, depth: int = 0) -> str:
 
 
 def write(data: dict, path: Path) -> None:
+    """Write a reference: packed where ``path`` ends in .xz, else sorted, indented JSON; one run per
+    experiment, variant and seed keeps its arrays either way (``thinned``)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(_dumps(data) + "\n")
+    tmp = path.with_name(path.name + ".tmp")
+    data = thinned(data)
+    if path.name.endswith(".xz"):
+        tmp.write_bytes(pack(data))
+    else:
+        tmp.write_text(_dumps(data) + "\n")
     tmp.replace(path)
 
 
@@ -213,6 +377,13 @@ def _walk(prefix: str, ref, new, out: list[str]) -> None:
         out.append(f"{prefix}: {ref!r} -> {new!r}")
 
 
+def _numbers_of(r: dict, as_digests: bool) -> dict:
+    """What the check compares of a run: its summary and arrays, or its summary and the arrays' digests."""
+    if as_digests:
+        return {"summary": r["summary"], "digests": digests(r)}
+    return {p: r[p] for p in ("summary", *ARRAYS)}
+
+
 def compare(ref: dict, new: dict) -> tuple[list[str], list[str]]:
     """(machine types compared, differences): ``new``'s runs against ``ref``'s runs of the same machine
     type, bit for bit. A machine type of ``new`` that ``ref`` does not hold is not compared (numbers from
@@ -225,10 +396,14 @@ def compare(ref: dict, new: dict) -> tuple[list[str], list[str]]:
     diffs: list[str] = []
     for machine in compared:
         a, b = of_machine(ref, machine), of_machine(new, machine)
-        numbers = lambda doc: {  # noqa: E731
-            key(r): {p: r[p] for p in ("summary", "curves", "evaluations")} for r in doc["runs"]
-        }
-        _walk("", numbers(a), numbers(b), diffs)
+        held, made = {key(r): r for r in a["runs"]}, {key(r): r for r in b["runs"]}
+        by_digest = {k for k, r in held.items() if "digests" in r}  # compare these runs' arrays by digest
+        _walk(
+            "",
+            {k: _numbers_of(r, k in by_digest) for k, r in held.items()},
+            {k: _numbers_of(r, k in by_digest) for k, r in made.items()},
+            diffs,
+        )
         ref_failed = {key(r): r["error"] for r in a["failed"]}
         new_failed = {key(r): r["error"] for r in b["failed"]}
         for k in sorted(set(ref_failed) | set(new_failed)):  # a divergence is a result too, when it is the same one

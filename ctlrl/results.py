@@ -156,24 +156,25 @@ class StoreResults:
 class ReferenceResults:
     """The runs of a committed reference file (reference.py), read against ``catalog`` (default: the shipped one).
 
-    Figures and claims read native CPU runs (no ``execution``). Where the file holds one run on several
-    machine types, the run of the machine type that holds the most runs in the file is read (the file's
-    main machine; ties: the key's order), so one figure does not mix machines where it need not;
-    ``used`` counts the runs read per machine type, for the report and ``verify`` to name."""
+    Figures and claims read CPU runs. Where the file holds one run on several machine types, they read the
+    one that carries its arrays (reference.carrier_rank: the portable arithmetic's, else the run of the
+    machine type with the most native runs in the file, the main machine), so one figure does not mix
+    machines where it need not; ``used`` counts the runs read per machine type, for the report and
+    ``verify`` to name."""
 
     def __init__(self, path: str | Path, catalog: Catalog | None = None):
-        from .reference import load
+        from .reference import carrier_rank, load, main_machine
 
         self.source = str(path)
         self.data = load(Path(path))
         self.catalog = catalog if catalog is not None else _default_catalog()
-        native = [r for r in self.data["runs"] if not r.get("execution")]
-        size = {k: sum(r["machine"] == k for r in native) for k in self.data["machines"]}
-        rank = {k: i for i, k in enumerate(sorted(size, key=lambda k: (-size[k], k)))}
+        main = main_machine(self.data) or ""
         chosen: dict[tuple, dict] = {}
-        for r in native:
+        for r in self.data["runs"]:
+            if "digests" in r or "device" in (r.get("execution") or {}):
+                continue
             at = (r["experiment"], r["variant"], r["seed"])
-            if at not in chosen or rank[r["machine"]] < rank[chosen[at]["machine"]]:
+            if at not in chosen or carrier_rank(r, main) < carrier_rank(chosen[at], main):
                 chosen[at] = r
         self._runs = sorted(chosen.values(), key=lambda r: (r["experiment"], r["variant"], r["seed"]))
         self.used: dict[str, int] = {}

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from ctlrl import claims
+from ctlrl import claims, reference
 from ctlrl.claims import (
     CONTROL_FAILS,
     ERROR,
@@ -21,11 +21,11 @@ from ctlrl.claims import (
 from ctlrl.claims.rule import exact
 from ctlrl.results import ReferenceResults
 
-SMOKE = Path(__file__).resolve().parents[1] / "results" / "reference" / "smoke.json"
+SMOKE = Path(__file__).resolve().parents[1] / "results" / "reference" / "smoke.ref.xz"
 
 
 def _without(tmp_path, *experiments, edit=None):
-    doc = json.loads(SMOKE.read_text())
+    doc = reference.load(SMOKE)
     doc["runs"] = [r for r in doc["runs"] if r["experiment"] not in experiments]
     for r in doc["runs"]:
         if edit:
@@ -69,7 +69,7 @@ def test_an_empty_reference_verifies_nothing_and_never_exits_0(tmp_path, cli):
 
 
 def test_missing_data_in_scope_fails_unless_allowed(tmp_path, cli):
-    doc = json.loads(SMOKE.read_text())
+    doc = reference.load(SMOKE)
     doc["runs"] = [r for r in doc["runs"] if r["experiment"] != "chapter3-case5"]
     path = tmp_path / "ref.json"
     path.write_text(json.dumps(doc))

@@ -5,6 +5,7 @@ from pathlib import Path
 
 from conftest import REPO
 
+from ctlrl import reference
 from ctlrl.provenance import machine_key
 from ctlrl.store import Store
 
@@ -67,7 +68,7 @@ def test_run_plot_verify_export_check(cli, tmp_path):
     assert {r["variant"] for r in data["runs"]} == {"nominal", "matched"}
 
     assert cli("export", "--reference", "--profile", "smoke").exit_code == 0
-    ref_file = Path("results/reference/smoke.json")
+    ref_file = Path("results/reference/smoke.ref.xz")
     result = cli("verify", "--from", ref_file)
     assert result.exit_code == 0 and "holds" in result.output
 
@@ -78,9 +79,9 @@ def test_run_plot_verify_export_check(cli, tmp_path):
     result = cli("check", "chapter3-lqr", "--profile", "smoke", "--arithmetic", "portable")  # no portable runs
     assert result.exit_code == 2 and "no runs of this machine type with portable arithmetic" in result.output
 
-    doc = json.loads(ref_file.read_text())
+    doc = reference.load(ref_file)  # the packed file reads back as the document
     doc["runs"][0]["summary"]["good_fraction"] += 0.01
-    ref_file.write_text(json.dumps(doc))
+    reference.write(doc, ref_file)
     result = cli("check", "chapter3-lqr", "--profile", "smoke", "--arithmetic", "native")
     assert result.exit_code == 1 and "summary.good_fraction" in result.output
 
@@ -162,7 +163,7 @@ def test_an_experiment_that_loads_trained_networks_needs_them_first(cli):
 def test_every_figure_is_drawn_from_the_committed_smoke_reference(cli, tmp_path):
     from ctlrl.figures import FIGURES
 
-    result = cli("plot", "--all", "--from", REPO / "results" / "reference" / "smoke.json", "--out", tmp_path / "p")
+    result = cli("plot", "--all", "--from", REPO / "results" / "reference" / "smoke.ref.xz", "--out", tmp_path / "p")
     assert result.exit_code == 0 and "skip figure" not in result.output
     drawn = {p.stem for p in (tmp_path / "p").glob("*.png")}
     assert {f"fig-{n.replace('.', '_')}-smoke" for n in FIGURES} <= drawn

@@ -13,7 +13,7 @@ from ctlrl.provenance import machine_key, run_machine  # noqa: E402
 from ctlrl.store import Store  # noqa: E402
 from ctlrl.worker import FAULT_ENV  # noqa: E402
 
-SMOKE = Path(__file__).resolve().parents[1] / "results" / "reference" / "smoke.json"
+SMOKE = Path(__file__).resolve().parents[1] / "results" / "reference" / "smoke.ref.xz"
 
 
 @pytest.fixture(scope="module")
@@ -33,11 +33,7 @@ def _numbers(db: Path, experiments: set[str]) -> dict:
     store = Store(db)
     data = reference.build(store, spec.load(), "smoke")
     store.close()
-    return {
-        r["run_id"]: (r["summary"], r["curves"], r["evaluations"])
-        for r in data["runs"]
-        if r["experiment"] in experiments
-    }
+    return {r["run_id"]: (r["summary"], reference.digests(r)) for r in data["runs"] if r["experiment"] in experiments}
 
 
 def _reference(experiments: set[str], tmp_path: Path) -> dict:
@@ -51,8 +47,8 @@ def _reference(experiments: set[str], tmp_path: Path) -> dict:
             runner.execute(store, runner.plan(store, specs), show_progress=False)
         store.close()
         return _numbers(tmp_path / "inline.db", experiments)
-    return {
-        r["run_id"]: (r["summary"], r["curves"], r["evaluations"])
+    return {  # digests: the reference keeps a native run's arrays as digests where a portable run carries them
+        r["run_id"]: (r["summary"], reference.digests(r))
         for r in doc["runs"]
         if r["experiment"] in experiments and r["machine"] == mine
     }

@@ -31,7 +31,11 @@ def test_a_setting_the_docs_state_is_the_one_the_spec_resolves(experiment, varia
     assert cfg == yaml.safe_load(value), f"docs say {experiment}/{variant} {key} = {value}, the spec has {cfg!r}"
 
 
-REFERENCES = ["results/reference/quick.json", "results/reference/v1/quick.json", "results/reference/v1/paper.json"]
+REFERENCES = [
+    "results/reference/quick.ref.xz",
+    "results/reference/v1/quick.ref.xz",
+    "results/reference/v1/paper.ref.xz",
+]
 
 
 @pytest.mark.parametrize("source", REFERENCES)
@@ -60,7 +64,7 @@ def test_the_readme_is_a_short_front_door():
 
 def test_the_cross_cpu_spread_the_docs_state_is_the_smoke_references():
     page = (REPO / "docs" / "reproducibility.md").read_text()
-    source = "results/reference/smoke.json"
+    source = "results/reference/smoke.ref.xz"
     data = reference.load(REPO / source)
     natives = sorted(k for k, m in data["machines"].items() if "cpu" in m)
     assert len(natives) >= 2, "the smoke reference should hold two CPU types' native runs"

@@ -75,3 +75,44 @@ def test_a_format_1_file_reads_as_one_machine_type():
     }
     new = reference.normalised(old)
     assert new["machines"] == {KA: A} and [r["machine"] for r in new["runs"]] == [KA]
+
+
+def _with_arrays(r: dict, values: list) -> dict:
+    return {**r, "curves": {"score": {"step": [1, 2, 3, 4], "value": values}}}
+
+
+def test_the_packed_file_gives_back_every_bit(tmp_path):
+    """The .ref.xz format: floats as their exact bits (-0.0, inf, the last ulp), None kept apart from NaN-free
+    numbers, ints as ints, and everything that is not a list of numbers as it was."""
+    tricky = [0.1 + 0.2, -0.0, float("inf"), None, 5e-324, 1.0, -1.7976931348623157e308]
+    data = doc({KA: A}, [_with_arrays(run("nominal", KA, 0.1), tricky)])
+    data["runs"][0]["evaluations"] = {"points": {"xi1": [1, 2, 3]}, "metrics": {"flags": [True, False], "n": [7]}}
+    path = tmp_path / "x.ref.xz"
+    reference.write(data, path)
+    back = reference.load(path)
+    value = back["runs"][0]["curves"]["score"]["value"]
+    assert [repr(v) for v in value] == [repr(v) for v in tricky]
+    assert back["runs"][0]["evaluations"] == data["runs"][0]["evaluations"]
+    assert back == reference.normalised(data)
+    assert path.read_bytes()[:6] == b"\xfd7zXZ\x00"
+
+
+def test_one_run_per_seed_carries_arrays_the_others_are_checked_by_digest(tmp_path):
+    """The main machine's run keeps its arrays; another machine type's run of the same seed keeps its summary
+    and a digest per array: the check still finds a changed value there, and names the array."""
+    a = _with_arrays(run("nominal", KA, 0.1), [1.0, 2.0, 3.0, 4.0])
+    b = _with_arrays(run("nominal", KB, 0.1), [1.0, 2.0, 3.0, 4.5])
+    extra = _with_arrays(run("matched", KA, 0.2), [0.0, 0.0, 0.0, 0.0])
+    path = tmp_path / "x.ref.xz"
+    reference.write(doc({KA: A, KB: B}, [a, extra, b]), path)
+    stored = reference.load(path)
+    kept = {(r["variant"], r["machine"]): "digests" in r for r in stored["runs"]}
+    assert kept == {("nominal", KA): False, ("matched", KA): False, ("nominal", KB): True}
+    assert ReferenceResults(path).runs("chapter3-lqr", "smoke")[0].machine == KA  # readers take the carrier
+    same = doc({KB: B}, [b])
+    assert reference.compare(stored, same) == ([KB], [])
+    moved = doc({KB: B}, [_with_arrays(run("nominal", KB, 0.1), [1.0, 2.0, 3.0, 4.25])])
+    compared, diffs = reference.compare(stored, moved)
+    assert compared == [KB] and len(diffs) == 1 and "curves.score.value" in diffs[0]
+    summary = doc({KB: B}, [_with_arrays(run("nominal", KB, 0.15), [1.0, 2.0, 3.0, 4.5])])
+    assert any("good_fraction" in d and "0.15" in d for d in reference.compare(stored, summary)[1])

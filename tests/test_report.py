@@ -1,4 +1,4 @@
-"""The committed report (docs/report/) is what `ctlrl report --from results/reference/quick.json` writes now;
+"""The committed report (docs/report/) is what `ctlrl report --from results/reference/quick.ref.xz` writes now;
 its images exist, are readable and sized for the web; with the docs extra, the site builds strictly."""
 
 import re
@@ -13,7 +13,7 @@ from ctlrl.figures import FIGURES
 from ctlrl.results import ReferenceResults
 
 REPO = Path(__file__).resolve().parent.parent
-SOURCE = "results/reference/quick.json"
+SOURCE = "results/reference/quick.ref.xz"
 COMMITTED = REPO / "docs" / "report"
 
 

@@ -11,7 +11,7 @@ from ctlrl.claims import CLAIMS, OUT_OF_BUDGET, evaluate
 from ctlrl.claims import rule as r
 from ctlrl.results import ReferenceResults
 
-QUICK = Path(__file__).resolve().parents[1] / "results" / "reference" / "quick.json"
+QUICK = Path(__file__).resolve().parents[1] / "results" / "reference" / "quick.ref.xz"
 
 
 @pytest.mark.parametrize(

@@ -83,7 +83,11 @@ PATH_ARGUMENTS = [
     (["plot", "--fig", "lqr", "--from"], None, ["missing", "under a file", "a directory", "not json"]),
     (["verify", "--from"], None, ["missing", "under a file", "a directory", "not json"]),
     (["check", "chapter3-lqr", "--reference"], None, ["missing", "under a file", "a directory", "not json"]),
-    (["plot", "--fig", "lqr", "--from", "results/reference/smoke.json", "--out"], None, ["under a file", "unwritable"]),
+    (
+        ["plot", "--fig", "lqr", "--from", "results/reference/smoke.ref.xz", "--out"],
+        None,
+        ["under a file", "unwritable"],
+    ),
     (["export", "--profile", "smoke", "--out"], None, ["under a file", "a directory", "unwritable"]),
     (["export", "--profile", "smoke", "--reference", "--out"], None, ["under a file", "a directory", "unwritable"]),
     (

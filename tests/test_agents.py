@@ -310,3 +310,26 @@ def test_naf_mu_penalty_stops_the_preactivation_running_away_at_the_bound():
     assert free_late > free_early + 0.5  # the text's loss: it keeps growing (mu -> 1, tanh' -> 0)
     assert abs(held_late - held_early) < 0.2  # with the penalty it settles
     assert held_late < free_late - 0.5
+
+
+@pytest.mark.parametrize("learner", ["ddpg", "sac-lagrangian"])
+def test_the_flop_account_counts_the_products_torch_counts(learner):
+    """ctlrl bench's FLOP account (benchmarks/agents.py) reads each product's shapes from the profiler;
+    torch's own FlopCounterMode, which counts the same products forward and backward, must agree."""
+    from torch.profiler import profile
+    from torch.utils.flop_counter import FlopCounterMode
+
+    from ctlrl.benchmarks.agents import LEARNERS, PRODUCTS, _agent_and_batch, _product_flops
+
+    agent, batch, _ = _agent_and_batch(*LEARNERS[learner][:2], 2)
+    agent.update(batch)
+    with FlopCounterMode(display=False) as counter:
+        agent.update(batch)
+    with profile(record_shapes=True) as prof:
+        agent.update(batch)
+    ours = sum(
+        _product_flops(e.key, e.input_shapes) * e.count
+        for e in prof.key_averages(group_by_input_shape=True)
+        if e.key in PRODUCTS
+    )
+    assert ours == counter.get_total_flops() and ours > 1e6

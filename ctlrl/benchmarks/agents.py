@@ -3,6 +3,7 @@ networks) against Stable-Baselines3's SAC/TD3/DDPG on the same environment, in t
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
@@ -157,3 +158,126 @@ def sac_update_profile(top: int = 10) -> list:
         record(f"agents-profile/sac/k10/b64/{e.key}", e.self_cpu_time_total / 100, "us/step", whole, "the whole step")
         for e in ops[:top]
     ]
+
+
+# -- the FLOP account (issue 32): how close one batched update is to the machine's product rate ---------
+
+LEARNERS = {  # learner: (experiment, variant, seeds) at the sizes its experiments train with
+    "naf": ("chapter3-pretrain", "v1", 3),
+    "ddpg": ("chapter4-pendulum-latest", "delays", 3),
+    "td3": ("chapter5-td3", "taud-mdp", 3),
+    "sac": ("chapter5-sac", "taud-mdp", 3),
+    "sac-k10": ("chapter5-sac", "taud-mdp", 10),
+    "ddpg-lagrangian": ("chapter6-ddpg", "case2", 3),
+    "td3-lagrangian": ("chapter6-td3", "case2", 3),
+    "sac-lagrangian": ("chapter6-phi1", "case2", 3),
+}
+PRODUCTS = {"aten::mm", "aten::addmm", "aten::bmm", "aten::baddbmm"}
+
+
+def _agent_and_batch(experiment: str, variant: str, k: int):
+    """The experiment's agent (K members, its quick config) past any pre-training phase, and a batch of
+    its shapes drawn at random (the FLOPs and the time of an update do not depend on the values)."""
+    import torch
+
+    from .. import spec
+
+    cfg = spec.load()[experiment].resolve(variant, "quick")
+    job = ALGORITHM_JOBS[cfg["agent"]["algo"]]()
+    trainer = job.build(cfg, list(range(k)))
+    agent, env, b = trainer.agent, trainer.env, cfg["agent"]["params"]["batch_size"]
+    lag = getattr(agent, "lag", None)
+    if lag is not None:
+        agent.updates = lag.pretrain_updates + lag.handover_updates  # fine-tuning: the full objective
+    g = torch.Generator().manual_seed(0)
+    obs = lambda: torch.randn(k, b, env.obs_dim, generator=g)  # noqa: E731
+    batch = {
+        "obs": obs(),
+        "action": torch.rand(k, b, env.act_dim, generator=g) * 2 - 1,
+        "reward": torch.randn(k, b, 1, generator=g),
+        "next_obs": obs(),
+        "done": torch.zeros(k, b, 1),
+    }
+    if lag is not None:
+        batch |= {"stl_reward": torch.randn(k, b, 1, generator=g), "init_obs": obs()}
+    return agent, batch, cfg
+
+
+def _product_flops(name: str, shapes: list) -> int:
+    """2 m k n (per batch member) of one matrix product from the profiler's input shapes."""
+    if name in ("aten::mm", "aten::addmm"):
+        (m, k), (_, n) = (shapes[0], shapes[1]) if name == "aten::mm" else (shapes[1], shapes[2])
+        return 2 * m * k * n
+    a, b = (shapes[0], shapes[1]) if name == "aten::bmm" else (shapes[1], shapes[2])
+    return 2 * a[0] * a[1] * a[2] * b[2]
+
+
+def _replay(name: str, shapes: list, reps: int) -> float:
+    """Seconds for ``reps`` calls of one product at these shapes on fresh contiguous tensors."""
+    import torch
+
+    t = {s: torch.randn(*s) for s in map(tuple, shapes) if s}
+    args = [t[tuple(s)] if s else None for s in shapes]
+    call = {
+        "aten::mm": lambda: torch.mm(args[0], args[1]),
+        "aten::addmm": lambda: torch.addmm(args[0], args[1], args[2]),
+        "aten::bmm": lambda: torch.bmm(args[0], args[1]),
+        "aten::baddbmm": lambda: torch.baddbmm(args[0], args[1], args[2]),
+    }[name]
+    call()
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        call()
+    return time.perf_counter() - t0
+
+
+def flop_account(learner: str, reps: int = 30) -> dict:
+    """One batched update of ``learner``: its matrix-product FLOPs, its time, the time of the same products
+    alone at the same shapes on this machine (the limit), and the share of the update's time that limit is."""
+    import torch
+    from torch.profiler import profile, record_function
+
+    experiment, variant, k = LEARNERS[learner]
+    agent, batch, _ = _agent_and_batch(experiment, variant, k)
+    for _ in range(5):  # warm-up; TD3's actor runs every policy_delay updates: the account spans a cycle
+        agent.update(batch)
+    cycle = getattr(agent.hp, "policy_delay", 1) or 1
+    with profile(record_shapes=True) as prof, record_function("update"):
+        for _ in range(cycle):
+            agent.update(batch)
+    products = [e for e in prof.key_averages(group_by_input_shape=True) if e.key in PRODUCTS]
+    flops = sum(_product_flops(e.key, e.input_shapes) * e.count for e in products) / cycle
+    best = math.inf
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            agent.update(batch)
+        best = min(best, (time.perf_counter() - t0) / reps)
+    limit = sum(min(_replay(e.key, e.input_shapes, reps) for _ in range(REPEATS)) / reps * e.count for e in products)
+    limit /= cycle
+    return {
+        "learner": learner,
+        "experiment": f"{experiment}/{variant}",
+        "K": k,
+        "mflop_per_update": flops / 1e6,
+        "update_ms": best * 1e3,
+        "products_ms": limit * 1e3,
+        "achieved_gflops": flops / best / 1e9,
+        "product_gflops": flops / limit / 1e9,
+        "products_share": limit / best,
+        "threads": torch.get_num_threads(),
+    }
+
+
+@bench("agents-flops")
+def flop_accounts() -> list:
+    """Per learner: MFLOP of matrix products per update, the update's GFLOP/s against the same products'
+    GFLOP/s alone on this machine (ratio: the share of the update's time that is products at that rate)."""
+    out = []
+    for learner in LEARNERS:
+        a = flop_account(learner)
+        tag = f"agents-flops/{learner}/k{a['K']}"
+        out.append(record(f"{tag}/flop", a["mflop_per_update"], "MFLOP/update", None, ""))
+        out.append(record(f"{tag}/update", 1e3 / a["update_ms"], "updates/s", None, ""))
+        out.append(record(f"{tag}/rate", a["achieved_gflops"], "GFLOP/s", a["product_gflops"], "its products alone"))
+    return out

@@ -722,11 +722,31 @@ def report(
 def bench(
     only: str | None = typer.Option(None, help="one benchmark group"),
     as_json: bool = typer.Option(False, "--json", help="one JSON object per line"),
+    from_file: Path | None = typer.Option(
+        None, "--from", help="show a stored 'ctlrl bench --json' run instead of measuring"
+    ),
+    into: Path | None = typer.Option(
+        None, "--into", help="with --from: write its table into the page's <!-- bench:FILE --> block"
+    ),
 ):
     """Measure ctlrl against its own per-element baseline and its peers, side by side."""
     from . import benchmarks
 
-    records = benchmarks.run(only)
+    if into is not None and from_file is None:
+        raise UsageError("--into writes a stored run's table: give the run with --from FILE")
+    if from_file is not None:
+        paths.readable_file(from_file, "--from", hint="store a run with 'ctlrl bench --json > FILE'")
+        try:
+            records = benchmarks.load(from_file)
+        except (ValueError, TypeError) as e:
+            raise UsageError(f"--from {from_file}: not a 'ctlrl bench --json' run ({e})") from None
+        if into is not None:
+            paths.readable_file(into, "--into")
+            readme.replace_block(into, f"bench:{from_file.as_posix()}", benchmarks.markdown(records))
+            err.print(f"wrote block 'bench:{from_file.as_posix()}' into {into}")
+            return
+    else:
+        records = benchmarks.run(only)
     if as_json:
         for r in records:
             sys.stdout.write(json.dumps(r.as_dict()) + "\n")

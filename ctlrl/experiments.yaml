@@ -189,6 +189,9 @@ experiments:
     figures: ['3.6']
     agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4]}}
     protocol: {steps: 1000}
+    seeds: 3  # noise seeds per system (the dissertation shows one run): a verdict needs a spread (claims/rule.py)
+    profiles:
+      smoke: {grid: {xi1: {num: 3}, xi2: {num: 5}}, seeds: 1}
   chapter3-case2:
     <<: *stage2
     description: "Stage 2 on Xi_plot, basis {Q5, Q6, Q7, Q8} (Table 3.1 case 2)"
@@ -247,7 +250,8 @@ experiments:
     system: {name: xi-pendulum, params: {xi1: 0.95, xi2: 5.5, x0: [pi, 0]}}
     agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4]}}
     protocol: {steps: 1000, trace: true}
-    seeds: [0]
+    seeds: 3  # noise seeds (the dissertation shows one run): a verdict needs a spread (claims/rule.py)
+    profiles: {smoke: {seeds: 1}}
     variants:
       case1: {figures: ['3.7'], label: project's stage 1, agent: {params: {basis: [v1, v2, v3, v4]}}}
       case2: {figures: ['3.8'], label: project's stage 1, agent: {params: {basis: [v5, v6, v7, v8]}}}
@@ -378,7 +382,7 @@ experiments:
     profiles:
       smoke: {protocol: {steps: 800, eval_every: 400, checkpoint_every: 400}, seeds: 1}
       quick: {seeds: 3}
-  chapter4-pendulum-extended:
+  chapter4-pendulum-extended: &ch4ext
     <<: *ch4p
     description: >-
       Pendulum under random delays with the extended state (4.5) z_k = [x_k, a_{k-1}..a_{k-10}], reward
@@ -405,7 +409,7 @@ experiments:
       tau8: {label: tau = 8, system: {params: {tau: 8}}}
       tau10: {label: tau = 10, system: {params: {tau: 10}}}
       tau16: {label: tau = 16, system: {params: {tau: 16}}}
-  chapter4-pendulum-output:
+  chapter4-pendulum-output: &ch4out
     <<: *ch4p
     description: >-
       Pendulum under random delays, output-based state (4.6) with y = x1 (4.16): s = 0 vs s = 2 past
@@ -422,6 +426,28 @@ experiments:
     variants:
       s0: {label: s = 0, system: {params: {s: 0}}}
       s2: {label: s = 2, figures: ['4.13', '4.14'], system: {params: {s: 2}}}
+  chapter4-pendulum-extended-2000ep:
+    <<: *ch4ext
+    description: >-
+      chapter4-pendulum-extended for 2000 episodes (8e5 steps) instead of 1000: the episode count is the
+      project's reading where the text's axis is lost, and the 1000-episode curves still rise; what the
+      choice does to 4.7 and 4.8
+    label: extended state z_k, tau = 10, 2000 episodes
+    figures: []
+    protocol: {steps: 800000, eval_every: 400, eval_episodes: 1, eval_x0: [pi, 0], checkpoint_every: 20000,
+               record_trajectories: 1}
+  chapter4-pendulum-output-2000ep:
+    <<: *ch4out
+    description: >-
+      chapter4-pendulum-output for 2000 episodes (8e5 steps) instead of 1000: what the episode count does
+      to 4.13 and 4.14
+    label: output y = x1, 2000 episodes
+    figures: []
+    protocol: {steps: 800000, eval_every: 400, eval_episodes: 1, eval_x0: [pi, 0], checkpoint_every: 20000,
+               record_trajectories: 1}
+    variants:
+      s0: {label: s = 0, system: {params: {s: 0}}}
+      s2: {label: s = 2, system: {params: {s: 2}}}
   chapter4-lorenz-latest: &ch4l
     <<: *ch4p
     description: >-

@@ -76,6 +76,9 @@ class Results(Protocol):
     def experiments(self, profile: str) -> set[str]:
         """The experiments with at least one finished run at ``profile``."""
 
+    def failures(self, experiment: str, profile: str) -> list[dict]:
+        """The runs of one experiment that failed (diverged, or raised): experiment, variant, seed, error."""
+
 
 def _default_catalog():
     from .spec import load
@@ -188,6 +191,16 @@ class ReferenceResults:
 
     def experiments(self, profile: str) -> set[str]:
         return {r["experiment"] for r in self._runs} if self.data.get("profile") == profile else set()
+
+    def failures(self, experiment: str, profile: str) -> list[dict]:
+        if self.data.get("profile") != profile:
+            return []
+        done = {(r["experiment"], r["variant"], r["seed"]) for r in self._runs}
+        return [  # a failure on one machine type that another computed is not a missing seed
+            r
+            for r in self.data.get("failed", [])
+            if r["experiment"] == experiment and (r["experiment"], r["variant"], r["seed"]) not in done
+        ]
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         if self.data.get("profile") != profile:

@@ -127,3 +127,20 @@ def test_a_failure_claim_holds_only_with_its_control(monkeypatch):
 def test_every_failure_claims_control_is_a_registered_claim_without_its_own_control(cid):
     control = claims.CLAIMS[claims.CLAIMS[cid].control]
     assert control.control is None
+
+
+def test_a_failed_seed_is_never_silently_dropped(tmp_path):
+    """A run that failed (diverged) leaves its claim partial, naming it, whatever the survivors show."""
+    doc = reference.load(SMOKE)
+    (gone,) = [r for r in doc["runs"] if r["experiment"] == "chapter5-random-delay" and "digests" not in r]
+    doc["runs"] = [r for r in doc["runs"] if r is not gone and r["experiment"] != "chapter5-random-delay"]
+    doc["failed"].append({**{k: gone[k] for k in ("experiment", "variant", "seed", "machine")}, "error": "diverged"})
+    path = tmp_path / "ref.json"
+    reference.write(doc, path)
+    verdicts = _verdicts(ReferenceResults(path))
+    assert verdicts["5.16-random-delay-learns"].status == NO_DATA  # no finished run at all
+    doc["runs"].append(gone)  # another seed of it finished: measured, but the failed one is named
+    doc["failed"][-1] = {**doc["failed"][-1], "seed": 7}
+    reference.write(doc, path)
+    v = _verdicts(ReferenceResults(path))["5.16-random-delay-learns"]
+    assert v.status == PARTIAL and "chapter5-random-delay/default seed 7" in v.message

@@ -158,14 +158,16 @@ def test_variants_batched_as_members_compute_what_each_computes_alone(tmp_path, 
 
 @pytest.mark.parametrize(
     ("experiment", "variant"),
-    [("chapter6-td3", "case2"), ("chapter6-pid", "case1")],
-    ids=["td3-lagrangian-pretrained", "sac-lagrangian-pid"],
+    [("chapter6-pid", "case2")],
+    ids=["sac-lagrangian-pid-pretrained"],
 )
 def test_the_lagrangian_learners_fix_their_numbers_whatever_j_threads_and_seeds(
     experiment, variant, tmp_path, monkeypatch
 ):
-    """kappa, the initial-state buffer, the PID state and the two-phase switch: seeds 0-1 as one batch in
-    this process with two torch threads store what each seed computes alone in a worker process."""
+    """kappa, the initial-state buffer, the PID state and the two-phase switch (smoke: 250 pre-training
+    updates of 2000 steps): seeds 0-1 as one batch in this process with two torch threads store what
+    each seed computes alone in a worker process. (The job-level test above covers TD3's and DDPG's
+    paths; the Lagrangian heads are one code path for the three learners, agents/actor_critic.py.)"""
     one, two = tmp_path / "j1", tmp_path / "j2"
     for workdir in (one, two):
         workdir.mkdir()

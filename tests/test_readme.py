@@ -73,3 +73,18 @@ def test_the_cross_cpu_spread_the_docs_state_is_the_smoke_references():
     )
     summary = readme.block(README, f"spread-summary:{source}")
     assert summary == reference.spread_table(data, *natives[:2]).split("\n")[0] + "\n", "README's spread line is stale"
+
+
+def test_the_speed_tables_are_the_stored_bench_runs():
+    """docs/speed.md's tables are `ctlrl bench --from FILE --into docs/speed.md` of stored `--json` runs."""
+    import re
+
+    from ctlrl import benchmarks
+
+    page = (REPO / "docs" / "speed.md").read_text()
+    sources = re.findall(r"<!-- bench:(\S+) -->", page)
+    assert sources, "docs/speed.md should show at least one stored bench run"
+    for source in sources:
+        assert readme.block(page, f"bench:{source}") == benchmarks.markdown(benchmarks.load(REPO / source)), (
+            f"docs/speed.md's table of {source} is stale: ctlrl bench --from {source} --into docs/speed.md"
+        )

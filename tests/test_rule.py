@@ -139,3 +139,10 @@ def test_a_figure_band_is_the_interval_the_verdicts_read():
     assert not ax2.collections and "1 seed, no interval" in one.get_label()  # no band from one seed
     plt.close(fig)
     plt.close(fig2)
+
+
+def test_the_quantiles_agree_with_scipy_at_real_degrees_of_freedom():
+    stats = pytest.importorskip("scipy.stats")
+    for df in (1.3, 2.0, 2.7, 4.5, 17.0, 250.0):
+        assert r.t_quantile(0.975, df) == pytest.approx(stats.t.ppf(0.975, df), rel=1e-9)
+        assert r.t_cdf(1.7, df) == pytest.approx(stats.t.cdf(1.7, df), rel=1e-9)

@@ -8,6 +8,7 @@ per-element loop over the same equations, or a peer library), ``ratio`` value / 
 
 from __future__ import annotations
 
+import json
 import os
 import resource
 import time
@@ -64,6 +65,28 @@ def rate(fn: Callable[[], int], min_time: float | None = None) -> float:
 def record(name: str, value: float, unit: str, baseline: float | None, baseline_name: str) -> Record:
     ratio = value / baseline if baseline else None
     return Record(name, value, unit, baseline, baseline_name, ratio, peak_rss_mb())
+
+
+def load(path) -> list[Record]:
+    """The records of a stored ``ctlrl bench --json`` run (one JSON object per line)."""
+    from pathlib import Path
+
+    lines = [ln for ln in Path(path).read_text().splitlines() if ln.strip()]
+    return [Record(**json.loads(ln)) for ln in lines]
+
+
+def _num(v: float) -> str:
+    return f"{v:,.0f}" if abs(v) >= 100 else f"{v:.3g}"
+
+
+def markdown(records: list[Record]) -> str:
+    """The records as docs/speed.md's table: value, the baseline measured beside it, their ratio, peak RSS."""
+    rows = ["| record | ctlrl | unit | baseline (same run) | ratio | peak RSS MB |", "|---|---|---|---|---|---|"]
+    for r in records:
+        base = f"{_num(r.baseline)} ({r.baseline_name})" if r.baseline else "-"
+        ratio = f"{r.ratio:.3g}x" if r.ratio else "-"
+        rows.append(f"| `{r.name}` | {_num(r.value)} | {r.unit} | {base} | {ratio} | {r.peak_rss_mb:.0f} |")
+    return "\n".join(rows) + "\n"
 
 
 def run(only: str | None = None) -> list[Record]:

@@ -13,10 +13,10 @@ anything else, or fewer than two seeds on a side, is undecided with the seeds th
 Statuses: ``holds``; ``does not hold``; ``undecided`` (the interval straddles the threshold, or one seed
 on a side); ``out of budget`` (the claim's settings cannot show it, for a reason that follows from the
 method and the settings, computed from the config and never from the results); ``partial`` (measured on
-part of what the claim names: never ``holds``); ``no data``; ``control fails`` (a claim that something
-fails holds only when its positive control, a claim showing the same pipeline can succeed, holds: when
-the control does not hold; an undecided control leaves the claim undecided); ``error`` (the check itself
-broke: a bug, never a scientific result).
+part of what the claim names, or with failed runs of it left uncounted: never ``holds``); ``no data``;
+``control fails`` (a claim that something fails holds only when its positive control, a claim showing
+the same pipeline can succeed, holds: when the control does not hold; an undecided control leaves the
+claim undecided); ``error`` (the check itself broke: a bug, never a scientific result).
 """
 
 from __future__ import annotations
@@ -198,6 +198,11 @@ def judge(claim_: Claim, results: Results, profile: str) -> Verdict:
         )
     if m.missing:
         return Verdict(claim_, PARTIAL, m, experiments=reads)
+    failures = getattr(results, "failures", lambda e, p: [])
+    failed = [f for e in reads for f in failures(e, profile)]
+    if failed:  # a diverged seed that silently drops out would leave the survivors to decide
+        names = ", ".join(sorted({f"{f['experiment']}/{f['variant']} seed {f['seed']}" for f in failed}))
+        return Verdict(claim_, PARTIAL, m, f"failed runs not counted: {names}", experiments=reads)
     reason = claim_.budget(results, profile) if claim_.budget else None
     if reason:
         return Verdict(claim_, OUT_OF_BUDGET, m, reason, experiments=reads)

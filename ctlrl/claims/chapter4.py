@@ -35,6 +35,9 @@ SETTLED = {
 }  # max distance from its own mean over the last 5 s (an equilibrium, unknown)
 SHARE = 2 / 3  # a time-response claim holds when at least this share of the seeds settle
 DELTA = 2.0**-4  # sampling period: the recorded trajectories are one point per period
+# The same claims at 2000 episodes (id suffix /2000ep): the episode count is the project's reading of a lost
+# axis (docs/choices.md); these show what the choice does, against the same thresholds.
+EP2000, SEC2000 = "2000ep:", "beyond the dissertation: 2000 episodes, Fig. "
 
 
 def _plant(runs) -> str:
@@ -129,9 +132,11 @@ def _extended_reaches(extended, latest):
 for _fig, _ext, _lat, _name, _sec in (
     ("4.7", "chapter4-pendulum-extended", "chapter4-pendulum-latest", "Pendulum", "Sec. 4.3.1, Fig. 4.7"),
     ("4.10", "chapter4-lorenz-extended", "chapter4-lorenz-latest", "Lorenz", "Sec. 4.3.1, Fig. 4.10"),
+    (EP2000 + "4.7", "chapter4-pendulum-extended-2000ep", "chapter4-pendulum-latest", "Pendulum", SEC2000 + "4.7"),
 ):
+    _fig, _suffix = _fig.removeprefix(EP2000), "/2000ep" if _fig.startswith(EP2000) else ""
     claim(
-        f"{_fig}-extended-learns",
+        f"{_fig}-extended-learns{_suffix}",
         _fig,
         f"{_name} under random delays with the extended state (tau = 10) reaches the no-delay latest-state level "
         f"(at most {MARGIN[_name.lower()]} below it, on (4.11)/(4.13))",
@@ -179,9 +184,12 @@ for _fig, _exp, _var, _what in (
     ("4.11", "chapter4-lorenz-extended", None, "Lorenz, extended state: settles at an equilibrium"),
     ("4.14", "chapter4-pendulum-output", "s2", "pendulum, output-based s = 2: ends at [0, 0]"),
     ("4.16", "chapter4-lorenz-output", "s3", "Lorenz, output-based s = 3: settles at an equilibrium"),
+    (EP2000 + "4.8", "chapter4-pendulum-extended-2000ep", None, "pendulum, extended state, 2000 episodes"),
+    (EP2000 + "4.14", "chapter4-pendulum-output-2000ep", "s2", "pendulum, output-based s = 2, 2000 episodes"),
 ):
+    _fig, _suffix = _fig.removeprefix(EP2000), "/2000ep" if _fig.startswith(EP2000) else ""
     claim(
-        f"{_fig}-response-settles",
+        f"{_fig}-response-settles{_suffix}",
         _fig,
         f"The time response of the learned policy ({_what}): over the last {SETTLE_S:g} s the "
         f"{'state norm' if 'pendulum' in _what else 'distance from its mean'} stays below "
@@ -260,10 +268,12 @@ def _output_s0_fails(experiment, good):
 for _fig, _exp, _good, _name in (
     ("4.13", "chapter4-pendulum-output", "s2", "Pendulum, y = x1"),
     ("4.15", "chapter4-lorenz-output", "s3", "Lorenz, y = [x1, 0.1 x3]"),
+    (EP2000 + "4.13", "chapter4-pendulum-output-2000ep", "s2", "Pendulum, y = x1, 2000 episodes"),
 ):
+    _fig, _suffix = _fig.removeprefix(EP2000), "/2000ep" if _fig.startswith(EP2000) else ""
     _plant_key = "lorenz" if "Lorenz" in _name else "pendulum"
     claim(
-        f"{_fig}-s{_good[1:]}-learns",
+        f"{_fig}-s{_good[1:]}-learns{_suffix}",
         _fig,
         f"{_name}, output-based state under random delays with s = {_good[1:]} past outputs: the policy learns "
         f"(final (4.11)/(4.13) at least {LEARNS[_plant_key]})",
@@ -271,12 +281,12 @@ for _fig, _exp, _good, _name in (
         experiments=(_exp,),
     )(_output_learns(_exp, _good))
     claim(
-        f"{_fig}-s0-fails",
+        f"{_fig}-s0-fails{_suffix}",
         _fig,
         f"{_name}, output-based state with s = 0 (no past outputs): it ends clearly below s = {_good[1:]}",
         f"Sec. 4.3.3, Fig. {_fig}",
         experiments=(_exp,),
-        control=f"{_fig}-s{_good[1:]}-learns",
+        control=f"{_fig}-s{_good[1:]}-learns{_suffix}",
     )(_output_s0_fails(_exp, _good))
 
 

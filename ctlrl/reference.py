@@ -34,6 +34,10 @@ FORMAT = 2  # 1: one machine type per file ("machine"); 2: several ("machines"; 
 MAGIC = b"ctlrl-reference-pack-1\n"
 NONE_BITS = 0x7FF80000DEADBEEF  # a NaN payload that stands for JSON's null (a NaN through SQLite) in the blob
 ARRAYS = ("curves", "evaluations")  # the parts of a run a digest-only run keeps as digests
+# Curves an experiment's later seeds keep (the first seed keeps all); the others stay as digests, which the
+# check compares, where no figure or claim reads them: Figs 3.10/3.11 draw the first seed's curves and every
+# seed's ||x||, their claims read ||x|| (tests/test_reference.py draws and judges both forms alike).
+SEED_CURVES = {"chapter3-varying": ("norm",)}
 
 
 def reference_path(profile: str) -> Path:
@@ -131,7 +135,7 @@ def digests(run: dict) -> dict[str, str]:
     exact bits ``pack`` stores; a digest-only run carries these in place of the arrays."""
     if "digests" in run:
         return dict(run["digests"])
-    out = {}
+    out = dict(run.get("array_digests", {}))
 
     def walk(prefix, x):
         kind = _numbers(x)
@@ -160,22 +164,40 @@ def main_machine(data: dict) -> str | None:
     return min(set(native), key=lambda k: (-native.count(k), k)) if native else None
 
 
+def _later_seed_curves(r: dict, keep: tuple[str, ...]) -> dict:
+    """Run ``r`` with only the curves ``keep``; the others' digests under ``array_digests``."""
+    dropped = {m: c for m, c in r["curves"].items() if m not in keep}
+    return {
+        **r,
+        "curves": {m: c for m, c in r["curves"].items() if m in keep},
+        "array_digests": {**r.get("array_digests", {}), **digests({"curves": dropped})},
+    }
+
+
 def thinned(data: dict) -> dict:
-    """The document with one run per experiment, variant and seed keeping its arrays (``_rank``) and the
-    others digest-only (their summaries kept)."""
+    """The document with one run per experiment, variant and seed keeping its arrays (``carrier_rank``)
+    and the others digest-only (their summaries kept); of the experiments in SEED_CURVES, the later seeds'
+    carriers keep the curves named there."""
     main = main_machine(data) or ""
     best: dict[tuple, dict] = {}
     for r in data["runs"]:
         at = (r["experiment"], r["variant"], r["seed"])
-        if at not in best or carrier_rank(r, main) < carrier_rank(best[at], main):
+        if "digests" not in r and (at not in best or carrier_rank(r, main) < carrier_rank(best[at], main)):
             best[at] = r
+    first: dict[tuple, int] = {}
+    for e, v, seed in best:
+        first[(e, v)] = min(seed, first.get((e, v), seed))
     keep = {id(r) for r in best.values()}
     runs = []
     for r in data["runs"]:
-        if id(r) in keep or "digests" in r:
+        if "digests" in r:
             runs.append(r)
+        elif id(r) not in keep:
+            runs.append({**{k: v for k, v in r.items() if k not in (*ARRAYS, "array_digests")}, "digests": digests(r)})
+        elif r["experiment"] in SEED_CURVES and r["seed"] != first[(r["experiment"], r["variant"])]:
+            runs.append(_later_seed_curves(r, SEED_CURVES[r["experiment"]]))
         else:
-            runs.append({**{k: v for k, v in r.items() if k not in ARRAYS}, "digests": digests(r)})
+            runs.append(r)
     return {**data, "runs": runs}
 
 
@@ -397,7 +419,7 @@ def compare(ref: dict, new: dict) -> tuple[list[str], list[str]]:
     for machine in compared:
         a, b = of_machine(ref, machine), of_machine(new, machine)
         held, made = {key(r): r for r in a["runs"]}, {key(r): r for r in b["runs"]}
-        by_digest = {k for k, r in held.items() if "digests" in r}  # compare these runs' arrays by digest
+        by_digest = {k for k, r in held.items() if "digests" in r or "array_digests" in r}  # by digest
         _walk(
             "",
             {k: _numbers_of(r, k in by_digest) for k, r in held.items()},

@@ -102,12 +102,10 @@ def toy(monkeypatch):
         runs = [r for rs in by_variant.values() for r in rs]
         if not runs:
             raise claims.MissingRuns([exp.name], profile, results.source)
-        final = float(np.mean([r.curve("return")[1][-1] for r in runs]))
+        final = {r.seed: float(r.curve("return")[1][-1]) for r in runs}
         return claims.Measurement(
-            final > ZERO_ACTION_RETURN,
-            {"final return": final, "zero action": ZERO_ACTION_RETURN},
-            "final return > zero-action return",
-            {exp.label: len(runs)},
+            (claims.mean("final return", final, ZERO_ACTION_RETURN, ">"),),
+            "final return > zero-action return (95% interval over seeds)",
         )
 
     yield
@@ -135,7 +133,8 @@ def test_a_toy_plant_runs_through_list_run_plot_and_verify(toy, tmp_path):
     doc = json.loads(verified.output)
     (verdict,) = doc["claims"]
     assert verdict["id"] == "toy-beats-doing-nothing" and verdict["experiments"] == ["toy-td3"]
-    assert verdict["measurement"]["seeds"] == {"TD3 on the toy": 2}
+    (test,) = verdict["measurement"]["tests"]
+    assert len(test["per_seed"]) == 2 and test["interval"][0] > test["threshold"]
     assert verdict["status"] == "holds" and verified.exit_code == 0, verdict  # the pipeline learns the toy
 
 

@@ -116,3 +116,41 @@ def test_one_run_per_seed_carries_arrays_the_others_are_checked_by_digest(tmp_pa
     assert compared == [KB] and len(diffs) == 1 and "curves.score.value" in diffs[0]
     summary = doc({KB: B}, [_with_arrays(run("nominal", KB, 0.15), [1.0, 2.0, 3.0, 4.5])])
     assert any("good_fraction" in d and "0.15" in d for d in reference.compare(stored, summary)[1])
+
+
+def test_later_seeds_keep_only_the_curves_figures_and_claims_read(tmp_path):
+    """chapter3-varying's later seeds keep ||x|| (reference.SEED_CURVES): Figs 3.10/3.11 and their claims come
+    out the same from the thinned file as from the full one, and the check still sees a moved value."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ctlrl import runner
+    from ctlrl.claims import CLAIMS, evaluate
+    from ctlrl.figures import FIGURES, render
+    from ctlrl.store import Store
+
+    store = Store(tmp_path / "v.db")
+    variants = ["rising-authors", "falling-authors"]
+    for specs in spec.load().select(["chapter3-varying"], "smoke", variants=variants):
+        runner.execute(store, runner.plan(store, specs), show_progress=False)
+    full = reference.build(store, spec.load(), "smoke")
+    store.close()
+    assert {r["seed"] for r in full["runs"] if r["experiment"] == "chapter3-varying"} == {0, 1}
+    reference.write(full, tmp_path / "full.json")  # .json: written as it is, thinned the same way
+    thin = reference.thinned(full)
+    later = [r for r in thin["runs"] if r["experiment"] == "chapter3-varying" and r["seed"] == 1]
+    assert later and all(set(r["curves"]) == {"norm"} and r["array_digests"] for r in later)
+    (tmp_path / "thin.json").write_text(json.dumps(thin))
+    (tmp_path / "whole.json").write_text(json.dumps(full))
+    a, b = ReferenceResults(tmp_path / "whole.json"), ReferenceResults(tmp_path / "thin.json")
+    for number in ("3.10", "3.11"):
+        pa = render(FIGURES[number], a, "smoke", tmp_path / "a", formats=("png",), dpi=40)
+        pb = render(FIGURES[number], b, "smoke", tmp_path / "b", formats=("png",), dpi=40)
+        assert pa[0].read_bytes() == pb[0].read_bytes(), number
+    ids = [CLAIMS[c] for c in ("3.10-adapts-rising/authors", "3.11-leaves-and-returns/authors")]
+    assert [v.as_dict() for v in evaluate(a, "smoke", ids)] == [v.as_dict() for v in evaluate(b, "smoke", ids)]
+    assert reference.compare(thin, full)[1] == []
+    moved = json.loads(json.dumps(full))
+    run = next(r for r in moved["runs"] if r["experiment"] == "chapter3-varying" and r["seed"] == 1)
+    run["curves"]["x1"]["value"][5] += 1e-12
+    assert any("curves.x1.value" in d for d in reference.compare(thin, moved)[1])

@@ -27,7 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ..results import MissingRuns, Results
-from .rule import FAILS, HOLDS, UNDECIDED, Test, combine, fmt
+from .rule import FAILS, HOLDS, UNDECIDED, Test, combine, difference, exact, fmt, mean, share  # noqa: F401
 
 PARTIAL, OUT_OF_BUDGET, NO_DATA, CONTROL_FAILS, ERROR = (
     "partial",

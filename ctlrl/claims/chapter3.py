@@ -7,8 +7,9 @@ with the best of 3 seeds per system kept (id + ``/selected``; ``selected``, ``ca
 and on the same selection over the project's revised pre-training, L2 on mu's pre-activation and spread
 starts (id + ``/spread``; ``spread``, ``case1-spread``, ...), see experiments.yaml.
 
-Under the interval rule (claims/rule.py) a quantity of one training run is a one-seed test, so
-``undecided`` whatever its value: the figures of the chapter are one run each, and one run cannot tell the
+Under the interval rule (claims/rule.py) a quantity is read over the seeds of its runs: stage 2 on
+Xi_plot and the responses run noise seeds 0-2 (experiments.yaml; the figures draw seed 0), the project's
+pre-training one seed per source, which is ``undecided`` whatever its value: one run cannot tell the
 method from its seed. Numbers no training seed moves are ``exact`` tests, read as they are: the LQR
 baseline, and the authors' published networks evaluated on the grid (3.3, 3.4 ``/authors``). The noise-
 seed claims (3.10, 3.11) are shares of seeds with a Wilson interval.
@@ -83,11 +84,12 @@ def _one(results: Results, experiment: str, profile: str, variant: str | None = 
 
 
 def _some(results: Results, profile: str, parts: dict[str, tuple[str, str | None]]):
-    """The runs of the parts that exist and the names of those that do not; MissingRuns if none exists."""
+    """The runs (every seed) of the parts that exist and the names of those that do not; MissingRuns if none
+    exists."""
     found, missing = {}, []
     for name, (experiment, variant) in parts.items():
         try:
-            found[name] = _one(results, experiment, profile, variant)
+            found[name] = _all(results, experiment, profile, variant)
         except MissingRuns:
             missing.append(name)
     if not found:
@@ -113,6 +115,11 @@ def _test(name: str, run, value: float, threshold: float, sense: str, fixed: boo
     return exact(name, value, threshold, sense) if fixed else mean(name, {run.seed: value}, threshold, sense)
 
 
+def _seeds(name: str, runs, value, threshold: float, sense: str):
+    """A test of ``value(run)`` over every seed of a stage-2 experiment (its noise seeds)."""
+    return mean(name, {r.seed: value(r) for r in runs}, threshold, sense)
+
+
 # -- the classical baseline (beyond the dissertation) ------------------------------------------------
 @claim(
     "lqr-identification-error",
@@ -126,7 +133,7 @@ def _lqr_identification_error(results, profile):
     runs, missing = _some(
         results, profile, {"nominal": ("chapter3-lqr", "nominal"), "matched": ("chapter3-lqr", "matched")}
     )
-    values = {f"{n} good fraction": r.summary["good_fraction"] for n, r in runs.items()}
+    values = {f"{n} good fraction": r[0].summary["good_fraction"] for n, r in runs.items()}
     tests = (
         ()
         if missing
@@ -224,7 +231,8 @@ def _c34b(results, profile, stage1):
 # -- stage 2 on Xi_plot ----------------------------------------------------------------------------
 def _fractions(results, profile, stage1: str, cases: dict[str, str], threshold: float, sense: str):
     runs, missing = _some(results, profile, {n: (e, _v(stage1)) for n, e in cases.items()})
-    return tuple(_test(f"{n} good fraction", r, _good(r)[0], threshold, sense) for n, r in runs.items()), missing
+    tests = tuple(_seeds(f"{n} good fraction", rs, lambda r: _good(r)[0], threshold, sense) for n, rs in runs.items())
+    return tests, missing
 
 
 @stage1_claim(
@@ -249,10 +257,11 @@ def _c36a(results, profile, stage1):
     ("chapter3-case2",),
 )
 def _c36b(results, profile, stage1):
-    run = _one(results, "chapter3-case2", profile, _v(stage1))
-    lo, _ = _good(run, where=lambda a, b: b < 10)
-    hi, _ = _good(run, where=lambda a, b: b >= 10)
-    tests = (_test("good where xi2 < 10", run, lo, 0.2, "<="), _test("good where xi2 >= 10", run, hi, 0.9, ">="))
+    runs = _all(results, "chapter3-case2", profile, _v(stage1))
+    tests = (
+        _seeds("good where xi2 < 10", runs, lambda r: _good(r, where=lambda a, b: b < 10)[0], 0.2, "<="),
+        _seeds("good where xi2 >= 10", runs, lambda r: _good(r, where=lambda a, b: b >= 10)[0], 0.9, ">="),
+    )
     return Measurement(tests, "xi2 < 10: <= 0.2; xi2 >= 10: >= 0.9")
 
 
@@ -279,8 +288,8 @@ def _c36c(results, profile, stage1):
     ("chapter3-response",),
 )
 def _c37(results, profile, stage1):
-    run = _one(results, "chapter3-response", profile, _v(stage1, "case1"))
-    return Measurement((_test("||x|| at the end", run, _end(run), SETTLED, "<"),), "< 0.05")
+    runs = _all(results, "chapter3-response", profile, _v(stage1, "case1"))
+    return Measurement((_seeds("||x|| at the end", runs, _end, SETTLED, "<"),), "< 0.05")
 
 
 @stage1_claim(
@@ -292,8 +301,8 @@ def _c37(results, profile, stage1):
     control="3.7-case1-stabilises",
 )
 def _c38(results, profile, stage1):
-    run = _one(results, "chapter3-response", profile, _v(stage1, "case2"))
-    return Measurement((_test("||x|| at the end", run, _end(run), SETTLED, ">="),), ">= 0.05")
+    runs = _all(results, "chapter3-response", profile, _v(stage1, "case2"))
+    return Measurement((_seeds("||x|| at the end", runs, _end, SETTLED, ">="),), ">= 0.05")
 
 
 @stage1_claim(
@@ -305,9 +314,9 @@ def _c38(results, profile, stage1):
     control="3.9-q124-everywhere",
 )
 def _c39a(results, profile, stage1):
-    run = _one(results, "chapter3-set-q12", profile, _v(stage1))
-    f, _ = _good(run, where=lambda a, b: b > 35)
-    return Measurement((_test("good where xi2 > 35", run, f, 0.2, "<="),), "<= 0.2")
+    runs = _all(results, "chapter3-set-q12", profile, _v(stage1))
+    test = _seeds("good where xi2 > 35", runs, lambda r: _good(r, where=lambda a, b: b > 35)[0], 0.2, "<=")
+    return Measurement((test,), "<= 0.2")
 
 
 @stage1_claim(
@@ -318,8 +327,8 @@ def _c39a(results, profile, stage1):
     ("chapter3-set-q124",),
 )
 def _c39b(results, profile, stage1):
-    run = _one(results, "chapter3-set-q124", profile, _v(stage1))
-    return Measurement((_test("good fraction", run, _good(run)[0], 1.0, ">="),), "== 1")
+    runs = _all(results, "chapter3-set-q124", profile, _v(stage1))
+    return Measurement((_seeds("good fraction", runs, lambda r: _good(r)[0], 1.0, ">="),), "== 1")
 
 
 @stage1_claim(
@@ -330,13 +339,16 @@ def _c39b(results, profile, stage1):
     ("chapter3-set-all8",),
 )
 def _c39c(results, profile, stage1):
-    run = _one(results, "chapter3-set-all8", profile, _v(stage1))
-    s, xi1, xi2 = run.evaluation("score"), run.axis("xi1"), run.axis("xi2")
-    bad = s <= GOOD_SCORE
-    at = np.isclose(xi1, 0.95) & np.isclose(xi2, 5.5)
+    runs = _all(results, "chapter3-set-all8", profile, _v(stage1))
+
+    def fails(run, here: bool) -> int:
+        bad = run.evaluation("score") <= GOOD_SCORE
+        at = np.isclose(run.axis("xi1"), 0.95) & np.isclose(run.axis("xi2"), 5.5)
+        return int(bad[at if here else ~at].sum())
+
     tests = (
-        _test("fails at (0.95, 5.5)", run, int(bad[at].sum()), 1, ">="),
-        _test("fails elsewhere", run, int(bad[~at].sum()), 0, "<="),
+        _seeds("fails at (0.95, 5.5)", runs, lambda r: fails(r, True), 1, ">="),
+        _seeds("fails elsewhere", runs, lambda r: fails(r, False), 0, "<="),
     )
     return Measurement(tests, "fails at (0.95, 5.5) == 1 and elsewhere == 0")
 
@@ -404,5 +416,5 @@ def _c312(results, profile):
 )
 def _c313(results, profile, stage1):
     runs, missing = _some(results, profile, {v: ("chapter3-plain-naf", _v(stage1, v)) for v in ("rising", "falling")})
-    tests = tuple(_test(f"{v}: ||x|| at the end", r, _end(r), SETTLED, ">=") for v, r in runs.items())
+    tests = tuple(_seeds(f"{v}: ||x|| at the end", rs, _end, SETTLED, ">=") for v, rs in runs.items())
     return Measurement(tests, "every value >= 0.05", missing=missing)

@@ -15,8 +15,10 @@ A test ``holds`` when its whole interval is on the claimed side of the threshold
 when the whole interval is on the other side, and is ``undecided`` otherwise. A test with fewer than
 two seeds on a side (``exact`` aside) is ``undecided``: one run cannot tell a learner from luck. An
 undecided test reports the seeds per side that would likely decide it: the smallest n for which the
-interval, at the measured spread and mean, would clear the threshold. A claim of several tests holds
-when all hold, does not hold when any does not, and is undecided otherwise.
+interval, at the measured spread and mean, would clear the threshold. Seeds that all give the same
+number (a share of systems at 1.0 on every seed) have no spread and an interval of zero width: read as
+it is. A claim of several tests holds when all hold, does not hold when any does not, and is undecided
+otherwise.
 """
 
 from __future__ import annotations

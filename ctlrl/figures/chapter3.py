@@ -129,10 +129,11 @@ def _stage2_panels(results, number: str, profile: str) -> list[tuple[str, RunRes
     ]
 
 
-def _row(method: str, experiment: str, s: np.ndarray) -> dict:
+def _row(method: str, experiment: str, s: np.ndarray, seed: int = 0) -> dict:
     return {
         "method": method,
         "experiment": experiment,
+        "seed": seed,
         "good_fraction": float(np.mean(s > GOOD_SCORE)),
         "worst_score": float(s.min()),
         "points": len(s),
@@ -147,19 +148,26 @@ def coverage_rows(results, profile) -> list[dict]:
         for exp, by_v in feeding(results, number, profile):
             if exp.algo == "linear-q":
                 rows += [
-                    _row(f"stage 2, {exp.label or exp.name}, {exp.variant_label(v)}", exp.name, r.evaluation("score"))
+                    _row(
+                        f"stage 2, {exp.label or exp.name}, {exp.variant_label(v)}",
+                        exp.name,
+                        r.evaluation("score"),
+                        r.seed,
+                    )
                     for v, runs in by_v.items()
                     for r in runs
                 ]
     for exp, by_v in feeding(results, "3.4", profile):
         if exp.algo == "naf-score":
             rows += [
-                _row(f"pre-trained mu_{m[7:]}*, {exp.variant_label(v)}", exp.name, r.evaluation(m))
+                _row(f"pre-trained mu_{m[7:]}*, {exp.variant_label(v)}", exp.name, r.evaluation(m), r.seed)
                 for v, runs in by_v.items()
                 for r in runs
                 for m in sorted(k for k in r.metrics if k.startswith("score_"))
             ]
-    rows += [_row(title, r.experiment, r.evaluation("score")) for title, r in _lqr_runs(results, "3.6", profile)]
+    rows += [
+        _row(title, r.experiment, r.evaluation("score"), r.seed) for title, r in _lqr_runs(results, "3.6", profile)
+    ]
     return rows
 
 

@@ -5,6 +5,7 @@ docs_dir: docs
 site_dir: build/site
 strict: true
 nav:
+  - Home: index.md
   - Report: report/index.md
   - Chapters:
       - Chapter 3: report/chapter3.md

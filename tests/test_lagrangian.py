@@ -70,16 +70,7 @@ def test_kappa_rises_while_the_constraint_is_violated_and_falls_once_it_is_met(k
 def test_pre_training_never_updates_kappa(kind):
     agent = _agent(kind, pretrain=30)
     _fix_stl_critic(agent, L_STL - 20.0)
-    g = torch.Generator().manual_seed(0)
-    batch = {
-        "obs": torch.randn(2, 8, 2, generator=g),
-        "action": torch.rand(2, 8, 1, generator=g) * 2 - 1,
-        "reward": torch.randn(2, 8, 1, generator=g),
-        "stl_reward": torch.randn(2, 8, 1, generator=g),
-        "next_obs": torch.randn(2, 8, 2, generator=g),
-        "done": torch.zeros(2, 8, 1),
-        "init_obs": torch.randn(2, 8, 2, generator=g),
-    }
+    batch = _batch()
     for _ in range(30):
         out = agent.update(batch)
         assert "kappa_loss" not in out

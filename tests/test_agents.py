@@ -34,6 +34,33 @@ def test_adam_on_stacked_parameters_equals_k_separate_adams():
         torch.testing.assert_close(stacked.detach()[i], singles[i].detach(), rtol=1e-6, atol=1e-7)
 
 
+def test_adam_direct_step_is_bit_identical_to_torch_adam_step():
+    """BatchedAdam calls torch's kernels directly after the first step (agents/optim.py): the fused
+    group (per-member sizes a multiple of 64) and the foreach rest (an output bias, a log alpha) give
+    the bits torch.optim.Adam.step gives, step by step, through a state_dict round trip as well."""
+    torch.manual_seed(0)
+    shapes = [(3, 8, 64), (3, 1, 64), (3, 1, 2), (3,)]
+    ours = [torch.nn.Parameter(torch.randn(*s)) for s in shapes]
+    theirs = [torch.nn.Parameter(p.detach().clone()) for p in ours]
+    opt = BatchedAdam(ours, 3e-4)
+    aligned = [p for p in theirs if (p.numel() // 3) % 64 == 0]
+    rest = [p for p in theirs if (p.numel() // 3) % 64 != 0]
+    reference = [torch.optim.Adam(aligned, lr=3e-4, fused=True), torch.optim.Adam(rest, lr=3e-4, foreach=True)]
+    for step in range(60):
+        if step == 30:
+            state = opt.state_dict()
+            opt = BatchedAdam(ours, 3e-4)
+            opt.load_state_dict(state)
+        for p, q in zip(ours, theirs):
+            g = torch.randn(p.shape) * 10.0 ** int(torch.randint(-4, 3, ()))
+            p.grad, q.grad = g.clone(), g.clone()
+        opt.step()
+        for r in reference:
+            r.step()
+        for p, q in zip(ours, theirs):
+            assert torch.equal(p.detach().view(torch.int32), q.detach().view(torch.int32)), (step, p.shape)
+
+
 def test_members_are_initialised_independently_of_the_batch():
     a = make_mlp([0, 1, 2], "actor", [4, 8, 2])
     b = make_mlp([1], "actor", [4, 8, 2])
@@ -333,3 +360,15 @@ def test_the_flop_account_counts_the_products_torch_counts(learner):
         if e.key in PRODUCTS
     )
     assert ours == counter.get_total_flops() and ours > 1e6
+
+
+def test_the_time_split_accounts_for_the_whole_profiled_update():
+    """The FLOP account's split (benchmarks/agents.py _time_split): every part found (products, Adam's
+    and the target updates' kernels, other kernels, framework) in a SAC update. Which part is largest is
+    a measurement of the machine, not asserted here (at K = 2 the small kernels can outweigh the products)."""
+    from ctlrl.benchmarks.agents import LEARNERS, SPLIT, _agent_and_batch, _time_split
+
+    agent, batch, _ = _agent_and_batch(*LEARNERS["sac"][:2], 2)
+    agent.update(batch)
+    split = _time_split(agent, batch, cycle=1, cycles=2)
+    assert tuple(split) == SPLIT and all(v > 0 for v in split.values())

@@ -42,7 +42,7 @@ class Critics:
 
 class _NoWeightGrad:
     def __init__(self, net):
-        self.params = list(net.parameters())
+        self.params = net.parameter_list()
 
     def __enter__(self):
         for p in self.params:

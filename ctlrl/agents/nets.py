@@ -64,11 +64,16 @@ class BatchedMLP(nn.Module):
         )
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        for i, layer in enumerate(self.layers):
-            x = layer(x)
-            if i < len(self.layers) - 1:
-                x = torch.relu_(x)  # in place: ReLU's backward reads its output only
-        return x
+        *hidden, last = self.layers
+        for layer in hidden:  # forward() directly: no hooks here, and Module.__call__ cost ~4% of a K = 1 update
+            x = torch.relu_(layer.forward(x))  # in place: ReLU's backward reads its output only
+        return last.forward(x)
+
+    def parameter_list(self) -> list[nn.Parameter]:
+        """parameters() listed once (loading a state copies into these same tensors)."""
+        if "_parameter_list" not in self.__dict__:
+            self.__dict__["_parameter_list"] = list(self.parameters())
+        return self.__dict__["_parameter_list"]
 
 
 def make_mlp(seeds: list[int], name: str, sizes: list[int], copies: int = 1) -> BatchedMLP:
@@ -77,13 +82,6 @@ def make_mlp(seeds: list[int], name: str, sizes: list[int], copies: int = 1) -> 
 
 
 @torch.no_grad()
-def soft_update(target: nn.Module, source: nn.Module, rate: float) -> None:
+def soft_update(target: BatchedMLP, source: BatchedMLP, rate: float) -> None:
     """(2.18)/(6.9): theta^- <- rate theta + (1 - rate) theta^-."""
-    t, s = list(target.parameters()), list(source.parameters())
-    torch._foreach_lerp_(t, s, rate)
-
-
-@torch.no_grad()
-def hard_update(target: nn.Module, source: nn.Module) -> None:
-    for t, s in zip(target.parameters(), source.parameters()):
-        t.copy_(s)
+    torch._foreach_lerp_(target.parameter_list(), source.parameter_list(), rate)

@@ -8,7 +8,6 @@ clipping, when used, is per member (its own global norm), never across members.
 from __future__ import annotations
 
 import torch
-from torch.optim.adam import adam as adam_update
 
 ALIGN = 64  # elements: a multiple of every SIMD width torch's fused kernels use for float32
 
@@ -38,40 +37,53 @@ class BatchedAdam:
             for group, kind in ((aligned, {"fused": True}), (rest, {"foreach": True}))
             if group
         ]
+        self._states = [None] * len(self.inner)
         self._ratio = [(self.lr / top).to(p.dtype).view(-1, *[1] * (p.dim() - 1)) for p in self.params]
 
     def zero_grad(self) -> None:
         for p in self.params:
             p.grad = None
 
-    @staticmethod
-    def _step(opt: torch.optim.Adam) -> None:
-        """``opt.step()`` without the optimiser's per-call wrapper (profiler hooks, state look-up
-        and grad-mode switches: 6% of a Chapter 4 DDPG step, measured), once its state exists; the
-        same functional update with the same arguments, so the same numbers."""
+    def _state(self, i: int, opt: torch.optim.Adam):
+        """Group i's (exp_avgs, exp_avg_sqs, steps) once torch's Adam has made its state (first step), else None."""
+        if self._states[i] is None and len(opt.state) == len(opt.param_groups[0]["params"]):
+            states = [opt.state[p] for p in opt.param_groups[0]["params"]]
+            self._states[i] = tuple([s[k] for s in states] for k in ("exp_avg", "exp_avg_sq", "step"))
+        return self._states[i]
+
+    def _step(self, i: int, opt: torch.optim.Adam) -> None:
+        """``opt.step()`` with torch's own kernels called directly once its state exists: the wrapper
+        (profiler hooks, grad-mode switches, state look-up, device grouping) cost more than the kernels
+        on the small tensors here (measured in docs/speed.md). The fused group calls ``_fused_adam_``
+        as torch.optim.adam._fused_adam does; the rest runs _multi_tensor_adam's foreach sequence for
+        CPU tensors without weight decay (torch 2.13): the same kernels with the same scalars, so the
+        same bits (tests/test_agents.py compares them with ``opt.step()``)."""
         group = opt.param_groups[0]
-        params = group["params"]
-        if len(opt.state) < len(params) or any(p.grad is None for p in params):
+        params, grads = group["params"], [p.grad for p in group["params"]]
+        state = self._state(i, opt)
+        if state is None or any(g is None for g in grads):
             opt.step()
             return
-        states = [opt.state[p] for p in params]
-        adam_update(
-            params,
-            [p.grad for p in params],
-            [s["exp_avg"] for s in states],
-            [s["exp_avg_sq"] for s in states],
-            [],
-            [s["step"] for s in states],
-            foreach=group["foreach"],
-            fused=group["fused"],
-            amsgrad=False,
-            beta1=group["betas"][0],
-            beta2=group["betas"][1],
-            lr=group["lr"],
-            weight_decay=0.0,
-            eps=group["eps"],
-            maximize=False,
-        )
+        exp_avgs, exp_avg_sqs, steps = state
+        (beta1, beta2), lr, eps = group["betas"], group["lr"], group["eps"]
+        if group["fused"]:
+            torch._foreach_add_(steps, 1)
+            torch._fused_adam_(
+                params, grads, exp_avgs, exp_avg_sqs, [], steps,
+                amsgrad=False, lr=lr, beta1=beta1, beta2=beta2, weight_decay=0.0, eps=eps, maximize=False,
+                grad_scale=None, found_inf=None,
+            )  # fmt: skip
+            return
+        torch._foreach_add_(steps, 1)
+        torch._foreach_lerp_(exp_avgs, grads, 1 - beta1)
+        torch._foreach_mul_(exp_avg_sqs, beta2)
+        torch._foreach_addcmul_(exp_avg_sqs, grads, grads, 1 - beta2)
+        n = [s.item() for s in steps]
+        step_size = [(lr / (1 - beta1**k)) * -1 for k in n]
+        denom = torch._foreach_sqrt(exp_avg_sqs)
+        torch._foreach_div_(denom, [(1 - beta2**k) ** 0.5 for k in n])
+        torch._foreach_add_(denom, eps)
+        torch._foreach_addcdiv_(params, exp_avgs, denom, step_size)
 
     @torch.no_grad()
     def clip_grad_norm(self, max_norm: float) -> torch.Tensor:
@@ -86,12 +98,12 @@ class BatchedAdam:
     @torch.no_grad()
     def step(self) -> None:
         if self.uniform:
-            for opt in self.inner:
-                self._step(opt)
+            for i, opt in enumerate(self.inner):
+                self._step(i, opt)
             return
         old = [p.clone() for p in self.params]
-        for opt in self.inner:
-            self._step(opt)
+        for i, opt in enumerate(self.inner):
+            self._step(i, opt)
         for p, o, r in zip(self.params, old, self._ratio):  # p = o + (lr_k / lr_max) (p - o)
             p.sub_(o).mul_(r).add_(o)
 
@@ -101,3 +113,4 @@ class BatchedAdam:
     def load_state_dict(self, state: dict) -> None:
         for opt, s in zip(self.inner, state["groups"], strict=True):
             opt.load_state_dict(s)
+        self._states = [None] * len(self.inner)  # the loaded state has new tensors

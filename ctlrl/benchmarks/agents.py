@@ -247,6 +247,7 @@ def flop_account(learner: str, reps: int = 30) -> dict:
             agent.update(batch)
     products = [e for e in prof.key_averages(group_by_input_shape=True) if e.key in PRODUCTS]
     flops = sum(_product_flops(e.key, e.input_shapes) * e.count for e in products) / cycle
+    split = _time_split(agent, batch, cycle)
     best = math.inf
     for _ in range(REPEATS):
         t0 = time.perf_counter()
@@ -265,8 +266,40 @@ def flop_account(learner: str, reps: int = 30) -> dict:
         "achieved_gflops": flops / best / 1e9,
         "product_gflops": flops / limit / 1e9,
         "products_share": limit / best,
+        "split_ms": split,
         "threads": torch.get_num_threads(),
     }
+
+
+SPLIT = ("products", "optimisers", "other kernels", "framework")
+_OPTIMISER_OPS = ("aten::_fused_adam_", "aten::_foreach_")  # Adam's kernels and the foreach target updates
+
+
+def _time_split(agent, batch, cycle: int, cycles: int = 10) -> dict[str, float]:
+    """Where one update's time goes under torch's profiler (ms per update, self time per op): the
+    matrix products as they run inside the update, the optimisers' and target updates' element-wise
+    kernels, every other kernel, and the framework (Python, autograd engine, dispatch: the profiled
+    wall less every kernel's self time). The profiler adds to the framework part."""
+    from torch.profiler import profile, record_function
+
+    with profile() as prof:
+        for _ in range(cycles):
+            with record_function("update-cycle"):
+                for _ in range(cycle):
+                    agent.update(batch)
+    events = prof.key_averages()
+    n = cycles * cycle
+    whole = sum(e.cpu_time_total for e in events if e.key == "update-cycle") / n
+    kernels = {"products": 0.0, "optimisers": 0.0, "other kernels": 0.0}
+    for e in events:
+        if not e.key.startswith("aten::"):
+            continue
+        optimiser = e.key.startswith(_OPTIMISER_OPS)
+        part = "products" if e.key in PRODUCTS else "optimisers" if optimiser else "other kernels"
+        kernels[part] += e.self_cpu_time_total / n
+    split = {k: v / 1e3 for k, v in kernels.items()}
+    split["framework"] = max(0.0, whole / 1e3 - sum(split.values()))
+    return split
 
 
 @bench("agents-flops")
@@ -280,4 +313,8 @@ def flop_accounts() -> list:
         out.append(record(f"{tag}/flop", a["mflop_per_update"], "MFLOP/update", None, ""))
         out.append(record(f"{tag}/update", 1e3 / a["update_ms"], "updates/s", None, ""))
         out.append(record(f"{tag}/rate", a["achieved_gflops"], "GFLOP/s", a["product_gflops"], "its products alone"))
+        profiled = sum(a["split_ms"].values())
+        for part in SPLIT:
+            name = f"{tag}/split/{part.replace(' ', '-')}"
+            out.append(record(name, a["split_ms"][part], "ms/update", profiled, "the profiled update"))
     return out

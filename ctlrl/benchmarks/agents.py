@@ -275,6 +275,19 @@ SPLIT = ("products", "optimisers", "other kernels", "framework")
 _OPTIMISER_OPS = ("aten::_fused_adam_", "aten::_foreach_")  # Adam's kernels and the foreach target updates
 
 
+def _part(event) -> str:
+    """The part a kernel's self time belongs to: that of the outermost aten op it runs inside (a
+    baddbmm's bias copy is the product's; a foreach lerp's per-tensor lerps are the target update's)."""
+    top = event
+    while event.cpu_parent is not None:
+        event = event.cpu_parent
+        if event.name.startswith("aten::"):
+            top = event
+    if top.name in PRODUCTS:
+        return "products"
+    return "optimisers" if top.name.startswith(_OPTIMISER_OPS) else "other kernels"
+
+
 def _time_split(agent, batch, cycle: int, cycles: int = 10) -> dict[str, float]:
     """Where one update's time goes under torch's profiler (ms per update, self time per op): the
     matrix products as they run inside the update, the optimisers' and target updates' element-wise
@@ -287,18 +300,16 @@ def _time_split(agent, batch, cycle: int, cycles: int = 10) -> dict[str, float]:
             with record_function("update-cycle"):
                 for _ in range(cycle):
                     agent.update(batch)
-    events = prof.key_averages()
     n = cycles * cycle
-    whole = sum(e.cpu_time_total for e in events if e.key == "update-cycle") / n
-    kernels = {"products": 0.0, "optimisers": 0.0, "other kernels": 0.0}
-    for e in events:
-        if not e.key.startswith("aten::"):
-            continue
-        optimiser = e.key.startswith(_OPTIMISER_OPS)
-        part = "products" if e.key in PRODUCTS else "optimisers" if optimiser else "other kernels"
-        kernels[part] += e.self_cpu_time_total / n
-    split = {k: v / 1e3 for k, v in kernels.items()}
-    split["framework"] = max(0.0, whole / 1e3 - sum(split.values()))
+    split = dict.fromkeys(SPLIT, 0.0)
+    for e in prof.events():
+        if e.name == "update-cycle":
+            split["framework"] += e.cpu_time_total / n / 1e3
+        elif e.name.startswith("aten::"):
+            part = _part(e)
+            split[part] += e.self_cpu_time_total / n / 1e3
+            split["framework"] -= e.self_cpu_time_total / n / 1e3
+    split["framework"] = max(0.0, split["framework"])
     return split
 
 

@@ -7,7 +7,9 @@ import torch
 import yaml
 from typer.testing import CliRunner
 
+from ctlrl import reference, spec
 from ctlrl.cli import app
+from ctlrl.store import Store
 
 if os.environ.get("PYTEST_XDIST_WORKER"):
     # `pytest -n 2` on 2 cores: a test's own torch ops beside the other worker's get one thread, not
@@ -102,3 +104,36 @@ def pretrained(tmp_path_factory):
         )
     assert result.exit_code == 0, result.output
     return base
+
+
+def store_numbers(workdir, monkeypatch, experiment, variant, *args) -> dict:
+    """EXPERIMENT/VARIANT run at smoke by the CLI in workdir (its own database): its runs' numbers by run id."""
+    monkeypatch.chdir(workdir)
+    path = workdir / "experiments.yaml"
+    result = CliRunner().invoke(
+        app,
+        [
+            "--db",
+            "results/ctlrl.db",
+            "--experiments",
+            str(path),
+            "run",
+            experiment,
+            "--variant",
+            variant,
+            "--profile",
+            "smoke",
+            "-q",
+            *args,
+        ],
+        catch_exceptions=False,
+    )
+    assert result.exit_code == 0, result.output
+    store = Store(workdir / "results" / "ctlrl.db")
+    data = reference.build(store, spec.load(path), "smoke")
+    store.close()
+    return {
+        r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"])
+        for r in data["runs"]
+        if r["experiment"] == experiment
+    }

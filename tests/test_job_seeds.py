@@ -16,7 +16,7 @@ shipped experiment and without an example here fails the test: no job is exempt.
 import shutil
 
 import pytest
-from conftest import EXAMPLES
+from conftest import EXAMPLES, store_numbers
 from conftest import experiments_file as _experiments_file
 from typer.testing import CliRunner
 
@@ -39,38 +39,6 @@ def _experiment_for(job: str) -> tuple[str, str]:
         f"job {job!r} is registered but no shipped experiment uses it and tests/test_job_seeds.py "
         "has no example for it: add one, so that its seeds and -j are tested"
     )
-
-
-def _store_numbers(workdir, monkeypatch, experiment, variant, *args):
-    monkeypatch.chdir(workdir)
-    path = workdir / "experiments.yaml"
-    result = CliRunner().invoke(
-        app,
-        [
-            "--db",
-            "results/ctlrl.db",
-            "--experiments",
-            str(path),
-            "run",
-            experiment,
-            "--variant",
-            variant,
-            "--profile",
-            "smoke",
-            "-q",
-            *args,
-        ],
-        catch_exceptions=False,
-    )
-    assert result.exit_code == 0, result.output
-    store = Store(workdir / "results" / "ctlrl.db")
-    data = reference.build(store, spec.load(path), "smoke")
-    store.close()
-    return {
-        r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"])
-        for r in data["runs"]
-        if r["experiment"] == experiment
-    }
 
 
 @pytest.mark.parametrize("job", sorted(ALGORITHMS))
@@ -104,8 +72,8 @@ def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pret
         seeds = ["--seeds", "0"]
     else:
         seeds = ["--seeds", "0-1"]
-    alone = _store_numbers(one, monkeypatch, experiment, variant, *seeds, "-j", "1")
-    apart = _store_numbers(two, monkeypatch, experiment, variant, *seeds, "-j", "2")
+    alone = store_numbers(one, monkeypatch, experiment, variant, *seeds, "-j", "1")
+    apart = store_numbers(two, monkeypatch, experiment, variant, *seeds, "-j", "2")
     assert len(alone) == (1 if ALGORITHMS[job].deterministic else 2)
     assert alone.keys() == apart.keys()
     for run_id in alone:
@@ -124,7 +92,7 @@ def test_variants_batched_as_members_compute_what_each_computes_alone(tmp_path, 
         _experiments_file(workdir)
     batched = {}
     for v in ("v2", "v5", "v6"):
-        batched.update(_store_numbers(alone, monkeypatch, "chapter3-pretrain", v, "-j", "1"))
+        batched.update(store_numbers(alone, monkeypatch, "chapter3-pretrain", v, "-j", "1"))
     monkeypatch.chdir(together)
     result = CliRunner().invoke(
         app,
@@ -154,30 +122,3 @@ def test_variants_batched_as_members_compute_what_each_computes_alone(tmp_path, 
     assert members.keys() == batched.keys() and len(members) == 3
     for run_id in members:
         assert members[run_id] == batched[run_id], f"run {run_id} differs batched with other variants"
-
-
-@pytest.mark.parametrize(
-    ("experiment", "variant"),
-    [("chapter6-pid", "case2")],
-    ids=["sac-lagrangian-pid-pretrained"],
-)
-def test_the_lagrangian_learners_fix_their_numbers_whatever_j_threads_and_seeds(
-    experiment, variant, tmp_path, monkeypatch
-):
-    """kappa, the initial-state buffer, the PID state and the two-phase switch (smoke: 250 pre-training
-    updates of 2000 steps): seeds 0-1 as one batch in this process with two torch threads store what
-    each seed computes alone in a worker process. (The job-level test above covers TD3's and DDPG's
-    paths; the Lagrangian heads are one code path for the three learners, agents/actor_critic.py.)"""
-    one, two = tmp_path / "j1", tmp_path / "j2"
-    for workdir in (one, two):
-        workdir.mkdir()
-        _experiments_file(workdir)
-    together = _store_numbers(one, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "1", "--threads", "2")
-    apart = _store_numbers(two, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "2", "--threads", "1")
-    assert together.keys() == apart.keys() and len(together) == 2
-    for run_id in together:
-        assert together[run_id] == apart[run_id], f"{experiment}/{variant} run {run_id} differs"
-    (s0, *first), (s1, *second) = together.values()
-    assert s0 != s1 and first != second
-    kappa = [curves["kappa"]["value"] for _, _, curves, _ in together.values()]
-    assert all(len(set(k)) > 1 for k in kappa)  # kappa moved: the fine-tuning phase was reached

@@ -1,9 +1,11 @@
 """The Lagrangian agents of Chapter 6: kappa moves the right way on a problem with a known answer, never
-moves in pre-training, and the loop's initial-state buffer holds draws of p0 and every episode's start."""
+moves in pre-training, and the loop's initial-state buffer holds draws of p0 and every episode's start;
+a Lagrangian run's numbers do not depend on -j, the threads or the seeds batched beside it."""
 
 import numpy as np
 import pytest
 import torch
+from conftest import experiments_file, store_numbers
 
 from ctlrl.agents.actor_critic import Critics, DeterministicActorCritic
 from ctlrl.agents.base import HyperParams, Lagrangian
@@ -302,3 +304,30 @@ def test_the_trade_off_panels_average_the_seeds_that_have_a_value_and_keep_share
     unclipped, clipped = (c.get_paths()[0].vertices[:, 1] for c in ax.collections)
     assert unclipped.max() > 1.1 and clipped.max() == 1.0 and clipped.min() >= 0.0
     plt.close(fig)
+
+
+@pytest.mark.parametrize(
+    ("experiment", "variant"),
+    [("chapter6-pid", "case2")],
+    ids=["sac-lagrangian-pid-pretrained"],
+)
+def test_the_lagrangian_learners_fix_their_numbers_whatever_j_threads_and_seeds(
+    experiment, variant, tmp_path, monkeypatch
+):
+    """kappa, the initial-state buffer, the PID state and the two-phase switch (smoke: 250 pre-training
+    updates of 2000 steps): seeds 0-1 as one batch in this process with two torch threads store what
+    each seed computes alone in a worker process. (The job-level test above covers TD3's and DDPG's
+    paths; the Lagrangian heads are one code path for the three learners, agents/actor_critic.py.)"""
+    one, two = tmp_path / "j1", tmp_path / "j2"
+    for workdir in (one, two):
+        workdir.mkdir()
+        experiments_file(workdir)
+    together = store_numbers(one, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "1", "--threads", "2")
+    apart = store_numbers(two, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "2", "--threads", "1")
+    assert together.keys() == apart.keys() and len(together) == 2
+    for run_id in together:
+        assert together[run_id] == apart[run_id], f"{experiment}/{variant} run {run_id} differs"
+    (s0, *first), (s1, *second) = together.values()
+    assert s0 != s1 and first != second
+    kappa = [curves["kappa"]["value"] for _, _, curves, _ in together.values()]
+    assert all(len(set(k)) > 1 for k in kappa)  # kappa moved: the fine-tuning phase was reached

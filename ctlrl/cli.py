@@ -642,7 +642,7 @@ def check(
     """Rerun every experiment (or NAMES and what they load) at PROFILE into a temporary database and
     compare the named ones, bit for bit, with the reference's runs of the same machine type."""
     from . import runner
-    from .provenance import machine_key, run_machine
+    from .provenance import machine_key, machine_label, run_machine
 
     profile = profile.value
     path = reference or ref.reference_path(profile)
@@ -653,7 +653,7 @@ def check(
     execution = {"arithmetic": arithmetic.value}
     mine = machine_key(run_machine(execution))
     if mine not in stored["machines"]:
-        held = ", ".join(f"{k} ({m.get('cpu') or m.get('arithmetic')})" for k, m in stored["machines"].items())
+        held = ", ".join(f"{k} ({machine_label(m)})" for k, m in stored["machines"].items())
         raise UsageError(
             f"{path} holds no runs of this machine type with {arithmetic.value} arithmetic ({mine}); "
             f"it holds: {held or 'none'}. Compare with '--arithmetic portable', or add this "

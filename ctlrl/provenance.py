@@ -54,11 +54,60 @@ def cpu_model() -> str:
     return platform.processor()
 
 
-def machine_type(arithmetic: str = "native") -> dict[str, str]:
-    """What decides whether two machines give bit-identical floats: CPU, OS, numeric libraries.
+# The CPU features the numeric libraries choose their kernels by (ATen's AVX2 / AVX-512 kernels, MKL's
+# code paths, numpy's SIMD dispatch, OpenBLAS's core type, glibc's libm variants; arithmetic.py), x86-64
+# then aarch64 names as /proc/cpuinfo spells them.
+DISPATCH_FLAGS = frozenset(
+    "sse4_1 sse4_2 avx avx2 fma f16c avx512f avx512cd avx512bw avx512dq avx512vl avx512ifma avx512vbmi "
+    "avx512vbmi2 avx512_vnni avx512_bitalg avx512_vpopcntdq avx512_bf16 avx512_fp16 avx512_vp2intersect "
+    "avx_vnni amx_tile amx_bf16 amx_int8 amx_fp16 asimd asimddp sve sve2 bf16 i8mm".split()
+)
 
-    Under portable arithmetic (arithmetic.py) the CPU model no longer decides, the C library's
-    version (its libm) still does."""
+
+def cpu_identity(cpuinfo: str | None = None) -> dict[str, str]:
+    """The CPU's vendor, family and model numbers and the dispatch-relevant features it offers, from
+    /proc/cpuinfo (``cpuinfo``: its text, for tests). The model name alone does not decide the
+    arithmetic: two 2-core machines both named "AMD EPYC" (an AVX2-only one and a family-26 one with
+    AVX-512) stored different chapter3-case1 smoke numbers (26 of them), and the family-26 one with its
+    AVX-512 switched off in every library gave the other's bits exactly (issue 30)."""
+    if cpuinfo is None:
+        try:
+            cpuinfo = Path("/proc/cpuinfo").read_text()
+        except OSError:
+            return {}
+    fields: dict[str, str] = {}
+    for line in cpuinfo.split("\n\n", 1)[0].splitlines():  # the first processor's block
+        key, _, value = line.partition(":")
+        fields.setdefault(key.strip(), value.strip())
+    flags = set((fields.get("flags") or fields.get("Features") or "").split())
+    ident = {
+        "cpu_vendor": fields.get("vendor_id") or fields.get("CPU implementer", ""),
+        "cpu_family": fields.get("cpu family") or fields.get("CPU architecture", ""),
+        "cpu_model_number": fields.get("model") or fields.get("CPU part", ""),
+        "cpu_features": " ".join(sorted(flags & DISPATCH_FLAGS)),
+    }
+    return {k: v for k, v in ident.items() if v}
+
+
+def machine_label(machine: dict) -> str:
+    """A machine type for people: 'AMD EPYC (family 26 model 2, AVX-512)', the CPU's name alone for a type
+    stored before its identity was, or its arithmetic ('portable')."""
+    name = machine.get("cpu") or machine.get("arithmetic") or "unknown"
+    if "cpu_family" not in machine:
+        return name
+    features = machine.get("cpu_features", "").split()
+    widest = next((label for flag, label in (("avx512f", "AVX-512"), ("avx2", "AVX2")) if flag in features), None)
+    ident = f"family {machine['cpu_family']} model {machine.get('cpu_model_number', '?')}"
+    return f"{name} ({ident}{', ' + widest if widest else ''})"
+
+
+def machine_type(arithmetic: str = "native") -> dict[str, str]:
+    """What decides whether two machines give bit-identical floats: CPU (its identity and dispatch
+    features, ``cpu_identity``), OS, numeric libraries.
+
+    Under portable arithmetic (arithmetic.py) the CPU no longer decides, the C library's
+    version (its libm) still does. A machine type stored before the CPU identity was part of it (only
+    the model name) never equals a machine type of today: its runs stay readable, not comparable."""
     v = versions()
     common = {
         "machine": platform.machine(),
@@ -68,7 +117,7 @@ def machine_type(arithmetic: str = "native") -> dict[str, str]:
         "torch": v["torch"],
     }
     if arithmetic == "native":
-        return {**common, "cpu": cpu_model()}
+        return {**common, "cpu": cpu_model(), **cpu_identity()}
     from .arithmetic import libc
 
     return {**common, "arithmetic": arithmetic, "libc": libc()}

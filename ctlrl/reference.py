@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .provenance import machine_key
+from .provenance import machine_key, machine_label
 from .results import StoreResults
 
 REFERENCE_DIR = Path("results") / "reference"
@@ -472,7 +472,7 @@ def spread_table(data: dict, a: str, b: str) -> str:
     for name, diffs in per_run.items():
         by_exp.setdefault(name.split("/")[0], []).extend(diffs)
     every = sorted(d for diffs in per_run.values() for d in diffs)
-    label = lambda k: data["machines"][k].get("cpu") or k  # noqa: E731
+    label = lambda k: machine_label(data["machines"][k])  # noqa: E731
     lines = [
         f"{label(a)} (`{a}`) against {label(b)} (`{b}`): {len(per_run)} runs held by both, {len(every)} summary "
         f"values, {sum(d == 0.0 for d in every)} of them the same bits; median relative difference "
@@ -488,6 +488,22 @@ def spread_table(data: dict, a: str, b: str) -> str:
             f"{_quantile(vals, 0.9):.2g} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def native_pairs(data: dict) -> list[tuple[str, str]]:
+    """Every pair of the file's native CPU machine types, in key order."""
+    natives = sorted(k for k, m in normalised(data)["machines"].items() if "cpu" in m)
+    return [(a, b) for i, a in enumerate(natives) for b in natives[i + 1 :]]
+
+
+def spread_tables(data: dict) -> str:
+    """``spread_table`` for every pair of native machine types, one after the other."""
+    return "\n".join(spread_table(data, a, b) for a, b in native_pairs(data))
+
+
+def spread_summary(data: dict) -> str:
+    """The first line of each pair's ``spread_table``, one per line."""
+    return "".join(spread_table(data, a, b).split("\n")[0] + "\n" for a, b in native_pairs(data))
 
 
 def _quantile(sorted_values: list[float], q: float) -> float:

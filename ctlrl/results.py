@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from .errors import CtlrlError
-from .provenance import machine_key
+from .provenance import machine_key, machine_label
 from .store import Store
 
 if TYPE_CHECKING:
@@ -186,7 +186,7 @@ class ReferenceResults:
 
     def machine_names(self) -> str:
         """'Intel(R) Xeon(R) Processor (405 runs), AMD EPYC (12 runs)': the machine types the read runs come from."""
-        label = lambda k: self.data["machines"][k].get("cpu") or k  # noqa: E731
+        label = lambda k: machine_label(self.data["machines"][k])  # noqa: E731
         return ", ".join(f"{label(k)} ({n} runs)" for k, n in sorted(self.used.items(), key=lambda kv: -kv[1]))
 
     def experiments(self, profile: str) -> set[str]:

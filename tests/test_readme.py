@@ -66,13 +66,12 @@ def test_the_cross_cpu_spread_the_docs_state_is_the_smoke_references():
     page = (REPO / "docs" / "reproducibility.md").read_text()
     source = "results/reference/smoke.ref.xz"
     data = reference.load(REPO / source)
-    natives = sorted(k for k, m in data["machines"].items() if "cpu" in m)
-    assert len(natives) >= 2, "the smoke reference should hold two CPU types' native runs"
-    assert readme.block(page, f"spread:{source}") == reference.spread_table(data, *natives[:2]), (
-        "docs/reproducibility.md's spread table is stale: regenerate it with reference.spread_table"
+    assert len(reference.native_pairs(data)) >= 1, "the smoke reference should hold two CPU types' native runs"
+    assert readme.block(page, f"spread:{source}") == reference.spread_tables(data), (
+        "docs/reproducibility.md's spread tables are stale: regenerate them with reference.spread_tables"
     )
     summary = readme.block(README, f"spread-summary:{source}")
-    assert summary == reference.spread_table(data, *natives[:2]).split("\n")[0] + "\n", "README's spread line is stale"
+    assert summary == reference.spread_summary(data), "README's spread lines are stale: reference.spread_summary"
 
 
 def test_the_speed_tables_are_the_stored_bench_runs():

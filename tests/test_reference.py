@@ -4,7 +4,7 @@ the check compares a run only with the run of its own machine type, readers say 
 import json
 
 from ctlrl import reference, spec
-from ctlrl.provenance import machine_key
+from ctlrl.provenance import cpu_identity, machine_key, machine_label
 from ctlrl.results import ReferenceResults
 
 A = {"machine": "x86_64", "cpu": "Fake CPU A", "system": "Linux", "python": "3", "numpy": "2", "torch": "2"}
@@ -64,6 +64,38 @@ def test_readers_take_the_files_main_machine_where_both_have_a_run_and_say_so(tm
     got = {r.variant: (r.machine, r.summary["good_fraction"]) for r in results.runs("chapter3-lqr", "smoke")}
     assert got == {"nominal": (KB, 0.2), "matched": (KB, 0.3)}  # B holds more runs: its nominal is read
     assert results.used == {KB: 2} and results.machine_names() == "Fake CPU B (2 runs)"
+
+
+CPUINFO = """processor\t: 0
+vendor_id\t: AuthenticAMD
+cpu family\t: {family}
+model\t\t: {model}
+model name\t: AMD EPYC
+flags\t\t: fpu sse2 ht sse4_1 sse4_2 avx avx2 fma {extra}
+
+processor\t: 1
+vendor_id\t: SomeoneElse
+"""
+
+
+def test_two_cpus_of_one_model_name_with_other_features_are_two_machine_types():
+    """The AVX2-only and the AVX-512 "AMD EPYC" of issue 30: one name, other bits, so other machine types;
+    flags no library dispatches on (ht, a second processor's block) change nothing."""
+    zen3 = cpu_identity(CPUINFO.format(family=25, model=1, extra="ht"))
+    zen5 = cpu_identity(CPUINFO.format(family=26, model=2, extra="avx512f avx512bw avx512vl"))
+    assert zen3 == {
+        "cpu_vendor": "AuthenticAMD",
+        "cpu_family": "25",
+        "cpu_model_number": "1",
+        "cpu_features": "avx avx2 fma sse4_1 sse4_2",
+    }
+    assert cpu_identity(CPUINFO.format(family=25, model=1, extra="")) == zen3
+    masked = cpu_identity(CPUINFO.format(family=25, model=1, extra="avx512f"))  # a hypervisor shows more
+    keys = {machine_key({**A, "cpu": "AMD EPYC", **i}) for i in (zen3, zen5, masked)}
+    assert len(keys) == 3 and machine_key({**A, "cpu": "AMD EPYC"}) not in keys  # a name-only type matches none
+    assert machine_label({**A, "cpu": "AMD EPYC", **zen5}) == "AMD EPYC (family 26 model 2, AVX-512)"
+    assert machine_label({**A, "cpu": "AMD EPYC", **zen3}) == "AMD EPYC (family 25 model 1, AVX2)"
+    assert machine_label({**A, "cpu": "AMD EPYC"}) == "AMD EPYC"
 
 
 def test_a_format_1_file_reads_as_one_machine_type():

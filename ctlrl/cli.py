@@ -636,22 +636,26 @@ def check(
         "--arithmetic",
         help="portable: bit-identical on every x86-64 CPU (arithmetic.py, about half the speed); native: this "
         "machine type's own arithmetic, against the reference's runs of the same machine type; auto: native "
-        "where the reference holds this machine type, else portable",
+        "where the reference holds this machine type (or one stored by CPU name only that this machine "
+        "matches, then portable if its bits differ), else portable",
     ),
 ):
     """Rerun every experiment (or NAMES and what they load) at PROFILE into a temporary database and
     compare the named ones, bit for bit, with the reference's runs of the same machine type."""
-    from . import runner
     from .provenance import machine_key, machine_label, run_machine
 
     profile = profile.value
     path = reference or ref.reference_path(profile)
     stored = _reference_file(path, "--reference")
+    name_only = None  # a machine type of the file stored by CPU name only, that this machine matches
     if arithmetic == CheckArithmetic.auto:  # exact either way; native where it can be is twice as fast
-        native_here = machine_key(run_machine({})) in stored["machines"]
+        here = run_machine({})
+        if machine_key(here) not in stored["machines"]:
+            name_only = ref.name_only_match(stored, here)
+        native_here = machine_key(here) in stored["machines"] or name_only is not None
         arithmetic = CheckArithmetic.native if native_here else CheckArithmetic.portable
     execution = {"arithmetic": arithmetic.value}
-    mine = machine_key(run_machine(execution))
+    mine = name_only or machine_key(run_machine(execution))
     if mine not in stored["machines"]:
         held = ", ".join(f"{k} ({machine_label(m)})" for k, m in stored["machines"].items())
         raise UsageError(
@@ -666,16 +670,23 @@ def check(
             cat[n]
         stored["runs"] = [r for r in stored["runs"] if r["experiment"] in names]
         stored["failed"] = [r for r in stored["failed"] if r["experiment"] in names]
-    with tempfile.TemporaryDirectory() as tmp:
-        store = Store(Path(tmp) / "check.db")
-        for specs in cat.select(names or [e.name for e in cat], profile, execution=execution):
-            runner.execute(store, runner.plan(store, specs, jobs=jobs), jobs=jobs, show_progress=False)
-        fresh = ref.build(store, cat, profile)  # failures are compared like results
-        if names:
-            fresh["runs"] = [r for r in fresh["runs"] if r["experiment"] in names]
-            fresh["failed"] = [r for r in fresh["failed"] if r["experiment"] in names]
-        store.close()
-    compared, diffs = ref.compare(stored, fresh)
+    fresh = _rerun(cat, names, profile, execution, jobs)
+    if name_only:
+        compared, diffs = ref.compare(stored, ref.as_machine(fresh, name_only))
+        if not diffs:
+            out.print(f"this machine gave every bit of {name_only}, a machine type stored by CPU name only")
+        else:  # the same name, another CPU generation: exactness needs the portable arithmetic
+            out.print(
+                f"{len(diffs)} differences against {name_only}, a machine type stored by CPU name only "
+                "(another CPU of the same name gives other bits: docs/reproducibility.md); comparing in "
+                "portable arithmetic instead",
+                highlight=False,
+            )
+            arithmetic, execution = CheckArithmetic.portable, {"arithmetic": "portable"}
+            fresh = _rerun(cat, names, profile, execution, jobs)
+            compared, diffs = ref.compare(stored, fresh)
+    else:
+        compared, diffs = ref.compare(stored, fresh)
     for d in diffs:
         out.print(f"[red]differs[/] {escape(d)}", highlight=False)
     out.print(
@@ -686,6 +697,23 @@ def check(
     )
     if diffs:
         raise typer.Exit(1)
+
+
+def _rerun(cat, names: list[str] | None, profile: str, execution: dict, jobs: int) -> dict:
+    """The named experiments (default all) and what they load, run at ``profile`` with ``execution`` into a
+    temporary database: a reference document of the named ones' runs (failures included)."""
+    from . import runner
+
+    with tempfile.TemporaryDirectory() as tmp:
+        store = Store(Path(tmp) / "check.db")
+        for specs in cat.select(names or [e.name for e in cat], profile, execution=execution):
+            runner.execute(store, runner.plan(store, specs, jobs=jobs), jobs=jobs, show_progress=False)
+        fresh = ref.build(store, cat, profile)  # failures are compared like results
+        store.close()
+    if names:
+        fresh["runs"] = [r for r in fresh["runs"] if r["experiment"] in names]
+        fresh["failed"] = [r for r in fresh["failed"] if r["experiment"] in names]
+    return fresh
 
 
 def _reference_file(path: Path, option: str) -> dict:

@@ -89,6 +89,14 @@ def cpu_identity(cpuinfo: str | None = None) -> dict[str, str]:
     return {k: v for k, v in ident.items() if v}
 
 
+IDENTITY_FIELDS = ("cpu_vendor", "cpu_family", "cpu_model_number", "cpu_features")
+
+
+def name_only(machine: dict) -> dict:
+    """A native machine type as it was stored before the CPU identity was part of it (the name only)."""
+    return {k: v for k, v in machine.items() if k not in IDENTITY_FIELDS}
+
+
 def machine_label(machine: dict) -> str:
     """A machine type for people: 'AMD EPYC (family 26 model 2, AVX-512)', the CPU's name alone for a type
     stored before its identity was, or its arithmetic ('portable')."""

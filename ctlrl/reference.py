@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .provenance import machine_key, machine_label
+from .provenance import machine_key, machine_label, name_only
 from .results import StoreResults
 
 REFERENCE_DIR = Path("results") / "reference"
@@ -325,6 +325,24 @@ def merge(fresh: dict, existing: dict, catalog, profile: str) -> tuple[dict, dic
         "runs": runs,
         "failed": failed,
     }, counts
+
+
+def name_only_match(data: dict, machine: dict) -> str | None:
+    """The key of ``data``'s machine type stored before the CPU identity was recorded (no ``cpu_family``)
+    whose every field equals native ``machine``'s: the same CPU name and software, perhaps another CPU
+    generation (provenance.cpu_identity), so a comparison with it may fail for a correct program."""
+    legacy = machine_key(name_only(machine))
+    held = normalised(data)["machines"].get(legacy)
+    return legacy if held is not None and "cpu_family" not in held else None
+
+
+def as_machine(data: dict, key: str) -> dict:
+    """``data`` with every run and failure labelled machine type ``key``."""
+    return {
+        **data,
+        "runs": [{**r, "machine": key} for r in data["runs"]],
+        "failed": [{**r, "machine": key} for r in data["failed"]],
+    }
 
 
 def of_machine(data: dict, key: str) -> dict:

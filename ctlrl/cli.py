@@ -668,25 +668,32 @@ def check(
     if names:
         for n in names:
             cat[n]
-        stored["runs"] = [r for r in stored["runs"] if r["experiment"] in names]
-        stored["failed"] = [r for r in stored["failed"] if r["experiment"] in names]
-    fresh = _rerun(cat, names, profile, execution, jobs)
-    if name_only:
-        compared, diffs = ref.compare(stored, ref.as_machine(fresh, name_only))
-        if not diffs:
-            out.print(f"this machine gave every bit of {name_only}, a machine type stored by CPU name only")
-        else:  # the same name, another CPU generation: exactness needs the portable arithmetic
-            out.print(
-                f"{len(diffs)} differences against {name_only}, a machine type stored by CPU name only "
-                "(another CPU of the same name gives other bits: docs/reproducibility.md); comparing in "
-                "portable arithmetic instead",
-                highlight=False,
-            )
-            arithmetic, execution = CheckArithmetic.portable, {"arithmetic": "portable"}
-            fresh = _rerun(cat, names, profile, execution, jobs)
+        stored = _named(stored, names)
+    with tempfile.TemporaryDirectory() as tmp:
+        store = Store(Path(tmp) / "check.db")
+        if name_only:  # the bits stored under a CPU name may be another CPU's: a short native probe decides first
+            probe = next(e.name for e in cat if not names or e.name in names)
+            probed = ref.as_machine(_rerun(store, cat, [probe], profile, execution, jobs), name_only)
+            _, diffs = ref.compare(_named(stored, [probe]), probed)
+            if not diffs:  # the probe's runs are finished in the store: the full rerun skips them
+                fresh = ref.as_machine(_rerun(store, cat, names, profile, execution, jobs), name_only)
+                compared, diffs = ref.compare(stored, fresh)
+                if not diffs:
+                    out.print(f"this machine gave every bit of {name_only}, a machine type stored by CPU name only")
+            if diffs:  # the same name, another CPU generation: exactness needs the portable arithmetic
+                out.print(
+                    f"{len(diffs)} differences against {name_only}, a machine type stored by CPU name only "
+                    f"(another CPU of the same name gives other bits: docs/reproducibility.md); comparing in "
+                    "portable arithmetic instead",
+                    highlight=False,
+                )
+                arithmetic, execution = CheckArithmetic.portable, {"arithmetic": "portable"}
+                store.close()
+                store = Store(Path(tmp) / "portable.db")
+        if arithmetic != CheckArithmetic.native or not name_only:
+            fresh = _rerun(store, cat, names, profile, execution, jobs)
             compared, diffs = ref.compare(stored, fresh)
-    else:
-        compared, diffs = ref.compare(stored, fresh)
+        store.close()
     for d in diffs:
         out.print(f"[red]differs[/] {escape(d)}", highlight=False)
     out.print(
@@ -699,21 +706,22 @@ def check(
         raise typer.Exit(1)
 
 
-def _rerun(cat, names: list[str] | None, profile: str, execution: dict, jobs: int) -> dict:
-    """The named experiments (default all) and what they load, run at ``profile`` with ``execution`` into a
-    temporary database: a reference document of the named ones' runs (failures included)."""
+def _rerun(store: Store, cat, names: list[str] | None, profile: str, execution: dict, jobs: int) -> dict:
+    """The named experiments (default all) and what they load, run at ``profile`` with ``execution`` into
+    ``store`` (runs finished there already are skipped): a reference document of the named ones' runs
+    (failures included)."""
     from . import runner
 
-    with tempfile.TemporaryDirectory() as tmp:
-        store = Store(Path(tmp) / "check.db")
-        for specs in cat.select(names or [e.name for e in cat], profile, execution=execution):
-            runner.execute(store, runner.plan(store, specs, jobs=jobs), jobs=jobs, show_progress=False)
-        fresh = ref.build(store, cat, profile)  # failures are compared like results
-        store.close()
-    if names:
-        fresh["runs"] = [r for r in fresh["runs"] if r["experiment"] in names]
-        fresh["failed"] = [r for r in fresh["failed"] if r["experiment"] in names]
-    return fresh
+    for specs in cat.select(names or [e.name for e in cat], profile, execution=execution):
+        runner.execute(store, runner.plan(store, specs, jobs=jobs), jobs=jobs, show_progress=False)
+    fresh = ref.build(store, cat, profile)  # failures are compared like results
+    return _named(fresh, names) if names else fresh
+
+
+def _named(doc: dict, names: list[str]) -> dict:
+    """``doc`` with only the runs and failures of the experiments ``names``."""
+    keep = lambda rows: [r for r in rows if r["experiment"] in names]  # noqa: E731
+    return {**doc, "runs": keep(doc["runs"]), "failed": keep(doc["failed"])}
 
 
 def _reference_file(path: Path, option: str) -> dict:

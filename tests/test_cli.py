@@ -5,6 +5,7 @@ from pathlib import Path
 
 from conftest import REPO
 
+from ctlrl import cli as cli_module
 from ctlrl import reference
 from ctlrl.provenance import machine_key, name_only
 from ctlrl.store import Store
@@ -208,10 +209,11 @@ def test_a_dry_run_prints_the_plan_and_runs_nothing(cli):
     assert {r["status"] for r in Store(cli.db).runs()} == {"finished"} and len(Store(cli.db).runs()) == 2
 
 
-def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_portable(cli, tmp_path):
+def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_portable(cli, tmp_path, monkeypatch):
     """A machine type stored before the CPU identity (issue 30: two "AMD EPYC" of other instruction sets
     under one key): auto compares natively with it where this machine matches it by name; where the bits
-    differ it says so and compares in portable arithmetic, which decides."""
+    differ it says so and compares in portable arithmetic, which decides; a short native probe (the first
+    experiment) decides which, so a machine of another generation does not run the whole check twice."""
     cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
     ref_file = tmp_path / "ref.json"
     cli("export", "--reference", "--profile", "smoke", "--out", ref_file)
@@ -220,7 +222,8 @@ def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_port
     legacy = name_only(doc["machines"][mine])
     portable = reference.load(REPO / "results" / "reference" / "smoke.ref.xz")  # exact on any x86-64 CPU
     portable_key = next(k for k, m in portable["machines"].items() if m.get("arithmetic") == "portable")
-    lqr = [r for r in reference.of_machine(portable, portable_key)["runs"] if r["experiment"] == "chapter3-lqr"]
+    two = ("chapter3-lqr", "chapter4-pendulum-latest")
+    lqr = [r for r in reference.of_machine(portable, portable_key)["runs"] if r["experiment"] in two]
 
     def write(native_score_shift: float, portable_score_shift: float) -> None:
         native = [{**r, "machine": machine_key(legacy)} for r in doc["runs"]]
@@ -231,13 +234,19 @@ def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_port
         machines = {machine_key(legacy): legacy, portable_key: portable["machines"][portable_key]}
         reference.write({**doc, "machines": machines, "runs": native + port, "failed": []}, ref_file)
 
+    reruns = []  # (experiments, arithmetic) of each rerun the check makes
+    rerun = cli_module._rerun
+    monkeypatch.setattr(cli_module, "_rerun", lambda *a: reruns.append((a[2], a[4]["arithmetic"])) or rerun(*a))
     write(0.0, 0.0)  # this machine's own bits under the name-only type
     result = cli("check", "chapter3-lqr", "--profile", "smoke", "--reference", ref_file)
     assert result.exit_code == 0 and "gave every bit" in result.output and "native arithmetic" in result.output
-    write(0.01, 0.0)  # another CPU generation of the same name
-    result = cli("check", "chapter3-lqr", "--profile", "smoke", "--reference", ref_file)
+    assert reruns == [(["chapter3-lqr"], "native")] * 2  # the probe, then the rest (here nothing more)
+    write(0.01, 0.0)  # another CPU generation of the same name: the probe differs, the rest runs portable only
+    reruns.clear()
+    result = cli("check", *two, "--profile", "smoke", "--reference", ref_file)
     assert result.exit_code == 0 and "comparing in portable arithmetic" in result.output
-    assert "portable arithmetic): 2 runs" in result.output and "OK" in result.output
+    assert "portable arithmetic): 4 runs" in result.output and "OK" in result.output
+    assert reruns == [(["chapter3-lqr"], "native"), (list(two), "portable")]
     write(0.01, 0.01)  # and a real difference: red
     result = cli("check", "chapter3-lqr", "--profile", "smoke", "--reference", ref_file)
     assert result.exit_code == 1 and "summary.good_fraction" in result.output

@@ -1,6 +1,8 @@
 """Plants, RK4, delays, extended states, rewards, Appendix A and the Gymnasium API."""
 
 import math
+import subprocess
+import sys
 import warnings
 
 import gymnasium as gym
@@ -13,8 +15,8 @@ from ctlrl import stl
 from ctlrl.envs import NCSEnv, STLRobotEnv, XiPendulumEnv, rewards
 from ctlrl.systems import continuous
 from ctlrl.systems import linear_reconstruction as lr
+from ctlrl.systems.action_queue import ActionQueue
 from ctlrl.systems.delays import ActionDelay, Chapter4Delays, repair_order, sample_random_ca
-from ctlrl.systems.rk4 import ActionQueue
 
 
 def run_period(plant, x, u0, arrivals, actions, periods=1):
@@ -276,3 +278,19 @@ def test_xi_pendulum_spread_starts_draw_per_element_and_yield_to_an_explicit_x0(
     assert np.all(np.abs(batch.x[:, 0]) <= math.pi)
     assert np.allclose(batch.reset(x0=[math.pi, 0.0])[:, 1], -1.0)  # cos(pi): the explicit x0 (evaluation) wins
     assert set(batch.streams()) == {"x0"} and XiPendulumEnv([0], xi=(1.0, 5.0)).streams() == {}
+
+
+def test_the_rk4_kernel_is_compiled_once_then_loaded_from_numba_s_cache_in_a_new_process():
+    """A closure kernel missed numba's disk cache in every process (about 10 s each); the module-level one hits."""
+    script = (
+        "import numpy as np\n"
+        "from ctlrl.systems import continuous as c\n"
+        "from ctlrl.systems.action_queue import ActionQueue\n"
+        "for p in (c.pendulum(), c.lorenz()):\n"
+        "    x, u, q = np.zeros((2, p.n_x)), np.zeros((2, p.n_u)), ActionQueue(2, p.n_u)\n"
+        "    p.period(x, u, np.zeros(2, dtype=np.int64), 64, c.DELTA, p.params, q.time, q.action, q.head, q.count)\n"
+        "print(sum(c._period.stats.cache_hits.values()), sum(c._period.stats.cache_misses.values()))\n"
+    )
+    runs = [subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True) for _ in "12"]
+    hits, misses = map(int, runs[1].stdout.split())
+    assert (hits, misses) == (1, 0), [r.stdout for r in runs]

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..systems import continuous, robot
 from ..systems import xi_pendulum as plant
-from ..systems.rk4 import ActionQueue
+from ..systems.action_queue import ActionQueue
 from . import bench, rate, record
 
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..schema import Field
+from ..systems.action_queue import ActionQueue
 from ..systems.delays import Chapter4Delays
-from ..systems.rk4 import ActionQueue
 from . import rewards
 from .base import BatchedEnv
 from .history import History

@@ -485,24 +485,29 @@ def plot(
     profile: Profile = typer.Option(DEFAULT_PROFILE),
     out_dir: Path = typer.Option(Path("plots"), "--out"),
     from_file: Path | None = typer.Option(None, "--from", help="a reference JSON instead of the database"),
+    formats: str = typer.Option("png,pdf", "--formats", help="comma-separated: png, pdf or both"),
+    dpi: int = typer.Option(150, "--dpi", min=10, max=1200, help="raster resolution of the PNGs"),
 ):
     """Draw figures from stored runs (PNG and PDF), or from a reference file's runs."""
     from .figures import FIGURES, MissingRuns, lookup, render
 
     if (fig is None) == (not all_):
         raise UsageError("give either --fig N or --all")
+    kinds = tuple(dict.fromkeys(f.strip() for f in formats.split(",") if f.strip()))
+    if not kinds or set(kinds) - {"png", "pdf"}:
+        raise UsageError(f"--formats {formats!r}: give png, pdf or png,pdf")
     paths.writable_dir(out_dir, "--out")
     results, profile = _results(profile, from_file)
     if hasattr(results, "machine_names"):
         err.print(f"runs read from: {results.machine_names()}", highlight=False)
     if fig is not None:
-        for p in render(lookup(fig), results, profile, out_dir):
+        for p in render(lookup(fig), results, profile, out_dir, kinds, dpi):
             out.print(f"wrote {p}")
         return
     drawn = 0
     for fdef in FIGURES.values():
         try:
-            written = render(fdef, results, profile, out_dir)
+            written = render(fdef, results, profile, out_dir, kinds, dpi)
         except MissingRuns as e:
             err.print(f"skip figure {fdef.number}: {e}", highlight=False)
             continue

@@ -1,5 +1,7 @@
 import copy
+import fcntl
 import os
+import shutil
 from pathlib import Path
 
 import pytest
@@ -80,9 +82,25 @@ def experiments_file(tmp_path):
 
 
 @pytest.fixture(scope="session")
-def pretrained(tmp_path_factory):
-    """A directory whose store holds every stage-1 smoke run of both sources (the networks stage 2 loads)."""
-    base = tmp_path_factory.mktemp("pretrained")
+def pretrained(tmp_path_factory, worker_id):
+    """A directory whose store holds every stage-1 smoke run of both sources (the networks stage 2 loads).
+
+    Read-only for the tests (they copy it). Computed once for the session: under xdist the first
+    worker to need it builds it in the workers' shared temporary root, the others wait on the lock.
+    """
+    root = tmp_path_factory.getbasetemp() if worker_id == "master" else tmp_path_factory.getbasetemp().parent
+    base = root / "pretrained"
+    with open(root / "pretrained.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (base / "built").exists():
+            shutil.rmtree(base, ignore_errors=True)
+            base.mkdir()
+            _pretrain(base)
+            (base / "built").touch()
+    return base
+
+
+def _pretrain(base: Path) -> None:
     path = experiments_file(base)
     with pytest.MonkeyPatch.context() as mp:
         mp.chdir(base)
@@ -103,7 +121,6 @@ def pretrained(tmp_path_factory):
             catch_exceptions=False,
         )
     assert result.exit_code == 0, result.output
-    return base
 
 
 def store_numbers(workdir, monkeypatch, experiment, variant, *args) -> dict:
@@ -137,3 +154,33 @@ def store_numbers(workdir, monkeypatch, experiment, variant, *args) -> dict:
         for r in data["runs"]
         if r["experiment"] == experiment
     }
+
+
+SCALED_AGENT_KEYS = ("warmup_steps", "learning_starts", "pretrain_updates", "handover_updates")
+
+
+def shrink(path: Path, experiment: str, variant: str, factor: int) -> None:
+    """Divide EXPERIMENT/VARIANT's smoke length by ``factor`` in the experiments file at ``path``: its steps,
+    episode length, evaluation and checkpoint periods, warm-up, learning start and pre-training updates, with
+    one evaluation episode. For the tests that compare two ways of computing one run (-j, executors,
+    batching): a short run differs as a long one would."""
+    data = yaml.safe_load(path.read_text())
+    resolved = next(e for e in spec.load(path) if e.name == experiment).resolve(variant, "smoke")
+
+    def divided(block: dict, keys) -> dict:
+        return {k: max(1, block[k] // factor) for k in keys if block.get(k)}
+
+    protocol = divided(resolved["protocol"], ("steps", "eval_every", "checkpoint_every"))
+    if resolved["protocol"].get("eval_episodes"):
+        protocol["eval_episodes"] = 1
+    agent = divided(resolved["agent"]["params"], SCALED_AGENT_KEYS)
+    episode = divided(resolved["system"]["params"], ("episode_steps",))
+    exp = data["experiments"][experiment] = copy.deepcopy(data["experiments"][experiment])  # YAML anchors share
+    body = exp.get("variants", {}).get(variant, exp)  # an experiment without variants: its implicit one
+    if episode:  # not a size a profile may change: the variant's own system
+        body.setdefault("system", {}).setdefault("params", {}).update(episode)
+    smoke = body.setdefault("profiles", {}).setdefault("smoke", {})
+    smoke["protocol"] = {**smoke.get("protocol", {}), **protocol}
+    if agent:
+        smoke["agent"] = {**smoke.get("agent", {}), "params": {**smoke.get("agent", {}).get("params", {}), **agent}}
+    path.write_text(yaml.safe_dump(data))

@@ -164,10 +164,14 @@ def test_an_experiment_that_loads_trained_networks_needs_them_first(cli):
 def test_every_figure_is_drawn_from_the_committed_smoke_reference(cli, tmp_path):
     from ctlrl.figures import FIGURES
 
-    result = cli("plot", "--all", "--from", REPO / "results" / "reference" / "smoke.ref.xz", "--out", tmp_path / "p")
+    smoke = REPO / "results" / "reference" / "smoke.ref.xz"
+    result = cli("plot", "--all", "--from", smoke, "--out", tmp_path / "p", "--formats", "png", "--dpi", 30)
     assert result.exit_code == 0 and "skip figure" not in result.output
     drawn = {p.stem for p in (tmp_path / "p").glob("*.png")}
     assert {f"fig-{n.replace('.', '_')}-smoke" for n in FIGURES} <= drawn
+    assert not list((tmp_path / "p").glob("*.pdf"))  # PDFs only where asked (`ctlrl plot` writes both by default)
+    result = cli("plot", "--fig", "3.4", "--from", smoke, "--out", tmp_path / "q", "--formats", "svg")
+    assert result.exit_code == 2 and "--formats 'svg'" in result.output and not (tmp_path / "q").exists()
     bad = tmp_path / "bad.json"
     bad.write_text("{}")
     result = cli("plot", "--all", "--from", bad)

@@ -13,6 +13,8 @@ from test_runner import numbers, smoke_runs, uninterrupted
 from ctlrl import runner
 from ctlrl.store import Store
 
+pytestmark = pytest.mark.xdist_group("drivers")  # its module fixture is built once, on one worker (--dist loadgroup)
+
 
 def test_a_dead_driver_here_is_resumed_at_once_one_elsewhere_once_its_heartbeat_is_stale(tmp_path):
     expected = uninterrupted(tmp_path)

@@ -1,7 +1,7 @@
 """Every registered job: a run id fixes its numbers, whatever -j, the executor or the seeds beside it.
 
 For each job the test takes one shipped experiment that uses it (or, for a job no experiment uses
-yet, the small example below) at `smoke` and stores it twice:
+yet, the small example below) at a quarter of its `smoke` length (conftest.shrink) and stores it twice:
 
 - a job that batches seeds: `--seeds 0-1 -j 1` (one task, seeds 0 and 1 as one batch, in this
   process) and `--seeds 0-1 -j 2` (two worker processes, each seed alone);
@@ -16,7 +16,7 @@ shipped experiment and without an example here fails the test: no job is exempt.
 import shutil
 
 import pytest
-from conftest import EXAMPLES, store_numbers
+from conftest import EXAMPLES, shrink, store_numbers
 from conftest import experiments_file as _experiments_file
 from typer.testing import CliRunner
 
@@ -51,6 +51,7 @@ def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pret
             _experiments_file(workdir)
         else:
             shutil.copytree(pretrained, workdir)
+        shrink(workdir / "experiments.yaml", experiment, variant, 4)
     if ALGORITHMS[job].deterministic:
         monkeypatch.chdir(one)
         refused = CliRunner().invoke(

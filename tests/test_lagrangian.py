@@ -5,7 +5,7 @@ a Lagrangian run's numbers do not depend on -j, the threads or the seeds batched
 import numpy as np
 import pytest
 import torch
-from conftest import experiments_file, store_numbers
+from conftest import experiments_file, shrink, store_numbers
 
 from ctlrl.agents.actor_critic import Critics, DeterministicActorCritic
 from ctlrl.agents.base import HyperParams, Lagrangian
@@ -314,14 +314,15 @@ def test_the_trade_off_panels_average_the_seeds_that_have_a_value_and_keep_share
 def test_the_lagrangian_learners_fix_their_numbers_whatever_j_threads_and_seeds(
     experiment, variant, tmp_path, monkeypatch
 ):
-    """kappa, the initial-state buffer, the PID state and the two-phase switch (smoke: 250 pre-training
-    updates of 2000 steps): seeds 0-1 as one batch in this process with two torch threads store what
-    each seed computes alone in a worker process. (The job-level test above covers TD3's and DDPG's
-    paths; the Lagrangian heads are one code path for the three learners, agents/actor_critic.py.)"""
+    """kappa, the initial-state buffer, the PID state and the two-phase switch (a quarter of the smoke length: 62
+    pre-training updates, 500 steps, updates from step 375): seeds 0-1 as one batch in this process with
+    two torch threads store what each seed computes alone in a worker process. (The job-level test above
+    covers TD3's and DDPG's paths; the Lagrangian heads are one code path for the three learners,
+    agents/actor_critic.py.)"""
     one, two = tmp_path / "j1", tmp_path / "j2"
     for workdir in (one, two):
         workdir.mkdir()
-        experiments_file(workdir)
+        shrink(experiments_file(workdir), experiment, variant, 4)
     together = store_numbers(one, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "1", "--threads", "2")
     apart = store_numbers(two, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "2", "--threads", "1")
     assert together.keys() == apart.keys() and len(together) == 2

@@ -7,15 +7,18 @@ see it. chapter3-lqr exercises numpy, OpenBLAS (the Riccati solve) and libm (the
 chapter4-pendulum-latest torch (DDPG's networks, MKL products, ATen kernels) and numba (RK4).
 """
 
-import json
+import copy
 import os
 import subprocess
 import sys
 
 import pytest
+import yaml
+from conftest import SHIPPED
 
-from ctlrl import arithmetic
+from ctlrl import arithmetic, reference, spec
 from ctlrl.executors import ProcessExecutor, make_executor
+from ctlrl.store import Store
 
 EXPERIMENTS = ["chapter3-lqr", "chapter4-pendulum-latest"]
 WEAKER_CPU = {
@@ -29,20 +32,25 @@ WEAKER_CPU = {
 
 
 def numbers(tmp_path, name: str, mode: str, emulate: dict) -> dict:
-    """The smoke numbers of EXPERIMENTS run with ``mode`` arithmetic in processes that see ``emulate``."""
-    db, out = tmp_path / f"{name}.db", tmp_path / f"{name}.json"
-    env = {**os.environ, **emulate}
-    base = [sys.executable, "-m", "ctlrl", "--db", str(db)]
+    """The smoke numbers of EXPERIMENTS run with ``mode`` arithmetic in processes that see ``emulate``.
+
+    The pendulum runs 200 steps of its smoke 800 (DDPG updates from the first step): as many kernels,
+    a quarter of the time."""
+    data = copy.deepcopy(SHIPPED)
+    smoke = data["experiments"]["chapter4-pendulum-latest"].setdefault("profiles", {}).setdefault("smoke", {})
+    smoke["protocol"] = {**smoke.get("protocol", {}), "steps": 200, "eval_every": 200, "checkpoint_every": 200}
+    experiments, db = tmp_path / "experiments.yaml", tmp_path / f"{name}.db"
+    experiments.write_text(yaml.safe_dump(data))
     subprocess.run(
-        [*base, "run", *EXPERIMENTS, "--profile", "smoke", "-q", "--arithmetic", mode],
-        env=env,
+        [sys.executable, "-m", "ctlrl", "--db", str(db), "--experiments", str(experiments), "run", *EXPERIMENTS,
+         "--profile", "smoke", "-q", "--arithmetic", mode],
+        env={**os.environ, **emulate},
         check=True,
         capture_output=True,
-    )
-    subprocess.run(
-        [*base, "export", "--format", "json", "--profile", "smoke", "--out", str(out)], check=True, capture_output=True
-    )
-    doc = json.loads(out.read_text())
+    )  # fmt: skip
+    store = Store(db)
+    doc = reference.build(store, spec.load(experiments), "smoke")
+    store.close()
     assert {r["experiment"] for r in doc["runs"]} == set(EXPERIMENTS)
     return {(r["experiment"], r["variant"]): (r["summary"], r["curves"], r["evaluations"]) for r in doc["runs"]}
 

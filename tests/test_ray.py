@@ -1,6 +1,7 @@
-"""The Ray executor against a local Ray instance: the numbers of the inline and process executors (the
-committed smoke reference, which tests/test_job_seeds.py ties to both), networks and checkpoints that
-travel as bytes, and a Ray worker killed mid-task that leaves its run resumable to the same numbers."""
+"""The Ray executor against a local Ray instance: the numbers of the inline executor (which
+tests/test_job_seeds.py ties to the process executor), networks and checkpoints that travel as bytes,
+and a Ray worker killed mid-task that leaves its run resumable to the same numbers. The experiments run
+at a quarter of their smoke length (conftest.shrink)."""
 
 from pathlib import Path
 
@@ -8,12 +9,13 @@ import pytest
 
 ray = pytest.importorskip("ray", reason="the Ray extra is not installed (pip install -e '.[ray]')")
 
+from conftest import experiments_file, shrink  # noqa: E402
+
 from ctlrl import reference, runner, spec  # noqa: E402
-from ctlrl.provenance import machine_key, run_machine  # noqa: E402
 from ctlrl.store import Store  # noqa: E402
 from ctlrl.worker import FAULT_ENV  # noqa: E402
 
-SMOKE = Path(__file__).resolve().parents[1] / "results" / "reference" / "smoke.ref.xz"
+pytestmark = pytest.mark.xdist_group("ray")  # its module fixture is built once, on one worker (--dist loadgroup)
 
 
 @pytest.fixture(scope="module")
@@ -29,34 +31,46 @@ def local_ray():
     ray.shutdown()
 
 
-def _numbers(db: Path, experiments: set[str]) -> dict:
+RUNS = {  # experiment: the variant the tests run
+    "chapter3-case1": "authors",
+    "chapter3-authors": "v1",
+    "chapter5-td3": "taud-mdp",
+    "chapter4-pendulum-latest": "no-delay",
+}
+
+
+def _experiments(tmp_path: Path) -> Path:
+    path = experiments_file(tmp_path)
+    for experiment, variant in RUNS.items():
+        shrink(path, experiment, variant, 4)
+    return path
+
+
+def _numbers(db: Path, experiments_path: Path, experiments: set[str]) -> dict:
     store = Store(db)
-    data = reference.build(store, spec.load(), "smoke")
+    data = reference.build(store, spec.load(experiments_path), "smoke")
     store.close()
-    return {r["run_id"]: (r["summary"], reference.digests(r)) for r in data["runs"] if r["experiment"] in experiments}
-
-
-def _reference(experiments: set[str], tmp_path: Path) -> dict:
-    """This machine type's native numbers of ``experiments``: the smoke reference's where it holds this machine
-    type, else computed here by the inline executor (so no CPU model is needed)."""
-    doc = reference.load(SMOKE)
-    mine = machine_key(run_machine({}))
-    if mine not in doc["machines"]:
-        store = Store(tmp_path / "inline.db")
-        for specs in spec.load().select(sorted(experiments), "smoke"):
-            runner.execute(store, runner.plan(store, specs), show_progress=False)
-        store.close()
-        return _numbers(tmp_path / "inline.db", experiments)
-    return {  # digests: the reference keeps a native run's arrays as digests where a portable run carries them
-        r["run_id"]: (r["summary"], reference.digests(r))
-        for r in doc["runs"]
-        if r["experiment"] in experiments and r["machine"] == mine
+    return {
+        r["run_id"]: (r["experiment"], r["summary"], reference.digests(r))
+        for r in data["runs"]
+        if r["experiment"] in experiments
     }
 
 
-def test_ray_stores_the_numbers_of_the_other_executors(local_ray, cli):
+def _inline(experiments_path: Path, names: list[str], variants: list[str], tmp_path: Path) -> dict:
+    """The inline executor's numbers of what ``ctlrl run NAMES --variant VARIANTS`` computes, here."""
+    db = tmp_path / "inline.db"
+    store = Store(db)
+    for specs in spec.load(experiments_path).select(names, "smoke", variants=variants):
+        runner.execute(store, runner.plan(store, specs), show_progress=False)
+    store.close()
+    return _numbers(db, experiments_path, set(names) | {"chapter3-authors"})
+
+
+def test_ray_stores_the_numbers_of_the_other_executors(local_ray, cli, tmp_path):
     """Chapter 3 stage 2 loads the authors' converted networks (shipped to the Ray task as bytes); Chapter 5
     trains TD3 and checkpoints (shipped back as bytes, landing in the driver's checkpoint directory)."""
+    path = _experiments(tmp_path)
     result = cli(
         "run",
         "chapter3-case1",
@@ -72,11 +86,13 @@ def test_ray_stores_the_numbers_of_the_other_executors(local_ray, cli):
         "-j",
         "2",
         "-q",
+        experiments=path,
     )
     assert result.exit_code == 0, result.output
     names = {"chapter3-case1", "chapter3-authors", "chapter5-td3"}
-    got, want = _numbers(cli.db, names), _reference(names, cli.db.parent)
-    assert got and set(got) <= set(want)
+    got = _numbers(cli.db, path, names)
+    want = _inline(path, ["chapter3-case1", "chapter5-td3"], ["authors", "taud-mdp"], tmp_path)
+    assert got and set(got) <= set(want) and {"chapter3-case1", "chapter5-td3"} <= {v[0] for v in got.values()}
     assert all(got[k] == want[k] for k in got)
     store = Store(cli.db)
     paths = [Path(c["path"]) for r in store.runs(profile="smoke") for c in [store.latest_checkpoint(r["id"])] if c]
@@ -84,23 +100,24 @@ def test_ray_stores_the_numbers_of_the_other_executors(local_ray, cli):
     assert paths and all(p.is_file() and p.is_relative_to(cli.db.parent / "checkpoints") for p in paths)
 
 
-def test_a_killed_ray_worker_leaves_its_run_resumable_to_the_same_numbers(local_ray, cli, monkeypatch):
+def test_a_killed_ray_worker_leaves_its_run_resumable_to_the_same_numbers(local_ray, cli, monkeypatch, tmp_path):
+    path = _experiments(tmp_path)
     args = ("run", "chapter5-td3", "--variant", "taud-mdp", "--profile", "smoke", "--executor", "ray", "-q")
     monkeypatch.setenv(FAULT_ENV, "exit@1")  # the Ray worker dies right after its first checkpoint
-    cli(*args)
+    cli(*args, experiments=path)
     store = Store(cli.db)
     (row,) = store.runs(experiment="chapter5-td3", profile="smoke")
     assert row["status"] == "interrupted" and store.latest_checkpoint(row["id"]) is not None
     store.close()
     monkeypatch.delenv(FAULT_ENV)
-    result = cli(*args)  # resumes from the checkpoint that reached the driver
+    result = cli(*args, experiments=path)  # resumes from the checkpoint that reached the driver
     assert result.exit_code == 0, result.output
-    got, want = _numbers(cli.db, {"chapter5-td3"}), _reference({"chapter5-td3"}, cli.db.parent)
+    got, want = _numbers(cli.db, path, {"chapter5-td3"}), _inline(path, ["chapter5-td3"], ["taud-mdp"], tmp_path)
     assert len(got) == 1 and all(got[k] == want[k] for k in got)
 
 
 def test_with_a_shared_artifacts_directory_checkpoints_are_written_there(local_ray, cli, tmp_path):
-    shared = tmp_path / "shared"
+    shared, path = tmp_path / "shared", _experiments(tmp_path)
     result = cli(
         "run",
         "chapter4-pendulum-latest",
@@ -113,9 +130,11 @@ def test_with_a_shared_artifacts_directory_checkpoints_are_written_there(local_r
         "--artifacts",
         shared,
         "-q",
+        experiments=path,
     )
     assert result.exit_code == 0, result.output
-    got, want = _numbers(cli.db, {"chapter4-pendulum-latest"}), _reference({"chapter4-pendulum-latest"}, tmp_path)
+    got = _numbers(cli.db, path, {"chapter4-pendulum-latest"})
+    want = _inline(path, ["chapter4-pendulum-latest"], ["no-delay"], tmp_path)
     assert len(got) == 1 and all(got[k] == want[k] for k in got)
     store = Store(cli.db)
     (row,) = store.runs(experiment="chapter4-pendulum-latest", profile="smoke")

@@ -12,6 +12,8 @@ from ctlrl import report
 from ctlrl.figures import FIGURES
 from ctlrl.results import ReferenceResults
 
+pytestmark = pytest.mark.xdist_group("report")  # its module fixture is built once, on one worker (--dist loadgroup)
+
 REPO = Path(__file__).resolve().parent.parent
 SOURCE = "results/reference/quick.ref.xz"
 COMMITTED = REPO / "docs" / "report"

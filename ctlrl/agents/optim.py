@@ -12,6 +12,21 @@ import torch
 ALIGN = 64  # elements: a multiple of every SIMD width torch's fused kernels use for float32
 
 
+def _eager_optimizer_methods() -> None:
+    """Spare each process the import of torch._dynamo (about 2.5 s on 2 cores, measured): torch.optim's
+    ``add_param_group``, ``state_dict``, ``load_state_dict`` and ``zero_grad`` import it on their first
+    call only to keep themselves out of torch.compile's graphs (torch/_compile.py caches that "disabled"
+    function on the original as ``__dynamo_disable``). ctlrl never compiles, so the disabled function is
+    the function itself; calls and numbers are unchanged (tests/test_agents.py)."""
+    for name in ("add_param_group", "state_dict", "load_state_dict", "zero_grad"):
+        fn = getattr(getattr(torch.optim.Optimizer, name, None), "__wrapped__", None)
+        if fn is not None and getattr(fn, "__dynamo_disable", None) is None:
+            setattr(fn, "__dynamo_disable", fn)
+
+
+_eager_optimizer_methods()
+
+
 class BatchedAdam:
     """torch's Adam over the stacked tensors; a per-member learning rate rescales each member's step.
 
@@ -45,9 +60,23 @@ class BatchedAdam:
             p.grad = None
 
     def _state(self, i: int, opt: torch.optim.Adam):
-        """Group i's (exp_avgs, exp_avg_sqs, steps) once torch's Adam has made its state (first step), else None."""
-        if self._states[i] is None and len(opt.state) == len(opt.param_groups[0]["params"]):
-            states = [opt.state[p] for p in opt.param_groups[0]["params"]]
+        """Group i's (exp_avgs, exp_avg_sqs, steps). Where torch's Adam has none yet, it is made here as
+        Adam._init_group makes it on the first step (torch 2.13: a float32 step on the parameter's
+        device for the fused kernel, else a CPU step of the default float dtype; zero moments), so no
+        ``opt.step()`` is needed: its wrapper imports torch._dynamo (about 2.5 s per process)."""
+        if self._states[i] is None:
+            group = opt.param_groups[0]
+            scalar = torch.float64 if torch.get_default_dtype() == torch.float64 else torch.float32
+            for p in group["params"]:
+                state = opt.state[p]
+                if not state:
+                    fused = group["fused"]
+                    state["step"] = torch.zeros(
+                        (), dtype=torch.float32 if fused else scalar, device=p.device if fused else "cpu"
+                    )
+                    state["exp_avg"] = torch.zeros_like(p, memory_format=torch.preserve_format)
+                    state["exp_avg_sq"] = torch.zeros_like(p, memory_format=torch.preserve_format)
+            states = [opt.state[p] for p in group["params"]]
             self._states[i] = tuple([s[k] for s in states] for k in ("exp_avg", "exp_avg_sq", "step"))
         return self._states[i]
 
@@ -61,7 +90,7 @@ class BatchedAdam:
         group = opt.param_groups[0]
         params, grads = group["params"], [p.grad for p in group["params"]]
         state = self._state(i, opt)
-        if state is None or any(g is None for g in grads):
+        if any(g is None for g in grads):  # a member without a gradient: torch's own step skips it
             opt.step()
             return
         exp_avgs, exp_avg_sqs, steps = state

@@ -1,5 +1,8 @@
 """Batched agents: per-seed independence, Adam, NAF and stage-2 greedy actions, learning, resume."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 import torch
@@ -372,3 +375,20 @@ def test_the_time_split_accounts_for_the_whole_profiled_update():
     agent.update(batch)
     split = _time_split(agent, batch, cycle=1, cycles=2)
     assert tuple(split) == SPLIT and all(v > 0 for v in split.values())
+
+
+def test_an_optimiser_never_imports_torch_compiler_stack():
+    """torch.optim imports torch._dynamo (about 2.5 s) on its first step and state_dict; BatchedAdam avoids both."""
+    script = (
+        "import sys, torch\n"
+        "from ctlrl.agents.optim import BatchedAdam\n"
+        "w, b = torch.nn.Parameter(torch.randn(2, 64, 64)), torch.nn.Parameter(torch.randn(2, 1, 3))\n"
+        "opt = BatchedAdam([w, b], [1e-3, 2e-3])\n"
+        "for _ in range(2):\n"
+        "    (w.sum() + b.sum()).backward(); opt.step(); opt.zero_grad()\n"
+        "opt.load_state_dict(opt.state_dict())\n"
+        "print('torch._dynamo' in sys.modules)\n"
+    )
+    assert (
+        subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout == "False\n"
+    )

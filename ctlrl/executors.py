@@ -34,8 +34,8 @@ class InlineExecutor:
 class ProcessExecutor:
     """Up to ``jobs`` tasks at once in a pool of spawned processes, each reporting over its own pipe.
 
-    A pool process takes one task after another (starting one costs ~2.5 s of imports: torch,
-    and torch's compiler stack on the first Adam, which short tasks paid again each time), so
+    A pool process takes one task after another (starting one costs seconds of imports and, once
+    per machine, numba's compile of the RK4 kernel, which short tasks paid again each time), so
     what a process ran before must not change a number: the same holds in-process (-j 1), and
     the tests compare the two. The driver blocks in ``multiprocessing.connection.wait`` on the
     pipes and the processes' sentinels (at most ``tick_s`` between ticks), so a message or an

@@ -1,12 +1,14 @@
 """The Chapter 3 jobs' keys change the computation too (test_schema_keys.py covers the training algorithms,
 the systems and the shared protocol): each key of each job's params and protocol is changed in its
-first shipped experiment at smoke, and the stored numbers must move."""
+first shipped experiment at a quarter of its smoke length (conftest.shrink), and the stored numbers must move."""
 
 import copy
+import json
 import shutil
 
 import pytest
 import yaml
+from conftest import shrink
 from typer.testing import CliRunner
 
 from ctlrl import reference, spec
@@ -68,16 +70,30 @@ EXPERIMENT = {
 }
 
 
-_DONE: dict = {}  # experiment text -> numbers: an identical base is run once
+_DONE: dict = {}  # resolved config -> numbers: an identical base is run once
 
 
-def _numbers(pretrained, tmp_path, monkeypatch, name, experiment, variant, edit):
-    data = yaml.safe_load((pretrained / "experiments.yaml").read_text())
+def _shrunk(pretrained, tmp_path, experiment, variant) -> tuple[dict, dict]:
+    """The shipped experiments with EXPERIMENT/VARIANT at a quarter of its smoke length, and that run's
+    resolved config."""
+    short = tmp_path / "short.yaml"
+    shutil.copy(pretrained / "experiments.yaml", short)
+    shrink(short, experiment, variant, 4)
+    resolved = next(e for e in spec.load(short) if e.name == experiment).resolve(variant, "smoke")
+    return yaml.safe_load(short.read_text()), resolved
+
+
+def _numbers(shrunk, pretrained, tmp_path, monkeypatch, name, experiment, variant, edit):
+    data = copy.deepcopy(shrunk)
     body = data["experiments"][experiment] = copy.deepcopy(data["experiments"][experiment])  # YAML merges share
     edit(body)
     text = yaml.safe_dump(data)
-    if (experiment, variant, text) in _DONE:
-        return _DONE[(experiment, variant, text)]
+    draft = tmp_path / f"{name}.yaml"
+    draft.write_text(text)
+    run = next(e for e in spec.load(draft) if e.name == experiment).resolve(variant, "smoke")
+    done = json.dumps(run, sort_keys=True)
+    if done in _DONE:
+        return _DONE[done]
     workdir = tmp_path / name
     shutil.copytree(pretrained, workdir)
     path = workdir / "experiments.yaml"
@@ -107,7 +123,7 @@ def _numbers(pretrained, tmp_path, monkeypatch, name, experiment, variant, edit)
     runs = reference.build(store, spec.load(path), "smoke")["runs"]
     store.close()
     out = [(r["summary"], r["curves"], r["evaluations"]) for r in runs if r["experiment"] == experiment]
-    _DONE[(experiment, variant, text)] = out
+    _DONE[done] = out
     return out
 
 
@@ -116,6 +132,8 @@ def test_every_chapter3_job_key_changes_what_is_stored(job, block, key, pretrain
     assert (job, block, key) in CHANGES, f"{job}: no change for {block}.{key} in tests/test_job_keys.py; add one"
     context, value = CHANGES[(job, block, key)]
     experiment, variant = EXPERIMENT[job]
+    shrunk, resolved = _shrunk(pretrained, tmp_path, experiment, variant)
+    effective = resolved["agent"]["params"] if block == "agent" else resolved["protocol"]
 
     def section(body):
         if block == "agent":
@@ -125,14 +143,20 @@ def test_every_chapter3_job_key_changes_what_is_stored(job, block, key, pretrain
         return body["protocol"]
 
     def overrides(body):
-        """The same block in the variants and profiles, which must not override what the test sets."""
-        for v in [*(body.get("variants") or {}).values(), *(body.get("profiles") or {}).values()]:
+        """The same block in the variants, their profiles and the profiles (conftest.shrink writes the
+        variant's smoke profile), which must not override what the test sets."""
+        variants = list((body.get("variants") or {}).values())
+        nested = [p for v in variants for p in (v.get("profiles") or {}).values()]
+        for v in [*variants, *nested, *(body.get("profiles") or {}).values()]:
             part = v.get(block, {}) or {}
             yield part.get("params", {}) if block == "agent" else part
 
     def base(body):
+        """The run as shipped (shrunk), with KEY's effective value moved into the block the change edits."""
         body["variants"] = copy.deepcopy(body.get("variants"))
         body["profiles"] = copy.deepcopy(body.get("profiles"))
+        if key in effective:
+            section(body)[key] = effective[key]
         section(body).update(context)
         for part in overrides(body):
             for k in (key, *context):
@@ -142,6 +166,6 @@ def test_every_chapter3_job_key_changes_what_is_stored(job, block, key, pretrain
         base(body)
         section(body)[key] = value
 
-    before = _numbers(pretrained, tmp_path, monkeypatch, "before", experiment, variant, base)
-    after = _numbers(pretrained, tmp_path, monkeypatch, "after", experiment, variant, changed)
+    before = _numbers(shrunk, pretrained, tmp_path, monkeypatch, "before", experiment, variant, base)
+    after = _numbers(shrunk, pretrained, tmp_path, monkeypatch, "after", experiment, variant, changed)
     assert before and before != after, f"{job}: changing {block}.{key} to {value!r} changed nothing"

@@ -152,7 +152,7 @@ experiments:
   learn-ALGO:
     system: {name: xi-pendulum, params: {xi1: 0.95, xi2: 30.0, episode_steps: 200}}
     agent: {algo: ALGO, params: PARAMS}
-    protocol: {steps: 6000, eval_every: 1000, eval_episodes: 1, checkpoint_every: 600, eval_x0: [pi, 0],
+    protocol: {steps: 3000, eval_every: 1000, eval_episodes: 1, checkpoint_every: 600, eval_x0: [pi, 0],
                eval_steps: 1000}
     seeds: 1
 """
@@ -164,17 +164,18 @@ PARAMS = {
 }
 
 
-def learn_spec(tmp_path, algo, steps=6000):
+def learn_spec(tmp_path, algo, steps=3000):
     path = tmp_path / f"{algo}.yaml"
     path.write_text(
-        LEARN.replace("ALGO", algo).replace("PARAMS", PARAMS[algo]).replace("steps: 6000", f"steps: {steps}")
+        LEARN.replace("ALGO", algo).replace("PARAMS", PARAMS[algo]).replace("steps: 3000", f"steps: {steps}")
     )
     return spec.load(path)
 
 
 @pytest.mark.parametrize("algo", ["naf", "ddpg", "td3", "sac"])
 def test_each_algorithm_learns_the_chapter3_pendulum(tmp_path, algo):
-    """Score (3.15) from (pi, 0) over 1000 steps: about -9900 hanging; learning must reach > -2000."""
+    """Score (3.15) from (pi, 0) over 1000 steps: about -9900 hanging; learning must reach > -2000 within 3000
+    steps (measured here: best of the evaluations at 1000-3000 steps -413 NAF, -764 DDPG, -630 TD3, -135 SAC)."""
     cat = learn_spec(tmp_path, algo)
     store = Store(tmp_path / "r.db")
     out = runner.execute(store, runner.plan(store, cat[f"learn-{algo}"].runs("paper")), show_progress=False)

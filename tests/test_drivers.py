@@ -8,6 +8,7 @@ import sys
 import time
 
 import pytest
+from conftest import experiments_file, shrink
 from test_runner import numbers, smoke_runs, uninterrupted
 
 from ctlrl import runner
@@ -64,24 +65,37 @@ SHARED = ["chapter3-lqr", "chapter4-pendulum-latest"]  # 4 runs, one after anoth
 
 
 @pytest.fixture(scope="module")
-def computed_alone(tmp_path_factory):
+def shared_experiments(tmp_path_factory):
+    """The shipped experiments with the pendulum's two runs at half their smoke length: two drivers take
+    about 9-10 s here, so at each offset one still meets a run the other has claimed or is computing
+    (the test asserts that they met)."""
+    path = experiments_file(tmp_path_factory.mktemp("shared"))
+    for variant in ("no-delay", "delays"):
+        shrink(path, "chapter4-pendulum-latest", variant, 2)
+    return path
+
+
+@pytest.fixture(scope="module")
+def computed_alone(tmp_path_factory, shared_experiments):
     db = tmp_path_factory.mktemp("alone") / "alone.db"
     subprocess.run(
-        [sys.executable, "-m", "ctlrl", "--db", str(db), "run", *SHARED, "--profile", "smoke", "-q"],
+        [sys.executable, "-m", "ctlrl", "--db", str(db), "--experiments", str(shared_experiments), "run", *SHARED,
+         "--profile", "smoke", "-q"],
         check=True,
         capture_output=True,
-    )
-    return numbers(Store(db))
+    )  # fmt: skip
+    return numbers(Store(db), shared_experiments)
 
 
 @pytest.mark.parametrize("offset", [0.0, 1.0, 2.0])
-def test_two_drivers_on_one_database_never_compute_a_run_twice(tmp_path, offset, computed_alone):
+def test_two_drivers_on_one_database_never_compute_a_run_twice(tmp_path, offset, shared_experiments, computed_alone):
     """Two real drivers, the second started ``offset`` s after the first, each running the runs one after
     another (-j 1, so the later runs wait in its queue): each run id is computed once (one finished row,
     curves not doubled: the numbers of one driver alone) and both exit 0. Before claims were atomic the
     second driver computed the queued runs again at each of these offsets."""
     db = tmp_path / "shared.db"
-    cmd = [sys.executable, "-m", "ctlrl", "--db", str(db), "run", *SHARED, "--profile", "smoke", "-q"]
+    cmd = [sys.executable, "-m", "ctlrl", "--db", str(db), "--experiments", str(shared_experiments), "run", *SHARED,
+           "--profile", "smoke", "-q"]  # fmt: skip
     first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     time.sleep(offset)
     second = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -89,6 +103,7 @@ def test_two_drivers_on_one_database_never_compute_a_run_twice(tmp_path, offset,
     assert [first.returncode, second.returncode] == [0, 0], outputs
     store = Store(db)
     assert [r["status"] for r in store.runs()] == ["finished"] * 4
-    assert numbers(store) == computed_alone
+    assert numbers(store, shared_experiments) == computed_alone
     finished = sum(int(out.rsplit(" finished,", 1)[0].split()[-1]) for out in outputs)
     assert finished == 4, outputs  # one driver computed each run; the other skipped it
+    assert any(f"in another {who}" in out for out in outputs for who in ("driver", "process")), outputs  # they met

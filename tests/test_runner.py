@@ -8,9 +8,10 @@ from ctlrl import reference, runner, spec
 from ctlrl.store import Store
 
 
-def numbers(store):
-    """Everything a figure or claim could read, per run (experiment/variant/seed)."""
-    data = reference.build(store, spec.load(), "smoke")
+def numbers(store, experiments=None):
+    """Everything a figure or claim could read, per run (experiment/variant/seed); ``experiments``: the
+    file the runs were made from (default the shipped one)."""
+    data = reference.build(store, spec.load(experiments), "smoke")
     return {
         (r["experiment"], r["variant"], r["seed"]): (r["summary"], r["curves"], r["evaluations"]) for r in data["runs"]
     }

@@ -226,14 +226,15 @@ def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_port
     legacy = name_only(doc["machines"][mine])
     portable = reference.load(REPO / "results" / "reference" / "smoke.ref.xz")  # exact on any x86-64 CPU
     portable_key = next(k for k, m in portable["machines"].items() if m.get("arithmetic") == "portable")
-    two = ("chapter3-lqr", "chapter4-pendulum-latest")
-    lqr = [r for r in reference.of_machine(portable, portable_key)["runs"] if r["experiment"] in two]
+    two = ("chapter3-lqr", "chapter3-authors")  # 2 + 8 runs, the shortest two in the portable reference
+    held = [r for r in reference.of_machine(portable, portable_key)["runs"] if r["experiment"] in two]
+    held.sort(key=lambda r: r["experiment"] != "chapter3-lqr")  # an lqr run first: the one shifted below
 
     def write(native_score_shift: float, portable_score_shift: float) -> None:
         native = [{**r, "machine": machine_key(legacy)} for r in doc["runs"]]
         native[0] = {**native[0], "summary": {**native[0]["summary"]}}
         native[0]["summary"]["good_fraction"] += native_score_shift
-        port = [{**r, "summary": dict(r["summary"])} for r in lqr]
+        port = [{**r, "summary": dict(r["summary"])} for r in held]
         port[0]["summary"]["good_fraction"] += portable_score_shift
         machines = {machine_key(legacy): legacy, portable_key: portable["machines"][portable_key]}
         reference.write({**doc, "machines": machines, "runs": native + port, "failed": []}, ref_file)
@@ -249,7 +250,7 @@ def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_port
     reruns.clear()
     result = cli("check", *two, "--profile", "smoke", "--reference", ref_file)
     assert result.exit_code == 0 and "comparing in portable arithmetic" in result.output
-    assert "portable arithmetic): 4 runs" in result.output and "OK" in result.output
+    assert "portable arithmetic): 10 runs" in result.output and "OK" in result.output
     assert reruns == [(["chapter3-lqr"], "native"), (list(two), "portable")]
     write(0.01, 0.01)  # and a real difference: red
     result = cli("check", "chapter3-lqr", "--profile", "smoke", "--reference", ref_file)

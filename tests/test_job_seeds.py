@@ -14,6 +14,7 @@ shipped experiment and without an example here fails the test: no job is exempt.
 """
 
 import shutil
+from pathlib import Path
 
 import pytest
 from conftest import EXAMPLES, shrink, store_numbers
@@ -41,6 +42,21 @@ def _experiment_for(job: str) -> tuple[str, str]:
     )
 
 
+def _computed_inputs(pretrained: Path, path: Path, experiment: str, variant: str) -> set[tuple[str, str]]:
+    """The (experiment, variant)s whose runs EXPERIMENT/VARIANT loads and the stage-1 store lacks (a
+    selection's candidate seeds 1 and 2): each workdir computes them."""
+    cat, store = spec.load(path), Store(pretrained / "results" / "ctlrl.db")
+    have = {r["id"] for r in store.runs(profile="smoke") if r["status"] == "finished"}
+    store.close()
+    return {
+        (e, v)
+        for run in cat[experiment].runs("smoke", None, [variant])
+        for e, v, seed in run.job.requires(run.config)
+        for need in cat[e].runs("smoke", [seed], [v])
+        if need.id not in have
+    }
+
+
 @pytest.mark.parametrize("job", sorted(ALGORITHMS))
 def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pretrained, tmp_path, monkeypatch):
     experiment, variant = _experiment_for(job)
@@ -52,6 +68,8 @@ def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pret
         else:
             shutil.copytree(pretrained, workdir)
         shrink(workdir / "experiments.yaml", experiment, variant, 4)
+        for needed, of in _computed_inputs(pretrained, workdir / "experiments.yaml", experiment, variant):
+            shrink(workdir / "experiments.yaml", needed, of, 4)  # computed here either way: shorter
     if ALGORITHMS[job].deterministic:
         monkeypatch.chdir(one)
         refused = CliRunner().invoke(

@@ -34,11 +34,12 @@ WEAKER_CPU = {
 def numbers(tmp_path, name: str, mode: str, emulate: dict) -> dict:
     """The smoke numbers of EXPERIMENTS run with ``mode`` arithmetic in processes that see ``emulate``.
 
-    The pendulum runs 200 steps of its smoke 800 (DDPG updates from the first step): as many kernels,
-    a quarter of the time."""
+    The pendulum runs 100 steps of its smoke 800 with one evaluation episode (DDPG updates from the first
+    step): the same kernels in a fraction of the time."""
     data = copy.deepcopy(SHIPPED)
     smoke = data["experiments"]["chapter4-pendulum-latest"].setdefault("profiles", {}).setdefault("smoke", {})
-    smoke["protocol"] = {**smoke.get("protocol", {}), "steps": 200, "eval_every": 200, "checkpoint_every": 200}
+    short = {"steps": 100, "eval_every": 100, "checkpoint_every": 100, "eval_episodes": 1}
+    smoke["protocol"] = {**smoke.get("protocol", {}), **short}
     experiments, db = tmp_path / "experiments.yaml", tmp_path / f"{name}.db"
     experiments.write_text(yaml.safe_dump(data))
     subprocess.run(

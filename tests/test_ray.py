@@ -57,14 +57,20 @@ def _numbers(db: Path, experiments_path: Path, experiments: set[str]) -> dict:
     }
 
 
+_INLINE: dict = {}  # (names, variants) -> numbers: every test writes the same experiments file
+
+
 def _inline(experiments_path: Path, names: list[str], variants: list[str], tmp_path: Path) -> dict:
     """The inline executor's numbers of what ``ctlrl run NAMES --variant VARIANTS`` computes, here."""
-    db = tmp_path / "inline.db"
-    store = Store(db)
-    for specs in spec.load(experiments_path).select(names, "smoke", variants=variants):
-        runner.execute(store, runner.plan(store, specs), show_progress=False)
-    store.close()
-    return _numbers(db, experiments_path, set(names) | {"chapter3-authors"})
+    key = (tuple(names), tuple(variants), experiments_path.read_text())
+    if key not in _INLINE:
+        db = tmp_path / "inline.db"
+        store = Store(db)
+        for specs in spec.load(experiments_path).select(names, "smoke", variants=variants):
+            runner.execute(store, runner.plan(store, specs), show_progress=False)
+        store.close()
+        _INLINE[key] = _numbers(db, experiments_path, set(names) | {"chapter3-authors"})
+    return _INLINE[key]
 
 
 def test_ray_stores_the_numbers_of_the_other_executors(local_ray, cli, tmp_path):
@@ -112,7 +118,8 @@ def test_a_killed_ray_worker_leaves_its_run_resumable_to_the_same_numbers(local_
     monkeypatch.delenv(FAULT_ENV)
     result = cli(*args, experiments=path)  # resumes from the checkpoint that reached the driver
     assert result.exit_code == 0, result.output
-    got, want = _numbers(cli.db, path, {"chapter5-td3"}), _inline(path, ["chapter5-td3"], ["taud-mdp"], tmp_path)
+    got = _numbers(cli.db, path, {"chapter5-td3"})
+    want = _inline(path, ["chapter3-case1", "chapter5-td3"], ["authors", "taud-mdp"], tmp_path)  # as the first test
     assert len(got) == 1 and all(got[k] == want[k] for k in got)
 
 

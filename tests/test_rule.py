@@ -62,6 +62,35 @@ def test_the_seeds_to_decide_are_the_first_n_whose_interval_clears_the_threshold
     assert r.mean("m", {0: 0.5, 1: 0.4, 2: 0.6}, 0.5).seeds_to_decide is None  # the mean on the threshold
 
 
+def test_the_seeds_to_decide_equal_a_scan_of_every_n_and_the_quantile_the_full_bisection():
+    """seeds_to_decide bisects over n (more seeds only narrow the interval around the measured mean) and
+    t_quantile stops halving once its ends stop moving: the same numbers as scanning n = 2, 3, ... and as
+    all 200 halvings."""
+    rng = np.random.default_rng(7)
+    for _ in range(60):
+        kind = rng.choice(["mean", "difference", "share"])
+        a = dict(enumerate(rng.normal(0, 1, rng.integers(2, 5))))
+        b = dict(enumerate(rng.normal(rng.normal(0, 0.5), 1, rng.integers(2, 5))))
+        if kind == "mean":
+            t = r.mean("m", a, float(rng.normal(0, 0.4)))
+        elif kind == "difference":
+            t = r.difference("d", a, b, float(rng.normal(0, 0.4)), ">")
+        else:
+            t = r.share("s", {k: float(v > 0) for k, v in a.items()}, float(rng.uniform(0.2, 0.8)))
+        if t.status != r.UNDECIDED:
+            continue
+        scan = next(
+            (n for n in range(max(2, len(t.values)), r.MAX_SEEDS + 1) if t._read(t._interval(n)) != r.UNDECIDED), None
+        )
+        assert t.seeds_to_decide == scan, t
+    for p, df in [(0.975, 1.0), (0.975, 2.7), (0.9, 30.0), (0.5, 3.0), (0.025, 4.5)]:
+        lo, hi = -1e3, 1e3
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if r.t_cdf(mid, df) < p else (lo, mid)
+        assert r.t_quantile(p, df) == 0.5 * (lo + hi)
+
+
 def test_a_claim_of_several_tests_combines_them():
     assert r.combine([r.HOLDS, r.HOLDS]) == r.HOLDS
     assert r.combine([r.HOLDS, r.UNDECIDED]) == r.UNDECIDED

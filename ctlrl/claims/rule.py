@@ -23,6 +23,7 @@ otherwise.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -70,13 +71,17 @@ def t_cdf(t: float, df: float) -> float:
     return 1.0 - tail if t > 0 else tail
 
 
+@functools.lru_cache(maxsize=4096)
 def t_quantile(p: float, df: float) -> float:
-    """The Student-t quantile, by bisection on ``t_cdf`` (no SciPy: one function does not earn it)."""
+    """The Student-t quantile, by bisection on ``t_cdf`` (no SciPy: one function does not earn it), up to
+    200 halvings; it stops once the midpoint is one of the ends, after which no halving changes them."""
     if not 0.0 < p < 1.0 or df <= 0:
         raise ValueError(f"t_quantile needs 0 < p < 1 and df > 0, got p={p}, df={df}")
     lo, hi = -1e3, 1e3
     for _ in range(200):
         mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
         lo, hi = (mid, hi) if t_cdf(mid, df) < p else (lo, mid)
     return 0.5 * (lo + hi)
 
@@ -188,11 +193,14 @@ class Test:
             return None
         if self.kind != "share" and self.too_few:
             return None
-        start = max(2, len(self.values))
-        for n in range(start, MAX_SEEDS + 1):
-            if self._read(self._interval(n)) != UNDECIDED:
-                return n
-        return None
+        decides = lambda n: self._read(self._interval(n)) != UNDECIDED  # noqa: E731
+        lo, hi = max(2, len(self.values)), MAX_SEEDS
+        if not decides(hi):
+            return None
+        while lo < hi:  # more seeds only narrow the interval around the same mean: decided from some n on
+            mid = (lo + hi) // 2
+            lo, hi = (lo, mid) if decides(mid) else (mid + 1, hi)
+        return lo
 
     def as_dict(self) -> dict:
         iv = self.interval

@@ -35,6 +35,7 @@ REFERENCES = [
     "results/reference/quick.ref.xz",
     "results/reference/v1/quick.ref.xz",
     "results/reference/v1/paper.ref.xz",
+    "results/reference/paper.ref.xz",
 ]
 
 

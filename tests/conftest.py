@@ -100,59 +100,37 @@ def pretrained(tmp_path_factory, worker_id):
     return base
 
 
-def _pretrain(base: Path) -> None:
-    path = experiments_file(base)
+def smoke_run(workdir: Path, *args: str) -> None:
+    """`ctlrl run ARGS --profile smoke -q` in workdir, on its experiments.yaml and its own database."""
     with pytest.MonkeyPatch.context() as mp:
-        mp.chdir(base)
+        mp.chdir(workdir)
         result = CliRunner().invoke(
             app,
-            [
-                "--db",
-                "results/ctlrl.db",
-                "--experiments",
-                str(path),
-                "run",
-                "chapter3-pretrain",
-                "chapter3-authors",
-                "--profile",
-                "smoke",
-                "-q",
-            ],
+            ["--db", "results/ctlrl.db", "--experiments", str(workdir / "experiments.yaml"), "run", *args]
+            + ["--profile", "smoke", "-q"],
             catch_exceptions=False,
         )
     assert result.exit_code == 0, result.output
 
 
-def store_numbers(workdir, monkeypatch, experiment, variant, *args) -> dict:
-    """EXPERIMENT/VARIANT run at smoke by the CLI in workdir (its own database): its runs' numbers by run id."""
-    monkeypatch.chdir(workdir)
-    path = workdir / "experiments.yaml"
-    result = CliRunner().invoke(
-        app,
-        [
-            "--db",
-            "results/ctlrl.db",
-            "--experiments",
-            str(path),
-            "run",
-            experiment,
-            "--variant",
-            variant,
-            "--profile",
-            "smoke",
-            "-q",
-            *args,
-        ],
-        catch_exceptions=False,
-    )
-    assert result.exit_code == 0, result.output
+def stored_runs(workdir: Path, experiment: str) -> list[dict]:
+    """EXPERIMENT's smoke runs in workdir's database, as a reference file holds them."""
     store = Store(workdir / "results" / "ctlrl.db")
-    data = reference.build(store, spec.load(path), "smoke")
+    runs = reference.build(store, spec.load(workdir / "experiments.yaml"), "smoke")["runs"]
     store.close()
+    return [r for r in runs if r["experiment"] == experiment]
+
+
+def _pretrain(base: Path) -> None:
+    experiments_file(base)
+    smoke_run(base, "chapter3-pretrain", "chapter3-authors")
+
+
+def store_numbers(workdir, experiment, variant, *args) -> dict:
+    """EXPERIMENT/VARIANT run at smoke by the CLI in workdir (its own database): its runs' numbers by run id."""
+    smoke_run(workdir, experiment, "--variant", variant, *args)
     return {
-        r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"])
-        for r in data["runs"]
-        if r["experiment"] == experiment
+        r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"]) for r in stored_runs(workdir, experiment)
     }
 
 

@@ -8,11 +8,9 @@ import shutil
 
 import pytest
 import yaml
-from conftest import shrink
-from typer.testing import CliRunner
+from conftest import shrink, smoke_run, stored_runs
 
-from ctlrl import reference, spec
-from ctlrl.cli import app
+from ctlrl import spec
 from ctlrl.jobs import ALGORITHMS
 
 # (job, block, key) -> (context: other keys of the same block, new value)
@@ -83,7 +81,7 @@ def _shrunk(pretrained, tmp_path, experiment, variant) -> tuple[dict, dict]:
     return yaml.safe_load(short.read_text()), resolved
 
 
-def _numbers(shrunk, pretrained, tmp_path, monkeypatch, name, experiment, variant, edit):
+def _numbers(shrunk, pretrained, tmp_path, name, experiment, variant, edit):
     data = copy.deepcopy(shrunk)
     body = data["experiments"][experiment] = copy.deepcopy(data["experiments"][experiment])  # YAML merges share
     edit(body)
@@ -96,39 +94,15 @@ def _numbers(shrunk, pretrained, tmp_path, monkeypatch, name, experiment, varian
         return _DONE[done]
     workdir = tmp_path / name
     shutil.copytree(pretrained, workdir)
-    path = workdir / "experiments.yaml"
-    path.write_text(text)
-    monkeypatch.chdir(workdir)
-    result = CliRunner().invoke(
-        app,
-        [
-            "--db",
-            "results/ctlrl.db",
-            "--experiments",
-            str(path),
-            "run",
-            experiment,
-            "--variant",
-            variant,
-            "--profile",
-            "smoke",
-            "-q",
-            "--no-deps",
-        ],
-    )
-    assert result.exit_code == 0, result.output
-    from ctlrl.store import Store
-
-    store = Store(workdir / "results" / "ctlrl.db")
-    runs = reference.build(store, spec.load(path), "smoke")["runs"]
-    store.close()
-    out = [(r["summary"], r["curves"], r["evaluations"]) for r in runs if r["experiment"] == experiment]
+    (workdir / "experiments.yaml").write_text(text)
+    smoke_run(workdir, experiment, "--variant", variant, "--no-deps")
+    out = [(r["summary"], r["curves"], r["evaluations"]) for r in stored_runs(workdir, experiment)]
     _DONE[done] = out
     return out
 
 
 @pytest.mark.parametrize("job,block,key", KEYS)
-def test_every_chapter3_job_key_changes_what_is_stored(job, block, key, pretrained, tmp_path, monkeypatch):
+def test_every_chapter3_job_key_changes_what_is_stored(job, block, key, pretrained, tmp_path):
     assert (job, block, key) in CHANGES, f"{job}: no change for {block}.{key} in tests/test_job_keys.py; add one"
     context, value = CHANGES[(job, block, key)]
     experiment, variant = EXPERIMENT[job]
@@ -166,6 +140,6 @@ def test_every_chapter3_job_key_changes_what_is_stored(job, block, key, pretrain
         base(body)
         section(body)[key] = value
 
-    before = _numbers(shrunk, pretrained, tmp_path, monkeypatch, "before", experiment, variant, base)
-    after = _numbers(shrunk, pretrained, tmp_path, monkeypatch, "after", experiment, variant, changed)
+    before = _numbers(shrunk, pretrained, tmp_path, "before", experiment, variant, base)
+    after = _numbers(shrunk, pretrained, tmp_path, "after", experiment, variant, changed)
     assert before and before != after, f"{job}: changing {block}.{key} to {value!r} changed nothing"

@@ -17,11 +17,11 @@ import shutil
 from pathlib import Path
 
 import pytest
-from conftest import EXAMPLES, shrink, store_numbers
+from conftest import EXAMPLES, shrink, store_numbers, stored_runs
 from conftest import experiments_file as _experiments_file
 from typer.testing import CliRunner
 
-from ctlrl import reference, spec
+from ctlrl import spec
 from ctlrl.cli import app
 from ctlrl.jobs import ALGORITHMS
 from ctlrl.store import Store
@@ -91,8 +91,8 @@ def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pret
         seeds = ["--seeds", "0"]
     else:
         seeds = ["--seeds", "0-1"]
-    alone = store_numbers(one, monkeypatch, experiment, variant, *seeds, "-j", "1")
-    apart = store_numbers(two, monkeypatch, experiment, variant, *seeds, "-j", "2")
+    alone = store_numbers(one, experiment, variant, *seeds, "-j", "1")
+    apart = store_numbers(two, experiment, variant, *seeds, "-j", "2")
     assert len(alone) == (1 if ALGORITHMS[job].deterministic else 2)
     assert alone.keys() == apart.keys()
     for run_id in alone:
@@ -111,7 +111,7 @@ def test_variants_batched_as_members_compute_what_each_computes_alone(tmp_path, 
         _experiments_file(workdir)
     batched = {}
     for v in ("v2", "v5", "v6"):
-        batched.update(store_numbers(alone, monkeypatch, "chapter3-pretrain", v, "-j", "1"))
+        batched.update(store_numbers(alone, "chapter3-pretrain", v, "-j", "1"))
     monkeypatch.chdir(together)
     result = CliRunner().invoke(
         app,
@@ -134,10 +134,10 @@ def test_variants_batched_as_members_compute_what_each_computes_alone(tmp_path, 
         catch_exceptions=False,
     )
     assert result.exit_code == 0 and "chapter3-pretrain/v2,v5,v6 (smoke)" in result.output, result.output
-    store = Store(together / "results" / "ctlrl.db")
-    data = reference.build(store, spec.load(together / "experiments.yaml"), "smoke")
-    store.close()
-    members = {r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"]) for r in data["runs"]}
+    members = {
+        r["run_id"]: (r["seed"], r["summary"], r["curves"], r["evaluations"])
+        for r in stored_runs(together, "chapter3-pretrain")
+    }
     assert members.keys() == batched.keys() and len(members) == 3
     for run_id in members:
         assert members[run_id] == batched[run_id], f"run {run_id} differs batched with other variants"

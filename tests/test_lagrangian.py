@@ -311,9 +311,7 @@ def test_the_trade_off_panels_average_the_seeds_that_have_a_value_and_keep_share
     [("chapter6-pid", "case2")],
     ids=["sac-lagrangian-pid-pretrained"],
 )
-def test_the_lagrangian_learners_fix_their_numbers_whatever_j_threads_and_seeds(
-    experiment, variant, tmp_path, monkeypatch
-):
+def test_the_lagrangian_learners_fix_their_numbers_whatever_j_threads_and_seeds(experiment, variant, tmp_path):
     """kappa, the initial-state buffer, the PID state and the two-phase switch (a quarter of the smoke length: 62
     pre-training updates, 500 steps, updates from step 375): seeds 0-1 as one batch in this process with
     two torch threads store what each seed computes alone in a worker process. (The job-level test above
@@ -323,8 +321,8 @@ def test_the_lagrangian_learners_fix_their_numbers_whatever_j_threads_and_seeds(
     for workdir in (one, two):
         workdir.mkdir()
         shrink(experiments_file(workdir), experiment, variant, 4)
-    together = store_numbers(one, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "1", "--threads", "2")
-    apart = store_numbers(two, monkeypatch, experiment, variant, "--seeds", "0-1", "-j", "2", "--threads", "1")
+    together = store_numbers(one, experiment, variant, "--seeds", "0-1", "-j", "1", "--threads", "2")
+    apart = store_numbers(two, experiment, variant, "--seeds", "0-1", "-j", "2", "--threads", "1")
     assert together.keys() == apart.keys() and len(together) == 2
     for run_id in together:
         assert together[run_id] == apart[run_id], f"{experiment}/{variant} run {run_id} differs"

@@ -166,8 +166,15 @@ def test_a_figure_band_is_the_interval_the_verdicts_read():
     fig2, ax2 = plt.subplots()
     one = shaded(ax2, runs[:1], "m", "one")
     assert not ax2.collections and "1 seed, no interval" in one.get_label()  # no band from one seed
-    plt.close(fig)
-    plt.close(fig2)
+    fig3, ax3 = plt.subplots()
+    two = shaded(ax3, runs[:2], "m", "two")
+    band = ax3.collections[0].get_paths()[0].vertices[:, 1]
+    assert min(band) == pytest.approx(r.mean("s", {0: 1.0, 1: 2.0}, 0.0).interval[0])  # the full interval, t = 12.7
+    assert len(ax3.lines) == 3 and "2 seeds" in two.get_label() and "seeds thin" in two.get_label()
+    low, high = ax3.get_ylim()
+    assert low > min(band) and 0.9 < low and high < 2.7  # the axes follow the seeds' curves, not the band
+    for f in (fig, fig2, fig3):
+        plt.close(f)
 
 
 def test_the_quantiles_agree_with_scipy_at_real_degrees_of_freedom():

@@ -24,7 +24,7 @@ TITLES = {
     "return_satisfying": "discounted reward sum of the satisfying trajectories",
 }
 TRADE_OFF = ("violation_share", "return_satisfying")
-SHARES = {"violation_share": (0.0, 1.0), "success_rate": (0.0, 1.0)}  # the range a shaded band is clipped to
+RANGES = {"violation_share": (0.0, 1.0), "success_rate": (0.0, 1.0), "kappa": (0.0, float("inf"))}  # band ranges
 
 
 def pretrain_end(exp, variant: str, profile: str) -> int | None:
@@ -47,7 +47,7 @@ def _curves(results, profile, number: str, metrics: tuple[str, ...]):
                     runs,
                     metric,
                     f"{exp.label or exp.name}: {label}" if several else label,
-                    bounds=SHARES.get(metric),
+                    bounds=RANGES.get(metric),
                     skip_nan=metric == "return_satisfying",
                 )
                 k_pre = pretrain_end(exp, variant, profile)

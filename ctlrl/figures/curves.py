@@ -20,17 +20,29 @@ def shaded(
     skip_nan: bool = False,
 ):
     """One curve: the mean over ``runs`` with its 95% t-interval shaded (none with one seed; the legend
-    says which); x = step * ``x_per_step``. ``bounds``: the metric's range (a share: (0, 1)), which the
+    says which); x = step * ``x_per_step``. With two seeds the interval is 6.4 times their gap wide (t = 12.7
+    at one degree of freedom), so each seed is drawn thin as well and the axes follow the curves, not the
+    band, which the axes cut. ``bounds``: the metric's range (a share: (0, 1)), which the
     band is clipped to. ``skip_nan``: a step's mean over the seeds that have a value there (e.g. the reward
     of the satisfying trajectories, which a seed lacks where none satisfies), marked with dots so that a
     step between gaps stays visible."""
     steps, m, half, _ = mean_interval(runs, metric, skip_nan=skip_nan)
     n = len(runs)
     what = f"{n} seeds, {BAND}" if n > 1 else "1 seed, no interval"
-    (line,) = ax.plot(steps * x_per_step, m, marker="." if skip_nan else None, ms=3, label=f"{label} ({what})")
+    if n == 2:
+        what += ", seeds thin, band cut by the axes"
+    x = steps * x_per_step
+    (line,) = ax.plot(x, m, marker="." if skip_nan else None, ms=3, label=f"{label} ({what})")
     low, high = m - half, m + half
     if bounds is not None:
         low, high = np.clip(low, *bounds), np.clip(high, *bounds)
-    if n > 1:
-        ax.fill_between(steps * x_per_step, low, high, color=line.get_color(), alpha=0.2)
+    if n == 2:
+        for run in runs:
+            s, v = run.curve(metric)
+            ax.plot(s * x_per_step, v, color=line.get_color(), lw=0.6, alpha=0.7)
+        curves_only = ax.dataLim.frozen()
+        ax.fill_between(x, low, high, color=line.get_color(), alpha=0.2)
+        ax.dataLim.set(curves_only)  # the axes scale to the curves
+    elif n > 1:
+        ax.fill_between(x, low, high, color=line.get_color(), alpha=0.2)
     return line

@@ -29,6 +29,19 @@ DEFAULT_DB = Path("results") / "ctlrl.db"
 STATUSES = ("running", "finished", "failed", "interrupted")
 
 
+# The tables keyed by a run: columns and primary key (each row's run_id refers to runs.id).
+PER_RUN_TABLES = {
+    "curves": ({"run_id": str, "step": int, "metric": str, "value": float}, ("run_id", "metric", "step")),
+    "evaluations": ({"run_id": str, "point": int, "metric": str, "value": float}, ("run_id", "metric", "point")),
+    "grid_points": ({"run_id": str, "point": int, "axis": str, "value": float}, ("run_id", "axis", "point")),
+    "summaries": ({"run_id": str, "metric": str, "value": float}, ("run_id", "metric")),
+    "checkpoints": (
+        {"run_id": str, "step": int, "path": str, "bytes": int, "created_at": float},
+        ("run_id", "step"),
+    ),
+}
+
+
 class StoreError(CtlrlError):
     """A database that cannot be used as it is (newer schema, not a ctlrl database)."""
 
@@ -213,36 +226,8 @@ class Store:
             pk="id",
             if_not_exists=True,
         )
-        db["curves"].create(
-            {"run_id": str, "step": int, "metric": str, "value": float},
-            pk=("run_id", "metric", "step"),
-            foreign_keys=[("run_id", "runs", "id")],
-            if_not_exists=True,
-        )
-        db["evaluations"].create(
-            {"run_id": str, "point": int, "metric": str, "value": float},
-            pk=("run_id", "metric", "point"),
-            foreign_keys=[("run_id", "runs", "id")],
-            if_not_exists=True,
-        )
-        db["grid_points"].create(
-            {"run_id": str, "point": int, "axis": str, "value": float},
-            pk=("run_id", "axis", "point"),
-            foreign_keys=[("run_id", "runs", "id")],
-            if_not_exists=True,
-        )
-        db["summaries"].create(
-            {"run_id": str, "metric": str, "value": float},
-            pk=("run_id", "metric"),
-            foreign_keys=[("run_id", "runs", "id")],
-            if_not_exists=True,
-        )
-        db["checkpoints"].create(
-            {"run_id": str, "step": int, "path": str, "bytes": int, "created_at": float},
-            pk=("run_id", "step"),
-            foreign_keys=[("run_id", "runs", "id")],
-            if_not_exists=True,
-        )
+        for name, (columns, pk) in PER_RUN_TABLES.items():
+            db[name].create(columns, pk=pk, foreign_keys=[("run_id", "runs", "id")], if_not_exists=True)
         db["runs"].create_index(["experiment", "profile", "status"], if_not_exists=True)
         db["runs"].create_index(["work_key", "status"], if_not_exists=True)
         db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")

@@ -44,6 +44,30 @@ def test_one_seed_on_a_side_is_undecided_whatever_the_number():
     assert r.exact("lqr", 100.0, 0.5).status == r.HOLDS  # no seed moves an exact number
 
 
+def test_a_bounded_mean_cuts_its_interval_to_the_range_and_never_moves_a_verdict():
+    """6.11 at quick read a correlation as 0.97 [0.88, 1.06]: a mean of a quantity with a range reports its
+    interval cut to it, and because the threshold lies inside the range the verdict and the seeds to decide
+    are those of the uncut interval, whatever the values (random draws of 2-6 seeds near each end)."""
+    cut = r.mean("r", {0: 1.0, 1: 1.0, 2: 0.88, 3: 0.98}, 0.7, bounds=(-1.0, 1.0))
+    assert r.mean("r", {0: 1.0, 1: 1.0, 2: 0.88, 3: 0.98}, 0.7).interval[1] > 1.0 and cut.interval[1] == 1.0
+    assert cut.status == r.HOLDS and cut.as_dict()["bounds"] == [-1.0, 1.0]
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        n, t, sense = int(rng.integers(2, 7)), float(rng.uniform(-0.9, 0.9)), str(rng.choice(r.SENSES))
+        values = {
+            s: float(v) for s, v in enumerate(np.clip(rng.normal(rng.uniform(-1, 1), rng.uniform(0, 1), n), -1, 1))
+        }
+        free, bounded = r.mean("r", values, t, sense), r.mean("r", values, t, sense, bounds=(-1.0, 1.0))
+        lo, hi = bounded.interval
+        assert -1.0 <= lo <= hi <= 1.0
+        assert (bounded.status, bounded.seeds_to_decide) == (free.status, free.seeds_to_decide)
+    for bad in ((0.0, 1.0), (0.7, 1.0)):  # the threshold on or outside the range: refused
+        with pytest.raises(ValueError, match="bounds"):
+            r.mean("r", {0: 0.5, 1: 0.6}, 1.0 if bad == (0.0, 1.0) else 0.7, bounds=bad)
+    with pytest.raises(ValueError, match="bounds"):
+        r.Test("d", "difference", (1.0, 2.0), 0.0, ">", baseline=(0.0, 1.0), bounds=(-5.0, 5.0))
+
+
 def test_welch_interval_of_a_difference():
     a, b = {0: 1.0, 1: 1.2, 2: 1.1}, {0: 0.0, 1: 0.5, 2: 0.3, 3: 0.1}
     t = r.difference("d", a, b, 0.0, ">")

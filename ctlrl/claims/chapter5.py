@@ -70,7 +70,9 @@ def _c513b(results, profile):
     # The per-seed peak's mean, not the peak over every seed: a maximum over seeds rises with their number.
     found, missing = _per_algorithm(results, profile, "5.13", "tau-mdp")
     peaks = {label: per_seed(tau, [r.values("success_rate").max() for r in tau]) for label, (tau,) in found.items()}
-    tests = tuple(mean(f"{label} tau-MDP highest success", p, 0.4, "<=") for label, p in peaks.items())
+    tests = tuple(
+        mean(f"{label} tau-MDP highest success", p, 0.4, "<=", bounds=(0.0, 1.0)) for label, p in peaks.items()
+    )
     return Measurement(tests, "per seed the highest evaluation; their mean <= 0.4", missing=missing)
 
 
@@ -116,7 +118,7 @@ def _c516(results, profile):
     if not runs:
         raise MissingRuns([exp.name for exp, _ in parts], profile, results.source)
     first, last = per_seed(runs, first_means(runs, "success_rate", 3)), _final(runs)
-    rise = mean("success rise (last 5 - first 3)", {s: last[s] - first[s] for s in last}, 0.3, ">=")
+    rise = mean("success rise (last 5 - first 3)", {s: last[s] - first[s] for s in last}, 0.3, ">=", bounds=(-1.0, 1.0))
     return Measurement(
         (rise,),
         f"per seed: mean of the last {LAST} evaluations - mean of the first 3; their mean >= 0.3",

@@ -229,7 +229,7 @@ def _follows(experiment):
             else:
                 flat += 1
         return Measurement(
-            (mean("Pearson r per run", r_of, FOLLOWS, ">="),),
+            (mean("Pearson r per run", r_of, FOLLOWS, ">=", bounds=(-1.0, 1.0)),),
             f"per run (both cases): r(success, STL return) over its evaluations; their mean >= {FOLLOWS}",
             {"runs with a constant curve (not counted)": flat},
         )

@@ -11,6 +11,11 @@ the claim compares with its threshold. Each test is read the same way:
   interval.
 - ``exact``: a number no seed moves (an LQR gain, a fixed controller); no interval, read as it is.
 
+A mean of a quantity with a range (a correlation in [-1, 1], a success rate in [0, 1]) carries it as
+``bounds``: its t-interval is reported cut to the range (added 2026-12-22: 6.11 read 0.97 [0.88, 1.06]
+for a correlation). The threshold must lie strictly inside the range, so the cut never moves a verdict
+or the seeds to decide (an end beyond the range is beyond the threshold either way; tests/test_rule.py).
+
 A test ``holds`` when its whole interval is on the claimed side of the threshold, ``does not hold``
 when the whole interval is on the other side, and is ``undecided`` otherwise. A test with fewer than
 two seeds on a side (``exact`` aside) is ``undecided``: one run cannot tell a learner from luck. An
@@ -128,12 +133,17 @@ class Test:
     baseline: tuple[float, ...] = ()
     baseline_seeds: tuple[int | str, ...] = ()
     undecidable: str = ""
+    bounds: tuple[float, float] | None = None  # the range the quantity can take (a mean's only)
 
     def __post_init__(self):
         if self.kind not in KINDS or self.sense not in SENSES:
             raise ValueError(f"test {self.name!r}: kind {self.kind!r} / sense {self.sense!r} unknown")
         if (self.kind == "difference") != bool(self.baseline):
             raise ValueError(f"test {self.name!r}: a baseline belongs to a difference, and only to one")
+        if self.bounds is not None and not (self.kind == "mean" and self.bounds[0] < self.threshold < self.bounds[1]):
+            raise ValueError(
+                f"test {self.name!r}: bounds {self.bounds} belong to a mean whose threshold is inside them"
+            )
 
     @property
     def estimate(self) -> float:
@@ -156,6 +166,8 @@ class Test:
             sb = _mean_sd(self.baseline)[1]
             half = _welch_half(sa, na, sb, n or len(self.baseline))
         e = self.estimate
+        if self.bounds:  # cut to the quantity's range: the threshold is inside it, so no verdict moves
+            return max(e - half, self.bounds[0]), min(e + half, self.bounds[1])
         return e - half, e + half
 
     @property
@@ -215,6 +227,8 @@ class Test:
             "status": self.status,
             "seeds_to_decide": self.seeds_to_decide,
         }
+        if self.bounds:
+            out["bounds"] = list(self.bounds)
         if self.kind == "difference":
             out["baseline_per_seed"] = (
                 dict(zip(map(str, self.baseline_seeds), self.baseline, strict=True))
@@ -263,11 +277,19 @@ def fmt(v: float) -> str:
     return f"{v:.0f}" if abs(v) >= 100 else f"{v:.3g}" if abs(v) < 0.01 and v != 0 else f"{v:.2f}"
 
 
-def mean(name: str, per_seed: dict, threshold: float, sense: str = ">=", undecidable: str = "") -> Test:
-    """The mean over seeds (t interval) against ``threshold``; ``per_seed`` maps seed -> value."""
+def mean(
+    name: str,
+    per_seed: dict,
+    threshold: float,
+    sense: str = ">=",
+    undecidable: str = "",
+    bounds: tuple[float, float] | None = None,
+) -> Test:
+    """The mean over seeds (t interval, cut to ``bounds``: the quantity's range) against ``threshold``;
+    ``per_seed`` maps seed -> value."""
     seeds = tuple(per_seed)
     values = tuple(float(per_seed[s]) for s in seeds)
-    return Test(name, "mean", values, threshold, sense, seeds, undecidable=undecidable)
+    return Test(name, "mean", values, threshold, sense, seeds, undecidable=undecidable, bounds=bounds)
 
 
 def difference(name: str, per_seed: dict, baseline: dict, threshold: float = 0.0, sense: str = ">") -> Test:

@@ -44,28 +44,34 @@ def test_one_seed_on_a_side_is_undecided_whatever_the_number():
     assert r.exact("lqr", 100.0, 0.5).status == r.HOLDS  # no seed moves an exact number
 
 
-def test_a_bounded_mean_cuts_its_interval_to_the_range_and_never_moves_a_verdict():
-    """6.11 at quick read a correlation as 0.97 [0.88, 1.06]: a mean of a quantity with a range reports its
-    interval cut to it, and because the threshold lies inside the range the verdict and the seeds to decide
-    are those of the uncut interval, whatever the values (random draws of 2-6 seeds near each end)."""
-    cut = r.mean("r", {0: 1.0, 1: 1.0, 2: 0.88, 3: 0.98}, 0.7, bounds=(-1.0, 1.0))
+def test_a_bounded_mean_or_difference_cuts_its_interval_to_the_range_and_never_moves_a_verdict():
+    """6.11 at quick read a correlation as 0.97 [0.88, 1.06]: a mean (or difference) of a quantity with a range
+    reports its interval cut to it, and because the threshold lies inside the range the verdict and the seeds
+    to decide are those of the uncut interval, whatever the values (random draws of 2-6 seeds near the ends)."""
+    cut = r.mean("r", {0: 1.0, 1: 1.0, 2: 0.88, 3: 0.98}, 0.7, bounds=r.SIGNED_RANGE)
     assert r.mean("r", {0: 1.0, 1: 1.0, 2: 0.88, 3: 0.98}, 0.7).interval[1] > 1.0 and cut.interval[1] == 1.0
     assert cut.status == r.HOLDS and cut.as_dict()["bounds"] == [-1.0, 1.0]
     rng = np.random.default_rng(0)
+
+    def draw():  # 2-6 seeds of a share, spread from none to wide, often against an end of [0, 1]
+        n = int(rng.integers(2, 7))
+        return dict(enumerate(np.clip(rng.normal(rng.uniform(0, 1), rng.uniform(0, 0.6), n), 0, 1).tolist()))
+
     for _ in range(300):
-        n, t, sense = int(rng.integers(2, 7)), float(rng.uniform(-0.9, 0.9)), str(rng.choice(r.SENSES))
-        values = {
-            s: float(v) for s, v in enumerate(np.clip(rng.normal(rng.uniform(-1, 1), rng.uniform(0, 1), n), -1, 1))
-        }
-        free, bounded = r.mean("r", values, t, sense), r.mean("r", values, t, sense, bounds=(-1.0, 1.0))
-        lo, hi = bounded.interval
-        assert -1.0 <= lo <= hi <= 1.0
-        assert (bounded.status, bounded.seeds_to_decide) == (free.status, free.seeds_to_decide)
+        t, sense = float(rng.uniform(-0.9, 0.9)), str(rng.choice(r.SENSES))
+        a, b = draw(), draw()
+        for kind, args in (("mean", (a, abs(t))), ("difference", (a, b, t))):
+            make = r.mean if kind == "mean" else r.difference
+            bound = r.SHARE_RANGE if kind == "mean" else r.SIGNED_RANGE
+            free, bounded = make("x", *args, sense), make("x", *args, sense, bounds=bound)
+            if bounded.interval is not None:
+                assert bound[0] <= bounded.interval[0] <= bounded.interval[1] <= bound[1]
+            assert (bounded.status, bounded.seeds_to_decide) == (free.status, free.seeds_to_decide)
     for bad in ((0.0, 1.0), (0.7, 1.0)):  # the threshold on or outside the range: refused
         with pytest.raises(ValueError, match="bounds"):
-            r.mean("r", {0: 0.5, 1: 0.6}, 1.0 if bad == (0.0, 1.0) else 0.7, bounds=bad)
+            r.mean("r", {0: 0.5, 1: 0.6}, 1.0 if bad == (0.0, 1.0) else 0.6, bounds=bad)
     with pytest.raises(ValueError, match="bounds"):
-        r.Test("d", "difference", (1.0, 2.0), 0.0, ">", baseline=(0.0, 1.0), bounds=(-5.0, 5.0))
+        r.Test("s", "share", (1.0, 0.0), 0.5, ">=", bounds=r.SHARE_RANGE)
 
 
 def test_welch_interval_of_a_difference():

@@ -24,7 +24,7 @@ import numpy as np
 from ..results import MissingRuns, Results, by_variant, require, variant_systems
 from ..systems.xi_pendulum import GOOD_SCORE
 from . import Measurement, claim
-from .rule import exact, mean, share
+from .rule import SHARE_RANGE, exact, mean, share
 
 GOOD = f"> {GOOD_SCORE:.0f}"
 SETTLED = 0.05  # ||x|| below which the state is at x* (Figs 3.7-3.14)
@@ -118,6 +118,13 @@ def _test(name: str, run, value: float, threshold: float, sense: str, fixed: boo
 def _seeds(name: str, runs, value, threshold: float, sense: str):
     """A test of ``value(run)`` over every seed of a stage-2 experiment (its noise seeds)."""
     return mean(name, {r.seed: value(r) for r in runs}, threshold, sense)
+
+
+def _fraction_seeds(name: str, runs, where, threshold: float, sense: str):
+    """``_seeds`` of the share of good systems (``_good``, among those ``where`` selects): its interval cut
+    to [0, 1] where the threshold lies inside."""
+    values = {r.seed: _good(r, where=where)[0] for r in runs}
+    return mean(name, values, threshold, sense, bounds=SHARE_RANGE if 0 < threshold < 1 else None)
 
 
 # -- the classical baseline (beyond the dissertation) ------------------------------------------------
@@ -231,7 +238,7 @@ def _c34b(results, profile, stage1):
 # -- stage 2 on Xi_plot ----------------------------------------------------------------------------
 def _fractions(results, profile, stage1: str, cases: dict[str, str], threshold: float, sense: str):
     runs, missing = _some(results, profile, {n: (e, _v(stage1)) for n, e in cases.items()})
-    tests = tuple(_seeds(f"{n} good fraction", rs, lambda r: _good(r)[0], threshold, sense) for n, rs in runs.items())
+    tests = tuple(_fraction_seeds(f"{n} good fraction", rs, None, threshold, sense) for n, rs in runs.items())
     return tests, missing
 
 
@@ -259,8 +266,8 @@ def _c36a(results, profile, stage1):
 def _c36b(results, profile, stage1):
     runs = _all(results, "chapter3-case2", profile, _v(stage1))
     tests = (
-        _seeds("good where xi2 < 10", runs, lambda r: _good(r, where=lambda a, b: b < 10)[0], 0.2, "<="),
-        _seeds("good where xi2 >= 10", runs, lambda r: _good(r, where=lambda a, b: b >= 10)[0], 0.9, ">="),
+        _fraction_seeds("good where xi2 < 10", runs, lambda a, b: b < 10, 0.2, "<="),
+        _fraction_seeds("good where xi2 >= 10", runs, lambda a, b: b >= 10, 0.9, ">="),
     )
     return Measurement(tests, "xi2 < 10: <= 0.2; xi2 >= 10: >= 0.9")
 
@@ -315,7 +322,7 @@ def _c38(results, profile, stage1):
 )
 def _c39a(results, profile, stage1):
     runs = _all(results, "chapter3-set-q12", profile, _v(stage1))
-    test = _seeds("good where xi2 > 35", runs, lambda r: _good(r, where=lambda a, b: b > 35)[0], 0.2, "<=")
+    test = _fraction_seeds("good where xi2 > 35", runs, lambda a, b: b > 35, 0.2, "<=")
     return Measurement((test,), "<= 0.2")
 
 
@@ -328,7 +335,7 @@ def _c39a(results, profile, stage1):
 )
 def _c39b(results, profile, stage1):
     runs = _all(results, "chapter3-set-q124", profile, _v(stage1))
-    return Measurement((_seeds("good fraction", runs, lambda r: _good(r)[0], 1.0, ">="),), "== 1")
+    return Measurement((_fraction_seeds("good fraction", runs, None, 1.0, ">="),), "== 1")
 
 
 @stage1_claim(

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..results import MissingRuns, feeding, first_means, last_means
 from . import Measurement, claim, per_seed
-from .rule import difference, mean
+from .rule import SHARE_RANGE, SIGNED_RANGE, difference, mean
 
 LAST = 5
 
@@ -53,7 +53,8 @@ def _label(results, figure: str, algo: str) -> str:
 def _c513(results, profile):
     found, missing = _per_algorithm(results, profile, "5.13", "tau-mdp", "taud-mdp")
     tests = tuple(
-        difference(f"{label} tau-d - tau", _final(taud), _final(tau), 0.2, ">=") for label, (tau, taud) in found.items()
+        difference(f"{label} tau-d - tau", _final(taud), _final(tau), 0.2, ">=", SIGNED_RANGE)
+        for label, (tau, taud) in found.items()
     )
     return Measurement(tests, "tau-d - tau >= 0.2 for each algorithm", missing=missing)
 
@@ -71,7 +72,7 @@ def _c513b(results, profile):
     found, missing = _per_algorithm(results, profile, "5.13", "tau-mdp")
     peaks = {label: per_seed(tau, [r.values("success_rate").max() for r in tau]) for label, (tau,) in found.items()}
     tests = tuple(
-        mean(f"{label} tau-MDP highest success", p, 0.4, "<=", bounds=(0.0, 1.0)) for label, p in peaks.items()
+        mean(f"{label} tau-MDP highest success", p, 0.4, "<=", bounds=SHARE_RANGE) for label, p in peaks.items()
     )
     return Measurement(tests, "per seed the highest evaluation; their mean <= 0.4", missing=missing)
 
@@ -86,7 +87,7 @@ def _c513c(results, profile):
             results.source,
         )
     td3, sac = _label(results, "5.13", "td3"), _label(results, "5.13", "sac")
-    test = difference(f"{td3} - {sac} success", _final(found[td3][0]), _final(found[sac][0]), 0.0, ">=")
+    test = difference(f"{td3} - {sac} success", _final(found[td3][0]), _final(found[sac][0]), 0.0, ">=", SIGNED_RANGE)
     return Measurement((test,), f"{td3} - {sac} >= 0 on the tau-d-MDP")
 
 
@@ -101,7 +102,8 @@ def _c513c(results, profile):
 def _c515(results, profile):
     found, missing = _per_algorithm(results, profile, "5.15", "with", "without")
     tests = tuple(
-        difference(f"{label} with - without", _final(w), _final(wo), 0.3, ">=") for label, (w, wo) in found.items()
+        difference(f"{label} with - without", _final(w), _final(wo), 0.3, ">=", SIGNED_RANGE)
+        for label, (w, wo) in found.items()
     )
     return Measurement(tests, "with - without >= 0.3 for each algorithm", missing=missing)
 
@@ -118,7 +120,9 @@ def _c516(results, profile):
     if not runs:
         raise MissingRuns([exp.name for exp, _ in parts], profile, results.source)
     first, last = per_seed(runs, first_means(runs, "success_rate", 3)), _final(runs)
-    rise = mean("success rise (last 5 - first 3)", {s: last[s] - first[s] for s in last}, 0.3, ">=", bounds=(-1.0, 1.0))
+    rise = mean(
+        "success rise (last 5 - first 3)", {s: last[s] - first[s] for s in last}, 0.3, ">=", bounds=SIGNED_RANGE
+    )
     return Measurement(
         (rise,),
         f"per seed: mean of the last {LAST} evaluations - mean of the first 3; their mean >= 0.3",

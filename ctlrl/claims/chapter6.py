@@ -20,7 +20,7 @@ import numpy as np
 
 from ..results import MissingRuns, first_means, last_means
 from . import Measurement, claim, per_seed
-from .rule import difference, mean
+from .rule import SIGNED_RANGE, difference, mean
 
 LAST = 5
 FIRST = 3  # "from its first evaluations": the mean of the first FIRST
@@ -229,7 +229,7 @@ def _follows(experiment):
             else:
                 flat += 1
         return Measurement(
-            (mean("Pearson r per run", r_of, FOLLOWS, ">=", bounds=(-1.0, 1.0)),),
+            (mean("Pearson r per run", r_of, FOLLOWS, ">=", bounds=SIGNED_RANGE),),
             f"per run (both cases): r(success, STL return) over its evaluations; their mean >= {FOLLOWS}",
             {"runs with a constant curve (not counted)": flat},
         )

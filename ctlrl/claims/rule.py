@@ -11,10 +11,11 @@ the claim compares with its threshold. Each test is read the same way:
   interval.
 - ``exact``: a number no seed moves (an LQR gain, a fixed controller); no interval, read as it is.
 
-A mean of a quantity with a range (a correlation in [-1, 1], a success rate in [0, 1]) carries it as
-``bounds``: its t-interval is reported cut to the range (added 2026-12-22: 6.11 read 0.97 [0.88, 1.06]
-for a correlation). The threshold must lie strictly inside the range, so the cut never moves a verdict
-or the seeds to decide (an end beyond the range is beyond the threshold either way; tests/test_rule.py).
+A mean (or a difference) of a quantity with a range (a correlation in [-1, 1], a success rate in
+[0, 1], a difference of two in [-1, 1]) carries it as ``bounds``: its interval is reported cut to the
+range (added 2026-12-22: 6.11 read 0.97 [0.88, 1.06] for a correlation). The threshold must lie
+strictly inside the range, so the cut never moves a verdict or the seeds to decide (an end beyond the
+range is beyond the threshold either way; tests/test_rule.py).
 
 A test ``holds`` when its whole interval is on the claimed side of the threshold, ``does not hold``
 when the whole interval is on the other side, and is ``undecided`` otherwise. A test with fewer than
@@ -37,6 +38,7 @@ Z = 1.959963984540054  # the normal quantile of (1 + CONFIDENCE) / 2
 MAX_SEEDS = 1000  # "seeds to decide" is searched up to this
 HOLDS, FAILS, UNDECIDED = "holds", "does not hold", "undecided"
 KINDS = ("mean", "difference", "share", "exact")
+SHARE_RANGE, SIGNED_RANGE = (0.0, 1.0), (-1.0, 1.0)  # a share (success rate); a correlation or a difference of shares
 SENSES = (">=", ">", "<=", "<")
 
 
@@ -133,16 +135,17 @@ class Test:
     baseline: tuple[float, ...] = ()
     baseline_seeds: tuple[int | str, ...] = ()
     undecidable: str = ""
-    bounds: tuple[float, float] | None = None  # the range the quantity can take (a mean's only)
+    bounds: tuple[float, float] | None = None  # the range the mean (or difference) can take
 
     def __post_init__(self):
         if self.kind not in KINDS or self.sense not in SENSES:
             raise ValueError(f"test {self.name!r}: kind {self.kind!r} / sense {self.sense!r} unknown")
         if (self.kind == "difference") != bool(self.baseline):
             raise ValueError(f"test {self.name!r}: a baseline belongs to a difference, and only to one")
-        if self.bounds is not None and not (self.kind == "mean" and self.bounds[0] < self.threshold < self.bounds[1]):
+        ranged = self.kind in ("mean", "difference")
+        if self.bounds is not None and not (ranged and self.bounds[0] < self.threshold < self.bounds[1]):
             raise ValueError(
-                f"test {self.name!r}: bounds {self.bounds} belong to a mean whose threshold is inside them"
+                f"test {self.name!r}: bounds {self.bounds} belong to a mean or difference with its threshold inside"
             )
 
     @property
@@ -292,8 +295,15 @@ def mean(
     return Test(name, "mean", values, threshold, sense, seeds, undecidable=undecidable, bounds=bounds)
 
 
-def difference(name: str, per_seed: dict, baseline: dict, threshold: float = 0.0, sense: str = ">") -> Test:
-    """mean(per_seed) - mean(baseline) (Welch interval) against ``threshold``."""
+def difference(
+    name: str,
+    per_seed: dict,
+    baseline: dict,
+    threshold: float = 0.0,
+    sense: str = ">",
+    bounds: tuple[float, float] | None = None,
+) -> Test:
+    """mean(per_seed) - mean(baseline) (Welch interval, cut to ``bounds``) against ``threshold``."""
     a, b = tuple(per_seed), tuple(baseline)
     return Test(
         name,
@@ -304,6 +314,7 @@ def difference(name: str, per_seed: dict, baseline: dict, threshold: float = 0.0
         a,
         tuple(float(baseline[s]) for s in b),
         b,
+        bounds=bounds,
     )
 
 

@@ -27,7 +27,7 @@ from . import reference as ref
 from .errors import CtlrlError, UsageError
 from .schema import FieldError
 from .spec import DEFAULT_PROFILE, PROFILES, load, parse_seeds
-from .store import Store, alive
+from .store import Store, alive, progress
 
 # ``runner`` (and with it torch) is imported by the commands that run something: ``ctlrl list``,
 # ``show``, ``status`` and ``--help`` load no torch (README: "Layout").
@@ -351,7 +351,8 @@ def _print_plan(stages, jobs: int, force: bool) -> None:
 @app.command()
 @guarded
 def status(name: str | None = typer.Argument(None), profile: Profile | None = typer.Option(None)):
-    """Stored runs with their status, steps, wall time and provenance."""
+    """Stored runs with their status, steps, wall time (a running run's so far, and an estimate of the time
+    left at its rate so far) and provenance."""
     store = _store(create=False)
     table = Table(title=str(store.path))
     for col in (
@@ -362,6 +363,7 @@ def status(name: str | None = typer.Argument(None), profile: Profile | None = ty
         "status",
         "steps",
         "wall s",
+        "left",
         "threads",
         "commit",
         "id",
@@ -379,8 +381,9 @@ def status(name: str | None = typer.Argument(None), profile: Profile | None = ty
                 f"solves on {summary['fallback_systems']:.0f} systems"
             )
         status_ = r["status"]
+        wall, left = progress(r)
         if status_ == "running" and not alive(r):
-            status_ = "stale"  # its driver is gone; 'ctlrl run' resumes it
+            status_, left = "stale", None  # its driver is gone; 'ctlrl run' resumes it
         table.add_row(
             r["experiment"],
             r["variant"],
@@ -388,7 +391,8 @@ def status(name: str | None = typer.Argument(None), profile: Profile | None = ty
             str(r["seed"]),
             status_,
             str(r["steps_done"]),
-            f"{r['wall_s'] or 0:.1f}",
+            f"{wall:.1f}",
+            "" if left is None else f"~{left / 60:.0f} min",
             r["threads"] or "",
             (r["git_commit"] or "")[:10],
             r["id"],

@@ -108,6 +108,19 @@ def alive(row: dict | None) -> bool:
     return now() - (row["heartbeat_at"] or 0) < stale_after_s()
 
 
+def progress(row: dict) -> tuple[float, float | None]:
+    """A run's wall time so far (its finished segments plus, while running, the current one up to its last
+    heartbeat) and, for a running run, an estimate of the seconds left: the protocol's steps still to do at
+    the run's average rate so far (steps recomputed after a resume count as time, so it errs long)."""
+    wall = (row["wall_s"] or 0.0) + (
+        (row["heartbeat_at"] or 0.0) - row["started_at"] if row["status"] == "running" and row["started_at"] else 0.0
+    )
+    total = json.loads(row["config"] or "{}").get("protocol", {}).get("steps")
+    if row["status"] != "running" or not total or not row["steps_done"] or wall <= 0:
+        return wall, None
+    return wall, max(0.0, total - row["steps_done"]) * wall / row["steps_done"]
+
+
 def owned_elsewhere(row: dict | None) -> bool:
     """A running row whose live driver is another process than this one: not ours to touch."""
     return alive(row) and row.get("driver") != driver_id()

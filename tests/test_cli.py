@@ -255,3 +255,37 @@ def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_port
     write(0.01, 0.01)  # and a real difference: red
     result = cli("check", "chapter3-lqr", "--profile", "smoke", "--reference", ref_file)
     assert result.exit_code == 1 and "summary.good_fraction" in result.output
+
+
+def test_status_shows_a_running_run_s_wall_so_far_and_the_time_left(cli):
+    from ctlrl.store import now
+
+    store = Store(cli.db)
+    t = now()
+    base = {
+        "experiment": "chapter6-phi1",
+        "variant": "case2",
+        "profile": "paper",
+        "config": '{"protocol": {"steps": 600000}}',
+    }
+    store.db["runs"].insert_all(
+        [
+            {
+                **base,
+                "id": "r0",
+                "seed": 0,
+                "status": "running",
+                "started_at": t - 1200,
+                "heartbeat_at": t,
+                "wall_s": 0.0,
+            },
+            {**base, "id": "r1", "seed": 1, "status": "running", "started_at": t - 9e4, "heartbeat_at": t - 9e4 + 600},
+        ],
+        alter=True,
+    )
+    store.db["runs"].update("r0", {"steps_done": 200000})  # 1200 s for a third: ~40 min left
+    store.db["runs"].update("r1", {"steps_done": 100000, "wall_s": 0.0})  # its heartbeat is a day old: stale
+    store.close()
+    rows = [[c.strip() for c in line.split("│")[1:-1]] for line in cli("status").output.splitlines() if "│" in line]
+    by_seed = {row[3]: row[4:8] for row in rows}  # status, steps, wall s, left
+    assert by_seed == {"0": ["running", "200000", "1200.0", "~40 min"], "1": ["stale", "100000", "600.0", ""]}

@@ -3,7 +3,7 @@ import sqlite3
 import pytest
 
 from ctlrl import spec
-from ctlrl.store import SCHEMA_VERSION, Store, StoreError
+from ctlrl.store import SCHEMA_VERSION, Store, StoreError, progress
 
 
 def test_round_trip(tmp_path):
@@ -84,3 +84,13 @@ def test_the_regression_check_reads_a_stored_nan_as_nan():
     assert len(compared) == 1 and diffs == []
     compared, diffs = reference.compare(doc([None, -3.0]), doc([-2.0, -3.0]))
     assert len(diffs) == 1 and "return_satisfying" in diffs[0]
+
+
+def test_progress_counts_the_running_segment_and_estimates_the_time_left():
+    row = {"status": "running", "wall_s": 100.0, "started_at": 1000.0, "heartbeat_at": 1300.0, "steps_done": 400}
+    row["config"] = '{"protocol": {"steps": 1000}}'
+    wall, left = progress(row)  # 100 s before a resume + 300 s since: 400 s for 400 steps, 600 to go
+    assert wall == 400.0 and left == 600.0
+    assert progress({**row, "status": "finished", "started_at": None, "wall_s": 450.0}) == (450.0, None)
+    assert progress({**row, "steps_done": 0}) == (400.0, None)  # no rate yet
+    assert progress({**row, "config": '{"protocol": {}}'}) == (400.0, None)  # a job without a step count

@@ -554,7 +554,7 @@ experiments:
     profiles:
       smoke: {protocol: {steps: 3000, eval_every: 1500, eval_episodes: 4, checkpoint_every: 1000, record_trajectories: 1}, seeds: 1,
               agent: {params: {warmup_steps: 500}}}
-      quick: {protocol: {steps: 300000, eval_every: 10000, eval_episodes: 100}, seeds: 1}
+      quick: {protocol: {steps: 300000, eval_every: 10000, eval_episodes: 100}, seeds: 3}
   chapter5-sac:
     <<: *ch5
     description: Same as chapter5-td3 with SAC (H0 = -2, alpha0 = 1) (Figs 5.12/5.13)

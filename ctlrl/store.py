@@ -331,7 +331,8 @@ class Store:
             row.update(created_at=t, steps_done=0, wall_s=0.0)
             self.db["runs"].insert(row)
         else:
-            self.db["runs"].update(spec.id, row)
+            # a segment whose driver died (still 'running') keeps its time up to its last heartbeat
+            self.db["runs"].update(spec.id, {**row, "wall_s": progress(existing)[0]})
 
     def twin(self, spec, status: str = "finished") -> dict | None:
         """A run other than ``spec`` with the same work key (the same computation) and this status."""

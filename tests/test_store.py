@@ -25,6 +25,22 @@ def test_round_trip(tmp_path):
     assert store.db.journal_mode == "wal"
 
 
+def test_resuming_a_dead_drivers_run_keeps_its_segment_wall_time(tmp_path):
+    store = Store(tmp_path / "r.db")
+    run = spec.load()["chapter3-lqr"].runs("smoke")[0]
+    prov = {"git_commit": "", "versions": "{}", "host": ""}
+    with store.transaction():
+        store.start_run(run, "t", prov)
+        store.db["runs"].update(run.id, {"wall_s": 50.0, "started_at": 1000.0, "heartbeat_at": 1300.0})
+        store.start_run(run, "t", prov)  # its driver was killed mid-segment: 300 s to its last heartbeat
+    assert store.run(run.id)["wall_s"] == 350.0
+    with store.transaction():
+        store.set_status([run.id], "interrupted")  # a segment that ended cleanly adds its time once
+        wall = store.run(run.id)["wall_s"]
+        store.start_run(run, "t", prov)
+    assert store.run(run.id)["wall_s"] == wall
+
+
 def test_failed_transaction_writes_nothing(tmp_path):
     store = Store(tmp_path / "r.db")
     run = spec.load()["chapter3-lqr"].runs("smoke")[0]

@@ -46,7 +46,7 @@ experiments:
                gamma: 0.99, noise: ou, noise_theta: 0.15, noise_sigma: 0.3, grad_clip: 1.0}
     protocol: {steps: 30000, eval_every: 5000, eval_episodes: 1, eval_x0: [pi, 0], eval_steps: 1000,
                checkpoint_every: 10000}
-    seeds: [0]
+    seeds: [0, 1, 2]  # the stage-1 seeds of the `reproduced` source (claims/chapter3.py)
     variants:
       v1: {system: {params: {xi1: 0.0, xi2: 5.0}}, agent: {params: {lr: 5.0e-4}}}
       v2: {system: {params: {xi1: 1.0, xi2: 5.0}}, agent: {params: {lr: 5.0e-5}}}
@@ -109,7 +109,9 @@ experiments:
     system: {name: xi-pendulum, params: {x0: [pi, 0]}}
     agent: {algo: naf-select, params: {pretrained: v1}}
     protocol: {steps: 1000}
-    seeds: [0]
+    seeds: [0, 1, 2]  # seed s: the selection among candidates 3s .. 3s + 2 (jobs/chapter3.py SelectedNAFJob)
+    profiles:
+      smoke: {seeds: [0]}
     variants:
       v1: {system: {params: {xi1: 0.0, xi2: 5.0}}, agent: {params: {pretrained: v1}}}
       v2: {system: {params: {xi1: 1.0, xi2: 5.0}}, agent: {params: {pretrained: v2}}}
@@ -130,7 +132,7 @@ experiments:
     label: "project's + L2 + spread, best of 3"
     agent: {algo: naf-select, params: {pretrained: v1, pretrain: chapter3-pretrain-l2-spread}}
     profiles:
-      smoke: {agent: {params: {candidates: [0]}}}  # one candidate: chapter3-pretrain-l2-spread runs seed 0 at smoke
+      smoke: {agent: {params: {candidates: [0]}}, seeds: [0]}  # one candidate: chapter3-pretrain-l2-spread runs seed 0 at smoke
 
   chapter3-authors:
     description: >-
@@ -165,6 +167,14 @@ experiments:
       authors: {label: authors' networks, agent: {params: {stage1: authors}}}
       selected: {label: "project's, best of 3", agent: {params: {stage1: selected}}}
       spread: {label: "project's + L2 + spread, best of 3", agent: {params: {stage1: spread}}}
+      # The trained sources on stage-1 seeds 1 and 2 (a selection's seed: its own disjoint candidates):
+      # the claims read a source over its 3 stage-1 seeds (claims/chapter3.py); no figure, not at smoke.
+      reproduced-s1: &s1 {figures: [], agent: {params: {stage1_seed: 1}}, profiles: {smoke: {seeds: []}}}
+      reproduced-s2: &s2 {figures: [], agent: {params: {stage1_seed: 2}}, profiles: {smoke: {seeds: []}}}
+      selected-s1: {<<: *s1, agent: {params: {stage1: selected, stage1_seed: 1}}}
+      selected-s2: {<<: *s2, agent: {params: {stage1: selected, stage1_seed: 2}}}
+      spread-s1: {<<: *s1, agent: {params: {stage1: spread, stage1_seed: 1}}}
+      spread-s2: {<<: *s2, agent: {params: {stage1: spread, stage1_seed: 2}}}
     profiles:
       smoke: {agent: {params: {resolution: 11}}}
 
@@ -267,6 +277,19 @@ experiments:
                      agent: {params: {basis: [v1, v2, v3, v4], stage1: spread}}}
       case2-spread: {figures: ['3.8'], label: "project's + L2 + spread, best of 3",
                      agent: {params: {basis: [v5, v6, v7, v8], stage1: spread}}}
+      # stage-1 seeds 1 and 2 of the trained sources (no figure, not at smoke)
+      case1-s1: {<<: *s1, agent: {params: {basis: [v1, v2, v3, v4], stage1_seed: 1}}}
+      case1-s2: {<<: *s2, agent: {params: {basis: [v1, v2, v3, v4], stage1_seed: 2}}}
+      case1-selected-s1: {<<: *s1, agent: {params: {basis: [v1, v2, v3, v4], stage1: selected, stage1_seed: 1}}}
+      case1-selected-s2: {<<: *s2, agent: {params: {basis: [v1, v2, v3, v4], stage1: selected, stage1_seed: 2}}}
+      case1-spread-s1: {<<: *s1, agent: {params: {basis: [v1, v2, v3, v4], stage1: spread, stage1_seed: 1}}}
+      case1-spread-s2: {<<: *s2, agent: {params: {basis: [v1, v2, v3, v4], stage1: spread, stage1_seed: 2}}}
+      case2-s1: {<<: *s1, agent: {params: {basis: [v5, v6, v7, v8], stage1_seed: 1}}}
+      case2-s2: {<<: *s2, agent: {params: {basis: [v5, v6, v7, v8], stage1_seed: 2}}}
+      case2-selected-s1: {<<: *s1, agent: {params: {basis: [v5, v6, v7, v8], stage1: selected, stage1_seed: 1}}}
+      case2-selected-s2: {<<: *s2, agent: {params: {basis: [v5, v6, v7, v8], stage1: selected, stage1_seed: 2}}}
+      case2-spread-s1: {<<: *s1, agent: {params: {basis: [v5, v6, v7, v8], stage1: spread, stage1_seed: 1}}}
+      case2-spread-s2: {<<: *s2, agent: {params: {basis: [v5, v6, v7, v8], stage1: spread, stage1_seed: 2}}}
 
   chapter3-varying:
     description: >-
@@ -298,6 +321,19 @@ experiments:
                       agent: {params: {stage1: spread}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling-spread: {figures: ['3.11'], label: "project's + L2 + spread, best of 3",
                        agent: {params: {stage1: spread}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      # stage-1 seeds 1 and 2 of the trained sources (no figure, not at smoke)
+      rising-s1: {<<: *s1, agent: {params: {stage1_seed: 1}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      rising-s2: {<<: *s2, agent: {params: {stage1_seed: 2}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      rising-selected-s1: {<<: *s1, agent: {params: {stage1: selected, stage1_seed: 1}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      rising-selected-s2: {<<: *s2, agent: {params: {stage1: selected, stage1_seed: 2}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      rising-spread-s1: {<<: *s1, agent: {params: {stage1: spread, stage1_seed: 1}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      rising-spread-s2: {<<: *s2, agent: {params: {stage1: spread, stage1_seed: 2}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      falling-s1: {<<: *s1, agent: {params: {stage1_seed: 1}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      falling-s2: {<<: *s2, agent: {params: {stage1_seed: 2}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      falling-selected-s1: {<<: *s1, agent: {params: {stage1: selected, stage1_seed: 1}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      falling-selected-s2: {<<: *s2, agent: {params: {stage1: selected, stage1_seed: 2}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      falling-spread-s1: {<<: *s1, agent: {params: {stage1: spread, stage1_seed: 1}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      falling-spread-s2: {<<: *s2, agent: {params: {stage1: spread, stage1_seed: 2}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
     profiles:
       smoke: {seeds: 2, protocol: {steps: 300}}  # 40 runs of 1000 steps were a third of `ctlrl check`
 
@@ -312,7 +348,8 @@ experiments:
     protocol: {steps: 1000, trace: true}
     seeds: [0]
     variants:
-      scratch: {figures: ['3.12'], agent: {params: {init_from: "", noise: decay}}}
+      scratch: {figures: ['3.12'], agent: {params: {init_from: "", noise: decay}}, seeds: 3,
+                profiles: {smoke: {seeds: [0]}}}  # no stage 1: its seeds are the spread 3.12 reads
       rising:
         figures: ['3.13']
         label: project's stage 1
@@ -353,6 +390,55 @@ experiments:
         label: "project's + L2 + spread, best of 3"
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated, stage1: spread}}
+      # stage-1 seeds 1 and 2 of the trained sources (no figure, not at smoke)
+      rising-s1:
+        <<: *s1
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1_seed: 1}}
+      rising-s2:
+        <<: *s2
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1_seed: 2}}
+      rising-selected-s1:
+        <<: *s1
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1: selected, stage1_seed: 1}}
+      rising-selected-s2:
+        <<: *s2
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1: selected, stage1_seed: 2}}
+      rising-spread-s1:
+        <<: *s1
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1: spread, stage1_seed: 1}}
+      rising-spread-s2:
+        <<: *s2
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1: spread, stage1_seed: 2}}
+      falling-s1:
+        <<: *s1
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1_seed: 1}}
+      falling-s2:
+        <<: *s2
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1_seed: 2}}
+      falling-selected-s1:
+        <<: *s1
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1: selected, stage1_seed: 1}}
+      falling-selected-s2:
+        <<: *s2
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1: selected, stage1_seed: 2}}
+      falling-spread-s1:
+        <<: *s1
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1: spread, stage1_seed: 1}}
+      falling-spread-s2:
+        <<: *s2
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1: spread, stage1_seed: 2}}
 
   # Chapter 4: DDPG (Algorithm 2) controlling a plant over a network with random delays. Episodes of
   # 400 steps (t in [0, 25], Delta = 2^-4) from random initial states; after every episode the learning

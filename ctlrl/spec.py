@@ -280,7 +280,10 @@ def _cycle(data: Any, path: tuple = (), seen: frozenset = frozenset()) -> tuple 
 
 
 def parse_seeds(value: Any) -> list[int]:
-    """A list of ints, a count n (-> 0..n-1), or CLI text '0,1,2' / '0-4'."""
+    """A list of ints, a count n (-> 0..n-1), or CLI text '0,1,2' / '0-4'. The empty list ``[]`` is a
+    variant that does not run at a profile (e.g. the extra stage-1 seeds of Chapter 3 at smoke)."""
+    if value == []:
+        return []
     if isinstance(value, bool):
         raise FieldError(f"expected a list of seeds or a count, got {value!r}")
     if isinstance(value, int):

@@ -33,10 +33,11 @@ STAGE1 = {
     "selected": "chapter3-pretrain-selected",
     "spread": "chapter3-pretrain-spread-selected",
 }
-"""Where the basis networks come from: the project's own NAF pre-training (seed 0), the authors' published
+"""Where the basis networks come from: the project's own NAF pre-training, the authors' published
 networks, the project's pre-training with the best of several seeds per virtual system kept, or the same
 selection over the project's revised pre-training (L2 on mu's pre-activation, spread starts)."""
 PRETRAIN = STAGE1["reproduced"]
+TRAINED = ("reproduced", "selected", "spread")  # the sources a training seed moves: each has stage-1 seeds
 
 
 def _names(value):
@@ -57,6 +58,32 @@ def _stage1_field():
     )
 
 
+def _stage1_seed_field():
+    return Field(
+        "int",
+        0,
+        added=True,
+        doc="which stage-1 seed the basis comes from: the seed of the chapter3-pretrain run (reproduced), or of "
+        "the selection run (selected, spread: its seed-th disjoint set of candidates, SelectedNAFJob); "
+        "the authors' networks have one (0)",
+    )
+
+
+def _check_stage1_seed(config: dict) -> None:
+    p = config["agent"]["params"]
+    if p["stage1_seed"] < 0:
+        raise FieldError(f"agent.params.stage1_seed: expected a seed >= 0, got {p['stage1_seed']}")
+    if p["stage1_seed"] and p["stage1"] not in TRAINED:
+        raise FieldError(
+            f"agent.params.stage1_seed: the {p['stage1']} stage 1 has one seed (0), got {p['stage1_seed']}"
+        )
+
+
+def stage1_runs(p: dict, names: list[str]) -> list[tuple[str, str, int]]:
+    """The stage-1 runs (experiment, variant, seed) whose networks form the basis ``names``."""
+    return [(STAGE1[p["stage1"]], n, p["stage1_seed"]) for n in names]
+
+
 def load_basis(task, names: list[str]):
     """The stage-1 NAF networks as one NAF whose N members are the named virtual systems."""
     import torch
@@ -64,8 +91,8 @@ def load_basis(task, names: list[str]):
     from ..agents.base import HyperParams
     from ..agents.naf import NAF
 
-    source = STAGE1[task.config["agent"]["params"]["stage1"]]
-    states = [_member_network(task, f"{source}/{n}/0") for n in names]
+    p = task.config["agent"]["params"]
+    states = [_member_network(task, "/".join(map(str, key))) for key in stage1_runs(p, names)]
     weights = [k for k in states[0] if k.endswith("weight")]
     sizes = [states[0][weights[0]].shape[1]] + [states[0][w].shape[2] for w in weights]
     act_dim = 1
@@ -154,7 +181,11 @@ class _Basis(Job):
     def requires(cls, config):
         p = config["agent"]["params"]
         names = [p[cls.basis_key]] if isinstance(p[cls.basis_key], str) else p[cls.basis_key]
-        return [(STAGE1[p["stage1"]], n, 0) for n in names if n]
+        return stage1_runs(p, [n for n in names if n])
+
+    @classmethod
+    def check_config(cls, config):
+        _check_stage1_seed(config)
 
 
 class NAFScoreJob(_Basis):
@@ -163,6 +194,7 @@ class NAFScoreJob(_Basis):
     params = {
         "basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
         "stage1": _stage1_field(),
+        "stage1_seed": _stage1_seed_field(),
     }
     protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15)")}
 
@@ -192,6 +224,7 @@ class NAFPolicyMapJob(_Basis):
     params = {
         "basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
         "stage1": _stage1_field(),
+        "stage1_seed": _stage1_seed_field(),
         "x2_max": Field("float", 8.0),
         "resolution": Field("int", 61, size=True),
     }
@@ -246,10 +279,13 @@ class SelectedNAFJob(Job):
     the network whose greedy policy scores best (3.15) on that system from x0 is kept (the first on a
     tie); its checkpoint is what the stage-2 jobs load. Every candidate's score and the chosen seed are
     stored. The text gives 2e4-4e4 interactions per system (Sec. 3.3) and no selection rule; this is
-    the project's, an explicit setting (README: choices)."""
+    the project's, an explicit setting (README: choices).
+
+    The run's seed s names an independent selection: the candidates shifted by s times their count
+    (seed 0: 0, 1, 2; seed 1: 3, 4, 5; seed 2: 6, 7, 8), so the selections of different seeds share no
+    pre-training run (``candidate_seeds``). Nothing random happens in the job itself."""
 
     name = "naf-select"
-    deterministic = True
     systems = ("xi-pendulum",)
     params = {
         "pretrained": Field("str", required=True, doc="the variant (virtual system) of `pretrain` whose seeds compete"),
@@ -265,10 +301,22 @@ class SelectedNAFJob(Job):
     }
     protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15) on its own system")}
 
+    @staticmethod
+    def candidate_seeds(candidates: list[int], seed: int) -> list[int]:
+        """The pre-training seeds that compete in selection ``seed``: disjoint for different seeds."""
+        return [int(c) + seed * len(candidates) for c in candidates]
+
     @classmethod
     def requires(cls, config):
         p = config["agent"]["params"]
-        return [(p["pretrain"], p["pretrained"], int(s)) for s in p["candidates"]]
+        # the catalog's name check resolves a variant without a seed: any seed names the same experiments
+        seeds = cls.candidate_seeds(p["candidates"], config.get("seed", 0))
+        return [(p["pretrain"], p["pretrained"], s) for s in seeds]
+
+    @classmethod
+    def batches_seeds(cls, config):
+        """No: each seed loads its own candidates (a task of one seed; the job is a few rollouts)."""
+        return False
 
     def run(self, task, ctx):
         import torch
@@ -277,7 +325,8 @@ class SelectedNAFJob(Job):
         from ..agents.naf import NAF
 
         p, sp = task.config["agent"]["params"], task.config["system"]["params"]
-        seeds = [int(s) for s in p["candidates"]]
+        (seed,) = task.seeds
+        seeds = self.candidate_seeds(p["candidates"], seed)
         states = [_member_network(task, f"{p['pretrain']}/{p['pretrained']}/{s}") for s in seeds]
         nets = NAF(list(range(len(seeds))), 3, 1, HyperParams(hidden=[128] * 4, act_scale=1.0))
         nets.net.load_state_dict({k: torch.cat([st[k] for st in states]) for k in states[0]})
@@ -327,12 +376,16 @@ def _noise_params():
 class Exploration:
     """The stage-2 / online exploration noise (Sec. 3.3.1 / 3.3.2) of B systems, one N(0, 1) stream each.
 
-    A draw is taken every step whatever the kind, so the kinds see the same normals. ``gated-hold``
+    A draw is taken every step whatever the kind, so the kinds see the same normals. On stage-1 seed
+    k > 0 the streams are the purpose's with k appended: the noise seeds of different stage-1 seeds are
+    independent, so a mean over stage-1 seeds averages independent runs. ``gated-hold``
     follows the authors' scripts (Variation_5_50/environment.py: ``noise`` is redrawn only while
     ||x|| >= 0.05 and added as it is below); ``gated`` is the text's reading (no noise below 0.05).
     """
 
     def __init__(self, p: dict, streams: list[int], purpose: str):
+        if p["stage1_seed"]:  # noise seed s of another stage-1 seed draws other numbers than s of seed 0
+            purpose = f"{purpose}/stage1-seed-{p['stage1_seed']}"
         self.p, self.stream = p, Stream(streams, purpose, "normal", 1)
         self.held = np.zeros(len(streams))
 
@@ -371,6 +424,7 @@ class LinearQJob(_Basis):
         "eps_w": Field("float", 1e-9),
         "gamma": Field("float", 0.99),
         "stage1": _stage1_field(),
+        "stage1_seed": _stage1_seed_field(),
         **_noise_params(),
     }
     protocol = {
@@ -472,6 +526,7 @@ class NAFOnlineJob(_Basis):
         "grad_clip": Field("float", 1.0),
         "hidden": Field("list[int]", [128] * 4),
         "stage1": _stage1_field(),
+        "stage1_seed": _stage1_seed_field(),
         **_noise_params(),
     }
     protocol = {"steps": Field("int", 1000, size=True), "trace": Field("bool", True)}

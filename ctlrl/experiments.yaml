@@ -167,14 +167,18 @@ experiments:
       authors: {label: authors' networks, agent: {params: {stage1: authors}}}
       selected: {label: "project's, best of 3", agent: {params: {stage1: selected}}}
       spread: {label: "project's + L2 + spread, best of 3", agent: {params: {stage1: spread}}}
-      # The trained sources on stage-1 seeds 1 and 2 (a selection's seed: its own disjoint candidates):
-      # the claims read a source over its 3 stage-1 seeds (claims/chapter3.py); no figure, not at smoke.
+      # The trained sources on stage-1 seeds 1-3 (a selection's seed: its own disjoint candidates): the
+      # claims read a source over its 4 stage-1 seeds (claims/chapter3.py: 4 agreeing seeds are the fewest
+      # a verdict of no spread can rest on, claims/rule.py); no figure, not at smoke.
       reproduced-s1: &s1 {figures: [], agent: {params: {stage1_seed: 1}}, profiles: {smoke: {seeds: []}}}
       reproduced-s2: &s2 {figures: [], agent: {params: {stage1_seed: 2}}, profiles: {smoke: {seeds: []}}}
+      reproduced-s3: &s3 {figures: [], agent: {params: {stage1_seed: 3}}, profiles: {smoke: {seeds: []}}}
       selected-s1: {<<: *s1, agent: {params: {stage1: selected, stage1_seed: 1}}}
       selected-s2: {<<: *s2, agent: {params: {stage1: selected, stage1_seed: 2}}}
+      selected-s3: {<<: *s3, agent: {params: {stage1: selected, stage1_seed: 3}}}
       spread-s1: {<<: *s1, agent: {params: {stage1: spread, stage1_seed: 1}}}
       spread-s2: {<<: *s2, agent: {params: {stage1: spread, stage1_seed: 2}}}
+      spread-s3: {<<: *s3, agent: {params: {stage1: spread, stage1_seed: 3}}}
     profiles:
       smoke: {agent: {params: {resolution: 11}}}
 
@@ -200,6 +204,11 @@ experiments:
     agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4]}}
     protocol: {steps: 1000}
     seeds: 3  # noise seeds per system (the dissertation shows one run): a verdict needs a spread (claims/rule.py)
+    variants:
+      <<: *stage1
+      # the authors' networks are one stage 1: its noise seeds are the spread, and 4 agreeing ones are the
+      # fewest a verdict of no spread rests on (claims/rule.py); the trained sources read 4 stage-1 seeds
+      authors: {label: authors' networks, agent: {params: {stage1: authors}}, seeds: 4}
     profiles:
       smoke: {grid: {xi1: {num: 3}, xi2: {num: 5}}, seeds: 1}
   chapter3-case2:
@@ -250,6 +259,7 @@ experiments:
     agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4, v5, v6, v7, v8]}}
     grid: {xi1: [0.05, 0.95], xi2: [5.5]}
     seeds: 10
+    variants: *stage1  # 10 noise seeds for every source, the authors' too
     profiles:
       smoke: {seeds: 2}
       quick: {}
@@ -265,9 +275,9 @@ experiments:
     variants:
       case1: {figures: ['3.7'], label: project's stage 1, agent: {params: {basis: [v1, v2, v3, v4]}}}
       case2: {figures: ['3.8'], label: project's stage 1, agent: {params: {basis: [v5, v6, v7, v8]}}}
-      case1-authors: {figures: ['3.7'], label: authors' networks,
+      case1-authors: {figures: ['3.7'], label: authors' networks, seeds: 4,
                       agent: {params: {basis: [v1, v2, v3, v4], stage1: authors}}}
-      case2-authors: {figures: ['3.8'], label: authors' networks,
+      case2-authors: {figures: ['3.8'], label: authors' networks, seeds: 4,
                       agent: {params: {basis: [v5, v6, v7, v8], stage1: authors}}}
       case1-selected: {figures: ['3.7'], label: "project's, best of 3",
                        agent: {params: {basis: [v1, v2, v3, v4], stage1: selected}}}
@@ -277,19 +287,25 @@ experiments:
                      agent: {params: {basis: [v1, v2, v3, v4], stage1: spread}}}
       case2-spread: {figures: ['3.8'], label: "project's + L2 + spread, best of 3",
                      agent: {params: {basis: [v5, v6, v7, v8], stage1: spread}}}
-      # stage-1 seeds 1 and 2 of the trained sources (no figure, not at smoke)
+      # stage-1 seeds 1-3 of the trained sources (no figure, not at smoke)
       case1-s1: {<<: *s1, agent: {params: {basis: [v1, v2, v3, v4], stage1_seed: 1}}}
       case1-s2: {<<: *s2, agent: {params: {basis: [v1, v2, v3, v4], stage1_seed: 2}}}
+      case1-s3: {<<: *s3, agent: {params: {basis: [v1, v2, v3, v4], stage1_seed: 3}}}
       case1-selected-s1: {<<: *s1, agent: {params: {basis: [v1, v2, v3, v4], stage1: selected, stage1_seed: 1}}}
       case1-selected-s2: {<<: *s2, agent: {params: {basis: [v1, v2, v3, v4], stage1: selected, stage1_seed: 2}}}
+      case1-selected-s3: {<<: *s3, agent: {params: {basis: [v1, v2, v3, v4], stage1: selected, stage1_seed: 3}}}
       case1-spread-s1: {<<: *s1, agent: {params: {basis: [v1, v2, v3, v4], stage1: spread, stage1_seed: 1}}}
       case1-spread-s2: {<<: *s2, agent: {params: {basis: [v1, v2, v3, v4], stage1: spread, stage1_seed: 2}}}
+      case1-spread-s3: {<<: *s3, agent: {params: {basis: [v1, v2, v3, v4], stage1: spread, stage1_seed: 3}}}
       case2-s1: {<<: *s1, agent: {params: {basis: [v5, v6, v7, v8], stage1_seed: 1}}}
       case2-s2: {<<: *s2, agent: {params: {basis: [v5, v6, v7, v8], stage1_seed: 2}}}
+      case2-s3: {<<: *s3, agent: {params: {basis: [v5, v6, v7, v8], stage1_seed: 3}}}
       case2-selected-s1: {<<: *s1, agent: {params: {basis: [v5, v6, v7, v8], stage1: selected, stage1_seed: 1}}}
       case2-selected-s2: {<<: *s2, agent: {params: {basis: [v5, v6, v7, v8], stage1: selected, stage1_seed: 2}}}
+      case2-selected-s3: {<<: *s3, agent: {params: {basis: [v5, v6, v7, v8], stage1: selected, stage1_seed: 3}}}
       case2-spread-s1: {<<: *s1, agent: {params: {basis: [v5, v6, v7, v8], stage1: spread, stage1_seed: 1}}}
       case2-spread-s2: {<<: *s2, agent: {params: {basis: [v5, v6, v7, v8], stage1: spread, stage1_seed: 2}}}
+      case2-spread-s3: {<<: *s3, agent: {params: {basis: [v5, v6, v7, v8], stage1: spread, stage1_seed: 3}}}
 
   chapter3-varying:
     description: >-
@@ -304,9 +320,11 @@ experiments:
     variants:
       rising: {figures: ['3.10'], label: project's stage 1, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling: {figures: ['3.11'], label: project's stage 1, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
-      rising-authors: {figures: ['3.10'], label: authors' networks, agent: {params: {stage1: authors}},
+      # the authors' networks: 16 noise seeds, the fewest whose share can clear 0.8 (16 of 16: Wilson
+      # [0.81, 1]); the trained sources read 4 stage-1 seeds of 10 noise seeds each (claims/chapter3.py)
+      rising-authors: {figures: ['3.10'], label: authors' networks, agent: {params: {stage1: authors}}, seeds: 16,
                        system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
-      falling-authors: {figures: ['3.11'], label: authors' networks, agent: {params: {stage1: authors}},
+      falling-authors: {figures: ['3.11'], label: authors' networks, agent: {params: {stage1: authors}}, seeds: 16,
                         system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
       # beyond the figure: 3.11's run with the text's noise (none below the gate), to show how much the
       # knife-edge "returns below 0.05" turns on the held noise of the authors' scripts
@@ -321,19 +339,25 @@ experiments:
                       agent: {params: {stage1: spread}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling-spread: {figures: ['3.11'], label: "project's + L2 + spread, best of 3",
                        agent: {params: {stage1: spread}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
-      # stage-1 seeds 1 and 2 of the trained sources (no figure, not at smoke)
+      # stage-1 seeds 1-3 of the trained sources (no figure, not at smoke)
       rising-s1: {<<: *s1, agent: {params: {stage1_seed: 1}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       rising-s2: {<<: *s2, agent: {params: {stage1_seed: 2}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      rising-s3: {<<: *s3, agent: {params: {stage1_seed: 3}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       rising-selected-s1: {<<: *s1, agent: {params: {stage1: selected, stage1_seed: 1}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       rising-selected-s2: {<<: *s2, agent: {params: {stage1: selected, stage1_seed: 2}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      rising-selected-s3: {<<: *s3, agent: {params: {stage1: selected, stage1_seed: 3}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       rising-spread-s1: {<<: *s1, agent: {params: {stage1: spread, stage1_seed: 1}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       rising-spread-s2: {<<: *s2, agent: {params: {stage1: spread, stage1_seed: 2}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
+      rising-spread-s3: {<<: *s3, agent: {params: {stage1: spread, stage1_seed: 3}}, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling-s1: {<<: *s1, agent: {params: {stage1_seed: 1}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
       falling-s2: {<<: *s2, agent: {params: {stage1_seed: 2}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      falling-s3: {<<: *s3, agent: {params: {stage1_seed: 3}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
       falling-selected-s1: {<<: *s1, agent: {params: {stage1: selected, stage1_seed: 1}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
       falling-selected-s2: {<<: *s2, agent: {params: {stage1: selected, stage1_seed: 2}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      falling-selected-s3: {<<: *s3, agent: {params: {stage1: selected, stage1_seed: 3}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
       falling-spread-s1: {<<: *s1, agent: {params: {stage1: spread, stage1_seed: 1}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
       falling-spread-s2: {<<: *s2, agent: {params: {stage1: spread, stage1_seed: 2}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
+      falling-spread-s3: {<<: *s3, agent: {params: {stage1: spread, stage1_seed: 3}}, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
     profiles:
       smoke: {seeds: 2, protocol: {steps: 300}}  # 40 runs of 1000 steps were a third of `ctlrl check`
 
@@ -390,7 +414,7 @@ experiments:
         label: "project's + L2 + spread, best of 3"
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated, stage1: spread}}
-      # stage-1 seeds 1 and 2 of the trained sources (no figure, not at smoke)
+      # stage-1 seeds 1-3 of the trained sources (no figure, not at smoke)
       rising-s1:
         <<: *s1
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
@@ -399,6 +423,10 @@ experiments:
         <<: *s2
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
         agent: {params: {init_from: v2, noise: gated, stage1_seed: 2}}
+      rising-s3:
+        <<: *s3
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1_seed: 3}}
       rising-selected-s1:
         <<: *s1
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
@@ -407,6 +435,10 @@ experiments:
         <<: *s2
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
         agent: {params: {init_from: v2, noise: gated, stage1: selected, stage1_seed: 2}}
+      rising-selected-s3:
+        <<: *s3
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1: selected, stage1_seed: 3}}
       rising-spread-s1:
         <<: *s1
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
@@ -415,6 +447,10 @@ experiments:
         <<: *s2
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
         agent: {params: {init_from: v2, noise: gated, stage1: spread, stage1_seed: 2}}
+      rising-spread-s3:
+        <<: *s3
+        system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
+        agent: {params: {init_from: v2, noise: gated, stage1: spread, stage1_seed: 3}}
       falling-s1:
         <<: *s1
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
@@ -423,6 +459,10 @@ experiments:
         <<: *s2
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated, stage1_seed: 2}}
+      falling-s3:
+        <<: *s3
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1_seed: 3}}
       falling-selected-s1:
         <<: *s1
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
@@ -431,6 +471,10 @@ experiments:
         <<: *s2
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated, stage1: selected, stage1_seed: 2}}
+      falling-selected-s3:
+        <<: *s3
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1: selected, stage1_seed: 3}}
       falling-spread-s1:
         <<: *s1
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
@@ -439,6 +483,10 @@ experiments:
         <<: *s2
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated, stage1: spread, stage1_seed: 2}}
+      falling-spread-s3:
+        <<: *s3
+        system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
+        agent: {params: {init_from: v4, noise: gated, stage1: spread, stage1_seed: 3}}
 
   # Chapter 4: DDPG (Algorithm 2) controlling a plant over a network with random delays. Episodes of
   # 400 steps (t in [0, 25], Delta = 2^-4) from random initial states; after every episode the learning

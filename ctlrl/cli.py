@@ -27,7 +27,7 @@ from . import reference as ref
 from .errors import CtlrlError, UsageError
 from .schema import FieldError
 from .spec import DEFAULT_PROFILE, PROFILES, load, parse_seeds
-from .store import Store, alive, progress
+from .store import Store, alive, default_db_path, progress
 
 # ``runner`` (and with it torch) is imported by the commands that run something: ``ctlrl list``,
 # ``show``, ``status`` and ``--help`` load no torch (README: "Layout").
@@ -409,7 +409,9 @@ def export(
     format: ExportFormat = typer.Option(ExportFormat.csv, "--format"),
     profile: Profile = typer.Option(DEFAULT_PROFILE),
     out_file: Path | None = typer.Option(None, "--out", help="file to write (default: stdout)"),
-    reference: bool = typer.Option(False, "--reference", help="write results/reference/PROFILE.ref.xz"),
+    reference: bool = typer.Option(
+        False, "--reference", help="write results/reference/PROFILE/ (one file per experiment; --out: elsewhere)"
+    ),
     replace: bool = typer.Option(
         False,
         "--replace",
@@ -419,15 +421,18 @@ def export(
 ):
     """Export stored results: summaries, curves and per-grid-point evaluations."""
     profile = profile.value
-    if out_file is not None:
+    if out_file is not None and not (reference and ref.is_folder(out_file)):
         paths.writable_file(out_file, "--out")
     cat = _catalog()
     store = _store(create=False)
     data = ref.build(store, cat, profile)
     if reference:
         path = out_file or ref.reference_path(profile)
-        paths.writable_file(path, "--out" if out_file else "the reference file")
-        if replace or not path.is_file():
+        if ref.is_folder(path):
+            paths.writable_dir(path, "--out" if out_file else "the reference folder")
+        else:
+            paths.writable_file(path, "--out" if out_file else "the reference file")
+        if replace or not (path.is_file() or ref.folder_files(path)):
             counts = {"database": len(data["runs"]), "kept": 0, "dropped": 0}
         else:
             try:
@@ -435,11 +440,12 @@ def export(
                 data, counts = ref.merge(data, existing, cat, profile)
             except (ValueError, KeyError, TypeError, AttributeError) as e:
                 raise UsageError(f"{path}: not a ctlrl reference file ({e}); --replace writes it anew") from None
-        ref.write(data, path)
+        written = ref.write(data, path)
         err.print(
             f"wrote {len(data['runs'])} runs to {path}: {counts['database']} from {store.path}, "
-            f"{counts['kept']} kept from the file, {counts['dropped']} of its runs dropped "
-            f"(their run ids no longer in experiments.yaml)",
+            f"{counts['kept']} kept from the reference, {counts['dropped']} of its runs dropped "
+            f"(their run ids no longer in experiments.yaml); files rewritten: "
+            f"{', '.join(p.name for p in written) or 'none'}",
             highlight=False,
         )
         return
@@ -473,7 +479,7 @@ def _results(profile: Profile, from_file: Path | None):
     profile = profile.value
     if from_file is None:
         return StoreResults(_store(create=False), _catalog()), profile
-    paths.readable_file(from_file, "--from", hint="the committed results are results/reference/quick.ref.xz")
+    paths.readable_reference(from_file, "--from", hint="the committed results are results/reference/quick")
     try:
         results = ReferenceResults(from_file)
         return results, results.data["profile"]
@@ -635,10 +641,71 @@ def verify(
 
 @app.command()
 @guarded
+def register(
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    from_file: Path | None = typer.Option(None, "--from", help="the pilot (default: results/reference/PROFILE)"),
+):
+    """Fix the seed counts of the tests the pilot cannot decide (claims/registered.yaml), before their runs:
+    entries are added for tests without one, never changed (claims/registry.py)."""
+    from .claims import evaluate, registry
+
+    source = from_file or ref.reference_path(profile.value)
+    results, profile_ = _results(profile, source)
+    before = registry.load()
+    after = registry.propose(evaluate(results, profile_), profile_, str(source), before)
+    added = sum(len(t) for t in after.get(profile_, {}).values()) - sum(
+        len(t) for t in before.get(profile_, {}).values()
+    )
+    registry.write(after)
+    err.print(f"registered {added} tests at {profile_} from {source} in {registry.REGISTRY}", highlight=False)
+
+
+@app.command()
+@guarded
+def plan(
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    budget: float = typer.Option(20.0, min=0.0, help="core-hours of training to spend"),
+    from_file: Path | None = typer.Option(None, "--from", help="what is stored (default: results/reference/PROFILE)"),
+    as_json: bool = typer.Option(False, "--json", help="the schedule as JSON"),
+    execute: bool = typer.Option(False, "--run", help="run the schedule, task by task (each resumable)"),
+):
+    """The runs that decide the most registered claims per core-hour within BUDGET (ctlrl/plan.py)."""
+    from . import plan as pl
+
+    source = from_file or ref.reference_path(profile.value)
+    results, profile_ = _results(profile, source)
+    db = _store(create=False) if (state.db or default_db_path()).is_file() else None  # its wall times, if any
+    tasks = pl.plan(_catalog(), results, profile_, budget, store=db)
+    if as_json:
+        sys.stdout.write(json.dumps([t.as_dict() for t in tasks], indent=1) + "\n")
+    else:
+        out.print(pl.table(tasks, budget, profile_), markup=False, highlight=False, soft_wrap=True)
+    for t in tasks if execute else []:  # one task at a time, each as 'ctlrl run' does it (resumable)
+        run(
+            [t.experiment],
+            profile=Profile(profile_),
+            seeds=",".join(map(str, t.seeds)),
+            variant=[t.variant],
+            jobs=1,
+            device=Device.cpu,
+            arithmetic=Arithmetic.native,
+            threads=None,
+            force=False,
+            with_deps=True,
+            executor=ExecutorKind.process,
+            address=None,
+            artifacts=None,
+            quiet=False,
+            dry_run=False,
+        )
+
+
+@app.command()
+@guarded
 def check(
     names: list[str] | None = typer.Argument(None, help="only these experiments (default: all)"),
     profile: Profile = typer.Option("smoke"),
-    reference: Path | None = typer.Option(None, help="reference file (default results/reference/PROFILE.ref.xz)"),
+    reference: Path | None = typer.Option(None, help="reference folder or file (default results/reference/PROFILE)"),
     jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (the numbers do not depend on it)"),
     arithmetic: CheckArithmetic = typer.Option(
         CheckArithmetic.auto,
@@ -735,7 +802,7 @@ def _named(doc: dict, names: list[str]) -> dict:
 
 def _reference_file(path: Path, option: str) -> dict:
     """A reference file read and normalised (reference.load), or exit 2 naming ``option`` and the path."""
-    paths.readable_file(path, option, hint="write one with 'ctlrl export --reference'")
+    paths.readable_reference(path, option, hint="write one with 'ctlrl export --reference'")
     try:
         return ref.load(path)
     except (ValueError, KeyError, TypeError, AttributeError) as e:

@@ -39,6 +39,17 @@ def readable_file(path: Path, option: str, hint: str = "") -> None:
         raise UsageError(f"{option} {path}: not readable (permission denied)")
 
 
+def readable_reference(path: Path, option: str, hint: str = "") -> None:
+    """``path`` is a readable reference: a file, or a folder holding at least one ``.ref.xz`` file."""
+    if path.is_dir():
+        if not os.access(path, os.R_OK | os.X_OK):
+            raise UsageError(f"{option} {path}: not readable (permission denied)")
+        if not any(path.glob("*.ref.xz")):
+            raise UsageError(f"{option} {path}: a folder with no .ref.xz files{'; ' + hint if hint else ''}")
+        return
+    readable_file(path, option, hint)
+
+
 def writable_file(path: Path, option: str) -> None:
     """``path`` can be written as a file: not a directory, and its folder exists or can be made, writable."""
     if path.exists() and not path.is_file():

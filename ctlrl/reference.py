@@ -1,7 +1,9 @@
 """Stored metrics committed to the repository, and the regression check against them.
 
-``results/reference/<profile>.ref.xz`` holds, for every finished run of that profile, its summary,
-curves and per-grid-point evaluations. Each run names the machine type that computed it
+``results/reference/<profile>/`` holds, for every finished run of that profile, its summary, curves and
+per-grid-point evaluations: one file per experiment (``<experiment>.ref.xz``), so an export rewrites only
+the files of the experiments whose runs changed (issue 44; a whole-profile file, ``<profile>.ref.xz``, is
+read and written as before where named). Each run names the machine type that computed it
 (``machines`` maps the keys to CPU, arithmetic and library versions): one file holds the numbers of
 several machine types, and the check compares a run only with the run of its own machine type, bit
 for bit.
@@ -41,7 +43,14 @@ SEED_CURVES = {"chapter3-varying": ("norm",)}
 
 
 def reference_path(profile: str) -> Path:
-    return REFERENCE_DIR / f"{profile}{SUFFIX}"
+    """The committed reference of ``profile``: a folder of one packed file per experiment."""
+    return REFERENCE_DIR / profile
+
+
+def is_folder(path: Path) -> bool:
+    """Whether ``path`` names a reference folder (an existing directory, or a name without a file suffix)."""
+    path = Path(path)
+    return path.is_dir() or not (path.name.endswith(SUFFIX) or path.suffix in (".json", ".xz"))
 
 
 def _numbers(x) -> str | None:
@@ -222,12 +231,50 @@ def normalised(data: dict) -> dict:
     }
 
 
-def load(path: Path) -> dict:
-    """A reference file, packed (``.ref.xz``) or plain JSON, in the current format."""
+def _load_file(path: Path) -> dict:
     raw = Path(path).read_bytes()
     if raw.startswith(b"\xfd7zXZ\x00"):
-        return normalised(unpack(raw))
-    return normalised(json.loads(raw))
+        try:
+            return normalised(unpack(raw))
+        except (lzma.LZMAError, EOFError) as e:
+            raise ValueError(f"{path}: a damaged xz stream ({e})") from None
+    try:
+        return normalised(json.loads(raw))
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: neither a packed reference nor JSON ({e})") from None
+
+
+def folder_files(path: Path) -> list[Path]:
+    """The per-experiment files of a reference folder, in name order."""
+    return sorted(Path(path).glob(f"*{SUFFIX}"))
+
+
+def combined(docs: list[dict], source: Path | str = "") -> dict:
+    """One reference document of several (the files of a folder): every run and failure, the machines of all."""
+    if not docs:
+        raise ValueError(f"{source}: no {SUFFIX} files")
+    profiles = {d["profile"] for d in docs}
+    if len(profiles) != 1:
+        raise ValueError(f"{source}: files of several profiles ({', '.join(sorted(profiles))})")
+    machines: dict[str, dict] = {}
+    for d in docs:
+        machines.update(d["machines"])
+    return {
+        "format": FORMAT,
+        "profile": profiles.pop(),
+        "machines": machines,
+        "runs": sorted((r for d in docs for r in d["runs"]), key=_key),
+        "failed": sorted((r for d in docs for r in d["failed"]), key=_key),
+    }
+
+
+def load(path: Path) -> dict:
+    """A reference in the current format: a folder of per-experiment files, or one file, packed
+    (``.ref.xz``) or plain JSON. ValueError (naming the file) for a damaged or foreign one."""
+    path = Path(path)
+    if path.is_dir():
+        return combined([_load_file(f) for f in folder_files(path)], path)
+    return _load_file(path)
 
 
 def build(store, catalog, profile: str) -> dict:
@@ -369,17 +416,57 @@ def _dumps(obj, depth: int = 0) -> str:
     return json.dumps(obj)
 
 
-def write(data: dict, path: Path) -> None:
-    """Write a reference: packed where ``path`` ends in .xz, else sorted, indented JSON; one run per
-    experiment, variant and seed keeps its arrays either way (``thinned``)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+def _write_bytes(raw: bytes, path: Path) -> bool:
+    """Write ``raw`` to ``path`` through a temporary file unless the file holds those bytes already."""
+    if path.is_file() and path.read_bytes() == raw:
+        return False
     tmp = path.with_name(path.name + ".tmp")
-    data = thinned(data)
-    if path.name.endswith(".xz"):
-        tmp.write_bytes(pack(data))
-    else:
-        tmp.write_text(_dumps(data) + "\n")
+    tmp.write_bytes(raw)
     tmp.replace(path)
+    return True
+
+
+def per_experiment(data: dict) -> dict[str, dict]:
+    """The document split by experiment, each part with only the machine types its runs name."""
+    names = sorted({r["experiment"] for r in data["runs"]} | {r["experiment"] for r in data["failed"]})
+    out = {}
+    for name in names:
+        runs = [r for r in data["runs"] if r["experiment"] == name]
+        failed = [r for r in data["failed"] if r["experiment"] == name]
+        used = {r["machine"] for r in runs} | {r["machine"] for r in failed}
+        out[name] = {
+            **data,
+            "machines": {k: v for k, v in data["machines"].items() if k in used},
+            "runs": runs,
+            "failed": failed,
+        }
+    return out
+
+
+def write(data: dict, path: Path) -> list[Path]:
+    """Write a reference and return the files (re)written. A folder (``is_folder``): one packed file per
+    experiment, each thinned on its own, rewritten only where its bytes change, and the files of experiments
+    the document no longer has removed. A file: packed where ``path`` ends in .xz, else sorted, indented
+    JSON. One run per experiment, variant and seed keeps its arrays either way (``thinned``)."""
+    path = Path(path)
+    if is_folder(path):
+        path.mkdir(parents=True, exist_ok=True)
+        parts = per_experiment(data)
+        written = [
+            path / f"{n}{SUFFIX}"
+            for n, part in parts.items()
+            if _write_bytes(pack(thinned(part)), path / f"{n}{SUFFIX}")
+        ]
+        for stale in folder_files(path):
+            if stale.name[: -len(SUFFIX)] not in parts:
+                stale.unlink()
+                written.append(stale)
+        return written
+    path.parent.mkdir(parents=True, exist_ok=True)
+    data = thinned(data)
+    raw = pack(data) if path.name.endswith(".xz") else (_dumps(data) + "\n").encode()
+    _write_bytes(raw, path)
+    return [path]
 
 
 def _num(x) -> float:

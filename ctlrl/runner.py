@@ -229,12 +229,16 @@ class PlannedRun:
 
 
 def _seconds_per_step(store: Store, spec: RunSpec) -> float | None:
-    """The median wall time per step of the finished, computed (not copied) runs of the run's experiment at
-    its profile in the store, else at any profile (a step costs alike at every size of one experiment)."""
-    for profile in (spec.profile, None):
+    return seconds_per_step(store, spec.experiment, spec.profile)
+
+
+def seconds_per_step(store: Store, experiment: str, profile: str) -> float | None:
+    """The median wall time per step of the finished, computed (not copied) runs of ``experiment`` at
+    ``profile`` in the store, else at any profile (a step costs alike at every size of one experiment)."""
+    for at in (profile, None):
         rates = sorted(
             r["wall_s"] / r["steps_done"]
-            for r in store.runs(spec.experiment, profile, "finished")
+            for r in store.runs(experiment, at, "finished")
             if r["steps_done"] and r["wall_s"] and not r["copied_from"]
         )
         if rates:

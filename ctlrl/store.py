@@ -132,7 +132,7 @@ class Store:
         if not create and not self.path.exists():
             raise StoreError(
                 f"{self.path}: no results database here (run an experiment first, or point --db / "
-                f"CTLRL_DB at one; 'ctlrl plot/verify --from results/reference/quick.ref.xz' reads "
+                f"CTLRL_DB at one; 'ctlrl plot/verify --from results/reference/quick' reads "
                 f"the committed results)"
             )
         if self.path.exists() and not self.path.is_file():

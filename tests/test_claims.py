@@ -21,7 +21,7 @@ from ctlrl.claims import (
 from ctlrl.claims.rule import exact
 from ctlrl.results import ReferenceResults
 
-SMOKE = Path(__file__).resolve().parents[1] / "results" / "reference" / "smoke.ref.xz"
+SMOKE = Path(__file__).resolve().parents[1] / "results" / "reference" / "smoke"
 
 
 def _without(tmp_path, *experiments, edit=None):

@@ -69,7 +69,7 @@ def test_run_plot_verify_export_check(cli, tmp_path):
     assert {r["variant"] for r in data["runs"]} == {"nominal", "matched"}
 
     assert cli("export", "--reference", "--profile", "smoke").exit_code == 0
-    ref_file = Path("results/reference/smoke.ref.xz")
+    ref_file = Path("results/reference/smoke")
     result = cli("verify", "--from", ref_file)
     assert result.exit_code == 0 and "holds" in result.output
 
@@ -164,7 +164,7 @@ def test_an_experiment_that_loads_trained_networks_needs_them_first(cli):
 def test_every_figure_is_drawn_from_the_committed_smoke_reference(cli, tmp_path):
     from ctlrl.figures import FIGURES
 
-    smoke = REPO / "results" / "reference" / "smoke.ref.xz"
+    smoke = REPO / "results" / "reference" / "smoke"
     result = cli("plot", "--all", "--from", smoke, "--out", tmp_path / "p", "--formats", "png", "--dpi", 30)
     assert result.exit_code == 0 and "skip figure" not in result.output
     drawn = {p.stem for p in (tmp_path / "p").glob("*.png")}
@@ -224,7 +224,7 @@ def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_port
     doc = reference.load(ref_file)
     (mine,) = doc["machines"]
     legacy = name_only(doc["machines"][mine])
-    portable = reference.load(REPO / "results" / "reference" / "smoke.ref.xz")  # exact on any x86-64 CPU
+    portable = reference.load(REPO / "results" / "reference" / "smoke")  # exact on any x86-64 CPU
     portable_key = next(k for k, m in portable["machines"].items() if m.get("arithmetic") == "portable")
     two = ("chapter3-lqr", "chapter3-authors")  # 2 + 8 runs, the shortest two in the portable reference
     held = [r for r in reference.of_machine(portable, portable_key)["runs"] if r["experiment"] in two]

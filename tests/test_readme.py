@@ -32,10 +32,10 @@ def test_a_setting_the_docs_state_is_the_one_the_spec_resolves(experiment, varia
 
 
 REFERENCES = [
-    "results/reference/quick.ref.xz",
+    "results/reference/quick",
     "results/reference/v1/quick.ref.xz",
     "results/reference/v1/paper.ref.xz",
-    "results/reference/paper.ref.xz",
+    "results/reference/paper",
 ]
 
 
@@ -65,7 +65,7 @@ def test_the_readme_is_a_short_front_door():
 
 def test_the_cross_cpu_spread_the_docs_state_is_the_smoke_references():
     page = (REPO / "docs" / "reproducibility.md").read_text()
-    source = "results/reference/smoke.ref.xz"
+    source = "results/reference/smoke"
     data = reference.load(REPO / source)
     assert len(reference.native_pairs(data)) >= 1, "the smoke reference should hold two CPU types' native runs"
     assert readme.block(page, f"spread:{source}") == reference.spread_tables(data), (

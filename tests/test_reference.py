@@ -186,3 +186,59 @@ def test_later_seeds_keep_only_the_curves_figures_and_claims_read(tmp_path):
     run = next(r for r in moved["runs"] if r["experiment"] == "chapter3-varying" and r["seed"] == 1)
     run["curves"]["x1"]["value"][5] += 1e-12
     assert any("curves.x1.value" in d for d in reference.compare(thin, moved)[1])
+
+
+def _lqr_and_grid_doc(score: float) -> dict:
+    grid = {**run("nominal", KA, 0.0), "experiment": "chapter3-grid", "variant": "authors", "run_id": "g"}
+    return doc({KA: A}, [run("nominal", KA, score), grid])
+
+
+def test_an_export_of_one_experiment_rewrites_only_its_file(tmp_path):
+    """A reference folder holds one file per experiment: writing a document in which one experiment's runs
+    changed rewrites that file alone; every other file keeps its bytes and is not written at all."""
+    folder = tmp_path / "quick"
+    assert sorted(p.name for p in reference.write(_lqr_and_grid_doc(0.1), folder)) == [
+        "chapter3-grid.ref.xz",
+        "chapter3-lqr.ref.xz",
+    ]
+    other = folder / "chapter3-grid.ref.xz"
+    before, stat = other.read_bytes(), other.stat()
+    written = reference.write(_lqr_and_grid_doc(0.7), folder)
+    assert written == [folder / "chapter3-lqr.ref.xz"]
+    assert other.read_bytes() == before and other.stat().st_mtime_ns == stat.st_mtime_ns
+    assert other.stat().st_ino == stat.st_ino
+    back = reference.load(folder)
+    assert [r["summary"]["good_fraction"] for r in back["runs"] if r["experiment"] == "chapter3-lqr"] == [0.7]
+    assert back["runs"] == sorted(_lqr_and_grid_doc(0.7)["runs"], key=lambda r: r["experiment"])
+    assert reference.write(_lqr_and_grid_doc(0.7), folder) == []  # nothing changed: nothing written
+
+
+def test_a_folder_drops_the_file_of_an_experiment_gone_from_the_document(tmp_path):
+    folder = tmp_path / "quick"
+    reference.write(_lqr_and_grid_doc(0.1), folder)
+    only_lqr = doc({KA: A}, [run("nominal", KA, 0.1)])
+    assert reference.write(only_lqr, folder) == [folder / "chapter3-grid.ref.xz"]
+    assert [p.name for p in reference.folder_files(folder)] == ["chapter3-lqr.ref.xz"]
+
+
+def test_the_committed_folders_read_as_one_reference():
+    """Every committed profile is a folder; it reads as one document of one profile."""
+    for profile in ("smoke", "quick", "paper"):
+        path = reference.reference_path(profile)
+        assert path.is_dir() and reference.folder_files(path)
+        data = reference.load(path)
+        assert data["profile"] == profile
+        assert {f.name[: -len(reference.SUFFIX)] for f in reference.folder_files(path)} == {
+            r["experiment"] for r in data["runs"] + data["failed"]
+        }
+
+
+def test_a_damaged_reference_file_is_a_value_error_naming_it(tmp_path):
+    import pytest
+
+    folder = tmp_path / "quick"
+    reference.write(_lqr_and_grid_doc(0.1), folder)
+    bad = folder / "chapter3-lqr.ref.xz"
+    bad.write_bytes(bad.read_bytes()[:40])
+    with pytest.raises(ValueError, match=r"chapter3-lqr\.ref\.xz"):
+        reference.load(folder)

@@ -1,4 +1,4 @@
-"""The committed report (docs/report/) is what `ctlrl report --from results/reference/quick.ref.xz` writes now;
+"""The committed report (docs/report/) is what `ctlrl report --from results/reference/quick` writes now;
 its images exist, are readable and sized for the web; with the docs extra, the site builds strictly."""
 
 import re
@@ -15,7 +15,7 @@ from ctlrl.results import ReferenceResults
 pytestmark = pytest.mark.xdist_group("report")  # its module fixture is built once, on one worker (--dist loadgroup)
 
 REPO = Path(__file__).resolve().parent.parent
-SOURCE = "results/reference/quick.ref.xz"
+SOURCE = "results/reference/quick"
 COMMITTED = REPO / "docs" / "report"
 
 

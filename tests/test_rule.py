@@ -7,11 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ctlrl.claims import CLAIMS, OUT_OF_BUDGET, evaluate
+from ctlrl.claims import CLAIMS, evaluate
 from ctlrl.claims import rule as r
 from ctlrl.results import ReferenceResults
 
-QUICK = Path(__file__).resolve().parents[1] / "results" / "reference" / "quick.ref.xz"
+QUICK = Path(__file__).resolve().parents[1] / "results" / "reference" / "quick"
 
 
 @pytest.mark.parametrize(
@@ -161,14 +161,15 @@ def test_verify_json_carries_per_seed_values_and_an_interval_for_every_measured_
                     assert len(t["per_seed"]) >= 2 and len(t.get("baseline_per_seed", [0, 0])) >= 2, c["id"]
 
 
-def test_6_5_is_out_of_budget_at_quick_by_the_kappa_bound_and_in_budget_at_paper():
+def test_6_5_is_read_from_its_runs_and_the_kappa_bound_is_shown_beside():
+    """Issue 43: a budget no longer replaces what 6.5 measures (before: 'out of budget' at quick whatever the
+    runs did); the bound is context: quick's 3e5 steps - 1e4 allow kappa <= e^(1e-5 * 290000) = 18."""
     results = ReferenceResults(QUICK)
-    reason = CLAIMS["6.5-case1-trades-reward"].budget(results, "quick")
-    # quick: 3e5 steps - 1e4 before the first update; kappa <= e^(1e-5 * 290000) = 18
-    assert "at most 18" in reason and "290000" in reason
-    assert CLAIMS["6.5-case1-trades-reward"].budget(results, "paper") is None
     (v,) = evaluate(results, "quick", [CLAIMS["6.5-case1-trades-reward"]])
-    assert v.status == OUT_OF_BUDGET and v.measurement is not None  # measured, shown, not judged
+    assert v.status in ("holds", "does not hold", "undecided", "partial")
+    assert v.status == v.measurement.status or v.status == "partial"
+    (bound,) = [val for k, val in v.measurement.values.items() if k.startswith("largest kappa 290000")]
+    assert round(bound) == 18
 
 
 def test_a_figure_band_is_the_interval_the_verdicts_read():

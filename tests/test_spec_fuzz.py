@@ -84,12 +84,13 @@ PATH_ARGUMENTS = [
     (["verify", "--from"], None, ["missing", "under a file", "a directory", "not json"]),
     (["check", "chapter3-lqr", "--reference"], None, ["missing", "under a file", "a directory", "not json"]),
     (
-        ["plot", "--fig", "lqr", "--from", "results/reference/smoke.ref.xz", "--out"],
+        ["plot", "--fig", "lqr", "--from", "results/reference/smoke", "--out"],
         None,
         ["under a file", "unwritable"],
     ),
     (["export", "--profile", "smoke", "--out"], None, ["under a file", "a directory", "unwritable"]),
-    (["export", "--profile", "smoke", "--reference", "--out"], None, ["under a file", "a directory", "unwritable"]),
+    # a directory is a reference folder for --reference (one file per experiment): not a bad path there
+    (["export", "--profile", "smoke", "--reference", "--out"], None, ["under a file", "unwritable"]),
     (
         ["run", "chapter3-lqr", "--profile", "smoke", "--executor", "ray", "--artifacts"],
         None,

@@ -11,12 +11,21 @@ entirely on the claimed side of the threshold holds, entirely on the other side 
 anything else, or fewer than two seeds on a side, is undecided with the seeds that would likely decide.
 
 Statuses: ``holds``; ``does not hold``; ``undecided`` (the interval straddles the threshold, or one seed
-on a side); ``out of budget`` (the claim's settings cannot show it, for a reason that follows from the
-method and the settings, computed from the config and never from the results); ``partial`` (measured on
-part of what the claim names, or with failed runs of it left uncounted: never ``holds``); ``no data``;
+on a side); ``partial`` (measured on part of what the claim names: a part without runs, failed runs left
+uncounted, or fewer seeds of a variant it reads than the profile declares; never ``holds``); ``no data``;
 ``control fails`` (a claim that something fails holds only when its positive control, a claim showing
-the same pipeline can succeed, holds: when the control does not hold; an undecided control leaves the
-claim undecided); ``error`` (the check itself broke: a bug, never a scientific result).
+the same pipeline can succeed, holds: when the control does not hold; a control that is undecided,
+partial, without data or broken leaves the claim undecided); ``error`` (the check itself broke: a bug,
+never a scientific result). The ``out of budget`` status (a setting that overrode whatever the runs
+measured) is gone (issue 43): a verdict is read from the data, and what the settings imply is said beside.
+
+Registered seeds (claims/registered.yaml, claims/registry.py): a test the pilot seeds could not decide has its
+seed count fixed before its new seeds run; it then reads exactly those seeds (the first n), and is
+undecided, saying how many of the n are stored, until all are.
+
+The family (``family``): 95% per test is not 95% for the table. Each decided claim gets a p-value (the
+largest of its tests' where it holds: all must; Bonferroni over its tests where one fails), and the
+Benjamini-Hochberg step-up at a false-discovery rate of 5% says which decided verdicts survive as a family.
 """
 
 from __future__ import annotations
@@ -24,19 +33,15 @@ from __future__ import annotations
 import re
 import traceback
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..results import MissingRuns, Results
+from . import registry
 from .rule import FAILS, HOLDS, UNDECIDED, Test, combine, difference, exact, fmt, mean, share  # noqa: F401
 
-PARTIAL, OUT_OF_BUDGET, NO_DATA, CONTROL_FAILS, ERROR = (
-    "partial",
-    "out of budget",
-    "no data",
-    "control fails",
-    "error",
-)
-STATUSES = (HOLDS, FAILS, UNDECIDED, OUT_OF_BUDGET, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR)
+PARTIAL, NO_DATA, CONTROL_FAILS, ERROR = "partial", "no data", "control fails", "error"
+STATUSES = (HOLDS, FAILS, UNDECIDED, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR)
+FDR = 0.05  # the family's false-discovery rate (Benjamini-Hochberg)
 
 
 @dataclass(frozen=True)
@@ -65,11 +70,63 @@ class Measurement:
     def as_dict(self) -> dict:
         return {
             "status": self.status,
+            "p_value": claim_p_value(self.tests, self.status),
             "comparison": self.comparison,
             "tests": [t.as_dict() for t in self.tests],
             "values": dict(self.values),
             "missing": list(self.missing),
         }
+
+
+def claim_p_value(tests: tuple[Test, ...], status: str) -> float | None:
+    """A claim's p-value: Bonferroni over its tests on the smallest failing one where it does not hold;
+    else the largest of its tests' (every test must hold: an intersection-union test needs no correction;
+    a test with too few seeds counts as 1), so an undecided claim has p >= 0.05. None without tests."""
+    if status == FAILS:
+        return min(1.0, len(tests) * min(t.p_value for t in tests if t.status == FAILS))
+    if not tests:
+        return None
+    return max(1.0 if t.p_value is None else t.p_value for t in tests)  # undecided: >= 0.05
+
+
+def _registered(test: Test, n: int) -> Test:
+    """``test`` on exactly its first ``n`` seeds per side; undecidable, saying so, while fewer are stored."""
+    if len(test.values) < n or (test.kind == "difference" and len(test.baseline) < n):
+        have = min(len(test.values), len(test.baseline)) if test.kind == "difference" else len(test.values)
+        return replace(test, undecidable=f"{have} of the {n} registered seeds stored")
+    cut = replace(test, values=test.values[:n], seeds=test.seeds[:n])
+    if test.kind == "difference":
+        cut = replace(cut, baseline=test.baseline[:n], baseline_seeds=test.baseline_seeds[:n])
+    return cut
+
+
+def apply_registry(m: Measurement, entries: dict) -> Measurement:
+    """The measurement with each registered test read on exactly its registered seeds."""
+    if not entries:
+        return m
+    tests = tuple(_registered(t, entries[t.name]["n"]) if t.name in entries else t for t in m.tests)
+    return replace(m, tests=tests)
+
+
+def undeclared_seeds(results: Results, experiments: tuple[str, ...], profile: str) -> list[str]:
+    """'exp/variant: seeds 3-7 of 0-7' for each variant with stored runs that lacks some seeds its profile
+    declares (a claim read on them is partial: the unpaired or missing seeds would otherwise drop silently)."""
+    out = []
+    for name in experiments:
+        exp = results.catalog.experiments.get(name)
+        if exp is None:
+            continue
+        stored: dict[str, set[int]] = {}
+        for r in results.runs(name, profile):
+            stored.setdefault(r.variant, set()).add(r.seed)
+        for variant, seeds in sorted(stored.items()):
+            if variant not in exp.variant_names:
+                continue
+            declared = exp.resolve(variant, profile)["seeds"]
+            lacking = [s for s in declared if s not in seeds]
+            if lacking:
+                out.append(f"{name}/{variant}: {len(declared) - len(lacking)} of its {len(declared)} declared seeds")
+    return out
 
 
 def per_seed(runs, values) -> dict[int, float]:
@@ -87,7 +144,6 @@ class Claim:
     check: Callable[[Results, str], Measurement]
     control: str | None = None  # a claim that something fails: the claim showing the pipeline can succeed
     chapter: int = 0  # from its module, claims/chapterN.py
-    budget: Callable[[Results, str], str | None] | None = None  # the settings' reason it cannot show, or None
 
     def reads(self, catalog) -> tuple[str, ...]:
         """The experiments this claim reads: those named at registration, else those its figure draws."""
@@ -101,6 +157,7 @@ class Verdict:
     measurement: Measurement | None = None
     message: str = ""  # no data: how to make the runs; error: the exception; control: its status
     experiments: tuple[str, ...] = ()  # what it read (Claim.reads)
+    registered: dict = field(default_factory=dict)  # {test name: {n, ...}} of claims/registered.yaml
 
     @property
     def measured(self) -> str:
@@ -108,7 +165,8 @@ class Verdict:
         if self.measurement is None:
             return self.message
         m = self.measurement
-        out = "; ".join(t.describe() for t in m.tests) + f" (test: {m.comparison}; 95% intervals over seeds)"
+        n = lambda t: self.registered.get(t.name, {}).get("n")  # noqa: E731
+        out = "; ".join(t.describe(n(t)) for t in m.tests) + f" (test: {m.comparison}; 95% intervals over seeds)"
         if m.values:
             out += "; beside it: " + ", ".join(f"{k} {fmt(v)}" for k, v in m.values.items())
         if m.missing:
@@ -128,6 +186,7 @@ class Verdict:
             "control": self.claim.control,
             "status": self.status,
             "message": self.message,
+            "registered": {k: e["n"] for k, e in self.registered.items()},
             "measurement": self.measurement.as_dict() if self.measurement else None,
         }
 
@@ -143,17 +202,15 @@ def claim(
     experiments: tuple[str, ...] = (),
     control: str | None = None,
     chapter: int | None = None,
-    budget: Callable[[Results, str], str | None] | None = None,
 ):
-    """Register a claim; its chapter is its module's (claims/chapterN.py) unless given. ``budget`` returns
-    why the profile's settings cannot show the claim (from the config alone), or None."""
+    """Register a claim; its chapter is its module's (claims/chapterN.py) unless given."""
 
     def register(fn):
         if id in CLAIMS:
             raise ValueError(f"claim {id!r} registered twice")
         found = re.search(r"chapter(\d+)$", fn.__module__)
         ch = chapter if chapter is not None else int(found.group(1)) if found else 0
-        CLAIMS[id] = Claim(id, figure, text, source, tuple(experiments), fn, control, ch, budget)
+        CLAIMS[id] = Claim(id, figure, text, source, tuple(experiments), fn, control, ch)
         return fn
 
     return register
@@ -180,10 +237,12 @@ def in_scope(
     ]
 
 
-def judge(claim_: Claim, results: Results, profile: str) -> Verdict:
+def judge(claim_: Claim, results: Results, profile: str, registered: dict | None = None) -> Verdict:
+    """The verdict of one claim; ``registered``: the registry's entries of this profile (default: the file's)."""
     reads = claim_.reads(results.catalog)
+    entries = (registry.load().get(profile, {}) if registered is None else registered).get(claim_.id, {})
     try:
-        m = claim_.check(results, profile)
+        m = apply_registry(claim_.check(results, profile), entries)
     except MissingRuns as err:
         return Verdict(
             claim_, NO_DATA, message="run: " + "; ".join(f"ctlrl run {e}" for e in err.experiments), experiments=reads
@@ -197,16 +256,16 @@ def judge(claim_: Claim, results: Results, profile: str) -> Verdict:
             experiments=reads,
         )
     if m.missing:
-        return Verdict(claim_, PARTIAL, m, experiments=reads)
+        return Verdict(claim_, PARTIAL, m, experiments=reads, registered=entries)
     failures = getattr(results, "failures", lambda e, p: [])
     failed = [f for e in reads for f in failures(e, profile)]
     if failed:  # a diverged seed that silently drops out would leave the survivors to decide
         names = ", ".join(sorted({f"{f['experiment']}/{f['variant']} seed {f['seed']}" for f in failed}))
-        return Verdict(claim_, PARTIAL, m, f"failed runs not counted: {names}", experiments=reads)
-    reason = claim_.budget(results, profile) if claim_.budget else None
-    if reason:
-        return Verdict(claim_, OUT_OF_BUDGET, m, reason, experiments=reads)
-    return Verdict(claim_, m.status, m, experiments=reads)
+        return Verdict(claim_, PARTIAL, m, f"failed runs not counted: {names}", reads, entries)
+    short = undeclared_seeds(results, reads, profile)
+    if short:
+        return Verdict(claim_, PARTIAL, m, "read on fewer seeds than declared: " + "; ".join(short), reads, entries)
+    return Verdict(claim_, m.status, m, experiments=reads, registered=entries)
 
 
 def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) -> list[Verdict]:
@@ -214,10 +273,11 @@ def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) 
     when its positive control does not hold, and ``undecided`` when the control is not decided."""
     claims = list(CLAIMS.values()) if claims is None else claims
     cache: dict[str, Verdict] = {}
+    registered = registry.load().get(profile, {})
 
     def verdict(c: Claim) -> Verdict:
         if c.id not in cache:
-            cache[c.id] = judge(c, results, profile)
+            cache[c.id] = judge(c, results, profile, registered)
         return cache[c.id]
 
     out = []
@@ -228,15 +288,54 @@ def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) 
             if control.status != HOLDS:
                 v = Verdict(
                     c,
-                    UNDECIDED if control.status in (UNDECIDED, OUT_OF_BUDGET, PARTIAL) else CONTROL_FAILS,
+                    CONTROL_FAILS if control.status in (FAILS, CONTROL_FAILS) else UNDECIDED,
                     v.measurement,
                     f"its positive control {c.control} is '{control.status}'",
                     v.experiments,
+                    v.registered,
                 )
             else:
-                v = Verdict(c, HOLDS, v.measurement, f"positive control {c.control} holds", v.experiments)
+                v = Verdict(c, HOLDS, v.measurement, f"positive control {c.control} holds", v.experiments, v.registered)
         out.append(v)
     return out
+
+
+def family(verdicts: list[Verdict], rate: float = FDR) -> dict[str, str]:
+    """The verdicts read as a family: Benjamini-Hochberg's step-up at false-discovery rate ``rate`` over
+    every measured claim by its p-value (``claim_p_value``; undecided ones have p >= 0.05). A decided verdict that
+    survives keeps its status, one that does not reads ``undecided``; every other status is as it was.
+
+    Why BH, not Holm: the table is read as a list of findings, each of which a reader acts on alone, so
+    the rate of wrong findings among those reported is what matters; Holm's family-wise rule guards
+    against even one, which for 100 claims would leave almost every learning curve undecided."""
+    tested = [
+        (claim_p_value(v.measurement.tests, FAILS if v.status == FAILS else HOLDS), v.claim.id)
+        for v in verdicts
+        if v.measurement is not None and v.measurement.tests
+    ]
+    ranked = sorted(tested)  # every measured claim is a hypothesis of the family, decided or not
+    passed = 0
+    for k, (p, _) in enumerate(ranked, start=1):
+        if p <= k / len(ranked) * rate:
+            passed = k
+    keep = {cid for _, cid in ranked[:passed]}
+    return {
+        v.claim.id: v.status if v.status not in (HOLDS, FAILS) or v.claim.id in keep else UNDECIDED for v in verdicts
+    }
+
+
+def family_line(verdicts: list[Verdict]) -> str:
+    """One sentence on the table as a family: what chance alone would decide, and what BH keeps."""
+    measured = [v for v in verdicts if v.measurement is not None and v.measurement.tests]
+    fam = family(verdicts)
+    kept = {st: sum(fam[v.claim.id] == st and v.status == st for v in verdicts) for st in (HOLDS, FAILS)}
+    tests = sum(len(v.measurement.tests) for v in measured)
+    return (
+        f"Read as a family: {len(measured)} measured claims ({tests} tests at 95% each); were none of them "
+        f"true, about {0.05 * len(measured):.1f} would still read decided by chance. With the "
+        f"Benjamini-Hochberg step-up at a 5% false-discovery rate over all {len(measured)} (the family column), "
+        f"{kept[HOLDS]} hold and {kept[FAILS]} do not hold."
+    )
 
 
 @dataclass
@@ -267,13 +366,13 @@ class Summary:
 
     def exit_code(self, allow_missing: bool = False) -> int:
         """0 every claim holds; 1 one does not hold, its control fails, or a check broke; 3 claims without
-        data, measured in part, undecided or out of budget (0 with allow_missing), and always when nothing
+        data, measured in part or undecided (0 with allow_missing), and always when nothing
         was measured."""
         if self.measured == 0:
             return 3 if not self.counts[ERROR] else 1
         if self.counts[FAILS] or self.counts[CONTROL_FAILS] or self.counts[ERROR]:
             return 1
-        open_ = self.counts[NO_DATA] + self.counts[PARTIAL] + self.counts[UNDECIDED] + self.counts[OUT_OF_BUDGET]
+        open_ = self.counts[NO_DATA] + self.counts[PARTIAL] + self.counts[UNDECIDED]
         if open_ and not allow_missing:
             return 3
         return 0
@@ -287,17 +386,18 @@ def _runs_from(results) -> str:
 
 def markdown(verdicts: list[Verdict], profile: str, source: str, results=None) -> str:
     """The claims table as Markdown (docs/claims.md's tables are this output)."""
+    fam = family(verdicts)
     rows = [
-        f"Claims at `{profile}`, from `{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)}",
+        f"Claims at `{profile}`, from `{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)} "
+        f"{family_line(verdicts)}",
         "",
-        "| claim | fig | measured | status |",
-        "|---|---|---|---|",
+        "| claim | fig | measured | status | family (BH 5%) |",
+        "|---|---|---|---|---|",
     ]
     for v in verdicts:
         text = f"**{v.claim.id}**: {v.claim.text} ({v.claim.source})"
-        rows.append(
-            "| " + " | ".join(x.replace("|", "\\|") for x in (text, v.claim.figure, v.measured, v.status)) + " |"
-        )
+        cells = (text, v.claim.figure, v.measured, v.status, fam[v.claim.id])
+        rows.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
     return "\n".join(rows) + "\n"
 
 
@@ -317,7 +417,7 @@ def chapter_table(
     present = [s for s in STATUSES if any(v.status == s for v in verdicts)]
     rows = [
         f"Claims at `{profile}` (profile settings: [docs/experiments.md](docs/experiments.md)), from "
-        f"`{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)}",
+        f"`{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)} {family_line(verdicts)}",
         "",
         "| chapter | claims | " + " | ".join(present) + " | details |",
         "|---|---|" + "---|" * len(present) + "---|",

@@ -7,17 +7,22 @@ with the best of 3 seeds per system kept (id + ``/selected``; ``selected``, ``ca
 and on the same selection over the project's revised pre-training, L2 on mu's pre-activation and spread
 starts (id + ``/spread``; ``spread``, ``case1-spread``, ...), see experiments.yaml.
 
-Under the interval rule (claims/rule.py) a quantity is read over the seeds of its runs: stage 2 on
-Xi_plot and the responses run noise seeds 0-2 (experiments.yaml; the figures draw seed 0), the project's
-pre-training one seed per source, which is ``undecided`` whatever its value: one run cannot tell the
-method from its seed. Numbers no training seed moves are ``exact`` tests, read as they are: the LQR
-baseline, and the authors' published networks evaluated on the grid (3.3, 3.4 ``/authors``). The noise-
-seed claims (3.10, 3.11) are shares of seeds with a Wilson interval.
+How stage-1 and noise seeds combine (issue 44, fixed before the runs that judge it). A trained source
+(the project's pre-training, ``/selected``, ``/spread``) is read over its 4 independent stage-1 seeds
+(variants ``reproduced``, ``reproduced-s1`` .. ``-s3``; a selection's seed k competes its own pre-training
+seeds 3k .. 3k + 2): the unit is the stage-1 seed, and a unit's value is the mean over its noise seeds
+(which are drawn independently for each stage-1 seed, jobs/chapter3.py), so noise seeds never pose as
+independent stage-1 seeds. The authors' networks are one stage 1: their noise seeds are the units.
+Numbers no seed moves are ``exact`` tests, read as they are: the LQR baseline, and the authors' published
+networks evaluated on the grid (3.3, 3.4 ``/authors``). Figs 3.10/3.11 are shares of seeds meeting a
+condition: for the authors' networks a share of 16 noise seeds (Wilson), for a trained source the mean
+over its stage-1 seeds of each one's share of its noise seeds (a t interval cut to [0, 1]).
 """
 
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 
@@ -27,6 +32,7 @@ from . import Measurement, claim
 from .rule import SHARE_RANGE, exact, mean, share
 
 GOOD = f"> {GOOD_SCORE:.0f}"
+TRAINED = ("reproduced", "selected", "spread")  # the sources a training seed moves (jobs/chapter3.py)
 SETTLED = 0.05  # ||x|| below which the state is at x* (Figs 3.7-3.14)
 SHARE = 0.8  # Figs 3.10/3.11 show one run; the claims ask this share of the noise seeds (fixed before the runs)
 SOURCES = {
@@ -78,6 +84,39 @@ def _all(results: Results, experiment: str, profile: str, variant: str | None = 
     return runs
 
 
+class Units(dict):
+    """{unit: its runs}, and ``missing``: the stage-1 seeds' variants declared without runs (the claim is
+    then partial: measured on part of its stage-1 seeds)."""
+
+    missing: tuple[str, ...] = ()
+
+
+def _units(results: Results, experiment: str, profile: str, stage1: str, base: str | None = None) -> Units:
+    """The runs a source's claim reads, by unit: for a trained source {"stage-1 seed k": its runs} over the
+    variants ``_v(stage1, base)`` and ``..-s1``, ``-s2``, ... (those the profile runs); for the authors'
+    networks {noise seed: [run]}. MissingRuns when the source's first variant has none."""
+    first = _v(stage1, base)
+    runs = _all(results, experiment, profile, first)
+    if stage1 not in TRAINED:
+        return Units({r.seed: [r] for r in runs})
+    exp, grouped = results.catalog[experiment], by_variant(require(results, experiment, profile))
+    out, missing, k = Units({"stage-1 seed 0": runs}), [], 1
+    while f"{first}-s{k}" in exp.variant_names:
+        name = f"{first}-s{k}"
+        if grouped.get(name):
+            out[f"stage-1 seed {k}"] = grouped[name]
+        elif exp.resolve(name, profile)["seeds"]:  # declared at this profile (none at smoke)
+            missing.append(f"{experiment}/{name}")
+        k += 1
+    out.missing = tuple(missing)
+    return out
+
+
+def _over_units(units: dict, value) -> dict:
+    """Per unit: the mean of ``value(run)`` over its runs (its noise seeds)."""
+    return {u: float(np.mean([value(r) for r in runs])) for u, runs in units.items()}
+
+
 def _one(results: Results, experiment: str, profile: str, variant: str | None = None):
     """The (single-seed) run of an experiment or of one of its variants; MissingRuns if absent."""
     return _all(results, experiment, profile, variant)[0]
@@ -109,22 +148,16 @@ def _end(run) -> float:
     return float(run.values("norm")[-1])
 
 
-def _test(name: str, run, value: float, threshold: float, sense: str, fixed: bool = False):
-    """A test of one run's number: ``exact`` when no training seed moves it (``fixed``), else a one-seed
-    mean (undecided by the rule)."""
-    return exact(name, value, threshold, sense) if fixed else mean(name, {run.seed: value}, threshold, sense)
+def _seeds(name: str, units: dict, value, threshold: float, sense: str, within=None):
+    """A test of ``value(run)`` over a source's units (``_units``: stage-1 seeds, or noise seeds); ``within``:
+    the quantity's range (rule.mean)."""
+    return mean(name, _over_units(units, value), threshold, sense, within=within)
 
 
-def _seeds(name: str, runs, value, threshold: float, sense: str):
-    """A test of ``value(run)`` over every seed of a stage-2 experiment (its noise seeds)."""
-    return mean(name, {r.seed: value(r) for r in runs}, threshold, sense)
-
-
-def _fraction_seeds(name: str, runs, where, threshold: float, sense: str):
-    """``_seeds`` of the share of good systems (``_good``, among those ``where`` selects): its interval cut
-    to [0, 1] where the threshold lies inside."""
-    values = {r.seed: _good(r, where=where)[0] for r in runs}
-    return mean(name, values, threshold, sense, bounds=SHARE_RANGE if 0 < threshold < 1 else None)
+def _fraction_seeds(name: str, units: dict, where, threshold: float, sense: str):
+    """``_seeds`` of the share of good systems (``_good``, among those ``where`` selects), a quantity in
+    [0, 1]: its interval cut to the range where the threshold lies inside, an edge where it is an end."""
+    return _seeds(name, units, lambda r: _good(r, where=where)[0], threshold, sense, within=SHARE_RANGE)
 
 
 # -- the classical baseline (beyond the dissertation) ------------------------------------------------
@@ -185,11 +218,26 @@ def _lqr_not_everywhere(results, profile):
     ("chapter3-policy-maps",),
 )
 def _c33(results, profile, stage1):
-    run = _one(results, "chapter3-policy-maps", profile, _v(stage1))
-    mu0 = {k.split("/")[0]: v for k, v in run.summary.items() if k.endswith("mu_at_origin")}
-    worst = max(mu0, key=lambda k: abs(mu0[k]))
-    test = _test(f"max |mu_j*(0)| ({worst})", run, abs(mu0[worst]), 0.1, "<", fixed=stage1 == "authors")
-    return Measurement((test,), "max |mu_j*(0)| < 0.1")
+    units = _units(results, "chapter3-policy-maps", profile, stage1)
+
+    def worst(run) -> float:
+        return max(abs(v) for k, v in run.summary.items() if k.endswith("mu_at_origin"))
+
+    if stage1 not in TRAINED:
+        (run,) = units[0]
+        return Measurement(
+            (exact("max_j |mu_j*(0)|", worst(run), 0.1, "<"),), "max |mu_j*(0)| < 0.1", missing=units.missing
+        )
+    return Measurement((_seeds("max_j |mu_j*(0)|", units, worst, 0.1, "<"),), "max |mu_j*(0)| < 0.1, per stage-1 seed")
+
+
+def _source_test(name: str, units: dict, stage1: str, value, threshold: float, sense: str, within=None):
+    """One number per run: ``exact`` for the authors' networks on the grid (no seed moves it), else a mean
+    over the stage-1 seeds."""
+    if stage1 not in TRAINED:
+        (run,) = next(iter(units.values()))
+        return exact(name, value(run), threshold, sense)
+    return _seeds(name, units, value, threshold, sense, within)
 
 
 @stage1_claim(
@@ -200,22 +248,25 @@ def _c33(results, profile, stage1):
     ("chapter3-grid",),
 )
 def _c34a(results, profile, stage1):
-    run = _one(results, "chapter3-grid", profile, _v(stage1))
-    xi1, xi2, tests = run.axis("xi1"), run.axis("xi2"), []
+    units = _units(results, "chapter3-grid", profile, stage1)
     stage1_algo = {"reproduced": "naf", "authors": "naf-published", "selected": "naf-select", "spread": "naf-select"}[
         stage1
     ]
+    tests = []
     for name, p in variant_systems(results, "3.4", profile, stage1_algo).items():  # each basis's own xi
-        a, b = p["xi1"], p["xi2"]
-        s = run.evaluation(f"score_{name}")
-        near = np.argmin((xi1 - a) ** 2 + ((xi2 - b) / 45) ** 2)
-        frac = float(np.mean(s > GOOD_SCORE))
-        fixed = stage1 == "authors"
+
+        def near(run, name=name, a=p["xi1"], b=p["xi2"]) -> float:
+            xi1, xi2 = run.axis("xi1"), run.axis("xi2")
+            return float(run.evaluation(f"score_{name}")[np.argmin((xi1 - a) ** 2 + ((xi2 - b) / 45) ** 2)])
+
+        def frac(run, name=name) -> float:
+            return float(np.mean(run.evaluation(f"score_{name}") > GOOD_SCORE))
+
         tests += [
-            _test(f"{name} G near", run, float(s[near]), GOOD_SCORE, ">", fixed),
-            _test(f"{name} good", run, frac, 1.0, "<", fixed),
+            _source_test(f"{name} G near", units, stage1, near, GOOD_SCORE, ">"),
+            _source_test(f"{name} good", units, stage1, frac, 1.0, "<", SHARE_RANGE),
         ]
-    return Measurement(tuple(tests), f"every G near {GOOD} and every good fraction < 1")
+    return Measurement(tuple(tests), f"every G near {GOOD} and every good fraction < 1", missing=units.missing)
 
 
 @stage1_claim(
@@ -226,20 +277,35 @@ def _c34a(results, profile, stage1):
     ("chapter3-grid",),
 )
 def _c34b(results, profile, stage1):
-    run = _one(results, "chapter3-grid", profile, _v(stage1))
-    fr = {
-        f"{n} good where xi2 > 35": _good(run, f"score_{n}", lambda a, b: b > 35)[0]
+    units = _units(results, "chapter3-grid", profile, stage1)
+    tests = tuple(
+        _source_test(
+            f"{n} good where xi2 > 35",
+            units,
+            stage1,
+            lambda r, n=n: _good(r, f"score_{n}", lambda a, b: b > 35)[0],
+            0.9,
+            ">=",
+            SHARE_RANGE,
+        )
         for n in ("v3", "v4", "v5", "v6", "v7", "v8")
-    }
-    tests = tuple(_test(k, run, v, 0.9, ">=", fixed=stage1 == "authors") for k, v in fr.items())
-    return Measurement(tests, "every value >= 0.9")
+    )
+    return Measurement(tests, "every value >= 0.9", missing=units.missing)
 
 
 # -- stage 2 on Xi_plot ----------------------------------------------------------------------------
 def _fractions(results, profile, stage1: str, cases: dict[str, str], threshold: float, sense: str):
-    runs, missing = _some(results, profile, {n: (e, _v(stage1)) for n, e in cases.items()})
-    tests = tuple(_fraction_seeds(f"{n} good fraction", rs, None, threshold, sense) for n, rs in runs.items())
-    return tests, missing
+    found, missing = {}, []
+    for n, e in cases.items():
+        try:
+            found[n] = _units(results, e, profile, stage1)
+            missing.extend(found[n].missing)
+        except MissingRuns:
+            missing.append(n)
+    if not found:
+        raise MissingRuns(sorted(cases.values()), profile, results.source)
+    tests = tuple(_fraction_seeds(f"{n} good fraction", us, None, threshold, sense) for n, us in found.items())
+    return tests, tuple(missing)
 
 
 @stage1_claim(
@@ -264,12 +330,12 @@ def _c36a(results, profile, stage1):
     ("chapter3-case2",),
 )
 def _c36b(results, profile, stage1):
-    runs = _all(results, "chapter3-case2", profile, _v(stage1))
+    units = _units(results, "chapter3-case2", profile, stage1)
     tests = (
-        _fraction_seeds("good where xi2 < 10", runs, lambda a, b: b < 10, 0.2, "<="),
-        _fraction_seeds("good where xi2 >= 10", runs, lambda a, b: b >= 10, 0.9, ">="),
+        _fraction_seeds("good where xi2 < 10", units, lambda a, b: b < 10, 0.2, "<="),
+        _fraction_seeds("good where xi2 >= 10", units, lambda a, b: b >= 10, 0.9, ">="),
     )
-    return Measurement(tests, "xi2 < 10: <= 0.2; xi2 >= 10: >= 0.9")
+    return Measurement(tests, "xi2 < 10: <= 0.2; xi2 >= 10: >= 0.9", missing=units.missing)
 
 
 @stage1_claim(
@@ -295,8 +361,8 @@ def _c36c(results, profile, stage1):
     ("chapter3-response",),
 )
 def _c37(results, profile, stage1):
-    runs = _all(results, "chapter3-response", profile, _v(stage1, "case1"))
-    return Measurement((_seeds("||x|| at the end", runs, _end, SETTLED, "<"),), "< 0.05")
+    units = _units(results, "chapter3-response", profile, stage1, "case1")
+    return Measurement((_seeds("||x|| at the end", units, _end, SETTLED, "<"),), "< 0.05", missing=units.missing)
 
 
 @stage1_claim(
@@ -308,8 +374,8 @@ def _c37(results, profile, stage1):
     control="3.7-case1-stabilises",
 )
 def _c38(results, profile, stage1):
-    runs = _all(results, "chapter3-response", profile, _v(stage1, "case2"))
-    return Measurement((_seeds("||x|| at the end", runs, _end, SETTLED, ">="),), ">= 0.05")
+    units = _units(results, "chapter3-response", profile, stage1, "case2")
+    return Measurement((_seeds("||x|| at the end", units, _end, SETTLED, ">="),), ">= 0.05", missing=units.missing)
 
 
 @stage1_claim(
@@ -321,9 +387,9 @@ def _c38(results, profile, stage1):
     control="3.9-q124-everywhere",
 )
 def _c39a(results, profile, stage1):
-    runs = _all(results, "chapter3-set-q12", profile, _v(stage1))
-    test = _fraction_seeds("good where xi2 > 35", runs, lambda a, b: b > 35, 0.2, "<=")
-    return Measurement((test,), "<= 0.2")
+    units = _units(results, "chapter3-set-q12", profile, stage1)
+    test = _fraction_seeds("good where xi2 > 35", units, lambda a, b: b > 35, 0.2, "<=")
+    return Measurement((test,), "<= 0.2", missing=units.missing)
 
 
 @stage1_claim(
@@ -334,8 +400,8 @@ def _c39a(results, profile, stage1):
     ("chapter3-set-q124",),
 )
 def _c39b(results, profile, stage1):
-    runs = _all(results, "chapter3-set-q124", profile, _v(stage1))
-    return Measurement((_fraction_seeds("good fraction", runs, None, 1.0, ">="),), "== 1")
+    units = _units(results, "chapter3-set-q124", profile, stage1)
+    return Measurement((_fraction_seeds("good fraction", units, None, 1.0, ">="),), "== 1", missing=units.missing)
 
 
 @stage1_claim(
@@ -346,7 +412,7 @@ def _c39b(results, profile, stage1):
     ("chapter3-set-all8",),
 )
 def _c39c(results, profile, stage1):
-    runs = _all(results, "chapter3-set-all8", profile, _v(stage1))
+    units = _units(results, "chapter3-set-all8", profile, stage1)
 
     def fails(run, here: bool) -> int:
         bad = run.evaluation("score") <= GOOD_SCORE
@@ -354,29 +420,44 @@ def _c39c(results, profile, stage1):
         return int(bad[at if here else ~at].sum())
 
     tests = (
-        _seeds("fails at (0.95, 5.5)", runs, lambda r: fails(r, True), 1, ">="),
-        _seeds("fails elsewhere", runs, lambda r: fails(r, False), 0, "<="),
+        _seeds("fails at (0.95, 5.5)", units, lambda r: fails(r, True), 1, ">=", within=(0, 1)),
+        _seeds("fails elsewhere", units, lambda r: fails(r, False), 0, "<=", within=(0, math.inf)),
     )
-    return Measurement(tests, "fails at (0.95, 5.5) == 1 and elsewhere == 0")
+    return Measurement(tests, "fails at (0.95, 5.5) == 1 and elsewhere == 0", missing=units.missing)
 
 
 # -- time-varying systems and plain NAF ------------------------------------------------------------
-def _share(name: str, runs, passes):
-    """The share of the runs (noise seeds) for which ``passes(steps, norms)`` holds, at least SHARE (Wilson)."""
-    return share(name, {r.seed: bool(passes(*r.curve("norm"))) for r in runs}, SHARE, ">=")
+def _share(name: str, units: dict, stage1: str, passes):
+    """The share of runs for which ``passes(steps, norms)`` holds, at least SHARE: of the authors' noise
+    seeds (Wilson), or per stage-1 seed of its noise seeds, their mean over the stage-1 seeds (t, cut to [0, 1])."""
+    ok = lambda r: float(bool(passes(*r.curve("norm"))))  # noqa: E731
+    if stage1 not in TRAINED:
+        return share(name, {u: bool(ok(r)) for u, (r,) in units.items()}, SHARE, ">=")
+    return mean(name, _over_units(units, ok), SHARE, ">=", bounds=SHARE_RANGE)
+
+
+def _grows_then_learns(k, norm) -> bool:
+    """Fig. 3.10's text: ||x|| grows above 0.05 after k = 200 (the noise switches back on) and stage 2 then
+    learns w: at or above 0.05 somewhere at k >= 200, below it at the end (changed 2026-12-23, issue 43:
+    the check read only the end, and passed runs that never left 0.05, max 0.041 over 10 seeds)."""
+    after = norm[k >= 200]
+    if not len(after):
+        raise ValueError("the 'norm' curve has no step at k >= 200")
+    return after.max() >= SETTLED and norm[-1] < SETTLED
 
 
 @stage1_claim(
     "3.10-adapts-rising",
     "3.10",
-    f"With xi2 rising 5 -> 50, stage 2 ends stabilised (||x_1000|| < 0.05) on at least {SHARE:.0%} of the noise seeds",
+    f"With xi2 rising 5 -> 50, ||x|| grows above 0.05 after k = 200 and stage 2 learns w back to the target "
+    f"(||x_1000|| < 0.05), on at least {SHARE:.0%} of the seeds",
     "Sec. 3.3.2, Fig. 3.10",
     ("chapter3-varying",),
 )
 def _c310(results, profile, stage1):
-    runs = _all(results, "chapter3-varying", profile, _v(stage1, "rising"))
-    test = _share("share of seeds ending below 0.05", runs, lambda k, norm: norm[-1] < SETTLED)
-    return Measurement((test,), f">= {SHARE}")
+    units = _units(results, "chapter3-varying", profile, stage1, "rising")
+    test = _share("share of seeds leaving after k = 200 and ending below 0.05", units, stage1, _grows_then_learns)
+    return Measurement((test,), f">= {SHARE}", missing=units.missing)
 
 
 def _leaves_and_returns(k, norm) -> bool:
@@ -395,8 +476,12 @@ def _leaves_and_returns(k, norm) -> bool:
     ("chapter3-varying",),
 )
 def _c311(results, profile, stage1):
-    runs = _all(results, "chapter3-varying", profile, _v(stage1, "falling"))
-    return Measurement((_share("share of seeds leaving and returning", runs, _leaves_and_returns),), f">= {SHARE}")
+    units = _units(results, "chapter3-varying", profile, stage1, "falling")
+    return Measurement(
+        (_share("share of seeds leaving and returning", units, stage1, _leaves_and_returns),),
+        f">= {SHARE}",
+        missing=units.missing,
+    )
 
 
 @claim(
@@ -408,8 +493,8 @@ def _c311(results, profile, stage1):
     control="3.4-near-own-system",
 )
 def _c312(results, profile):
-    run = _one(results, "chapter3-plain-naf", profile, "scratch")
-    return Measurement((_test("||x|| at the end", run, _end(run), SETTLED, ">="),), ">= 0.05")
+    runs = _all(results, "chapter3-plain-naf", profile, "scratch")  # no stage 1: its seeds are the units
+    return Measurement((_seeds("||x|| at the end", {r.seed: [r] for r in runs}, _end, SETTLED, ">="),), ">= 0.05")
 
 
 @stage1_claim(
@@ -422,6 +507,14 @@ def _c312(results, profile):
     control="3.4-near-own-system",
 )
 def _c313(results, profile, stage1):
-    runs, missing = _some(results, profile, {v: ("chapter3-plain-naf", _v(stage1, v)) for v in ("rising", "falling")})
-    tests = tuple(_seeds(f"{v}: ||x|| at the end", rs, _end, SETTLED, ">=") for v, rs in runs.items())
-    return Measurement(tests, "every value >= 0.05", missing=missing)
+    found, missing = {}, []
+    for v in ("rising", "falling"):
+        try:
+            found[v] = _units(results, "chapter3-plain-naf", profile, stage1, v)
+            missing.extend(found[v].missing)
+        except MissingRuns:
+            missing.append(v)
+    if not found:
+        raise MissingRuns(["chapter3-plain-naf"], profile, results.source)
+    tests = tuple(_seeds(f"{v}: ||x|| at the end", us, _end, SETTLED, ">=") for v, us in found.items())
+    return Measurement(tests, "every value >= 0.05", missing=tuple(missing))

@@ -30,6 +30,7 @@ PHI2_NEAR = 5.0  # "near or above 35": final at least 35 - 5
 IMPROVES = 20.0  # Phi1 STL return (range -100 .. 0): "improves" = final at least 20 above the first
 FLAT = 10.0  # "does not improve" = final at most 10 above the first
 FOLLOWS = 0.7  # "success follows the STL reward": Pearson r over a run's evaluations, mean over runs
+MOVED = 3  # a run enters that mean when its success rate is above 0 at this many evaluations or more
 
 
 def _runs(results, profile, experiment: str, *variants):
@@ -122,6 +123,7 @@ def _sooner(experiment):
         seeds = [s for s in b if s in a]
         if not seeds:
             raise MissingRuns([experiment], profile, f"{results.source} (no seed with both cases)")
+        unpaired = sorted(set(a) ^ set(b))  # said, never dropped silently (issue 43); the verdict is partial
         never = "no seed reaches l_STL in either case" if ca == len(a) and cb == len(b) else ""
         test = mean("Case 1 - Case 2 first step", {s: a[s] - b[s] for s in seeds}, 0.0, ">", never)
         return Measurement(
@@ -131,6 +133,7 @@ def _sooner(experiment):
             {"Case 1 never reaches (seeds)": ca, "Case 2 never reaches (seeds)": cb}
             | trade_off("Case 1", c1)
             | trade_off("Case 2", c2),
+            missing=tuple(f"the other case of seed {s}" for s in unpaired),
         )
 
     return check
@@ -179,24 +182,14 @@ def _c67(results, profile):
     )
 
 
-def _kappa_budget(results, profile) -> str | None:
-    """6.5's mechanism (Sec. 6.5.1: kappa grows large, the STL term of (6.16) dominates, the reward falls)
-    needs kappa to reach what the dissertation's schedule lets it. Adam moves log kappa by at most about
-    its step lr per update, so after n fine-tuning updates kappa <= kappa0 e^(lr n); below the bound of the
-    paper profile's schedule (its 6e5 steps) the profile cannot show the mechanism. From the config only."""
-
-    def bound(p):
-        a = _params(results, p, "chapter6-phi1", "case1")
-        lag, n = a["agent"]["params"], a["protocol"]["steps"] - _k_pre(results, p, "chapter6-phi1", "case1")
-        return lag["kappa0"] * math.exp(lag["kappa_lr"] * n), n, lag["kappa_lr"]
-
-    (have, n, lr), (need, m, _) = bound(profile), bound("paper")
-    if have >= need:
-        return None
-    return (
-        f"after {n} kappa updates at Adam's step {lr:g} kappa can reach at most {have:.0f}, below the "
-        f"{need:.0f} the dissertation's {m} updates allow (computed from the config)"
-    )
+def kappa_bound(results, profile) -> tuple[float, int]:
+    """How large Case 1's kappa can grow at ``profile``: Adam moves log kappa by at most about its step lr
+    per update, so after n fine-tuning updates kappa <= kappa0 e^(lr n) (from the config only). Shown beside
+    6.5, never judged: it was a budget that overrode the measurement (issue 43), and the paper runs showed
+    the trade at kappa 17.4, inside quick's bound of 18."""
+    a = _params(results, profile, "chapter6-phi1", "case1")
+    lag, n = a["agent"]["params"], a["protocol"]["steps"] - _k_pre(results, profile, "chapter6-phi1", "case1")
+    return lag["kappa0"] * math.exp(lag["kappa_lr"] * n), n
 
 
 @claim(
@@ -205,7 +198,6 @@ def _kappa_budget(results, profile) -> str | None:
     f"Phi1 Case 1: the reward falls while the STL reward rises (last {LAST} evaluations against the first {FIRST})",
     "Sec. 6.5.1, Figs 6.5/6.6",
     experiments=("chapter6-phi1",),
-    budget=_kappa_budget,
 )
 def _c65(results, profile):
     (c1,) = _runs(results, profile, "chapter6-phi1", "case1")
@@ -213,25 +205,34 @@ def _c65(results, profile):
         mean("reward final - first", change(c1, "return"), 0.0, "<"),
         mean("STL final - first", change(c1, "stl_return"), 0.0, ">"),
     )
-    return Measurement(tests, "per seed final - first: reward < 0 and STL return > 0", trade_off("Case 1", c1))
+    bound, n = kappa_bound(results, profile)
+    return Measurement(
+        tests,
+        "per seed final - first: reward < 0 and STL return > 0",
+        {f"largest kappa {n} updates allow": bound} | trade_off("Case 1", c1),
+    )
 
 
 def _follows(experiment):
     def check(results, profile):
         # One r per run (changed with the interval rule): pooling every evaluation of both cases let
         # Case 1's cluster at (-100, 0) carry the correlation almost by construction.
+        # Only runs whose success moved count (changed 2026-12-23, issue 43, before the runs that judge it):
+        # a run that never learns, its one nonzero success at its first evaluation (Case 1 seeds 5 and 6 of
+        # Phi2 at quick: 0.18 and 0.01 at 1e4, flat after), gave r = 1.000 from one point by construction.
         runs = [r for group in _runs(results, profile, experiment, "case1", "case2") for r in group]
-        r_of, flat = {}, 0
+        r_of, still = {}, 0
         for run in runs:
             s, p = run.values("stl_return"), run.values("success_rate")
-            if s.std() > 0 and p.std() > 0:
+            if np.count_nonzero(p > 0) >= MOVED and s.std() > 0 and p.std() > 0:
                 r_of[f"{run.variant} {run.seed}"] = float(np.corrcoef(s, p)[0, 1])
             else:
-                flat += 1
+                still += 1
         return Measurement(
             (mean("Pearson r per run", r_of, FOLLOWS, ">=", bounds=SIGNED_RANGE),),
-            f"per run (both cases): r(success, STL return) over its evaluations; their mean >= {FOLLOWS}",
-            {"runs with a constant curve (not counted)": flat},
+            f"per run (both cases) whose success rate is above 0 at {MOVED} or more evaluations: r(success, "
+            f"STL return) over its evaluations; their mean >= {FOLLOWS}",
+            {f"runs with success above 0 at fewer than {MOVED} evaluations (not counted)": still},
         )
 
     return check

@@ -1,0 +1,210 @@
+"""``ctlrl plan``: the runs that decide the most registered claims per core-hour, within a budget.
+
+What is missing at a profile is of two kinds: runs experiments.yaml declares that the results lack, and
+seeds a registered test (claims/registered.yaml) needs beyond those stored, for the variants it reads.
+Which variants a claim reads is recorded while its check runs (``reads``), not declared by hand.
+
+Each missing (experiment, variant) becomes one task, its seeds batched as one process. Its cost in
+core-hours is from a rate: the median wall time per step of the database's finished runs of that
+experiment when there are any (a task's, scaled by seeds / 3), else steps x seeds over the agents
+bench's seed-steps per second for its learner at that batch size (results/bench, interpolated in log k
+between the measured batch sizes), else unknown (ranked last). A task's worth is the claims it helps
+decide, each claim split over the tasks it needs; the plan takes tasks by worth per core-hour until the
+budget is spent.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from .claims import CLAIMS, FAILS, HOLDS, evaluate, registry
+from .results import RunResult
+
+BENCH_DIR = Path("results") / "bench"
+DATA_ACCESS = ("summary", "curves", "metrics", "points", "curve", "values", "evaluation", "axis")
+
+
+@dataclass
+class Task:
+    experiment: str
+    variant: str
+    seeds: list[int]
+    steps: int
+    algo: str
+    core_hours: float | None
+    rate_from: str
+    claims: list[str] = field(default_factory=list)
+    worth: float = 0.0
+
+    @property
+    def command(self) -> str:
+        seeds = ",".join(map(str, self.seeds))
+        return f"ctlrl run {self.experiment} --variant {self.variant} --seeds {seeds}"
+
+    def as_dict(self) -> dict:
+        return {**asdict(self), "command": self.command}
+
+
+class _Watched:
+    """A run that notes (experiment, variant) in ``seen`` when a check reads its numbers."""
+
+    def __init__(self, run: RunResult, seen: set):
+        self._run, self._seen = run, seen
+
+    def __getattr__(self, name):
+        if name in DATA_ACCESS:
+            self._seen.add((self._run.experiment, self._run.variant))
+        return getattr(self._run, name)
+
+
+class _Recording:
+    """A results view whose runs record which (experiment, variant) a claim's check reads."""
+
+    def __init__(self, results, seen: set):
+        self._results, self._seen = results, seen
+
+    def runs(self, experiment: str, profile: str):
+        return [_Watched(r, self._seen) for r in self._results.runs(experiment, profile)]
+
+    def __getattr__(self, name):
+        return getattr(self._results, name)
+
+
+def reads(claim, results, profile: str) -> set[tuple[str, str]]:
+    """The (experiment, variant) pairs whose numbers ``claim``'s check reads in ``results``."""
+    seen: set = set()
+    try:
+        claim.check(_Recording(results, seen), profile)
+    except Exception:
+        pass
+    return seen
+
+
+def bench_rates(directory: Path = BENCH_DIR) -> dict[str, dict[int, float]]:
+    """{learner: {batch size k: seed-steps/s}} from the newest agents bench file (results/bench)."""
+    files = sorted(directory.glob("*-agents.jsonl"))
+    out: dict[str, dict[int, float]] = {}
+    if not files:
+        return out
+    for line in files[-1].read_text().splitlines():
+        row = json.loads(line)
+        parts = row["name"].split("/")  # agents/<learner>/k<K>/b<batch>
+        if row.get("unit") == "seed-steps/s" and len(parts) >= 3 and parts[2].startswith("k"):
+            out.setdefault(parts[1], {})[int(parts[2][1:])] = float(row["value"])
+    return out
+
+
+def _bench_rate(rates: dict[str, dict[int, float]], algo: str, k: int) -> float | None:
+    learner = next((name for name in rates if algo == name or algo.startswith(name + "-")), None)
+    if learner is None:
+        return None
+    ks = sorted(rates[learner])
+    if k <= ks[0]:
+        return rates[learner][ks[0]]
+    if k >= ks[-1]:
+        return rates[learner][ks[-1]]
+    lo = max(x for x in ks if x <= k)
+    hi = min(x for x in ks if x >= k)
+    if lo == hi:
+        return rates[learner][lo]
+    w = (math.log(k) - math.log(lo)) / (math.log(hi) - math.log(lo))
+    return math.exp((1 - w) * math.log(rates[learner][lo]) + w * math.log(rates[learner][hi]))
+
+
+def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[tuple[str, str], dict]:
+    """{(experiment, variant): {"seeds": set, "claims": set}} of what is missing."""
+    need: dict[tuple[str, str], dict] = {}
+
+    def add(e, v, seeds, claim_id):
+        slot = need.setdefault((e, v), {"seeds": set(), "claims": set()})
+        slot["seeds"] |= set(seeds)
+        if claim_id:
+            slot["claims"].add(claim_id)
+
+    open_claims = {v.claim.id: v for v in verdicts if v.status not in (HOLDS, FAILS)}
+    stored: dict[tuple[str, str], set[int]] = {}
+    for exp in catalog:
+        for r in results.runs(exp.name, profile):
+            stored.setdefault((r.experiment, r.variant), set()).add(r.seed)
+    for exp in catalog:  # declared but not stored
+        for v in exp.variant_names:
+            lacking = [s for s in exp.resolve(v, profile)["seeds"] if s not in stored.get((exp.name, v), set())]
+            if lacking:
+                readers = [c for c in open_claims if exp.name in CLAIMS[c].reads(catalog)]
+                add(exp.name, v, lacking, None)
+                need[(exp.name, v)]["claims"] |= set(readers)
+    for cid, entries in registered.items():  # registered seeds beyond those stored
+        v = open_claims.get(cid)
+        if v is None or v.measurement is None:
+            continue
+        seeded = {t.name for t in v.measurement.tests if all(isinstance(s, int) for s in t.seeds)}  # units = run seeds
+        n = max((e["n"] for name, e in entries.items() if name in seeded), default=0)
+        if not n:
+            continue
+        for e, var in reads(CLAIMS[cid], results, profile):
+            have = stored.get((e, var), set())
+            lacking = [s for s in range(n) if s not in have]
+            if lacking and len(have) < n:
+                add(e, var, lacking, cid)
+    return need
+
+
+def plan(catalog, results, profile: str, budget: float, store=None, rates: dict | None = None) -> list[Task]:
+    """The tasks to run, best worth per core-hour first, until ``budget`` core-hours are spent (a task that
+    does not fit is skipped for a cheaper one after it)."""
+    from .runner import seconds_per_step
+
+    verdicts = evaluate(results, profile)
+    registered = registry.load().get(profile, {})
+    rates = bench_rates() if rates is None else rates
+    need = _needed(catalog, results, profile, registered, verdicts)
+    share: dict[str, int] = {}
+    for slot in need.values():
+        for c in slot["claims"]:
+            share[c] = share.get(c, 0) + 1
+    tasks = []
+    for (e, v), slot in sorted(need.items()):
+        cfg = catalog[e].resolve(v, profile)
+        seeds = sorted(slot["seeds"])
+        steps = int(cfg["protocol"].get("steps") or 1)
+        algo = cfg["agent"]["algo"]
+        per_step = seconds_per_step(store, e, profile) if store is not None else None
+        if per_step:  # a stored run's wall per step is its task's (3 seeds batched, mostly): scaled by seeds / 3
+            hours, source = per_step * steps * max(1.0, len(seeds) / 3) / 3600, "stored wall time"
+        else:
+            rate = _bench_rate(rates, algo, len(seeds))
+            hours = steps * len(seeds) / rate / 3600 if rate else None
+            source = f"bench {algo} k={len(seeds)}" if rate else "no rate"
+        worth = sum(1 / share[c] for c in slot["claims"])
+        tasks.append(Task(e, v, seeds, steps, algo, hours, source, sorted(slot["claims"]), worth))
+    tasks.sort(key=lambda t: (t.core_hours is None, -(t.worth / t.core_hours) if t.core_hours else 0, t.experiment))
+    chosen, spent = [], 0.0
+    for t in tasks:
+        if t.core_hours is not None and spent + t.core_hours <= budget and t.worth > 0:
+            chosen.append(t)
+            spent += t.core_hours
+    return chosen
+
+
+def undecided_budget(tasks_all: list[Task]) -> dict[str, float]:
+    """Per claim: the core-hours of every task it needs (the budget that would decide it)."""
+    out: dict[str, float] = {}
+    for t in tasks_all:
+        for c in t.claims:
+            out[c] = out.get(c, 0.0) + (t.core_hours or math.inf)
+    return out
+
+
+def table(tasks: list[Task], budget: float, profile: str) -> str:
+    """The schedule as a plain-text table, one task a line, then the total."""
+    lines = [f"plan at {profile}, budget {budget:g} core-hours: {len(tasks)} tasks", ""]
+    lines.append(f"{'core-h':>7}  {'claims':>6}  task (seeds batched)  [rate from]  claims it helps decide")
+    for t in tasks:
+        hours = f"{t.core_hours:7.2f}" if t.core_hours is not None else "      ?"
+        lines.append(f"{hours}  {t.worth:6.2f}  {t.command}  [{t.rate_from}]  {', '.join(t.claims)}")
+    total = sum(t.core_hours or 0 for t in tasks)
+    lines += ["", f"total {total:.2f} core-hours; add --profile {profile} to each command, or run them with --run"]
+    return "\n".join(lines)

@@ -1,0 +1,230 @@
+"""Issue 43: verdicts that come from the data, not from the design of their checks. One test per defect the
+independent recomputation found; each fails on the behaviour before the fix (said in its docstring)."""
+
+import math
+import random
+
+import numpy as np
+import pytest
+
+from ctlrl import reference
+from ctlrl.claims import (
+    CLAIMS,
+    CONTROL_FAILS,
+    PARTIAL,
+    Claim,
+    Measurement,
+    Verdict,
+    apply_registry,
+    evaluate,
+    family,
+    registry,
+    undeclared_seeds,
+)
+from ctlrl.claims.chapter3 import _grows_then_learns
+from ctlrl.claims.rule import FAILS, HOLDS, UNDECIDED, exact, mean, share, wilson
+from ctlrl.results import MissingRuns, ReferenceResults, RunResult
+
+QUICK, PAPER = reference.reference_path("quick"), reference.reference_path("paper")
+
+
+class _Runs:
+    """A results view of hand-made runs (the claims' checks read only these)."""
+
+    def __init__(self, runs, catalog):
+        self._runs, self.catalog, self.source = runs, catalog, "hand-made runs"
+
+    def runs(self, experiment, profile):
+        return [r for r in self._runs if r.experiment == experiment]
+
+
+def _run(experiment, variant, seed, curves):
+    steps = range(10_000, 10_000 * (1 + len(next(iter(curves.values())))), 10_000)
+    return RunResult(
+        experiment,
+        variant,
+        "quick",
+        seed,
+        f"{variant}{seed}",
+        {},
+        {m: list(zip(steps, v, strict=True)) for m, v in curves.items()},
+        {},
+        {},
+    )
+
+
+def test_a_run_that_never_learns_does_not_enter_the_correlation():
+    """6.11: a run whose only nonzero success is its first evaluation gave r = 1.000 by construction and
+    was averaged in (before: three runs counted, the mean pulled up by the artifact)."""
+    from ctlrl.spec import load
+
+    learned = dict(stl_return=[-60, -40, -30, -20, -10, -5], success_rate=[0.0, 0.2, 0.5, 0.6, 0.9, 1.0])
+    noisy = dict(stl_return=[-60, -50, -30, -40, -20, -25], success_rate=[0.0, 0.1, 0.6, 0.3, 0.4, 0.8])
+    never = dict(stl_return=[-30, -70, -70, -70, -70, -70], success_rate=[0.18, 0.0, 0.0, 0.0, 0.0, 0.0])
+    runs = [
+        _run("chapter6-phi2", "case2", 0, learned),
+        _run("chapter6-phi2", "case2", 1, noisy),
+        _run("chapter6-phi2", "case1", 5, never),
+    ]
+    assert np.corrcoef(never["stl_return"], never["success_rate"])[0, 1] == pytest.approx(1.0)
+    m = CLAIMS["6.11-success-follows"].check(_Runs(runs, load()), "quick")
+    (test,) = m.tests
+    assert set(test.seeds) == {"case2 0", "case2 1"}  # the never-learning run is not counted
+    assert next(iter(m.values.values())) == 1
+
+
+def test_no_spread_is_read_by_the_sign_and_more_agreeing_seeds_never_make_it_harder():
+    """Before: 2-3 identical seeds held on a zero-width t interval while 10 perfect seeds of a share did not,
+    and one seed off the common value made the interval wide (a test got harder to hold with seeds)."""
+    assert mean("x", {0: 1.0, 1: 1.0}, 1.0, ">=").status == UNDECIDED
+    assert mean("x", {0: 1.0, 1: 1.0, 2: 1.0}, 1.0, ">=").status == UNDECIDED
+    for n in range(4, 25):
+        assert mean("x", dict.fromkeys(range(n), 1.0), 1.0, ">=").status == HOLDS
+        assert mean("x", dict.fromkeys(range(n), 0.5), 1.0, ">=").status == FAILS
+    assert mean("x", {0: 1.0, 1: 1.0, 2: 1.0, 3: 1.0}, 1.0, ">=").seeds_to_decide is None  # decided
+    assert mean("x", {0: 1.0, 1: 1.0, 2: 1.0}, 1.0, ">=").seeds_to_decide == 4
+
+
+def test_would_decide_means_an_80_percent_chance_and_says_which_way_it_leans():
+    """Before: the n at which the interval would just clear the threshold at the measured mean, a chance of
+    about one half of deciding, and no word on the direction. Simulated at the measured mean and spread,
+    the printed n decides at least about 80% of the time."""
+    rng = np.random.default_rng(0)
+    for mu, sd, thr, sense in ((0.7, 0.2, 0.5, ">="), (-5.1, 0.3, -4.9, ">="), (3.0, 4.0, 0.0, ">")):
+        values = {i: v for i, v in enumerate(mu + sd * np.array([-1.0, 0.0, 1.0]))}
+        t = mean("x", values, thr, sense)
+        n = t.seeds_to_decide
+        assert t.status == UNDECIDED and n is not None
+        assert t.leaning == (HOLDS if (mu >= thr if sense == ">=" else mu > thr) else FAILS)
+        decided = sum(
+            mean("x", dict(enumerate(rng.normal(mu, sd, n))), thr, sense).status != UNDECIDED for _ in range(600)
+        )
+        assert decided / 600 >= 0.72, (mu, sd, n, decided)
+    assert "leans" in t.describe()
+
+
+def test_a_p_value_below_005_exactly_when_a_test_is_decided():
+    rnd = random.Random(3)
+    for _ in range(300):
+        n = rnd.randint(2, 8)
+        values = {i: rnd.gauss(rnd.uniform(-2, 2), rnd.uniform(0.1, 2)) for i in range(n)}
+        t = mean("x", values, 0.0, rnd.choice([">=", "<"]))
+        assert (t.p_value < 0.05) == (t.status != UNDECIDED), (values, t.p_value, t.status)
+    for k in range(11):
+        s = share("x", {i: i < k for i in range(10)}, 0.8)
+        assert (s.p_value < 0.05) == (s.status != UNDECIDED), k
+
+
+def test_every_claim_can_reach_both_verdicts_with_the_seeds_its_profile_gives():
+    """Decidable by design: with the registered seed count (or, where a test is not registered, the seeds it
+    reads), every seed passing by a margin must give `holds` and every seed failing `does not hold`. Before:
+    a share of 3 seeds against 2/3 (Wilson [0.44, 1] at 3 of 3) and of 10 against 0.8 ([0.72, 1]) could
+    never hold. Smoke runs one seed: it checks that the code runs, not the claims."""
+    registered = registry.load()
+    for source, profile in ((QUICK, "quick"), (PAPER, "paper")):
+        results = ReferenceResults(source)
+        for v in evaluate(results, profile):
+            if v.measurement is None:
+                continue
+            for t in v.measurement.tests:
+                entry = registered.get(profile, {}).get(v.claim.id, {}).get(t.name)
+                n = entry["n"] if entry else min(len(t.values), len(t.baseline) or len(t.values))
+                assert t.reachable(n) == (HOLDS, FAILS), (profile, v.claim.id, t.name, n, t.reachable(n))
+
+
+def test_a_share_needs_the_seeds_wilson_can_clear():
+    assert share("x", dict.fromkeys(range(10), True), 0.8).design_min == 16
+    assert share("x", dict.fromkeys(range(3), True), 2 / 3).design_min == 8
+    lo, _ = wilson(16, 16)
+    assert lo > 0.8
+
+
+def test_a_registered_test_reads_exactly_its_seeds_and_waits_for_them():
+    t = mean("r", {0: 0.9, 1: 0.8, 2: 0.95, 3: 0.1, 4: 0.2}, 0.5, ">=")
+    m = Measurement((t,), "r >= 0.5")
+    cut = apply_registry(m, {"r": {"n": 3}}).tests[0]
+    assert cut.values == (0.9, 0.8, 0.95) and cut.seeds == (0, 1, 2)  # the first n, never the later ones
+    waiting = apply_registry(m, {"r": {"n": 8}}).tests[0]
+    assert waiting.status == UNDECIDED and "5 of the 8 registered seeds" in waiting.undecidable
+    assert "registered: 8 seeds" in waiting.describe(8)
+
+
+def test_registering_again_keeps_every_entry_as_it_was():
+    class V:
+        def __init__(self, cid, test):
+            self.claim, self.measurement = type("C", (), {"id": cid})(), Measurement((test,), "")
+
+    first = registry.propose([V("a", mean("x", {0: 1.0, 1: 3.0, 2: 2.0}, 1.9))], "quick", "pilot", {})
+    assert first["quick"]["a"]["x"]["n"] > 3
+    moved = V("a", mean("x", {0: 10.0, 1: 30.0, 2: 20.0}, 1.9))  # new data cannot move a registered n
+    assert registry.propose([moved], "quick", "later", first) == first
+
+
+def test_the_committed_registry_fixes_chapter4_shares_and_chapter3_stage1_seeds():
+    quick = registry.load()["quick"]
+    assert quick["4.8-response-settles"]["share of seeds settled"]["n"] == 8
+    assert quick["3.7-case1-stabilises"]["||x|| at the end"]["n"] == 4  # 4 stage-1 seeds (experiments.yaml)
+
+
+def test_seeds_declared_but_not_stored_make_a_claim_partial():
+    """Before: paper 6.7 held on 3 and 2 seeds against the 10 its profile declares, and 6.6 dropped the
+    unpaired Case 1 seed 2 without a word."""
+    results = ReferenceResults(PAPER)
+    short = undeclared_seeds(results, ("chapter6-phi1",), "paper")
+    assert any(s.startswith("chapter6-phi1/case2: 2 of its 10") for s in short), short
+    verdicts = {v.claim.id: v for v in evaluate(results, "paper", [CLAIMS["6.7-case1-kappa-larger"]])}
+    assert verdicts["6.7-case1-kappa-larger"].status == PARTIAL
+    m = CLAIMS["6.6-case2-sooner"].check(results, "paper")
+    assert m.missing == ("the other case of seed 2",)
+
+
+def test_a_control_without_data_leaves_a_failure_claim_undecided(monkeypatch):
+    """Before: a holding failure claim whose control had no data read `control fails` (exit 1)."""
+
+    def no_data(results, profile):
+        raise MissingRuns(["chapter3-lqr"], profile, "nowhere")
+
+    def holds(results, profile):
+        return Measurement((exact("x", 1.0, 0.0, ">"),), "x > 0")
+
+    control = Claim("t-control", "lqr", "control", "test", ("chapter3-lqr",), no_data)
+    fails = Claim("t-fails", "lqr", "fails", "test", ("chapter3-lqr",), holds, control="t-control")
+    monkeypatch.setitem(CLAIMS, "t-control", control)
+    (v,) = evaluate(ReferenceResults(QUICK), "quick", [fails])
+    assert v.status == UNDECIDED and "no data" in v.message
+    broken = Claim("t-control", "lqr", "control", "test", ("chapter3-lqr",), lambda r, p: 1 / 0)
+    monkeypatch.setitem(CLAIMS, "t-control", broken)
+    (v,) = evaluate(ReferenceResults(QUICK), "quick", [fails])
+    assert v.status == UNDECIDED and v.status != CONTROL_FAILS
+
+
+def test_fig_3_10_needs_the_norm_to_leave_0_05_after_k_200_and_come_back():
+    """Before: the check read only ||x_1000|| < 0.05, and passed runs that never left 0.05 after k = 200
+    (max 0.041 over 10 seeds of the project's runs): adaptation was never seen."""
+    k = np.arange(1001)
+    quiet = np.where(k < 150, 1.0, 0.04)
+    adapts = np.where(k < 150, 1.0, np.where((k > 250) & (k < 400), 0.3, 0.01))
+    stays_out = np.where(k < 150, 1.0, 0.3)
+    assert not _grows_then_learns(k, quiet)
+    assert _grows_then_learns(k, adapts)
+    assert not _grows_then_learns(k, stays_out)
+
+
+def test_the_family_keeps_what_benjamini_hochberg_keeps():
+    def verdict(cid, p_target):
+        # a mean of three seeds whose t p-value is p_target: pick the spread from the t quantile
+        from ctlrl.claims.rule import t_quantile
+
+        tq = t_quantile(1 - p_target / 2, 2)
+        values = {0: 1.0 - 1 / tq * math.sqrt(3), 1: 1.0, 2: 1.0 + 1 / tq * math.sqrt(3)}
+        m = Measurement((mean("x", {s: v + 1.0 / 1 for s, v in values.items()}, 1.0, ">"),), "")
+        c = Claim(cid, "f", "t", "s", (), lambda r, p: m)
+        return Verdict(c, m.status, m)
+
+    vs = [verdict("a", 0.001), verdict("b", 0.03), verdict("c", 0.045)]
+    assert [v.status for v in vs] == [HOLDS, HOLDS, HOLDS]
+    assert family(vs) == {"a": HOLDS, "b": HOLDS, "c": HOLDS}  # rank 3: 0.045 <= 3/3 x 0.05
+    undecided = [verdict(f"u{i}", 0.5) for i in range(3)]  # measured, p >= 0.05: in the family too
+    assert all(v.status == UNDECIDED for v in undecided)
+    fam = family(vs + undecided)  # m = 6: a (0.001 <= 1/6 x 0.05) survives, b (0.03 > 2/6 x 0.05) and c do not
+    assert fam["a"] == HOLDS and fam["b"] == UNDECIDED and fam["c"] == UNDECIDED

@@ -204,7 +204,7 @@ experiments:
     agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4]}}
     protocol: {steps: 1000}
     seeds: 3  # noise seeds per system (the dissertation shows one run): a verdict needs a spread (claims/rule.py)
-    variants:
+    variants: &stage2_variants
       <<: *stage1
       # the authors' networks are one stage 1: its noise seeds are the spread, and 4 agreeing ones are the
       # fewest a verdict of no spread rests on (claims/rule.py); the trained sources read 4 stage-1 seeds
@@ -249,6 +249,10 @@ experiments:
     label: all 8
     figures: ['3.9']
     agent: {algo: linear-q, params: {basis: [v1, v2, v3, v4, v5, v6, v7, v8]}}
+    variants:
+      <<: *stage2_variants
+      # 8 noise seeds registered for 3.9c on the authors' networks (claims/registered.yaml)
+      authors: {label: authors' networks, agent: {params: {stage1: authors}}, seeds: 8}
   chapter3-all8-noise-seeds:
     <<: *stage2
     description: >-
@@ -320,11 +324,12 @@ experiments:
     variants:
       rising: {figures: ['3.10'], label: project's stage 1, system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
       falling: {figures: ['3.11'], label: project's stage 1, system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
-      # the authors' networks: 16 noise seeds, the fewest whose share can clear 0.8 (16 of 16: Wilson
-      # [0.81, 1]); the trained sources read 4 stage-1 seeds of 10 noise seeds each (claims/chapter3.py)
-      rising-authors: {figures: ['3.10'], label: authors' networks, agent: {params: {stage1: authors}}, seeds: 16,
+      # the authors' networks: 20 noise seeds, registered (claims/registered.yaml: 16 is the fewest whose
+      # share can clear 0.8, 16 of 16: Wilson [0.81, 1]; the pilot's 6 of 10 asks more, capped at 20); the
+      # trained sources read 4 stage-1 seeds of 10 noise seeds each (claims/chapter3.py)
+      rising-authors: {figures: ['3.10'], label: authors' networks, agent: {params: {stage1: authors}}, seeds: 20,
                        system: {params: {xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}}
-      falling-authors: {figures: ['3.11'], label: authors' networks, agent: {params: {stage1: authors}}, seeds: 16,
+      falling-authors: {figures: ['3.11'], label: authors' networks, agent: {params: {stage1: authors}}, seeds: 20,
                         system: {params: {xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}}
       # beyond the figure: 3.11's run with the text's noise (none below the gate), to show how much the
       # knife-edge "returns below 0.05" turns on the held noise of the authors' scripts
@@ -372,7 +377,7 @@ experiments:
     protocol: {steps: 1000, trace: true}
     seeds: [0]
     variants:
-      scratch: {figures: ['3.12'], agent: {params: {init_from: "", noise: decay}}, seeds: 3,
+      scratch: {figures: ['3.12'], agent: {params: {init_from: "", noise: decay}}, seeds: 4,
                 profiles: {smoke: {seeds: [0]}}}  # no stage 1: its seeds are the spread 3.12 reads
       rising:
         figures: ['3.13']

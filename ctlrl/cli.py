@@ -567,6 +567,11 @@ def verify(
     cat = _catalog()
     for n in names or []:
         cat[n]  # an unknown experiment is exit 2, naming it
+    chapters = sorted({c.chapter for c in cl.CLAIMS.values()})
+    if chapter is not None and chapter not in chapters:
+        raise UsageError(f"--chapter {chapter}: no claims of that chapter; chapters with claims: {chapters}")
+    if fig is not None and fig not in {c.figure for c in cl.CLAIMS.values()}:
+        raise UsageError(f"--fig {fig}: no claim reads that figure (ctlrl list shows each experiment's figures)")
     scope = cl.in_scope(results, profile, chapter, fig, names)
     if not scope:
         why = (

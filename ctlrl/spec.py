@@ -297,6 +297,8 @@ def parse_seeds(value: Any) -> list[int]:
             try:
                 if "-" in part[1:]:
                     lo, hi = part.split("-", 1)
+                    if int(hi) < int(lo):
+                        raise FieldError(f"the seed range {part!r} runs backwards; write it as '{hi}-{lo}'")
                     seeds.extend(range(int(lo), int(hi) + 1))
                 else:
                     seeds.append(int(part))

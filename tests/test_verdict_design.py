@@ -228,3 +228,42 @@ def test_the_family_keeps_what_benjamini_hochberg_keeps():
     assert all(v.status == UNDECIDED for v in undecided)
     fam = family(vs + undecided)  # m = 6: a (0.001 <= 1/6 x 0.05) survives, b (0.03 > 2/6 x 0.05) and c do not
     assert fam["a"] == HOLDS and fam["b"] == UNDECIDED and fam["c"] == UNDECIDED
+
+
+def test_plan_prints_a_schedule_within_its_budget_and_as_json(tmp_path, monkeypatch):
+    """`ctlrl plan --profile quick --budget 20`: tasks within the budget, each with its command, cost and the
+    registered claims it helps decide; --json the same as data."""
+    import json as js
+    from pathlib import Path
+
+    from typer.testing import CliRunner
+
+    from ctlrl.cli import app
+
+    monkeypatch.chdir(Path(__file__).resolve().parent.parent)
+    db = tmp_path / "none.db"  # no database: rates come from the bench
+    result = CliRunner().invoke(app, ["--db", str(db), "plan", "--profile", "quick", "--budget", "20", "--json"])
+    assert result.exit_code == 0, result.output
+    tasks = js.loads(result.output)
+    assert tasks and sum(t["core_hours"] for t in tasks) <= 20
+    assert all(t["command"].startswith("ctlrl run ") and t["claims"] for t in tasks)
+    assert any(t["experiment"] == "chapter4-pendulum-extended" for t in tasks)  # 4.8 registered at 8 seeds
+    text = CliRunner().invoke(app, ["--db", str(db), "plan", "--profile", "quick", "--budget", "20"])
+    assert text.exit_code == 0 and "core-hours" in text.output and not db.exists()
+
+
+def test_careless_scope_and_seed_input_exits_2(tmp_path, monkeypatch):
+    """Issue 47's probes: `verify --chapter 9` exited 3 (missing data) and `run --seeds 3-1` exited 0
+    having run nothing; both are bad input."""
+    from pathlib import Path
+
+    from typer.testing import CliRunner
+
+    from ctlrl.cli import app
+
+    monkeypatch.chdir(Path(__file__).resolve().parent.parent)
+    r = CliRunner().invoke(app, ["verify", "--chapter", "9", "--from", "results/reference/quick"])
+    assert r.exit_code == 2 and "--chapter 9" in r.output
+    db = tmp_path / "x.db"
+    r = CliRunner().invoke(app, ["--db", str(db), "run", "chapter3-lqr", "--profile", "smoke", "--seeds", "3-1"])
+    assert r.exit_code == 2 and "3-1" in r.output and not db.exists()

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..results import MissingRuns, first_means, last_means
 from . import Measurement, claim, per_seed
-from .rule import SIGNED_RANGE, difference, mean
+from .rule import SIGNED_RANGE, difference, mean, median_share
 
 LAST = 5
 FIRST = 3  # "from its first evaluations": the mean of the first FIRST
@@ -228,11 +228,14 @@ def _follows(experiment):
                 r_of[f"{run.variant} {run.seed}"] = float(np.corrcoef(s, p)[0, 1])
             else:
                 still += 1
+        counted = f"runs with success above 0 at fewer than {MOVED} evaluations (not counted)"
+        if not r_of:  # nothing learned: no correlation to read (a smoke run), measured on none of its runs
+            return Measurement((), "no run's success moved", {counted: still}, missing=("a run whose success moved",))
         return Measurement(
             (mean("Pearson r per run", r_of, FOLLOWS, ">=", bounds=SIGNED_RANGE),),
             f"per run (both cases) whose success rate is above 0 at {MOVED} or more evaluations: r(success, "
             f"STL return) over its evaluations; their mean >= {FOLLOWS}",
-            {f"runs with success above 0 at fewer than {MOVED} evaluations (not counted)": still},
+            {counted: still},
         )
 
     return check
@@ -262,8 +265,10 @@ for _fig, _exp, _phi in (("6.8", "chapter6-phi1", "Phi1"), ("6.11", "chapter6-ph
 def _c610_near(results, profile):
     (c2,) = _runs(results, profile, "chapter6-phi2", "case2")
     level = _l_stl(results, profile, "chapter6-phi2", "case2") - PHI2_NEAR
-    test = mean("Case 2 final STL return", final(c2, "stl_return"), level, ">=")
-    return Measurement((test,), f"final >= {level:g}", trade_off("Case 2", c2))
+    # Read by the typical seed (changed 2026-12-23, issue 43, before its registered seeds run): the quick
+    # seeds split into learned and not (final 29.2, 34.3, 0.0), which a t interval averages.
+    test = median_share("Case 2 final STL return", final(c2, "stl_return"), level, ">=")
+    return Measurement((test,), f"more than half the seeds end >= {level:g}", trade_off("Case 2", c2))
 
 
 @claim(
@@ -369,8 +374,9 @@ def _c614_above(results, profile):
 def _c614_below(results, profile):
     (runs,) = _runs(results, profile, "chapter6-ddpg", "case2")
     level = _l_stl(results, profile, "chapter6-ddpg", "case2")
-    test = mean("DDPG-Lagrangian final STL return", final(runs, "stl_return"), level, "<")
-    return Measurement((test,), f"final < {level:g}", trade_off("DDPG-Lagrangian", runs))
+    # Read by the typical seed (changed 2026-12-23, issue 43): the quick seeds split (-49, -53, -98).
+    test = median_share("DDPG-Lagrangian final STL return", final(runs, "stl_return"), level, "<")
+    return Measurement((test,), f"more than half the seeds end < {level:g}", trade_off("DDPG-Lagrangian", runs))
 
 
 @claim(

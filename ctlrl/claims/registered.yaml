@@ -1670,18 +1670,18 @@ profiles:
           status: undecided
         power_n: 38
     6.10-case2-near:
-      Case 2 final STL return:
-        capped: 37 seeds would decide at the pilot's mean and spread; registered at the cap 20
-        design_min: 2
+      'Case 2 final STL return: share of seeds >= 30.00':
+        capped: 69 seeds would decide at the pilot's mean and spread; registered at the cap 20
+        design_min: 4
         leaning: does not hold
         n: 20
         pilot:
           date: '2026-12-23'
-          estimate: 21.195526
+          estimate: 0.333333
           seeds: 3
           source: results/reference/quick
           status: undecided
-        power_n: 37
+        power_n: 69
     6.10-case2-sooner:
       Case 1 - Case 2 first step:
         design_min: 2
@@ -1732,17 +1732,17 @@ profiles:
           status: undecided
         power_n: 4
     6.14-ddpg-below:
-      DDPG-Lagrangian final STL return:
-        design_min: 2
+      'DDPG-Lagrangian final STL return: share of seeds < -40.00':
+        design_min: 4
         leaning: holds
-        n: 11
+        n: 4
         pilot:
           date: '2026-12-23'
-          estimate: -66.756363
+          estimate: 1.0
           seeds: 3
           source: results/reference/quick
           status: undecided
-        power_n: 11
+        power_n: 4
     6.14-td3-sac-above:
       SAC-Lagrangian final STL return:
         capped: 33 seeds would decide at the pilot's mean and spread; registered at the cap 20

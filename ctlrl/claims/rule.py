@@ -182,6 +182,8 @@ class Test:
     edge: str = ""  # "pass" / "fail": the threshold is an end of the quantity's range on that side (edge())
 
     def __post_init__(self):
+        if not self.values:
+            raise ValueError(f"test {self.name!r}: no per-seed values (the check found no run to read)")
         if self.kind not in KINDS or self.sense not in SENSES:
             raise ValueError(f"test {self.name!r}: kind {self.kind!r} / sense {self.sense!r} unknown")
         if (self.kind == "difference") != bool(self.baseline):
@@ -493,6 +495,16 @@ def share(name: str, per_seed: dict[int, bool], threshold: float, sense: str = "
     """The share of seeds meeting a condition (Wilson interval) against ``threshold``."""
     seeds = tuple(per_seed)
     return Test(name, "share", tuple(float(bool(per_seed[s])) for s in seeds), threshold, sense, seeds)
+
+
+def median_share(name: str, per_seed: dict, threshold: float, sense: str = ">=") -> Test:
+    """For a quantity whose seeds split into learned and not learned (a learning outcome that either comes
+    or does not: 6.10's Case 2, 6.14's DDPG), the share of seeds on the claimed side of ``threshold``
+    against one half: the typical seed is there (Wilson), where a t interval would average a bimodal
+    sample. Chosen per claim before its registered seeds run (issue 43)."""
+    passes = Test("", "exact", (0.0,), threshold, sense)._read
+    ok = {s: passes((float(v), float(v))) == HOLDS for s, v in per_seed.items()}
+    return share(f"{name}: share of seeds {sense} {fmt(threshold)}", ok, SIGN_SHARE, ">")
 
 
 def exact(name: str, value: float, threshold: float, sense: str = ">=") -> Test:

@@ -66,6 +66,13 @@ def _store(create: bool = True) -> Store:
     return Store(state.db, create=create)
 
 
+class _NoAliases(yaml.SafeDumper):
+    """YAML without anchors: a config shown whole, not as '&id001' / '*id001' references."""
+
+    def ignore_aliases(self, data):
+        return True
+
+
 Profile = Enum("Profile", {p: p for p in PROFILES}, type=str)
 """smoke, quick or paper (spec.PROFILES): Typer checks the choice and lists them in --help."""
 
@@ -191,7 +198,7 @@ def show(
         runs = exp.runs(profile, variants=[v])
         cfg = exp.resolve(v, profile)
         doc["variants"][v] = {**cfg, "runs": {r.seed: r.id for r in runs}}
-    out.print(yaml.safe_dump(doc, sort_keys=False), highlight=False, markup=False)
+    out.print(yaml.dump(doc, Dumper=_NoAliases, sort_keys=False), highlight=False, markup=False)
 
 
 # -- run / status ------------------------------------------------------------------------------
@@ -494,7 +501,7 @@ def plot(
     all_: bool = typer.Option(False, "--all", help="every figure that has data"),
     profile: Profile = typer.Option(DEFAULT_PROFILE),
     out_dir: Path = typer.Option(Path("plots"), "--out"),
-    from_file: Path | None = typer.Option(None, "--from", help="a reference JSON instead of the database"),
+    from_file: Path | None = typer.Option(None, "--from", help="a reference folder or file instead of the database"),
     formats: str = typer.Option("png,pdf", "--formats", help="comma-separated: png, pdf or both"),
     dpi: int = typer.Option(150, "--dpi", min=10, max=1200, help="raster resolution of the PNGs"),
 ):
@@ -535,7 +542,7 @@ def verify(
     chapter: int | None = typer.Option(None, help="only the claims of this chapter"),
     fig: str | None = typer.Option(None, "--fig", help="only the claims of this figure"),
     profile: Profile = typer.Option(DEFAULT_PROFILE),
-    from_file: Path | None = typer.Option(None, "--from", help="a reference JSON instead of the database"),
+    from_file: Path | None = typer.Option(None, "--from", help="a reference folder or file instead of the database"),
     format: ClaimFormat = typer.Option(ClaimFormat.table, "--format"),
     show_missing: bool = typer.Option(
         False, "--show-missing", help="table from the database: also list the claims without runs"
@@ -818,7 +825,7 @@ def _reference_file(path: Path, option: str) -> dict:
 @guarded
 def report(
     profile: Profile = typer.Option(DEFAULT_PROFILE),
-    from_file: Path | None = typer.Option(None, "--from", help="a reference file instead of the database"),
+    from_file: Path | None = typer.Option(None, "--from", help="a reference folder or file instead of the database"),
     out_dir: Path = typer.Option(Path("docs") / "report", "--out", help="where the pages and figures go"),
     images: bool = typer.Option(True, "--images/--no-images", help="draw the figures (PNG for the web)"),
 ):

@@ -84,16 +84,19 @@ def test_welch_interval_of_a_difference():
     assert t.estimate == pytest.approx(1.1 - 0.225) and t.status == r.HOLDS
 
 
-def test_the_seeds_to_decide_are_the_first_n_whose_interval_clears_the_threshold():
+def test_the_seeds_to_decide_are_the_first_n_with_an_80_percent_chance_of_deciding():
+    """(Issue 43: was the first n whose interval at the measured mean clears the threshold, a chance of
+    about one half.)"""
     t = r.mean("m", {0: -4.56, 1: -5.40, 2: -4.10}, -3.52)  # 4.7's extended state at quick
     n = t.seeds_to_decide
-    assert t.status == r.UNDECIDED and n is not None
-    assert t._read(t._interval(n)) == r.FAILS and t._read(t._interval(n - 1)) == r.UNDECIDED
+    assert t.status == r.UNDECIDED and n is not None and t.leaning == r.FAILS
+    assert t.decide_chance(n) >= r.POWER > t.decide_chance(n - 1)
+    assert t._read(t._interval(n)) == r.FAILS  # at the measured mean it decides, the way it leans
     assert r.mean("m", {0: 0.5, 1: 0.4, 2: 0.6}, 0.5).seeds_to_decide is None  # the mean on the threshold
 
 
 def test_the_seeds_to_decide_equal_a_scan_of_every_n_and_the_quantile_the_full_bisection():
-    """seeds_to_decide bisects over n (more seeds only narrow the interval around the measured mean) and
+    """seeds_to_decide bisects over n (the chance of deciding grows with n for a mean or difference) and
     t_quantile stops halving once its ends stop moving: the same numbers as scanning n = 2, 3, ... and as
     all 200 halvings."""
     rng = np.random.default_rng(7)
@@ -109,10 +112,14 @@ def test_the_seeds_to_decide_equal_a_scan_of_every_n_and_the_quantile_the_full_b
             t = r.share("s", {k: float(v > 0) for k, v in a.items()}, float(rng.uniform(0.2, 0.8)))
         if t.status != r.UNDECIDED:
             continue
+        n = t.seeds_to_decide
+        if kind == "share":  # the binomial's chance is a saw-tooth in n: the bisection's n has the chance
+            assert n is None or t.decide_chance(n) >= r.POWER, t
+            continue
         scan = next(
-            (n for n in range(max(2, len(t.values)), r.MAX_SEEDS + 1) if t._read(t._interval(n)) != r.UNDECIDED), None
+            (n for n in range(max(2, len(t.values)), r.MAX_SEEDS + 1) if t.decide_chance(n) >= r.POWER), None
         )
-        assert t.seeds_to_decide == scan, t
+        assert n == scan, t
     for p, df in [(0.975, 1.0), (0.975, 2.7), (0.9, 30.0), (0.5, 3.0), (0.025, 4.5)]:
         lo, hi = -1e3, 1e3
         for _ in range(200):

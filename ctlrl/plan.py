@@ -152,11 +152,9 @@ def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[
     return need
 
 
-def plan(catalog, results, profile: str, budget: float, store=None, rates: dict | None = None) -> list[Task]:
+def plan(catalog, results, profile: str, budget: float = math.inf, store=None, rates: dict | None = None) -> list[Task]:
     """The tasks to run, best worth per core-hour first, until ``budget`` core-hours are spent (a task that
     does not fit is skipped for a cheaper one after it)."""
-    from .runner import seconds_per_step
-
     verdicts = evaluate(results, profile)
     registered = registry.load().get(profile, {})
     rates = bench_rates() if rates is None else rates
@@ -171,7 +169,11 @@ def plan(catalog, results, profile: str, budget: float, store=None, rates: dict 
         seeds = sorted(slot["seeds"])
         steps = int(cfg["protocol"].get("steps") or 1)
         algo = cfg["agent"]["algo"]
-        per_step = seconds_per_step(store, e, profile) if store is not None else None
+        per_step = None
+        if store is not None:
+            from .runner import seconds_per_step  # the runner's progress bars are not needed to plan
+
+            per_step = seconds_per_step(store, e, profile)
         if per_step:  # a stored run's wall per step is its task's (3 seeds batched, mostly): scaled by seeds / 3
             hours, source = per_step * steps * max(1.0, len(seeds) / 3) / 3600, "stored wall time"
         else:
@@ -189,12 +191,13 @@ def plan(catalog, results, profile: str, budget: float, store=None, rates: dict 
     return chosen
 
 
-def undecided_budget(tasks_all: list[Task]) -> dict[str, float]:
-    """Per claim: the core-hours of every task it needs (the budget that would decide it)."""
+def budgets(tasks_all: list[Task]) -> dict[str, float]:
+    """Per claim: the core-hours of every task it needs, the budget that would run its registered seeds
+    (inf where a task has no rate)."""
     out: dict[str, float] = {}
     for t in tasks_all:
         for c in t.claims:
-            out[c] = out.get(c, 0.0) + (t.core_hours or math.inf)
+            out[c] = out.get(c, 0.0) + (t.core_hours if t.core_hours is not None else math.inf)
     return out
 
 

@@ -111,8 +111,40 @@ def index(results: Results, profile: str, source: str, pages: dict[int, list[Fig
             f"| [{chapter}: {title}](chapter{chapter}.md) | {sum(e.has_data for e in entries)} of {len(entries)} | "
             f"{counts} | {_settings(results, profile, chapter)} |"
         )
-    lines += ["", f"Claims over all chapters: {cl.Summary.of(verdicts).line()}.", ""]
+    lines += ["", f"Claims over all chapters: {cl.Summary.of(verdicts).line()}. {cl.family_line(verdicts)}", ""]
+    lines += decide_section(results, profile, verdicts)
     return "\n".join(lines)
+
+
+def decide_section(results: Results, profile: str, verdicts: list[cl.Verdict]) -> list[str]:
+    """What would decide each open claim: its registered seeds (claims/registered.yaml), the way it leans,
+    and the core-hours of the runs it still needs (``ctlrl plan``'s estimate)."""
+    from . import plan as pl
+
+    need = pl.budgets(pl.plan(results.catalog, results, profile))
+    open_ = [v for v in verdicts if v.status in (cl.UNDECIDED, cl.PARTIAL) and v.claim.id in need]
+    if not open_:
+        return []
+    lines = [
+        "## What would decide the open claims",
+        "",
+        f"Each open claim with the seeds registered for it, the way its tests lean, and the estimated "
+        f"core-hours of the runs it still needs (`ctlrl plan --profile {profile}` schedules them; an estimate "
+        f"from the agents bench errs short on these 2-core machines).",
+        "",
+        "| claim | status | registered seeds | leans | core-hours |",
+        "|---|---|---|---|---|",
+    ]
+    for v in sorted(open_, key=lambda v: need[v.claim.id]):
+        n = max((e["n"] for e in v.registered.values()), default=None)
+        tests = v.measurement.tests if v.measurement else ()
+        leans = sorted({t.leaning for t in tests if t.status == cl.UNDECIDED and not t.too_few})
+        hours = need[v.claim.id]
+        lines.append(
+            f"| {v.claim.id} | {v.status} | {n or '-'} | {', '.join(leans) or '-'} | "
+            f"{'?' if hours == float('inf') else f'{hours:.1f}'} |"
+        )
+    return lines + [""]
 
 
 def chapter_page(chapter: int, entries: list[FigureEntry], profile: str, reading: str | None) -> str:

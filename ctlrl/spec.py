@@ -169,16 +169,12 @@ class Experiment:
             for seed in seeds if seeds is not None else cfg["seeds"]:
                 run_cfg = {k: cfg[k] for k in ("system", "agent", "protocol", "grid")}
                 run_cfg.update(
-                    experiment=self.name,
-                    variant=v,
-                    profile=profile,
-                    seed=int(seed),
-                    code_version=job.version,
-                    inputs={
-                        f"{e}/{ev}/{s}": self.catalog[e].runs(profile, [s], [ev], execution)[0].id
-                        for e, ev, s in job.requires(run_cfg)
-                    },
+                    experiment=self.name, variant=v, profile=profile, seed=int(seed), code_version=job.version
                 )
+                run_cfg["inputs"] = {  # after the seed is set: a selection's seed names its candidates
+                    f"{e}/{ev}/{s}": self.catalog[e].runs(profile, [s], [ev], execution)[0].id
+                    for e, ev, s in job.requires(run_cfg)
+                }
                 if execution:
                     run_cfg["execution"] = execution
                 out.append(RunSpec(config_hash(run_cfg), self.name, v, profile, int(seed), run_cfg))

@@ -116,9 +116,7 @@ def test_the_seeds_to_decide_equal_a_scan_of_every_n_and_the_quantile_the_full_b
         if kind == "share":  # the binomial's chance is a saw-tooth in n: the bisection's n has the chance
             assert n is None or t.decide_chance(n) >= r.POWER, t
             continue
-        scan = next(
-            (n for n in range(max(2, len(t.values)), r.MAX_SEEDS + 1) if t.decide_chance(n) >= r.POWER), None
-        )
+        scan = next((n for n in range(max(2, len(t.values)), r.MAX_SEEDS + 1) if t.decide_chance(n) >= r.POWER), None)
         assert n == scan, t
     for p, df in [(0.975, 1.0), (0.975, 2.7), (0.9, 30.0), (0.5, 3.0), (0.025, 4.5)]:
         lo, hi = -1e3, 1e3

@@ -383,9 +383,9 @@ class Exploration:
     ||x|| >= 0.05 and added as it is below); ``gated`` is the text's reading (no noise below 0.05).
     """
 
-    def __init__(self, p: dict, streams: list[int], purpose: str):
-        if p["stage1_seed"]:  # noise seed s of another stage-1 seed draws other numbers than s of seed 0
-            purpose = f"{purpose}/stage1-seed-{p['stage1_seed']}"
+    def __init__(self, p: dict, streams: list[int], purpose: str, stage1_seed: int = 0):
+        if stage1_seed:  # noise seed s of another stage-1 seed draws other numbers than s of seed 0
+            purpose = f"{purpose}/stage1-seed-{stage1_seed}"
         self.p, self.stream = p, Stream(streams, purpose, "normal", 1)
         self.held = np.zeros(len(streams))
 
@@ -445,7 +445,7 @@ class LinearQJob(_Basis):
             streams, xi=np.tile(xi, (S, 1)), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp, g=sp["g"], dt=sp["dt"]
         )
         learner = LinearQ(basis, S * G, alpha=p["alpha"], gamma=p["gamma"], eta=p["eta"], eps_w=p["eps_w"])
-        noise = Exploration(p, streams, "stage2-noise")
+        noise = Exploration(p, streams, "stage2-noise", p["stage1_seed"])
         obs = env.reset()
         online = np.zeros(S * G)
         for k in range(steps + 1):  # Algorithm 1: k = 0..K
@@ -551,7 +551,7 @@ class NAFOnlineJob(_Basis):
             agent.net.load_state_dict({k: v.repeat(len(seeds), *[1] * (v.dim() - 1)) for k, v in state.items()})
             agent.target.load_state_dict(agent.net.state_dict())
         replay = Replay(seeds, steps + 1, {"obs": 3, "action": 1, "reward": 1, "next_obs": 3, "done": 1}, task.device)
-        noise = Exploration(p, seeds, "naf-online-noise")
+        noise = Exploration(p, seeds, "naf-online-noise", p["stage1_seed"])
         obs, online = env.reset(), np.zeros(len(seeds))
         for k in range(steps + 1):
             x = env.x.copy()

@@ -105,6 +105,7 @@ class ExportFormat(str, Enum):
 
 class ClaimFormat(str, Enum):
     table = "table"
+    compact = "compact"
     json = "json"
     markdown = "markdown"
 
@@ -543,7 +544,10 @@ def verify(
     fig: str | None = typer.Option(None, "--fig", help="only the claims of this figure"),
     profile: Profile = typer.Option(DEFAULT_PROFILE),
     from_file: Path | None = typer.Option(None, "--from", help="a reference folder or file instead of the database"),
-    format: ClaimFormat = typer.Option(ClaimFormat.table, "--format"),
+    format: ClaimFormat = typer.Option(
+        ClaimFormat.table, "--format", help="compact: one line per claim (id, status, estimate [interval], threshold)"
+    ),
+    status: list[str] | None = typer.Option(None, "--status", help="only claims with this status (repeatable)"),
     show_missing: bool = typer.Option(
         False, "--show-missing", help="table from the database: also list the claims without runs"
     ),
@@ -588,8 +592,15 @@ def verify(
         )
         _fail(f"no claim in scope: {why}; nothing was verified", 3)
     verdicts = cl.evaluate(results, profile, scope)
+    for s_ in status or []:
+        if s_ not in cl.STATUSES:
+            raise UsageError(f"--status {s_!r}: expected one of {', '.join(cl.STATUSES)}")
+    if status:
+        verdicts = [v for v in verdicts if v.status in status]
     summary = cl.Summary.of(verdicts)
-    if format == ClaimFormat.json:
+    if format == ClaimFormat.compact:
+        sys.stdout.write(cl.compact(verdicts) + f"\n{summary.line()}\n")
+    elif format == ClaimFormat.json:
         doc = {
             "profile": profile,
             "source": results.source,

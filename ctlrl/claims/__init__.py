@@ -378,6 +378,25 @@ class Summary:
         return 0
 
 
+def compact(verdicts: list[Verdict]) -> str:
+    """One line per claim: its id, status and each test as 'estimate [interval] needs SENSE threshold'."""
+    width = max((len(v.claim.id) for v in verdicts), default=0)
+    lines = []
+    for v in verdicts:
+        tests = v.measurement.tests if v.measurement else ()
+        shown = tests if len(tests) <= 2 else [next((t for t in tests if t.status != HOLDS), tests[0])]
+        parts = []
+        for t in shown:
+            iv = t.interval
+            span = f" [{fmt(iv[0])}, {fmt(iv[1])}]" if iv and t.kind != "exact" else ""
+            parts.append(f"{fmt(t.estimate)}{span} needs {t.sense} {fmt(t.threshold)}")
+        what = "; ".join(parts) or v.message.split(";")[0]
+        if len(tests) > 2:
+            what = f"{len(tests)} tests, {sum(t.status == HOLDS for t in tests)} hold; {shown[0].name}: {what}"
+        lines.append(f"{v.claim.id:<{width}}  {v.status:<13}  {what}")
+    return "\n".join(lines)
+
+
 def _runs_from(results) -> str:
     """' Runs from: Intel(R) Xeon(R) Processor (405 runs).' for a reference file, '' for a database."""
     names = getattr(results, "machine_names", None)

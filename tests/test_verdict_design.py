@@ -267,3 +267,21 @@ def test_careless_scope_and_seed_input_exits_2(tmp_path, monkeypatch):
     db = tmp_path / "x.db"
     r = CliRunner().invoke(app, ["--db", str(db), "run", "chapter3-lqr", "--profile", "smoke", "--seeds", "3-1"])
     assert r.exit_code == 2 and "3-1" in r.output and not db.exists()
+
+
+def test_a_sample_that_splits_into_learned_and_not_is_read_by_the_typical_seed():
+    """6.10's Case 2 at quick ended at 29.2, 34.3 and 0.0: a t interval over such a sample (t = 4.30 at n = 3)
+    reads its spread, not its seeds. The claim is now the share of seeds ending near 35, against one half
+    (before: a mean, whose interval straddled the line whatever the learned seeds did)."""
+    from ctlrl.spec import load
+
+    def case2(seed, final):
+        flat = [0.5] * 10
+        curves = {"stl_return": [-50.0] * 5 + [final] * 5, "success_rate": flat}
+        return _run("chapter6-phi2", "case2", seed, curves | {"return_satisfying": flat, "violation_share": flat})
+
+    runs = [case2(0, 29.2), case2(1, 34.3), case2(2, 0.0)]
+    (test,) = CLAIMS["6.10-case2-near"].check(_Runs(runs, load()), "quick").tests
+    assert test.kind == "share" and test.values == (0.0, 1.0, 0.0) and test.threshold == 0.5
+    learned = [case2(s, 33.0 + s % 3) for s in range(6)]
+    assert CLAIMS["6.10-case2-near"].check(_Runs(learned, load()), "quick").tests[0].status == HOLDS

@@ -389,16 +389,20 @@ experiments:
         label: project's stage 1
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated}}
-      rising-authors:
+      rising-authors:  # one stage 1: 4 noise seeds are its units (registered), seed 0 alone at smoke
         figures: ['3.13']
         label: authors' networks
         system: {params: {xi1: 1.0, xi2: 5.0, xi2_ramp: [5.0, 50.0, 200]}}
         agent: {params: {init_from: v2, noise: gated, stage1: authors}}
+        seeds: 4
+        profiles: {smoke: {seeds: [0]}}
       falling-authors:
         figures: ['3.14']
         label: authors' networks
         system: {params: {xi1: 1.0, xi2: 50.0, xi2_ramp: [50.0, 5.0, 200]}}
         agent: {params: {init_from: v4, noise: gated, stage1: authors}}
+        seeds: 4
+        profiles: {smoke: {seeds: [0]}}
       rising-selected:
         figures: ['3.13']
         label: project's, best of 3

@@ -47,22 +47,33 @@ def _by_source(results, number: str, profile: str, algo: str) -> list[tuple[str,
     ]
 
 
-def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, cols: int = 4):
+def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, cols: int = 4, number: str = ""):
+    """A panel per run that exists; the panels without a finished run (a stage-1 source not run here, e.g.
+    after the README's main command, which runs the authors' networks only) are left out and named under
+    the figure with the command that lists them, so no panel is an empty box (issue 47)."""
+    absent = [name for name, run, _ in panels if run is None]
+    panels = [p for p in panels if p[1] is not None]
     rows = -(-len(panels) // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.9 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.9 * rows + (0.5 if absent else 0)), squeeze=False)
     fig.subplots_adjust(hspace=0.55, wspace=0.3)
     mesh = None
     for ax, (name, run, metric) in zip(axes.flat, panels):
-        if run is None:  # its experiment has no finished run (e.g. it diverged): say so in its place
-            ax.text(0.5, 0.5, f"{name}\nno finished run", ha="center", va="center", transform=ax.transAxes)
-            ax.set_xticks([])
-            ax.set_yticks([])
-            continue
         mesh = draw_score_grid(ax, run, name, metric)
     for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     fig.colorbar(mesh, ax=axes.ravel().tolist(), label=f"score G (3.15), clipped to [{VMIN:g}, {VMAX:g}]")
     fig.suptitle(title, fontsize=11)
+    if absent:
+        names = ", ".join(n.replace("\n", " ") for n in absent)
+        fig.text(
+            0.01,
+            0.005,
+            f"Not drawn, no finished run here: {names}. "
+            f"'ctlrl plot --fig {number or '?'} --from results/reference/quick' draws every panel from the committed "
+            f"runs; 'ctlrl list' names the experiments and variants that make them.",
+            fontsize=7,
+            wrap=True,
+        )
     return fig
 
 
@@ -117,7 +128,7 @@ def pretrained_scores(results, profile):
         if m.startswith("score_")
     ]
     panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.4", profile)]
-    return _grid_figure(panels, f"Fig. 3.4: G(mu_j* | xi) over Xi_plot ({profile})")
+    return _grid_figure(panels, f"Fig. 3.4: G(mu_j* | xi) over Xi_plot ({profile})", number="3.4")
 
 
 def _stage2_panels(results, number: str, profile: str) -> list[tuple[str, RunResult | None, str]]:
@@ -212,7 +223,7 @@ def stage1_training(results, profile):
 def stage2_cases(results, profile):
     panels = _stage2_panels(results, "3.6", profile)
     panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.6", profile)]
-    fig = _grid_figure(panels, f"Fig. 3.6: stage-2 scores, Table 3.1 cases ({profile})", cols=5)
+    fig = _grid_figure(panels, f"Fig. 3.6: stage-2 scores, Table 3.1 cases ({profile})", cols=5, number="3.6")
     fig._ctlrl_tables = {"coverage": coverage_rows(results, profile)}
     return fig
 
@@ -221,7 +232,7 @@ def stage2_cases(results, profile):
 def stage2_sets(results, profile):
     panels = _stage2_panels(results, "3.9", profile)
     panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.9", profile)]
-    return _grid_figure(panels, f"Fig. 3.9: choice of basis functions ({profile})", cols=3)
+    return _grid_figure(panels, f"Fig. 3.9: choice of basis functions ({profile})", cols=3, number="3.9")
 
 
 def _response(results, number: str, profile: str, title: str, weights: bool = True):

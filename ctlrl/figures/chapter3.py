@@ -64,7 +64,11 @@ def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, co
     fig.colorbar(mesh, ax=axes.ravel().tolist(), label=f"score G (3.15), clipped to [{VMIN:g}, {VMAX:g}]")
     fig.suptitle(title, fontsize=11)
     if absent:
-        names = ", ".join(n.replace("\n", " ") for n in absent)
+        grouped: dict[str, list[str]] = {}  # "case 1, project's stage 1" -> {"project's stage 1": ["case 1"]}
+        for n in absent:
+            what, _, source = n.replace("\n", " ").partition(", ")
+            grouped.setdefault(source or what, []).append(what if source else "")
+        names = "; ".join(f"{src} ({', '.join(w for w in ws if w)})" if any(ws) else src for src, ws in grouped.items())
         fig.text(
             0.01,
             0.005,

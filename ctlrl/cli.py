@@ -1,8 +1,10 @@
-"""The ``ctlrl`` command line: run, list, show, status, export, plot, verify, check, bench.
+"""The ``ctlrl`` command line: list, show, run, status, export, plot, verify, register, plan, check, report,
+bench.
 
 Exit codes: 0 success; 1 a claim with data does not hold / a regression check differs / a run
-failed; 2 bad input (experiments file, unknown figure, missing runs, unusable database);
-130 interrupted (Ctrl-C; the interrupted runs resume with the same command).
+failed; 2 bad input (experiments file, unknown figure, missing runs, unusable database); 3 ``verify``
+found claims without data, measured in part or undecided (0 with --allow-missing); 130 interrupted
+(Ctrl-C; the interrupted runs resume with the same command).
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ from .spec import DEFAULT_PROFILE, PROFILES, load, parse_seeds
 from .store import Store, alive, default_db_path, progress
 
 # ``runner`` (and with it torch) is imported by the commands that run something: ``ctlrl list``,
-# ``show``, ``status`` and ``--help`` load no torch (README: "Layout").
+# ``show``, ``status`` and ``--help`` load no torch (docs/layout.md).
 
 app = typer.Typer(
     add_completion=False, no_args_is_help=True, help="Run, store, plot and verify the experiments of the dissertation."

@@ -121,11 +121,6 @@ def progress(row: dict) -> tuple[float, float | None]:
     return wall, max(0.0, total - row["steps_done"]) * wall / row["steps_done"]
 
 
-def owned_elsewhere(row: dict | None) -> bool:
-    """A running row whose live driver is another process than this one: not ours to touch."""
-    return alive(row) and row.get("driver") != driver_id()
-
-
 class Store:
     def __init__(self, path: str | Path | None = None, create: bool = True):
         self.path = Path(path) if path is not None else default_db_path()

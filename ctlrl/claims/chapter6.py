@@ -324,7 +324,7 @@ def _c612_without(results, profile):
 
 # -- Figs 6.13/6.14: DDPG-, TD3-, SAC-Lagrangian ----------------------------------------------------------
 
-ALGORITHMS = (
+LAGRANGIAN_LEARNERS = (
     ("DDPG-Lagrangian", "chapter6-ddpg"),
     ("TD3-Lagrangian", "chapter6-td3"),
     ("SAC-Lagrangian", "chapter6-phi1"),
@@ -333,11 +333,11 @@ ALGORITHMS = (
 
 def _algorithm_runs(results, profile):
     found, missing = {}, []
-    for name, exp in ALGORITHMS:
+    for name, exp in LAGRANGIAN_LEARNERS:
         runs = [r for r in results.runs(exp, profile) if r.variant == "case2"]
         (found.__setitem__(name, (exp, runs)) if runs else missing.append(name))
     if not found:
-        raise MissingRuns([e for _, e in ALGORITHMS], profile, results.source)
+        raise MissingRuns([e for _, e in LAGRANGIAN_LEARNERS], profile, results.source)
     return found, tuple(missing)
 
 
@@ -385,7 +385,7 @@ def _c614_below(results, profile):
     "Phi1 Case 2: each of DDPG-, TD3- and SAC-Lagrangian ends "
     "fine-tuning with a higher reward than at the end of pre-training",
     "Sec. 6.5.3, Fig. 6.13",
-    experiments=tuple(e for _, e in ALGORITHMS),
+    experiments=tuple(e for _, e in LAGRANGIAN_LEARNERS),
 )
 def _c613(results, profile):
     found, missing = _algorithm_runs(results, profile)

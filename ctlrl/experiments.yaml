@@ -57,7 +57,7 @@ experiments:
       v7: {system: {params: {xi1: 0.4, xi2: 32.0}}, agent: {params: {lr: 1.0e-4}}}
       v8: {system: {params: {xi1: 0.6, xi2: 32.0}}, agent: {params: {lr: 1.0e-4}}}
     profiles:
-      smoke: {protocol: {steps: 600, eval_every: 300, checkpoint_every: 300}}
+      smoke: {protocol: {steps: 600, eval_every: 300, checkpoint_every: 300}, seeds: [0]}  # 1-2 run as the selection's candidates
       quick: {protocol: {steps: 30000}}
 
   chapter3-pretrain-l2:

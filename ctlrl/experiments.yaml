@@ -109,7 +109,7 @@ experiments:
     system: {name: xi-pendulum, params: {x0: [pi, 0]}}
     agent: {algo: naf-select, params: {pretrained: v1}}
     protocol: {steps: 1000}
-    seeds: [0, 1, 2]  # seed s: the selection among candidates 3s .. 3s + 2 (jobs/chapter3.py SelectedNAFJob)
+    seeds: [0, 1, 2, 3]  # seed s: the selection among candidates 3s .. 3s + 2 (jobs/chapter3.py SelectedNAFJob)
     profiles:
       smoke: {seeds: [0]}
     variants:
@@ -206,6 +206,12 @@ experiments:
     seeds: 3  # noise seeds per system (the dissertation shows one run): a verdict needs a spread (claims/rule.py)
     variants: &stage2_variants
       <<: *stage1
+      # stage-1 seed 0 of the trained sources keeps the one noise seed stored with it: its networks were
+      # trained on an Intel Xeon, which other CPUs cannot remake bit for bit, and noise seeds 1-2 on a
+      # network trained again elsewhere would mix two networks under one run id (docs/choices.md)
+      reproduced: {label: project's stage 1, seeds: [0]}
+      selected: {label: "project's, best of 3", agent: {params: {stage1: selected}}, seeds: [0]}
+      spread: {label: "project's + L2 + spread, best of 3", agent: {params: {stage1: spread}}, seeds: [0]}
       # the authors' networks are one stage 1: its noise seeds are the spread, and 4 agreeing ones are the
       # fewest a verdict of no spread rests on (claims/rule.py); the trained sources read 4 stage-1 seeds
       authors: {label: authors' networks, agent: {params: {stage1: authors}}, seeds: 4}
@@ -277,19 +283,20 @@ experiments:
     seeds: 3  # noise seeds (the dissertation shows one run): a verdict needs a spread (claims/rule.py)
     profiles: {smoke: {seeds: 1}}
     variants:
-      case1: {figures: ['3.7'], label: project's stage 1, agent: {params: {basis: [v1, v2, v3, v4]}}}
-      case2: {figures: ['3.8'], label: project's stage 1, agent: {params: {basis: [v5, v6, v7, v8]}}}
+      # stage-1 seed 0 of the trained sources: the one noise seed stored with its Xeon-trained networks
+      case1: {figures: ['3.7'], label: project's stage 1, agent: {params: {basis: [v1, v2, v3, v4]}}, seeds: [0]}
+      case2: {figures: ['3.8'], label: project's stage 1, agent: {params: {basis: [v5, v6, v7, v8]}}, seeds: [0]}
       case1-authors: {figures: ['3.7'], label: authors' networks, seeds: 4,
                       agent: {params: {basis: [v1, v2, v3, v4], stage1: authors}}}
       case2-authors: {figures: ['3.8'], label: authors' networks, seeds: 4,
                       agent: {params: {basis: [v5, v6, v7, v8], stage1: authors}}}
-      case1-selected: {figures: ['3.7'], label: "project's, best of 3",
+      case1-selected: {figures: ['3.7'], label: "project's, best of 3", seeds: [0],
                        agent: {params: {basis: [v1, v2, v3, v4], stage1: selected}}}
-      case2-selected: {figures: ['3.8'], label: "project's, best of 3",
+      case2-selected: {figures: ['3.8'], label: "project's, best of 3", seeds: [0],
                        agent: {params: {basis: [v5, v6, v7, v8], stage1: selected}}}
-      case1-spread: {figures: ['3.7'], label: "project's + L2 + spread, best of 3",
+      case1-spread: {figures: ['3.7'], label: "project's + L2 + spread, best of 3", seeds: [0],
                      agent: {params: {basis: [v1, v2, v3, v4], stage1: spread}}}
-      case2-spread: {figures: ['3.8'], label: "project's + L2 + spread, best of 3",
+      case2-spread: {figures: ['3.8'], label: "project's + L2 + spread, best of 3", seeds: [0],
                      agent: {params: {basis: [v5, v6, v7, v8], stage1: spread}}}
       # stage-1 seeds 1-3 of the trained sources (no figure, not at smoke)
       case1-s1: {<<: *s1, agent: {params: {basis: [v1, v2, v3, v4], stage1_seed: 1}}}

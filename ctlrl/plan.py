@@ -21,10 +21,9 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from .claims import CLAIMS, FAILS, HOLDS, evaluate, registry
-from .results import RunResult
+from .results import Recording
 
 BENCH_DIR = Path("results") / "bench"
-DATA_ACCESS = ("summary", "curves", "metrics", "points", "curve", "values", "evaluation", "axis")
 
 
 @dataclass
@@ -48,36 +47,11 @@ class Task:
         return {**asdict(self), "command": self.command}
 
 
-class _Watched:
-    """A run that notes (experiment, variant) in ``seen`` when a check reads its numbers."""
-
-    def __init__(self, run: RunResult, seen: set):
-        self._run, self._seen = run, seen
-
-    def __getattr__(self, name):
-        if name in DATA_ACCESS:
-            self._seen.add((self._run.experiment, self._run.variant))
-        return getattr(self._run, name)
-
-
-class _Recording:
-    """A results view whose runs record which (experiment, variant) a claim's check reads."""
-
-    def __init__(self, results, seen: set):
-        self._results, self._seen = results, seen
-
-    def runs(self, experiment: str, profile: str):
-        return [_Watched(r, self._seen) for r in self._results.runs(experiment, profile)]
-
-    def __getattr__(self, name):
-        return getattr(self._results, name)
-
-
 def reads(claim, results, profile: str) -> set[tuple[str, str]]:
     """The (experiment, variant) pairs whose numbers ``claim``'s check reads in ``results``."""
     seen: set = set()
     try:
-        claim.check(_Recording(results, seen), profile)
+        claim.check(Recording(results, seen), profile)
     except Exception:
         pass
     return seen

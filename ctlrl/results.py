@@ -228,6 +228,35 @@ class ReferenceResults:
         return sorted(out, key=lambda x: (x.variant, x.seed))
 
 
+DATA_ACCESS = ("summary", "curves", "metrics", "points", "curve", "values", "evaluation", "axis")
+
+
+class _Watched:
+    """A run that notes (experiment, variant) in ``seen`` when its numbers are read."""
+
+    def __init__(self, run: RunResult, seen: set):
+        self._run, self._seen = run, seen
+
+    def __getattr__(self, name):
+        if name in DATA_ACCESS:
+            self._seen.add((self._run.experiment, self._run.variant))
+        return getattr(self._run, name)
+
+
+class Recording:
+    """A results view that records in ``seen`` the (experiment, variant) whose numbers a reader (a claim's
+    check) reads: the variants a verdict rests on, for the declared-seeds check and ``ctlrl plan``."""
+
+    def __init__(self, results: Results, seen: set):
+        self._results, self._seen = results, seen
+
+    def runs(self, experiment: str, profile: str):
+        return [_Watched(r, self._seen) for r in self._results.runs(experiment, profile)]
+
+    def __getattr__(self, name):
+        return getattr(self._results, name)
+
+
 def require(results: Results, experiment: str, profile: str) -> list[RunResult]:
     runs = results.runs(experiment, profile)
     if not runs:

@@ -35,7 +35,7 @@ import traceback
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
-from ..results import MissingRuns, Results
+from ..results import MissingRuns, Recording, Results
 from . import registry
 from .rule import FAILS, HOLDS, UNDECIDED, Test, combine, difference, exact, fmt, mean, share  # noqa: F401
 
@@ -108,9 +108,12 @@ def apply_registry(m: Measurement, entries: dict) -> Measurement:
     return replace(m, tests=tests)
 
 
-def undeclared_seeds(results: Results, experiments: tuple[str, ...], profile: str) -> list[str]:
-    """'exp/variant: seeds 3-7 of 0-7' for each variant with stored runs that lacks some seeds its profile
-    declares (a claim read on them is partial: the unpaired or missing seeds would otherwise drop silently)."""
+def undeclared_seeds(
+    results: Results, experiments: tuple[str, ...], profile: str, read: set[tuple[str, str]] | None = None
+) -> list[str]:
+    """'exp/variant: 1 of its 3 declared seeds' for each variant with stored runs (of those ``read``, when
+    given: the variants a check read, results.Recording) that lacks some seeds its profile declares (a claim
+    read on them is partial: the unpaired or missing seeds would otherwise drop silently)."""
     out = []
     for name in experiments:
         exp = results.catalog.experiments.get(name)
@@ -120,7 +123,7 @@ def undeclared_seeds(results: Results, experiments: tuple[str, ...], profile: st
         for r in results.runs(name, profile):
             stored.setdefault(r.variant, set()).add(r.seed)
         for variant, seeds in sorted(stored.items()):
-            if variant not in exp.variant_names:
+            if variant not in exp.variant_names or (read is not None and (name, variant) not in read):
                 continue
             declared = exp.resolve(variant, profile)["seeds"]
             lacking = [s for s in declared if s not in seeds]
@@ -241,8 +244,9 @@ def judge(claim_: Claim, results: Results, profile: str, registered: dict | None
     """The verdict of one claim; ``registered``: the registry's entries of this profile (default: the file's)."""
     reads = claim_.reads(results.catalog)
     entries = (registry.load().get(profile, {}) if registered is None else registered).get(claim_.id, {})
+    read: set[tuple[str, str]] = set()
     try:
-        m = apply_registry(claim_.check(results, profile), entries)
+        m = apply_registry(claim_.check(Recording(results, read), profile), entries)
     except MissingRuns as err:
         return Verdict(
             claim_, NO_DATA, message="run: " + "; ".join(f"ctlrl run {e}" for e in err.experiments), experiments=reads
@@ -262,7 +266,7 @@ def judge(claim_: Claim, results: Results, profile: str, registered: dict | None
     if failed:  # a diverged seed that silently drops out would leave the survivors to decide
         names = ", ".join(sorted({f"{f['experiment']}/{f['variant']} seed {f['seed']}" for f in failed}))
         return Verdict(claim_, PARTIAL, m, f"failed runs not counted: {names}", reads, entries)
-    short = undeclared_seeds(results, reads, profile)
+    short = undeclared_seeds(results, reads, profile, read)
     if short:
         return Verdict(claim_, PARTIAL, m, "read on fewer seeds than declared: " + "; ".join(short), reads, entries)
     return Verdict(claim_, m.status, m, experiments=reads, registered=entries)

@@ -72,9 +72,9 @@ def bench_rates(directory: Path = BENCH_DIR) -> dict[str, dict[int, float]]:
 
 
 def _bench_rate(rates: dict[str, dict[int, float]], algo: str, k: int) -> float | None:
-    learner = next((name for name in rates if algo == name or algo.startswith(name + "-")), None)
-    if learner is None:
+    if algo not in rates:  # a learner the bench measures; a stage-2 or scoring job has no such rate
         return None
+    learner = algo
     ks = sorted(rates[learner])
     if k <= ks[0]:
         return rates[learner][ks[0]]
@@ -89,41 +89,61 @@ def _bench_rate(rates: dict[str, dict[int, float]], algo: str, k: int) -> float 
 
 
 def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[tuple[str, str], dict]:
-    """{(experiment, variant): {"seeds": set, "claims": set}} of what is missing."""
+    """{(experiment, variant): {"seeds": set, "claims": set}} of what is missing: declared runs not stored,
+    registered seeds beyond those stored, and the runs these load that are not stored either."""
     need: dict[tuple[str, str], dict] = {}
 
-    def add(e, v, seeds, claim_id):
+    def add(e, v, seeds, claims):
         slot = need.setdefault((e, v), {"seeds": set(), "claims": set()})
         slot["seeds"] |= set(seeds)
-        if claim_id:
-            slot["claims"].add(claim_id)
+        slot["claims"] |= set(claims)
 
     open_claims = {v.claim.id: v for v in verdicts if v.status not in (HOLDS, FAILS)}
     stored: dict[tuple[str, str], set[int]] = {}
     for exp in catalog:
         for r in results.runs(exp.name, profile):
             stored.setdefault((r.experiment, r.variant), set()).add(r.seed)
+        for row in getattr(results, "failures", lambda e, p: [])(exp.name, profile):  # a divergence is a result:
+            stored.setdefault((row["experiment"], row["variant"]), set()).add(row["seed"])  # rerun, it diverges again
     for exp in catalog:  # declared but not stored
         for v in exp.variant_names:
             lacking = [s for s in exp.resolve(v, profile)["seeds"] if s not in stored.get((exp.name, v), set())]
             if lacking:
-                readers = [c for c in open_claims if exp.name in CLAIMS[c].reads(catalog)]
-                add(exp.name, v, lacking, None)
-                need[(exp.name, v)]["claims"] |= set(readers)
+                add(exp.name, v, lacking, [c for c in open_claims if exp.name in CLAIMS[c].reads(catalog)])
     for cid, entries in registered.items():  # registered seeds beyond those stored
-        v = open_claims.get(cid)
-        if v is None or v.measurement is None:
-            continue
-        seeded = {t.name for t in v.measurement.tests if all(isinstance(s, int) for s in t.seeds)}  # units = run seeds
-        n = max((e["n"] for name, e in entries.items() if name in seeded), default=0)
-        if not n:
-            continue
-        for e, var in reads(CLAIMS[cid], results, profile):
-            have = stored.get((e, var), set())
-            lacking = [s for s in range(n) if s not in have]
-            if lacking and len(have) < n:
-                add(e, var, lacking, cid)
+        for e, v, seeds in _registered_gap(open_claims.get(cid), entries, results, profile, stored):
+            add(e, v, seeds, [cid])
+    for (e, v), slot in list(need.items()):  # what the missing runs load that is not stored either
+        found: set[tuple[str, str, int]] = set()
+        for spec in catalog[e].runs(profile, sorted(slot["seeds"]), [v]):
+            _missing_inputs(catalog, profile, spec, stored, found)
+        for e2, v2, s2 in found:
+            add(e2, v2, [s2], slot["claims"])
     return need
+
+
+def _missing_inputs(catalog, profile: str, spec, stored: dict, found: set) -> None:
+    """Add to ``found`` every input run of ``spec`` (and of its inputs) that ``stored`` lacks."""
+    for e, v, s in spec.job.requires(spec.config):
+        if (e, v, s) in found or s in stored.get((e, v), set()):
+            continue
+        found.add((e, v, s))
+        _missing_inputs(catalog, profile, catalog[e].runs(profile, [s], [v])[0], stored, found)
+
+
+def _registered_gap(verdict, entries: dict, results, profile: str, stored: dict) -> list[tuple[str, str, list[int]]]:
+    """The seeds a registered claim's tests need beyond those stored, for the variants its check reads (tests
+    whose units are run seeds; Chapter 3's stage-1 seeds are variants, declared in experiments.yaml)."""
+    if verdict is None or verdict.measurement is None:
+        return []
+    seeded = {t.name for t in verdict.measurement.tests if all(isinstance(s, int) for s in t.seeds)}
+    n = max((e["n"] for name, e in entries.items() if name in seeded), default=0)
+    out = []
+    for e, var in sorted(reads(verdict.claim, results, profile)) if n else []:
+        have = stored.get((e, var), set())
+        if len(have) < n:
+            out.append((e, var, [s for s in range(n) if s not in have]))
+    return out
 
 
 def plan(catalog, results, profile: str, budget: float = math.inf, store=None, rates: dict | None = None) -> list[Task]:
@@ -153,7 +173,7 @@ def plan(catalog, results, profile: str, budget: float = math.inf, store=None, r
         else:
             rate = _bench_rate(rates, algo, len(seeds))
             hours = steps * len(seeds) / rate / 3600 if rate else None
-            source = f"bench {algo} k={len(seeds)}" if rate else "no rate"
+            source = f"bench {algo} k={len(seeds)}, a lower bound" if rate else "no rate"
         worth = sum(1 / share[c] for c in slot["claims"])
         tasks.append(Task(e, v, seeds, steps, algo, hours, source, sorted(slot["claims"]), worth))
     tasks.sort(key=lambda t: (t.core_hours is None, -(t.worth / t.core_hours) if t.core_hours else 0, t.experiment))

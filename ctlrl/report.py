@@ -129,8 +129,9 @@ def decide_section(results: Results, profile: str, verdicts: list[cl.Verdict]) -
         "## What would decide the open claims",
         "",
         f"Each open claim with the seeds registered for it, the way its tests lean, and the estimated "
-        f"core-hours of the runs it still needs (`ctlrl plan --profile {profile}` schedules them; an estimate "
-        f"from the agents bench errs short on these 2-core machines).",
+        f"core-hours of the runs it still needs (`ctlrl plan --profile {profile}` schedules them; where no run "
+        f"of the experiment is in the database the estimate is the agents bench's update loop, a lower bound: "
+        f"whole runs here took several times as long; '?' where no rate is known).",
         "",
         "| claim | status | registered seeds | leans | core-hours |",
         "|---|---|---|---|---|",

@@ -123,7 +123,8 @@ def stored_runs(workdir: Path, experiment: str) -> list[dict]:
 
 def _pretrain(base: Path) -> None:
     experiments_file(base)
-    smoke_run(base, "chapter3-pretrain", "chapter3-authors")
+    smoke_run(base, "chapter3-authors")
+    smoke_run(base, "chapter3-pretrain", "--seeds", "0,1")  # stage-1 seed 1: what a stage1_seed change loads
 
 
 def store_numbers(workdir, experiment, variant, *args) -> dict:

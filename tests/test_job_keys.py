@@ -51,6 +51,10 @@ CHANGES = {
     ("naf-online", "agent", "stage1"): ({"init_from": "v1"}, "authors"),
     ("naf-score", "agent", "stage1"): ({}, "authors"),
     ("naf-policy-map", "agent", "stage1"): ({}, "authors"),
+    ("linear-q", "agent", "stage1_seed"): ({}, 1),
+    ("naf-online", "agent", "stage1_seed"): ({"init_from": "v1"}, 1),
+    ("naf-score", "agent", "stage1_seed"): ({}, 1),
+    ("naf-policy-map", "agent", "stage1_seed"): ({}, 1),
 }
 JOBS = ("linear-q", "naf-online", "naf-score", "naf-policy-map", "lqr")
 KEYS = [
@@ -129,6 +133,8 @@ def test_every_chapter3_job_key_changes_what_is_stored(job, block, key, pretrain
         """The run as shipped (shrunk), with KEY's effective value moved into the block the change edits."""
         body["variants"] = copy.deepcopy(body.get("variants"))
         body["profiles"] = copy.deepcopy(body.get("profiles"))
+        if body["variants"]:  # only the variant run: another (the authors' networks, a stage-1 seed's) may
+            body["variants"] = {variant: body["variants"][variant]}  # refuse the edited key (stage1_seed)
         if key in effective:
             section(body)[key] = effective[key]
         section(body).update(context)

@@ -265,10 +265,13 @@ def test_case2_sooner_is_judged_per_seed():
 def test_ddpg_below_needs_its_control_and_reads_the_final_evaluations():
     from ctlrl.claims import CLAIMS
 
-    below = Curves({("chapter6-ddpg", "case2"): [_seed(np.full(30, v)) for v in (-70.0, -72.0, -69.0)]})
+    # read by the typical seed (issue 43): 4 seeds on one side are the fewest that decide; 3 cannot
+    three = Curves({("chapter6-ddpg", "case2"): [_seed(np.full(30, v)) for v in (-70.0, -72.0, -69.0)]})
+    assert CLAIMS["6.14-ddpg-below"].check(three, "quick").status == "undecided"
+    below = Curves({("chapter6-ddpg", "case2"): [_seed(np.full(30, v)) for v in (-70.0, -72.0, -69.0, -98.0)]})
     assert CLAIMS["6.14-ddpg-below"].check(below, "quick").holds
     assert CLAIMS["6.14-ddpg-below"].control == "6.14-td3-sac-above"
-    tail = [_seed(np.r_[np.full(25, -70.0), np.full(5, v)]) for v in (-30.0, -31.0, -29.0)]
+    tail = [_seed(np.r_[np.full(25, -70.0), np.full(5, v)]) for v in (-30.0, -31.0, -29.0, -35.0)]
     assert (
         CLAIMS["6.14-ddpg-below"].check(Curves({("chapter6-ddpg", "case2"): tail}), "quick").status == "does not hold"
     )

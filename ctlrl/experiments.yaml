@@ -521,7 +521,7 @@ experiments:
       params: {state: latest, tau: 10, s: 0, delays: true, episode_steps: 400}
     agent:
       algo: ddpg
-      params: {hidden: [128, 128], batch_size: 128, replay_capacity: 1000000, actor_lr: 1.0e-4, critic_lr: 1.0e-3,
+      params: &ddpg-pendulum {hidden: [128, 128], batch_size: 128, replay_capacity: 1000000, actor_lr: 1.0e-4, critic_lr: 1.0e-3,
                tau: 0.001, gamma: 0.99, noise: ou-4.9, noise_theta: 0.15, noise_sigma: 0.3}
     protocol: {steps: 400000, eval_every: 400, eval_episodes: 1, eval_x0: [pi, 0], checkpoint_every: 20000,
                record_trajectories: 1}
@@ -571,7 +571,7 @@ experiments:
       params: {state: output, tau: 10, s: 0, delays: true, episode_steps: 400}
     agent:
       algo: ddpg
-      params: {hidden: [256, 256], batch_size: 128, replay_capacity: 1000000, actor_lr: 1.0e-4, critic_lr: 1.0e-3,
+      params: &ddpg-output {hidden: [256, 256], batch_size: 128, replay_capacity: 1000000, actor_lr: 1.0e-4, critic_lr: 1.0e-3,
                tau: 0.001, gamma: 0.99, noise: ou-4.9, noise_theta: 0.15, noise_sigma: 0.3}
     variants:
       s0: {label: s = 0, system: {params: {s: 0}}}
@@ -711,7 +711,7 @@ experiments:
     label: SAC
     agent:
       algo: sac
-      params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
+      params: &sac-robot {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
                alpha_lr: 3.0e-4, tau: 0.01, gamma: 0.99, target_entropy: -2.0, alpha0: 1.0, warmup_steps: 10000}
   chapter5-preprocess-td3:
     <<: *ch5
@@ -753,6 +753,47 @@ experiments:
       params: {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,
                alpha_lr: 3.0e-4, tau: 0.01, gamma: 0.99, target_entropy: -2.0, alpha0: 1.0, warmup_steps: 10000}
     variants: {}
+
+  # Peers (jobs/peer.py): Stable-Baselines3's learner on the same task, where the project's learner does not
+  # reproduce a claim, so that a verdict can say whether the gap is the project's or the text's. Each differs
+  # from its experiment in agent.algo only; not run at smoke (one process per seed; tests/test_peer_learners.py
+  # runs them small); at quick the 3 seeds the issue registered, at paper the experiment's 10.
+  chapter4-pendulum-extended-sb3:
+    <<: *ch4ext
+    description: >-
+      chapter4-pendulum-extended (Figs 4.7, 4.8, and tau = 10 of Fig. 4.12) with Stable-Baselines3's DDPG,
+      the same settings mapped onto SB3's (docs/choices.md, "The peer learners")
+    label: SB3 DDPG, extended state z_k, tau = 10
+    figures: ['4.7-peer', '4.8-peer']
+    agent: {algo: sb3-ddpg, params: *ddpg-pendulum}
+    profiles: &peer-ch4
+      smoke: {protocol: {steps: 800, eval_every: 400, checkpoint_every: 400}, seeds: []}
+      quick: {seeds: 3}
+  chapter4-pendulum-output-sb3:
+    <<: *ch4out
+    description: >-
+      chapter4-pendulum-output's s = 2 (Figs 4.13, 4.14) with Stable-Baselines3's DDPG, the same settings
+      mapped onto SB3's (docs/choices.md, "The peer learners")
+    label: SB3 DDPG, output y = x1
+    figures: ['4.13-peer', '4.14-peer']
+    agent: {algo: sb3-ddpg, params: *ddpg-output}
+    variants:
+      s2: {label: s = 2, system: {params: {s: 2}}}
+    profiles: *peer-ch4
+  chapter5-sac-sb3:
+    <<: *ch5
+    description: >-
+      chapter5-sac's tau-d-MDP (Figs 5.12, 5.13) with Stable-Baselines3's SAC, the same settings mapped onto
+      SB3's (docs/choices.md, "The peer learners")
+    label: SB3 SAC
+    figures: ['5.13-peer']
+    agent: {algo: sb3-sac, params: *sac-robot}
+    variants:
+      taud-mdp: {label: tau-d-MDP, system: {params: {mdp: tau-d}}}
+    profiles:
+      smoke: {protocol: {steps: 3000, eval_every: 1500, eval_episodes: 4, checkpoint_every: 1000, record_trajectories: 1},
+              seeds: [], agent: {params: {warmup_steps: 500}}}
+      quick: {protocol: {steps: 300000, eval_every: 10000, eval_episodes: 100}, seeds: 3}
 
   # Chapter 6: the tau-CMDP (Def. 6.1) of the robot (6.21) under Phi1 / Phi2, learned with Lagrangian DRL in
   # two phases (Algorithms 5, 7, 8): K_pre steps on the STL reward alone, then fine-tuning with kappa.

@@ -147,24 +147,6 @@ class Trainer:
                     self.failed.add(int(i))
                     ctx.fail_member(int(i), f"Diverged: {name} became non-finite at step {self.step}")
 
-    def _record(self, ctx, traj: dict[str, np.ndarray]) -> None:
-        """Trajectories of the final deterministic policy, as evaluations over (episode, t) points (Figs 4.8, 5.11):
-        ``traj[name]`` [K, episodes, T + 1, n] is stored as the metrics name0 .. name{n-1}."""
-        _, n_ep, n_t, _ = traj["state"].shape
-        episode, t = np.meshgrid(np.arange(n_ep), np.arange(n_t), indexing="ij")
-        pts = {"episode": episode.ravel().astype(float).tolist(), "t": t.ravel().astype(float).tolist()}
-        for i in range(len(self.seeds)):
-            if i not in self.failed:
-                ctx.evaluations(
-                    i,
-                    pts,
-                    {
-                        f"{name}{j}": v[i, :, :, j].ravel().tolist()
-                        for name, v in traj.items()
-                        for j in range(v.shape[3])
-                    },
-                )
-
     def run(self, ctx) -> dict[int, dict[str, float]]:
         """Train to cfg.steps; returns the last evaluation per surviving seed."""
         cfg = self.cfg
@@ -218,10 +200,28 @@ class Trainer:
         if not last_eval:  # resumed from the final checkpoint of a run that died before it was recorded
             last_eval = self.evaluate(self.agent)
         if self.cfg.record_trajectories:
-            self._record(ctx, self.evaluate(self.agent, record=self.cfg.record_trajectories)["trajectories"])
+            record_trajectories(
+                ctx, self.evaluate(self.agent, record=self.cfg.record_trajectories)["trajectories"], self.failed
+            )
         ctx.checkpoint(self.step, self.state())  # the trained networks, for experiments that load them
         return {
             i: {k: float(np.asarray(v)[i]) for k, v in last_eval.items()}
             for i in range(len(self.seeds))
             if i not in self.failed
         }
+
+
+def record_trajectories(ctx, traj: dict[str, np.ndarray], failed: set[int]) -> None:
+    """Trajectories of the final deterministic policy, as evaluations over (episode, t) points (Figs 4.8, 5.11):
+    ``traj[name]`` [K, episodes, T + 1, n] is stored as the metrics name0 .. name{n-1}, for each member not in
+    ``failed``."""
+    n_members, n_ep, n_t, _ = traj["state"].shape
+    episode, t = np.meshgrid(np.arange(n_ep), np.arange(n_t), indexing="ij")
+    pts = {"episode": episode.ravel().astype(float).tolist(), "t": t.ravel().astype(float).tolist()}
+    for i in range(n_members):
+        if i not in failed:
+            ctx.evaluations(
+                i,
+                pts,
+                {f"{name}{j}": v[i, :, :, j].ravel().tolist() for name, v in traj.items() for j in range(v.shape[3])},
+            )

@@ -60,10 +60,11 @@ class Job(ABC):
 def _registry() -> dict[str, type[Job]]:
     from .chapter3 import LinearQJob, NAFOnlineJob, NAFPolicyMapJob, NAFScoreJob, PublishedNAFJob, SelectedNAFJob
     from .lqr_grid import LQRGridJob
+    from .peer import PEER_JOBS
     from .train import ALGORITHM_JOBS
 
     jobs = (LQRGridJob, PublishedNAFJob, SelectedNAFJob, NAFScoreJob, NAFPolicyMapJob, LinearQJob, NAFOnlineJob)
-    return {**{job.name: job for job in jobs}, **ALGORITHM_JOBS}
+    return {**{job.name: job for job in jobs}, **ALGORITHM_JOBS, **PEER_JOBS}
 
 
 ALGORITHMS: dict[str, type[Job]] = _registry()

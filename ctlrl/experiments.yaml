@@ -538,7 +538,7 @@ experiments:
       Pendulum under random delays with the extended state (4.5) z_k = [x_k, a_{k-1}..a_{k-10}], reward
       (4.12); learning curve and the time response of the learned policy from [pi, 0] (Figs 4.7, 4.8)
     label: extended state z_k, tau = 10
-    figures: ['4.7', '4.8']
+    figures: ['4.7', '4.8', '4.7-peer', '4.8-peer']
     system:
       name: ncs-pendulum
       params: {state: extended, tau: 10, s: 0, delays: true, episode_steps: 400}
@@ -575,7 +575,7 @@ experiments:
                tau: 0.001, gamma: 0.99, noise: ou-4.9, noise_theta: 0.15, noise_sigma: 0.3}
     variants:
       s0: {label: s = 0, system: {params: {s: 0}}}
-      s2: {label: s = 2, figures: ['4.13', '4.14'], system: {params: {s: 2}}}
+      s2: {label: s = 2, figures: ['4.13', '4.14', '4.13-peer', '4.14-peer'], system: {params: {s: 2}}}
   chapter4-pendulum-extended-2000ep:
     <<: *ch4ext
     description: >-
@@ -709,6 +709,9 @@ experiments:
     <<: *ch5
     description: Same as chapter5-td3 with SAC (H0 = -2, alpha0 = 1) (Figs 5.12/5.13)
     label: SAC
+    variants:
+      tau-mdp: {label: tau-MDP (no past actions), figures: ['5.12', '5.13'], system: {params: {mdp: tau}}}
+      taud-mdp: {label: tau-d-MDP, figures: ['5.12', '5.13', '5.11', '5.13-peer'], system: {params: {mdp: tau-d}}}
     agent:
       algo: sac
       params: &sac-robot {hidden: [256, 256], batch_size: 64, replay_capacity: 100000, actor_lr: 3.0e-4, critic_lr: 3.0e-4,

@@ -317,3 +317,71 @@ def _c412_algorithms(results, profile):
     return Measurement(
         tuple(tests), f"per algorithm: tau 10 >= {LEARNS['pendulum']} and tau 10 - tau 4 > 0", missing=tuple(missing)
     )
+
+
+# -- Peers (jobs/peer.py): Stable-Baselines3's DDPG on the same tasks (issue 45) --------------------------
+# Where a claim does not hold, the same check on the peer's runs says whether an independent learner
+# reproduces the text (id suffix /sb3; the no-delay level 4.7 compares with stays the project's own
+# latest-state run), and a parity test says whether the project's learner ends below the peer's: the
+# project's final latest-state reward minus the peer's at least -MARGIN (the margin of "reaches the level
+# of", 4.7). Holding: the project does as well as SB3 there, so a gap to the text is not the project's;
+# not holding: the project's learner is clearly worse, so the gap is (at least partly) ours. Fixed on
+# 2026-12-23 before any peer run.
+PEER = "beyond the dissertation: a peer learner (SB3 DDPG, jobs/peer.py), Fig. "
+
+
+def _parity(own: str, peer: str, variant: str | None):
+    def check(results, profile):
+        ours, theirs = (
+            [r for r in results.runs(e, profile) if variant is None or r.variant == variant] for e in (own, peer)
+        )
+        if not ours or not theirs:
+            raise MissingRuns([e for e, rs in ((own, ours), (peer, theirs)) if not rs], profile, results.source)
+        m = MARGIN[_plant(ours)]
+        test = difference("project DDPG - SB3 DDPG final", final(ours), final(theirs), -m, ">=")
+        return Measurement((test,), f"project - SB3 >= -{m} on the final latest-state reward (4.11)")
+
+    return check
+
+
+for _fig, _own, _peer, _var, _what in (
+    ("4.7", "chapter4-pendulum-extended", "chapter4-pendulum-extended-sb3", None, "the extended state (tau = 10)"),
+    ("4.13", "chapter4-pendulum-output", "chapter4-pendulum-output-sb3", "s2", "the output-based state, s = 2"),
+):
+    claim(
+        f"{_fig}-peer-parity",
+        f"{_fig}-peer",
+        f"Pendulum under random delays with {_what}: the project's DDPG ends no more than "
+        f"{MARGIN['pendulum']} below Stable-Baselines3's DDPG on the same task and settings (final (4.11))",
+        PEER + f"{_fig}-peer",
+        experiments=(_own, _peer),
+    )(_parity(_own, _peer, _var))
+
+claim(
+    "4.7-extended-learns/sb3",
+    "4.7-peer",
+    "4.7 with Stable-Baselines3's DDPG: under random delays the extended state (tau = 10) reaches the project's "
+    f"no-delay latest-state level (at most {MARGIN['pendulum']} below it, on (4.11))",
+    PEER + "4.7-peer",
+    experiments=("chapter4-pendulum-extended-sb3", "chapter4-pendulum-latest"),
+)(_extended_reaches("chapter4-pendulum-extended-sb3", "chapter4-pendulum-latest"))
+claim(
+    "4.13-s2-learns/sb3",
+    "4.13-peer",
+    "4.13 with Stable-Baselines3's DDPG: the output-based state with s = 2 learns (final (4.11) at least "
+    f"{LEARNS['pendulum']})",
+    PEER + "4.13-peer",
+    experiments=("chapter4-pendulum-output-sb3",),
+)(_output_learns("chapter4-pendulum-output-sb3", "s2"))
+for _fig, _exp, _var, _what in (
+    ("4.8", "chapter4-pendulum-extended-sb3", None, "extended state"),
+    ("4.14", "chapter4-pendulum-output-sb3", "s2", "output-based s = 2"),
+):
+    claim(
+        f"{_fig}-response-settles/sb3",
+        f"{_fig}-peer",
+        f"{_fig} with Stable-Baselines3's DDPG ({_what}): over the last {SETTLE_S:g} s the state norm stays below "
+        f"{SETTLED['pendulum']} for at least two thirds of the seeds",
+        PEER + f"{_fig}-peer",
+        experiments=(_exp,),
+    )(_settles(_exp, _var))

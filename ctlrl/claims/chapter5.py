@@ -128,3 +128,26 @@ def _c516(results, profile):
         f"per seed: mean of the last {LAST} evaluations - mean of the first 3; their mean >= 0.3",
         {"first 3 evaluations": float(np.mean([*first.values()])), f"last {LAST}": float(np.mean([*last.values()]))},
     )
+
+
+PEER_MARGIN = 0.2  # the success-rate gap 5.13 calls "much higher"; fixed before any peer run (2026-12-23)
+
+
+@claim(
+    "5.13-sac-peer-parity",
+    "5.13-peer",
+    f"On the tau-d-MDP the project's SAC ends no more than {PEER_MARGIN} below Stable-Baselines3's SAC on the "
+    "same task and settings (final success rate): a gap to the text is then not the project's learner",
+    "beyond the dissertation: a peer learner (SB3 SAC, jobs/peer.py), Fig. 5.13-peer",
+    experiments=("chapter5-sac", "chapter5-sac-sb3"),
+)
+def _c513_peer(results, profile):
+    ours, theirs = (
+        [r for r in results.runs(e, profile) if r.variant == "taud-mdp"] for e in ("chapter5-sac", "chapter5-sac-sb3")
+    )
+    if not ours or not theirs:
+        raise MissingRuns(
+            [e for e, rs in (("chapter5-sac", ours), ("chapter5-sac-sb3", theirs)) if not rs], profile, results.source
+        )
+    test = difference("project SAC - SB3 SAC success", _final(ours), _final(theirs), -PEER_MARGIN, ">=", SIGNED_RANGE)
+    return Measurement((test,), f"project - SB3 >= -{PEER_MARGIN} on the final success rate")

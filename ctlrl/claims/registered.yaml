@@ -1529,6 +1529,24 @@ profiles:
           source: results/reference/quick
           status: undecided
         power_n: 188
+    4.13-peer-parity:
+      project DDPG - SB3 DDPG final:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-23'
+          seeds: 0
+          source: 'none: declared before any peer run (issue 45)'
+          status: not run
+    4.13-s2-learns/sb3:
+      s = 2 final:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-23'
+          seeds: 0
+          source: 'none: declared before any peer run (issue 45)'
+          status: not run
     4.14-response-settles:
       share of seeds settled:
         design_min: 8
@@ -1549,6 +1567,15 @@ profiles:
           seeds: 3
           source: results/reference/quick
           status: does not hold
+    4.14-response-settles/sb3:
+      share of seeds settled:
+        design_min: 8
+        n: 8
+        pilot:
+          date: '2026-12-23'
+          seeds: 0
+          source: 'none: declared before any peer run (issue 45)'
+          status: not run
     4.15-s3-learns:
       s = 3 final:
         capped: 23 seeds would decide at the pilot's mean and spread; registered at the cap 20
@@ -1599,6 +1626,24 @@ profiles:
           source: results/reference/quick
           status: undecided
         power_n: 67
+    4.7-extended-learns/sb3:
+      extended - latest no delays:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-23'
+          seeds: 0
+          source: 'none: declared before any peer run (issue 45)'
+          status: not run
+    4.7-peer-parity:
+      project DDPG - SB3 DDPG final:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-23'
+          seeds: 0
+          source: 'none: declared before any peer run (issue 45)'
+          status: not run
     4.8-response-settles:
       share of seeds settled:
         design_min: 8
@@ -1621,6 +1666,24 @@ profiles:
           source: results/reference/quick
           status: undecided
         power_n: 17
+    4.8-response-settles/sb3:
+      share of seeds settled:
+        design_min: 8
+        n: 8
+        pilot:
+          date: '2026-12-23'
+          seeds: 0
+          source: 'none: declared before any peer run (issue 45)'
+          status: not run
+    5.13-sac-peer-parity:
+      project SAC - SB3 SAC success:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-23'
+          seeds: 0
+          source: 'none: declared before any peer run (issue 45)'
+          status: not run
     5.13-tau-flat:
       SAC tau-MDP highest success:
         design_min: 2

@@ -88,4 +88,4 @@ def render(
     return paths
 
 
-from . import chapter3, chapter4, chapter5, chapter6  # noqa: E402,F401  (registers the figures)
+from . import chapter3, chapter4, chapter5, chapter6, peers  # noqa: E402,F401  (registers the figures)

@@ -42,7 +42,8 @@ def _learning(results, profile, number: str):
     return fig
 
 
-def _response(results, profile, number: str):
+def response_runs(results, profile, number: str) -> list:
+    """The runs figure ``number`` draws that hold a stored time response; MissingRuns naming them when none does."""
     runs = [
         r for _, by_v in drawn(results, number, profile) for rs in by_v.values() for r in rs if "state0" in r.metrics
     ]
@@ -52,21 +53,35 @@ def _response(results, profile, number: str):
             profile,
             f"{results.source} (no stored time response)",
         )
-    names = [k for k in ("state0", "state1", "state2", "input0", "input1") if k in runs[0].metrics]
-    fig, axes = plt.subplots(len(names), 1, figsize=(7, 1.9 * len(names)), sharex=True, squeeze=False)
+    return runs
+
+
+def response_signals(run) -> list[str]:
+    return [k for k in ("state0", "state1", "state2", "input0", "input1") if k in run.metrics]
+
+
+def draw_responses(column, runs, names: list[str]) -> None:
+    """Each run's stored response (episode 0) in one column of axes, one signal per row, a line per seed."""
     for run in runs:
         first = run.axis("episode") == 0
         t = run.axis("t")[first] * PERIOD
-        for ax, name in zip(axes[:, 0], names):
+        for ax, name in zip(column, names):
             y = run.evaluation(name)[first]
             if name == "state0" and run.system.get("name") == "ncs-pendulum":  # wrapped angle: no line across +-pi
                 y = np.where(np.abs(np.diff(y, prepend=y[0])) > np.pi, np.nan, y)
             ax.plot(t, y, lw=1, label=f"seed {run.seed}")
-    for ax, name in zip(axes[:, 0], names):
+    for ax, name in zip(column, names):
         ax.set_ylabel(f"x{int(name[-1]) + 1}" if name.startswith("state") else f"u{int(name[-1]) + 1}")
         ax.axhline(0.0, color="0.6", lw=0.5)
-    axes[-1, 0].set_xlabel("t [s]")
-    axes[0, 0].legend(fontsize=7, ncol=4)
+    column[-1].set_xlabel("t [s]")
+    column[0].legend(fontsize=7, ncol=4)
+
+
+def _response(results, profile, number: str):
+    runs = response_runs(results, profile, number)
+    names = response_signals(runs[0])
+    fig, axes = plt.subplots(len(names), 1, figsize=(7, 1.9 * len(names)), sharex=True, squeeze=False)
+    draw_responses(axes[:, 0], runs, names)
     first_run = runs[0]
     fig.suptitle(
         f"Fig. {number}: {first_run.experiment}/{first_run.variant}, final policy from the evaluation "

@@ -484,7 +484,8 @@ def export(
 # -- plot / verify / check ------------------------------------------------------------------------
 def _results(profile: Profile, from_file: Path | None):
     """The results to read, and their profile: the database's at ``profile``, or a reference file's own."""
-    from .results import ReferenceResults, StoreResults
+    from .reference import ReferenceResults
+    from .results import StoreResults
 
     profile = profile.value
     if from_file is None:

@@ -5,29 +5,19 @@ from __future__ import annotations
 import hashlib
 import json
 
+from .schema import declared
+
 
 def _without_added_defaults(config: dict) -> dict:
     """The config less the agent and system parameters declared ``added`` (schema.Field) that hold their
     default: a key added to an algorithm or a system after runs were stored leaves those runs' ids (and
-    work keys) as they were."""
-    from . import envs  # here: jobs import identity
-    from .jobs import ALGORITHMS
-
-    def schema_of(block, schemas):
-        try:
-            return schemas(block) or {}
-        except (KeyError, ValueError, LookupError):
-            return {}
-
+    work keys) as they were. An algorithm or system that is not declared raises (schema.declared)."""
     out = config
-    for key, schemas in (
-        ("agent", lambda b: getattr(ALGORITHMS.get(b.get("algo")), "params", {})),
-        ("system", lambda b: envs.lookup(b.get("name")).params),
-    ):
+    for key, name_key in (("agent", "algo"), ("system", "name")):
         block = config.get(key)
         if not isinstance(block, dict) or not isinstance(block.get("params"), dict):
             continue
-        schema = schema_of(block, schemas)
+        schema = declared(key, block[name_key])
         params = {
             k: v for k, v in block["params"].items() if not (k in schema and schema[k].added and v == schema[k].default)
         }

@@ -24,11 +24,15 @@ import json
 import lzma
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .provenance import machine_key, machine_label, name_only
-from .results import StoreResults
+from .results import RunResult, StoreResults, default_catalog
+
+if TYPE_CHECKING:
+    from .spec import Catalog
 
 REFERENCE_DIR = Path("results") / "reference"
 SUFFIX = ".ref.xz"
@@ -654,3 +658,73 @@ def long_rows(data: dict):
             for i, v in enumerate(vals):
                 coords = ";".join(f"{a}={pts[a][i]:g}" for a in sorted(pts))
                 yield {**base, "kind": "evaluation", "step": "", "point": i, "coords": coords, "metric": m, "value": v}
+
+
+class ReferenceResults:
+    """The runs of a committed reference file (reference.py), read against ``catalog`` (default: the shipped one).
+
+    Figures and claims read CPU runs. Where the file holds one run on several machine types, they read the
+    one that carries its arrays (reference.carrier_rank: the portable arithmetic's, else the run of the
+    machine type with the most native runs in the file, the main machine), so one figure does not mix
+    machines where it need not; ``used`` counts the runs read per machine type, for the report and
+    ``verify`` to name."""
+
+    def __init__(self, path: str | Path, catalog: Catalog | None = None):
+        self.source = str(path)
+        self.data = load(Path(path))
+        self.catalog = catalog if catalog is not None else default_catalog()
+        main = main_machine(self.data) or ""
+        chosen: dict[tuple, dict] = {}
+        for r in self.data["runs"]:
+            if "digests" in r or "device" in (r.get("execution") or {}):
+                continue
+            at = (r["experiment"], r["variant"], r["seed"])
+            if at not in chosen or carrier_rank(r, main) < carrier_rank(chosen[at], main):
+                chosen[at] = r
+        self._runs = sorted(chosen.values(), key=lambda r: (r["experiment"], r["variant"], r["seed"]))
+        self.used: dict[str, int] = {}
+        for r in self._runs:
+            self.used[r["machine"]] = self.used.get(r["machine"], 0) + 1
+
+    def machine_names(self) -> str:
+        """'Intel(R) Xeon(R) Processor (405 runs), AMD EPYC (12 runs)': the machine types the read runs come from."""
+        label = lambda k: machine_label(self.data["machines"][k])  # noqa: E731
+        return ", ".join(f"{label(k)} ({n} runs)" for k, n in sorted(self.used.items(), key=lambda kv: -kv[1]))
+
+    def experiments(self, profile: str) -> set[str]:
+        return {r["experiment"] for r in self._runs} if self.data.get("profile") == profile else set()
+
+    def failures(self, experiment: str, profile: str) -> list[dict]:
+        if self.data.get("profile") != profile:
+            return []
+        done = {(r["experiment"], r["variant"], r["seed"]) for r in self._runs}
+        return [  # a failure on one machine type that another computed is not a missing seed
+            r
+            for r in self.data.get("failed", [])
+            if r["experiment"] == experiment and (r["experiment"], r["variant"], r["seed"]) not in done
+        ]
+
+    def runs(self, experiment: str, profile: str) -> list[RunResult]:
+        if self.data.get("profile") != profile:
+            return []
+        out = []
+        for r in self._runs:
+            if r["experiment"] != experiment:
+                continue
+            curves = {m: list(zip(c["step"], c["value"])) for m, c in r["curves"].items()}
+            out.append(
+                RunResult(
+                    r["experiment"],
+                    r["variant"],
+                    profile,
+                    r["seed"],
+                    r["run_id"],
+                    r["summary"],
+                    curves,
+                    r["evaluations"]["points"],
+                    r["evaluations"]["metrics"],
+                    r.get("system", {}),
+                    r["machine"],
+                )
+            )
+        return sorted(out, key=lambda x: (x.variant, x.seed))

@@ -1,21 +1,21 @@
 """Read-only views of stored results, for figures and claims.
 
-Two sources answer the same questions: the results database (``StoreResults``) and a
-committed reference file (``ReferenceResults``, see reference.py), so that the claims table
-can be evaluated from a fresh clone with no database at all.
+Two sources answer the same questions: the results database (``StoreResults``, here) and a
+committed reference file (``reference.ReferenceResults``), so that the claims table can be
+evaluated from a fresh clone with no database at all.
 """
 
 from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from .errors import CtlrlError
-from .provenance import machine_key, machine_label
+from .provenance import machine_key
+from .stats import CONFIDENCE, t_quantile
 from .store import Store
 
 if TYPE_CHECKING:
@@ -80,7 +80,7 @@ class Results(Protocol):
         """The runs of one experiment that failed (diverged, or raised): experiment, variant, seed, error."""
 
 
-def _default_catalog():
+def default_catalog():
     from .spec import load
 
     return load()
@@ -93,7 +93,7 @@ class StoreResults:
 
     def __init__(self, store: Store, catalog: Catalog | None = None, execution: dict | None = None):
         self.store, self.source = store, str(store.path)
-        self.catalog = catalog if catalog is not None else _default_catalog()
+        self.catalog = catalog if catalog is not None else default_catalog()
         self.execution = execution or {}
         self.machines: dict[str, dict] = {}  # machine key -> machine type, of the runs read so far
 
@@ -154,78 +154,6 @@ class StoreResults:
             for row in self.store.runs(profile=profile)
         }
         return [json.loads(e) for e in sorted(found | {"{}"}, key=lambda e: (e != "{}", e))]
-
-
-class ReferenceResults:
-    """The runs of a committed reference file (reference.py), read against ``catalog`` (default: the shipped one).
-
-    Figures and claims read CPU runs. Where the file holds one run on several machine types, they read the
-    one that carries its arrays (reference.carrier_rank: the portable arithmetic's, else the run of the
-    machine type with the most native runs in the file, the main machine), so one figure does not mix
-    machines where it need not; ``used`` counts the runs read per machine type, for the report and
-    ``verify`` to name."""
-
-    def __init__(self, path: str | Path, catalog: Catalog | None = None):
-        from .reference import carrier_rank, load, main_machine
-
-        self.source = str(path)
-        self.data = load(Path(path))
-        self.catalog = catalog if catalog is not None else _default_catalog()
-        main = main_machine(self.data) or ""
-        chosen: dict[tuple, dict] = {}
-        for r in self.data["runs"]:
-            if "digests" in r or "device" in (r.get("execution") or {}):
-                continue
-            at = (r["experiment"], r["variant"], r["seed"])
-            if at not in chosen or carrier_rank(r, main) < carrier_rank(chosen[at], main):
-                chosen[at] = r
-        self._runs = sorted(chosen.values(), key=lambda r: (r["experiment"], r["variant"], r["seed"]))
-        self.used: dict[str, int] = {}
-        for r in self._runs:
-            self.used[r["machine"]] = self.used.get(r["machine"], 0) + 1
-
-    def machine_names(self) -> str:
-        """'Intel(R) Xeon(R) Processor (405 runs), AMD EPYC (12 runs)': the machine types the read runs come from."""
-        label = lambda k: machine_label(self.data["machines"][k])  # noqa: E731
-        return ", ".join(f"{label(k)} ({n} runs)" for k, n in sorted(self.used.items(), key=lambda kv: -kv[1]))
-
-    def experiments(self, profile: str) -> set[str]:
-        return {r["experiment"] for r in self._runs} if self.data.get("profile") == profile else set()
-
-    def failures(self, experiment: str, profile: str) -> list[dict]:
-        if self.data.get("profile") != profile:
-            return []
-        done = {(r["experiment"], r["variant"], r["seed"]) for r in self._runs}
-        return [  # a failure on one machine type that another computed is not a missing seed
-            r
-            for r in self.data.get("failed", [])
-            if r["experiment"] == experiment and (r["experiment"], r["variant"], r["seed"]) not in done
-        ]
-
-    def runs(self, experiment: str, profile: str) -> list[RunResult]:
-        if self.data.get("profile") != profile:
-            return []
-        out = []
-        for r in self._runs:
-            if r["experiment"] != experiment:
-                continue
-            curves = {m: list(zip(c["step"], c["value"])) for m, c in r["curves"].items()}
-            out.append(
-                RunResult(
-                    r["experiment"],
-                    r["variant"],
-                    profile,
-                    r["seed"],
-                    r["run_id"],
-                    r["summary"],
-                    curves,
-                    r["evaluations"]["points"],
-                    r["evaluations"]["metrics"],
-                    r.get("system", {}),
-                    r["machine"],
-                )
-            )
-        return sorted(out, key=lambda x: (x.variant, x.seed))
 
 
 DATA_ACCESS = ("summary", "curves", "metrics", "points", "curve", "values", "evaluation", "axis")
@@ -292,8 +220,6 @@ def mean_interval(
     Student-t interval of the mean (ddof 1; NaN below two seeds), seeds counted): the interval the verdicts
     use (claims/rule.py). With ``skip_nan`` a step's mean is over the seeds that have a value there (NaN only
     where none has)."""
-    from .claims.rule import CONFIDENCE, t_quantile
-
     curves = [r.curve(metric) for r in runs]
     common = sorted(set.intersection(*(set(s.tolist()) for s, _ in curves)))
     values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves], dtype=float)

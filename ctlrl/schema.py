@@ -119,3 +119,22 @@ def resolve_params(schema: Schema, given: dict, where: str) -> dict:
         else:
             out[key] = field.default
     return out
+
+
+DECLARED: dict[tuple[str, str], Schema] = {}
+"""The parameter schemas of every algorithm and system by (block, name): ("agent", algo) from each job class
+(jobs.Job.__init_subclass__), ("system", name) from envs.registry.register. identity.py reads them here, so
+that the run id depends on the declarations, not on the code that runs them."""
+
+
+def declare(block: str, name: str, params: Schema) -> None:
+    DECLARED[(block, name)] = params
+
+
+def declared(block: str, name: str) -> Schema:
+    """The schema of ``name`` in ``block`` ('agent' or 'system'); a KeyError naming what is declared when unknown."""
+    try:
+        return DECLARED[(block, name)]
+    except KeyError:
+        known = ", ".join(sorted(n for b, n in DECLARED if b == block)) or "(none: import ctlrl first)"
+        raise KeyError(f"no {block} {name!r} is declared; declared: {known}") from None

@@ -21,6 +21,7 @@ from pathlib import Path
 import sqlite_utils
 
 from .errors import CtlrlError
+from .identity import work_key
 
 SCHEMA_VERSION = 4  # 2: runs.work_key and runs.copied_from (copies of identical computations); 3: runs.threads;
 # 4: runs.machine (the machine type that computed it) and runs.driver (who owns a running row); checkpoint
@@ -241,8 +242,6 @@ class Store:
         db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     def _migrate_1_to_2(self) -> None:
-        from .identity import work_key
-
         self.db.execute("ALTER TABLE runs ADD COLUMN work_key TEXT")
         self.db.execute("ALTER TABLE runs ADD COLUMN copied_from TEXT")
         for row in list(self.db.query("SELECT id, config FROM runs")):

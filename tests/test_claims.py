@@ -19,7 +19,7 @@ from ctlrl.claims import (
     evaluate,
 )
 from ctlrl.claims.rule import exact
-from ctlrl.results import ReferenceResults
+from ctlrl.reference import ReferenceResults
 
 SMOKE = Path(__file__).resolve().parents[1] / "results" / "reference" / "smoke"
 

@@ -9,7 +9,7 @@ matplotlib.use("Agg")
 
 from ctlrl import reference
 from ctlrl.figures import FIGURES
-from ctlrl.results import ReferenceResults
+from ctlrl.reference import ReferenceResults
 
 
 def test_fig_3_6_after_the_main_command_has_no_empty_panel(tmp_path):

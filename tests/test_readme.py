@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from ctlrl import claims, readme, reference, spec
-from ctlrl.results import ReferenceResults
+from ctlrl.reference import ReferenceResults
 
 REPO = Path(__file__).resolve().parent.parent
 README = (REPO / "README.md").read_text()

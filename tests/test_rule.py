@@ -9,7 +9,7 @@ import pytest
 
 from ctlrl.claims import CLAIMS, evaluate
 from ctlrl.claims import rule as r
-from ctlrl.results import ReferenceResults
+from ctlrl.reference import ReferenceResults
 
 QUICK = Path(__file__).resolve().parents[1] / "results" / "reference" / "quick"
 

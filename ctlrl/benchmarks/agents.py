@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from ..jobs.train import ALGORITHM_JOBS
-from . import bench, rate, record
+from .base import bench, rate, record
 
 ALGOS = ("ddpg", "td3", "sac", "naf")
 STEPS = 200  # timed steps per repetition (best of REPEATS, as for every ctlrl bench)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import stl
-from . import bench, rate, record
+from .base import bench, rate, record
 
 CH5 = "G[0,900] (F[0,99] (3.75 <= x <= 5 & 3.75 <= y <= 5) & F[0,99] (3.75 <= x <= 5 & 1.25 <= y <= 2.5))"
 _R1 = "(x>=3.75) and (x<=5) and (y>=3.75) and (y<=5)"

@@ -9,7 +9,7 @@ import numpy as np
 from ..systems import continuous, robot
 from ..systems import xi_pendulum as plant
 from ..systems.action_queue import ActionQueue
-from . import bench, rate, record
+from .base import bench, rate, record
 
 
 def _loop_step(x1: float, x2: float, a: float, xi1: float, xi2: float) -> tuple[float, float]:

@@ -12,8 +12,8 @@ import sys
 import time
 
 from ..threads import ThreadPolicy, cores
-from . import bench, record
 from .agents import ctlrl_rate
+from .base import bench, record
 
 ALGO, K, BATCH = "td3", 10, 64
 

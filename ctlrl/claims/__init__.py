@@ -28,430 +28,65 @@ largest of its tests' where it holds: all must; Bonferroni over its tests where 
 Benjamini-Hochberg step-up at a false-discovery rate of 5% says which decided verdicts survive as a family.
 """
 
-from __future__ import annotations
-
-import re
-import traceback
-from collections.abc import Callable
-from dataclasses import dataclass, field, replace
-
-from ..results import MissingRuns, Recording, Results
-from . import registry
-from .rule import FAILS, HOLDS, UNDECIDED, Test, combine, difference, exact, fmt, mean, share  # noqa: F401
-
-PARTIAL, NO_DATA, CONTROL_FAILS, ERROR = "partial", "no data", "control fails", "error"
-STATUSES = (HOLDS, FAILS, UNDECIDED, PARTIAL, NO_DATA, CONTROL_FAILS, ERROR)
-FDR = 0.05  # the family's false-discovery rate (Benjamini-Hochberg)
-
-
-@dataclass(frozen=True)
-class Measurement:
-    """What a check measured: its ``tests`` (read by claims/rule.py), the ``comparison`` they make in
-    words, ``values`` shown beside them (trade-offs, context: never judged), and ``missing``, the parts
-    of the claim without runs (then the verdict is ``partial``)."""
-
-    tests: tuple[Test, ...]
-    comparison: str
-    values: dict[str, float] = field(default_factory=dict)
-    missing: tuple[str, ...] = ()
-
-    @property
-    def status(self) -> str:
-        return combine([t.status for t in self.tests])
-
-    @property
-    def holds(self) -> bool:
-        return self.status == HOLDS
-
-    @property
-    def seeds(self) -> dict[str, int]:
-        return {t.name: len(t.values) + len(t.baseline) for t in self.tests}
-
-    def as_dict(self) -> dict:
-        return {
-            "status": self.status,
-            "p_value": claim_p_value(self.tests, self.status),
-            "comparison": self.comparison,
-            "tests": [t.as_dict() for t in self.tests],
-            "values": dict(self.values),
-            "missing": list(self.missing),
-        }
-
-
-def claim_p_value(tests: tuple[Test, ...], status: str) -> float | None:
-    """A claim's p-value: Bonferroni over its tests on the smallest failing one where it does not hold;
-    else the largest of its tests' (every test must hold: an intersection-union test needs no correction;
-    a test with too few seeds counts as 1), so an undecided claim has p >= 0.05. None without tests."""
-    if status == FAILS:
-        return min(1.0, len(tests) * min(t.p_value for t in tests if t.status == FAILS))
-    if not tests:
-        return None
-    return max(1.0 if t.p_value is None else t.p_value for t in tests)  # undecided: >= 0.05
-
-
-def _registered(test: Test, n: int) -> Test:
-    """``test`` on exactly its first ``n`` seeds per side; undecidable, saying so, while fewer are stored."""
-    if len(test.values) < n or (test.kind == "difference" and len(test.baseline) < n):
-        have = min(len(test.values), len(test.baseline)) if test.kind == "difference" else len(test.values)
-        return replace(test, undecidable=f"{have} of the {n} registered seeds stored")
-    cut = replace(test, values=test.values[:n], seeds=test.seeds[:n])
-    if test.kind == "difference":
-        cut = replace(cut, baseline=test.baseline[:n], baseline_seeds=test.baseline_seeds[:n])
-    return cut
-
-
-def apply_registry(m: Measurement, entries: dict) -> Measurement:
-    """The measurement with each registered test read on exactly its registered seeds."""
-    if not entries:
-        return m
-    tests = tuple(_registered(t, entries[t.name]["n"]) if t.name in entries else t for t in m.tests)
-    return replace(m, tests=tests)
-
-
-def undeclared_seeds(
-    results: Results, experiments: tuple[str, ...], profile: str, read: set[tuple[str, str]] | None = None
-) -> list[str]:
-    """'exp/variant: 1 of its 3 declared seeds' for each variant with stored runs (of those ``read``, when
-    given: the variants a check read, results.Recording) that lacks some seeds its profile declares (a claim
-    read on them is partial: the unpaired or missing seeds would otherwise drop silently)."""
-    out = []
-    for name in experiments:
-        exp = results.catalog.experiments.get(name)
-        if exp is None:
-            continue
-        stored: dict[str, set[int]] = {}
-        for r in results.runs(name, profile):
-            stored.setdefault(r.variant, set()).add(r.seed)
-        for variant, seeds in sorted(stored.items()):
-            if variant not in exp.variant_names or (read is not None and (name, variant) not in read):
-                continue
-            declared = exp.resolve(variant, profile)["seeds"]
-            lacking = [s for s in declared if s not in seeds]
-            if lacking:
-                out.append(f"{name}/{variant}: {len(declared) - len(lacking)} of its {len(declared)} declared seeds")
-    return out
-
-
-def per_seed(runs, values) -> dict[int, float]:
-    """{seed: value} for runs and their aligned values (a check's per-seed numbers for a Test)."""
-    return {r.seed: float(v) for r, v in zip(runs, values, strict=True)}
-
-
-@dataclass(frozen=True)
-class Claim:
-    id: str
-    figure: str
-    text: str
-    source: str  # a dissertation section, or 'beyond the dissertation'
-    experiments: tuple[str, ...]  # what it reads (its scope); empty: what its figure draws (experiments.yaml)
-    check: Callable[[Results, str], Measurement]
-    control: str | None = None  # a claim that something fails: the claim showing the pipeline can succeed
-    chapter: int = 0  # from its module, claims/chapterN.py
-
-    def reads(self, catalog) -> tuple[str, ...]:
-        """The experiments this claim reads: those named at registration, else those its figure draws."""
-        return self.experiments or tuple(exp.name for exp in catalog.feeding(self.figure))
-
-
-@dataclass
-class Verdict:
-    claim: Claim
-    status: str
-    measurement: Measurement | None = None
-    message: str = ""  # no data: how to make the runs; error: the exception; control: its status
-    experiments: tuple[str, ...] = ()  # what it read (Claim.reads)
-    registered: dict = field(default_factory=dict)  # {test name: {n, ...}} of claims/registered.yaml
-
-    @property
-    def measured(self) -> str:
-        """The table's 'measured' cell, rendered from the measurement."""
-        if self.measurement is None:
-            return self.message
-        m = self.measurement
-        n = lambda t: self.registered.get(t.name, {}).get("n")  # noqa: E731
-        out = "; ".join(t.describe(n(t)) for t in m.tests) + f" (test: {m.comparison}; 95% intervals over seeds)"
-        if m.values:
-            out += "; beside it: " + ", ".join(f"{k} {fmt(v)}" for k, v in m.values.items())
-        if m.missing:
-            out += f"; no runs of {', '.join(m.missing)}"
-        if self.message:
-            out += f"; {self.message}"
-        return out
-
-    def as_dict(self) -> dict:
-        return {
-            "id": self.claim.id,
-            "figure": self.claim.figure,
-            "chapter": self.claim.chapter,
-            "text": self.claim.text,
-            "source": self.claim.source,
-            "experiments": list(self.experiments),
-            "control": self.claim.control,
-            "status": self.status,
-            "message": self.message,
-            "registered": {k: e["n"] for k, e in self.registered.items()},
-            "measurement": self.measurement.as_dict() if self.measurement else None,
-        }
-
-
-CLAIMS: dict[str, Claim] = {}
-
-
-def claim(
-    id: str,
-    figure: str,
-    text: str,
-    source: str,
-    experiments: tuple[str, ...] = (),
-    control: str | None = None,
-    chapter: int | None = None,
-):
-    """Register a claim; its chapter is its module's (claims/chapterN.py) unless given."""
-
-    def register(fn):
-        if id in CLAIMS:
-            raise ValueError(f"claim {id!r} registered twice")
-        found = re.search(r"chapter(\d+)$", fn.__module__)
-        ch = chapter if chapter is not None else int(found.group(1)) if found else 0
-        CLAIMS[id] = Claim(id, figure, text, source, tuple(experiments), fn, control, ch)
-        return fn
-
-    return register
-
-
-def in_scope(
-    results: Results,
-    profile: str,
-    chapter: int | None = None,
-    figure: str | None = None,
-    experiments: list[str] | None = None,
-) -> list[Claim]:
-    """The claims a verification covers: those of the chapter, the figure or the named experiments;
-    with none of these, those reading any experiment that has a run in ``results``."""
-    if chapter is None and figure is None and not experiments:
-        present = results.experiments(profile)
-        return [c for c in CLAIMS.values() if present & set(c.reads(results.catalog))]
-    return [
-        c
-        for c in CLAIMS.values()
-        if (chapter is None or c.chapter == chapter)
-        and (figure is None or c.figure == figure)
-        and (not experiments or set(experiments) & set(c.reads(results.catalog)))
-    ]
-
-
-def judge(claim_: Claim, results: Results, profile: str, registered: dict | None = None) -> Verdict:
-    """The verdict of one claim; ``registered``: the registry's entries of this profile (default: the file's)."""
-    reads = claim_.reads(results.catalog)
-    entries = (registry.load().get(profile, {}) if registered is None else registered).get(claim_.id, {})
-    read: set[tuple[str, str]] = set()
-    try:
-        m = apply_registry(claim_.check(Recording(results, read), profile), entries)
-    except MissingRuns as err:
-        return Verdict(
-            claim_, NO_DATA, message="run: " + "; ".join(f"ctlrl run {e}" for e in err.experiments), experiments=reads
-        )
-    except Exception as err:  # a broken check is reported as broken, never as a result
-        where = traceback.extract_tb(err.__traceback__)[-1]
-        return Verdict(
-            claim_,
-            ERROR,
-            message=f"{type(err).__name__}: {err} ({where.filename.split('/')[-1]}:{where.lineno})",
-            experiments=reads,
-        )
-    if m.missing:
-        return Verdict(claim_, PARTIAL, m, experiments=reads, registered=entries)
-    failures = getattr(results, "failures", lambda e, p: [])
-    failed = [f for e in reads for f in failures(e, profile)]
-    if failed:  # a diverged seed that silently drops out would leave the survivors to decide
-        names = ", ".join(sorted({f"{f['experiment']}/{f['variant']} seed {f['seed']}" for f in failed}))
-        return Verdict(claim_, PARTIAL, m, f"failed runs not counted: {names}", reads, entries)
-    short = undeclared_seeds(results, reads, profile, read)
-    if short:
-        return Verdict(claim_, PARTIAL, m, "read on fewer seeds than declared: " + "; ".join(short), reads, entries)
-    return Verdict(claim_, m.status, m, experiments=reads, registered=entries)
-
-
-def evaluate(results: Results, profile: str, claims: list[Claim] | None = None) -> list[Verdict]:
-    """Verdicts of ``claims`` (default: all registered); a failure claim that holds is ``control fails``
-    when its positive control does not hold, and ``undecided`` when the control is not decided."""
-    claims = list(CLAIMS.values()) if claims is None else claims
-    cache: dict[str, Verdict] = {}
-    registered = registry.load().get(profile, {})
-
-    def verdict(c: Claim) -> Verdict:
-        if c.id not in cache:
-            cache[c.id] = judge(c, results, profile, registered)
-        return cache[c.id]
-
-    out = []
-    for c in claims:
-        v = verdict(c)
-        if c.control is not None and v.status == HOLDS:
-            control = verdict(CLAIMS[c.control])
-            if control.status != HOLDS:
-                v = Verdict(
-                    c,
-                    CONTROL_FAILS if control.status in (FAILS, CONTROL_FAILS) else UNDECIDED,
-                    v.measurement,
-                    f"its positive control {c.control} is '{control.status}'",
-                    v.experiments,
-                    v.registered,
-                )
-            else:
-                v = Verdict(c, HOLDS, v.measurement, f"positive control {c.control} holds", v.experiments, v.registered)
-        out.append(v)
-    return out
-
-
-def family(verdicts: list[Verdict], rate: float = FDR) -> dict[str, str]:
-    """The verdicts read as a family: Benjamini-Hochberg's step-up at false-discovery rate ``rate`` over
-    every measured claim by its p-value (``claim_p_value``; undecided ones have p >= 0.05). A decided verdict that
-    survives keeps its status, one that does not reads ``undecided``; every other status is as it was.
-
-    Why BH, not Holm: the table is read as a list of findings, each of which a reader acts on alone, so
-    the rate of wrong findings among those reported is what matters; Holm's family-wise rule guards
-    against even one, which for 100 claims would leave almost every learning curve undecided."""
-    tested = [
-        (claim_p_value(v.measurement.tests, FAILS if v.status == FAILS else HOLDS), v.claim.id)
-        for v in verdicts
-        if v.measurement is not None and v.measurement.tests
-    ]
-    ranked = sorted(tested)  # every measured claim is a hypothesis of the family, decided or not
-    passed = 0
-    for k, (p, _) in enumerate(ranked, start=1):
-        if p <= k / len(ranked) * rate:
-            passed = k
-    keep = {cid for _, cid in ranked[:passed]}
-    return {
-        v.claim.id: v.status if v.status not in (HOLDS, FAILS) or v.claim.id in keep else UNDECIDED for v in verdicts
-    }
-
-
-def family_line(verdicts: list[Verdict]) -> str:
-    """One sentence on the table as a family: what chance alone would decide, and what BH keeps."""
-    measured = [v for v in verdicts if v.measurement is not None and v.measurement.tests]
-    fam = family(verdicts)
-    kept = {st: sum(fam[v.claim.id] == st and v.status == st for v in verdicts) for st in (HOLDS, FAILS)}
-    tests = sum(len(v.measurement.tests) for v in measured)
-    return (
-        f"Read as a family: {len(measured)} measured claims ({tests} tests at 95% each); were none of them "
-        f"true, about {0.05 * len(measured):.1f} would still read decided by chance. With the "
-        f"Benjamini-Hochberg step-up at a 5% false-discovery rate over all {len(measured)} (the family column), "
-        f"{kept[HOLDS]} hold and {kept[FAILS]} do not hold."
-    )
-
-
-@dataclass
-class Summary:
-    counts: dict[str, int] = field(default_factory=dict)
-    controlled: int = 0  # failure claims that hold with a holding control
-
-    @classmethod
-    def of(cls, verdicts: list[Verdict]) -> Summary:
-        s = cls({st: sum(v.status == st for v in verdicts) for st in STATUSES})
-        s.controlled = sum(v.status == HOLDS and v.claim.control is not None for v in verdicts)
-        return s
-
-    @property
-    def total(self) -> int:
-        return sum(self.counts.values())
-
-    @property
-    def measured(self) -> int:
-        return self.total - self.counts[NO_DATA] - self.counts[ERROR]
-
-    def line(self) -> str:
-        rest = ", ".join(f"{n} {st}" for st, n in self.counts.items() if n and st != HOLDS)
-        return (
-            f"{self.counts[HOLDS]} of {self.total} hold, {self.controlled} of them failure claims with a "
-            f"holding control" + (f"; {rest}" if rest else "")
-        )
-
-    def exit_code(self, allow_missing: bool = False) -> int:
-        """0 every claim holds; 1 one does not hold, its control fails, or a check broke; 3 claims without
-        data, measured in part or undecided (0 with allow_missing), and always when nothing
-        was measured."""
-        if self.measured == 0:
-            return 3 if not self.counts[ERROR] else 1
-        if self.counts[FAILS] or self.counts[CONTROL_FAILS] or self.counts[ERROR]:
-            return 1
-        open_ = self.counts[NO_DATA] + self.counts[PARTIAL] + self.counts[UNDECIDED]
-        if open_ and not allow_missing:
-            return 3
-        return 0
-
-
-def compact(verdicts: list[Verdict]) -> str:
-    """One line per claim: its id, status and each test as 'estimate [interval] needs SENSE threshold'."""
-    width = max((len(v.claim.id) for v in verdicts), default=0)
-    lines = []
-    for v in verdicts:
-        tests = v.measurement.tests if v.measurement else ()
-        shown = tests if len(tests) <= 2 else [next((t for t in tests if t.status != HOLDS), tests[0])]
-        parts = []
-        for t in shown:
-            iv = t.interval
-            span = f" [{fmt(iv[0])}, {fmt(iv[1])}]" if iv and t.kind != "exact" else ""
-            parts.append(f"{fmt(t.estimate)}{span} needs {t.sense} {fmt(t.threshold)}")
-        what = "; ".join(parts) or v.message.split(";")[0]
-        if len(tests) > 2:
-            what = f"{len(tests)} tests, {sum(t.status == HOLDS for t in tests)} hold; {shown[0].name}: {what}"
-        lines.append(f"{v.claim.id:<{width}}  {v.status:<13}  {what}")
-    return "\n".join(lines)
-
-
-def _runs_from(results) -> str:
-    """' Runs from: Intel(R) Xeon(R) Processor (405 runs).' for a reference file, '' for a database."""
-    names = getattr(results, "machine_names", None)
-    return f" Runs from: {names()}." if names and names() else ""
-
-
-def markdown(verdicts: list[Verdict], profile: str, source: str, results=None) -> str:
-    """The claims table as Markdown (docs/claims.md's tables are this output)."""
-    fam = family(verdicts)
-    rows = [
-        f"Claims at `{profile}`, from `{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)} "
-        f"{family_line(verdicts)}",
-        "",
-        "| claim | fig | measured | status | family (BH 5%) |",
-        "|---|---|---|---|---|",
-    ]
-    for v in verdicts:
-        text = f"**{v.claim.id}**: {v.claim.text} ({v.claim.source})"
-        cells = (text, v.claim.figure, v.measured, v.status, fam[v.claim.id])
-        rows.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
-    return "\n".join(rows) + "\n"
-
-
-CHAPTER_TITLES = {
-    3: "Deep Q-Learning with a Simulator for Stabilization",  # the dissertation's chapter titles
-    4: "Application of DRL to NCSs with Uncertain Network Delays",
-    5: "DRL for STL Tasks under Uncertain Network Delays",
-    6: "DRL under STL Constraints Using Lagrangian Relaxation",
-}
-
-
-def chapter_table(
-    verdicts: list[Verdict], profile: str, source: str, results=None, link: str = "docs/claims.md"
-) -> str:
-    """README's results table: one row per chapter, the count of each status that occurs, and a link to
-    the claims and readings."""
-    present = [s for s in STATUSES if any(v.status == s for v in verdicts)]
-    rows = [
-        f"Claims at `{profile}` (profile settings: [docs/experiments.md](docs/experiments.md)), from "
-        f"`{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)} {family_line(verdicts)}",
-        "",
-        "| chapter | claims | " + " | ".join(present) + " | details |",
-        "|---|---|" + "---|" * len(present) + "---|",
-    ]
-    for chapter in sorted({v.claim.chapter for v in verdicts}):
-        mine = [v for v in verdicts if v.claim.chapter == chapter]
-        counts = " | ".join(str(sum(v.status == s for v in mine)) for s in present)
-        rows.append(
-            f"| {chapter}: {CHAPTER_TITLES.get(chapter, '')} | {len(mine)} | {counts} | [claims and reading]({link}) |"
-        )
-    return "\n".join(rows) + "\n"
-
-
-from . import chapter3, chapter4, chapter5, chapter6  # noqa: E402,F401  (registers the claims)
+from . import chapter3, chapter4, chapter5, chapter6  # noqa: F401  (registers the claims)
+from .render import CHAPTER_TITLES, Summary, chapter_table, compact, family_line, markdown
+from .rule import FAILS, HOLDS, UNDECIDED, Test, difference, exact, mean, share
+from .verdicts import (
+    CLAIMS,
+    CONTROL_FAILS,
+    ERROR,
+    NO_DATA,
+    PARTIAL,
+    STATUSES,
+    Claim,
+    Measurement,
+    MissingRuns,
+    Verdict,
+    apply_registry,
+    claim,
+    claim_p_value,
+    evaluate,
+    family,
+    in_scope,
+    judge,
+    per_seed,
+    registry,
+    undeclared_seeds,
+)
+
+__all__ = [
+    "CHAPTER_TITLES",
+    "CLAIMS",
+    "CONTROL_FAILS",
+    "ERROR",
+    "FAILS",
+    "HOLDS",
+    "NO_DATA",
+    "PARTIAL",
+    "STATUSES",
+    "UNDECIDED",
+    "Claim",
+    "Measurement",
+    "MissingRuns",
+    "Summary",
+    "Test",
+    "Verdict",
+    "apply_registry",
+    "chapter_table",
+    "claim",
+    "claim_p_value",
+    "compact",
+    "difference",
+    "evaluate",
+    "exact",
+    "family",
+    "family_line",
+    "in_scope",
+    "judge",
+    "markdown",
+    "mean",
+    "per_seed",
+    "registry",
+    "share",
+    "undeclared_seeds",
+]

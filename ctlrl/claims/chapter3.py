@@ -28,8 +28,8 @@ import numpy as np
 
 from ..results import MissingRuns, Results, by_variant, require, variant_systems
 from ..systems.xi_pendulum import GOOD_SCORE
-from . import Measurement, claim
 from .rule import SHARE_RANGE, exact, mean, share
+from .verdicts import Measurement, claim
 
 GOOD = f"> {GOOD_SCORE:.0f}"
 TRAINED = ("reproduced", "selected", "spread")  # the sources a training seed moves (jobs/chapter3.py)

@@ -18,8 +18,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..results import MissingRuns, feeding, last_means
-from . import Measurement, claim, per_seed
 from .rule import difference, mean, share
+from .verdicts import Measurement, claim, per_seed
 
 LAST = 50  # episodes at the end of a run that make its final value
 METRIC = "average_latest_reward"

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..results import MissingRuns, feeding, first_means, last_means
-from . import Measurement, claim, per_seed
 from .rule import SHARE_RANGE, SIGNED_RANGE, difference, mean
+from .verdicts import Measurement, claim, per_seed
 
 LAST = 5
 

@@ -19,8 +19,8 @@ from dataclasses import replace
 import numpy as np
 
 from ..results import MissingRuns, first_means, last_means
-from . import Measurement, claim, per_seed
 from .rule import SIGNED_RANGE, difference, mean, median_share
+from .verdicts import Measurement, claim, per_seed
 
 LAST = 5
 FIRST = 3  # "from its first evaluations": the mean of the first FIRST

@@ -12,16 +12,14 @@ from __future__ import annotations
 import gymnasium
 import numpy as np
 
-from .registry import lookup
-
 
 class GymEnv(gymnasium.Env):
-    """A single environment of a registered ctlrl system, with the Gymnasium API."""
+    """A single environment of a registered ctlrl system (envs/registry.System), with the Gymnasium API."""
 
     metadata = {"render_modes": []}
 
-    def __init__(self, system: str, **params):
-        self._system = lookup(system)
+    def __init__(self, system, **params):
+        self._system = system
         self._params = self._system.entry.resolve(params)
         self._env = self._system.make([0], self._params)
         self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (self._env.obs_dim,), np.float32)
@@ -54,7 +52,7 @@ def register(system) -> None:
         gymnasium.register(
             id=system.gym_id,
             entry_point=GymEnv,
-            kwargs={"system": system.name},
+            kwargs={"system": system},
             max_episode_steps=None,
             disable_env_checker=False,
         )

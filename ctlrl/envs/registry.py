@@ -13,7 +13,7 @@ from __future__ import annotations
 import difflib
 from dataclasses import dataclass, field
 
-from ..schema import Schema
+from ..schema import Schema, declare
 from .base import BatchedEnv
 
 
@@ -47,6 +47,7 @@ def register(
     if name in SYSTEMS:
         raise ValueError(f"system {name!r} is registered already")
     SYSTEMS[name] = system = System(name, entry, description, dict(kwargs or {}), gym_id)
+    declare("system", name, entry.params)
     if gym_id:
         from .gym import register as register_gym
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..results import RunResult, variant_systems
+from ..results import RunResult, feeding, variant_systems
 from ..systems.xi_pendulum import GOOD_SCORE
-from . import drawn, feeding, figure
 from .grids import VMAX, VMIN, draw_score_grid
+from .registry import drawn, figure
 
 
 def _lqr_runs(results, number: str, profile: str) -> list[tuple[str, RunResult]]:

@@ -13,8 +13,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..systems.continuous import PERIOD
-from . import MissingRuns, drawn, figure
 from .curves import shaded
+from .registry import MissingRuns, drawn, figure
 
 METRICS = (
     ("average_reward", "(a) average reward it learns on"),

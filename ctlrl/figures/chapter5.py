@@ -5,8 +5,8 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from . import MissingRuns, drawn, figure
 from .curves import shaded
+from .registry import MissingRuns, drawn, figure
 
 
 def _panel(ax, exp, runs_by_variant: dict, metric: str, title: str, ylabel: str):

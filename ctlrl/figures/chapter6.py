@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 
-from . import drawn, figure
 from .curves import shaded
+from .registry import drawn, figure
 
 TITLES = {
     "return": "discounted reward sum",

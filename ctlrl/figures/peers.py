@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 
-from . import drawn, figure
 from .chapter4 import draw_responses, response_runs, response_signals
 from .curves import shaded
+from .registry import drawn, figure
 
 
 def _learners(results, profile, number: str, metric: str, ylabel: str, per_episode: bool):

@@ -10,61 +10,13 @@ per-grid-point evaluations, checkpoints and a summary per seed, reported through
 
 from __future__ import annotations
 
-from abc import ABC, abstractmethod
+from .base import Diverged, Job
+from .chapter3 import LinearQJob, NAFOnlineJob, NAFPolicyMapJob, NAFScoreJob, PublishedNAFJob, SelectedNAFJob
+from .lqr_grid import LQRGridJob
+from .peer import PEER_JOBS
+from .train import ALGORITHM_JOBS
 
-from ..schema import Schema
+_CHAPTER3 = (LQRGridJob, PublishedNAFJob, SelectedNAFJob, NAFScoreJob, NAFPolicyMapJob, LinearQJob, NAFOnlineJob)
+ALGORITHMS: dict[str, type[Job]] = {**{job.name: job for job in _CHAPTER3}, **ALGORITHM_JOBS, **PEER_JOBS}
 
-
-class Diverged(RuntimeError):
-    """A loss or a state became NaN or infinite: the run is stored as failed, not as a result."""
-
-
-class Job(ABC):
-    """Base class of a runnable algorithm. Subclasses set the class attributes and ``run``."""
-
-    name: str = ""
-    version: int = 3  # bump when a change moves the numbers: it is part of the config hash
-    deterministic: bool = False  # no randomness at all: takes exactly one seed (the spec refuses more)
-    systems: tuple[str, ...] | None = ()  # the systems it runs on; None: every registered one (envs/registry.py)
-    params: Schema = {}
-    protocol: Schema = {}
-
-    @classmethod
-    def requires(cls, config: dict) -> list[tuple[str, str, int]]:
-        """Finished runs (experiment, variant, seed) whose final checkpoint this run loads."""
-        return []
-
-    @classmethod
-    def batches_seeds(cls, config: dict) -> bool:
-        """Whether the seeds of one variant may run as one batch. A job that says yes guarantees that
-        seed s of a batch computes exactly what seed s computes alone (tests/test_job_seeds.py)."""
-        return True
-
-    @classmethod
-    def batch_key(cls, config: dict) -> str:
-        """Runs of one experiment with equal keys may run as one task (their seeds batched as members):
-        by default the runs of one variant. A job that batches variants (TrainJob) guarantees that each
-        member computes exactly what it computes alone."""
-        return config["variant"]
-
-    @classmethod  # noqa: B027  (a hook with no default checks, not an abstract method)
-    def check_config(cls, config: dict) -> None:
-        """Cross-field checks on a resolved config; raise schema.FieldError('path: message')."""
-
-    @abstractmethod
-    def run(self, task, ctx) -> dict[int, dict[str, float]]:
-        """Run the task; return {member: {summary metric: value}}, a member being the index of a run in
-        ``task.runs`` (several runs may share a seed when a task batches variants)."""
-
-
-def _registry() -> dict[str, type[Job]]:
-    from .chapter3 import LinearQJob, NAFOnlineJob, NAFPolicyMapJob, NAFScoreJob, PublishedNAFJob, SelectedNAFJob
-    from .lqr_grid import LQRGridJob
-    from .peer import PEER_JOBS
-    from .train import ALGORITHM_JOBS
-
-    jobs = (LQRGridJob, PublishedNAFJob, SelectedNAFJob, NAFScoreJob, NAFPolicyMapJob, LinearQJob, NAFOnlineJob)
-    return {**{job.name: job for job in jobs}, **ALGORITHM_JOBS, **PEER_JOBS}
-
-
-ALGORITHMS: dict[str, type[Job]] = _registry()
+__all__ = ["ALGORITHMS", "Diverged", "Job"]

@@ -24,7 +24,7 @@ from ..envs.streams import Stream
 from ..envs.xi_pendulum import XiPendulumEnv
 from ..schema import Field, FieldError
 from ..systems import xi_pendulum as plant
-from . import Diverged, Job
+from .base import Diverged, Job
 from .lqr_grid import grid_points
 
 STAGE1 = {

@@ -18,7 +18,7 @@ from .. import envs
 from ..agents.lqr import lqr_gain
 from ..schema import Field, FieldError
 from ..systems import xi_pendulum as plant
-from . import Diverged, Job
+from .base import Diverged, Job
 
 
 def _design(value):

@@ -27,7 +27,7 @@ import numpy as np
 from .. import envs
 from ..errors import CtlrlError
 from ..schema import FieldError
-from . import Job
+from .base import Job
 from .train import PROTOCOL, DDPGJob, SACJob, TD3Job, TrainJob, evaluator
 
 INSTALL = "the peer learners need Stable-Baselines3: pip install -e '.[peers]'"

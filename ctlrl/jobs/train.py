@@ -13,14 +13,16 @@ classes for their schemas only.
 
 from __future__ import annotations
 
+import hashlib
 import importlib
+import json
 
 import numpy as np
 
 from .. import envs
 from ..agents.noise import NOISES
 from ..schema import Field, FieldError
-from . import Job
+from .base import Job
 
 
 def _rates(value):
@@ -188,8 +190,6 @@ class TrainJob(Job):
         one batch (v3, v4, v7, v8; v2, v5, v6; v1). Otherwise the runs of one variant. Learning rates
         stay in the key: BatchedAdam steps members of different rates with the largest and rescales,
         which rounds otherwise than the member's own rate alone (measured), so they would not be exact."""
-        from ..identity import work_key
-
         free_system = envs.lookup(config["system"]["name"]).entry.member_params
         p = config["agent"]["params"]
         if not free_system or any(isinstance(p[k], list) and len(p[k]) != 1 for k in cls.member_params):
@@ -204,7 +204,7 @@ class TrainJob(Job):
             },
             "agent": {**config["agent"], "params": {k: v for k, v in p.items() if k not in cls.member_params}},
         }
-        return "members:" + work_key(shared)
+        return "members:" + hashlib.sha256(json.dumps(shared, sort_keys=True, default=float).encode()).hexdigest()[:16]
 
     @classmethod
     def check_config(cls, config):

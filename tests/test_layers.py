@@ -16,7 +16,7 @@ LAYERS = (
     ("learners", ("jobs", "identity")),
     ("experiments and store", ("spec", "store", "worker", "executors", "ray_executor", "runner")),
     ("results", ("results", "reference")),
-    ("readers", ("claims", "figures", "report", "readme", "benchmarks", "plan")),
+    ("readers", ("claims", "figures", "report", "readme", "benchmarks", "plan", "checking")),
     ("command line", ("cli", "__main__")),
 )
 

@@ -5,7 +5,7 @@ import json
 
 from ctlrl import reference, spec
 from ctlrl.provenance import cpu_identity, machine_key, machine_label
-from ctlrl.results import ReferenceResults
+from ctlrl.reference import ReferenceResults
 
 A = {"machine": "x86_64", "cpu": "Fake CPU A", "system": "Linux", "python": "3", "numpy": "2", "torch": "2"}
 B = {**A, "cpu": "Fake CPU B"}

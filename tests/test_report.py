@@ -10,7 +10,7 @@ import pytest
 
 from ctlrl import report
 from ctlrl.figures import FIGURES
-from ctlrl.results import ReferenceResults
+from ctlrl.reference import ReferenceResults
 
 pytestmark = pytest.mark.xdist_group("report")  # its module fixture is built once, on one worker (--dist loadgroup)
 

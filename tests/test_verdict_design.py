@@ -23,7 +23,8 @@ from ctlrl.claims import (
 )
 from ctlrl.claims.chapter3 import _grows_then_learns
 from ctlrl.claims.rule import FAILS, HOLDS, UNDECIDED, exact, mean, share, wilson
-from ctlrl.results import MissingRuns, ReferenceResults, RunResult
+from ctlrl.reference import ReferenceResults
+from ctlrl.results import MissingRuns, RunResult
 
 QUICK, PAPER = reference.reference_path("quick"), reference.reference_path("paper")
 

@@ -1,0 +1,151 @@
+"""What every command shares: the Typer app and its global options, the consoles, the option enums, the
+error handling (exit 2 with one message), and the results a command reads."""
+
+from __future__ import annotations
+
+import sys
+from enum import Enum
+from pathlib import Path
+
+import typer
+import yaml
+from rich.console import Console
+from rich.markup import escape
+
+from .. import paths
+from .. import reference as ref
+from ..errors import CtlrlError, UsageError
+from ..spec import PROFILES, load
+from ..store import Store
+
+# ``runner`` (and with it torch) is imported by the commands that run something: ``ctlrl list``,
+# ``show``, ``status`` and ``--help`` load no torch (docs/layout.md).
+
+app = typer.Typer(
+    add_completion=False, no_args_is_help=True, help="Run, store, plot and verify the experiments of the dissertation."
+)
+_WIDTH = None if sys.stdout.isatty() else 160  # rich would wrap tables at 80 columns in pipes and CI
+out = Console(width=_WIDTH)
+err = Console(stderr=True, width=_WIDTH)
+
+
+class State:
+    experiments: Path | None = None
+    db: Path | None = None
+
+
+state = State()
+
+
+@app.callback()
+def _global(
+    experiments: Path | None = typer.Option(
+        None, "--experiments", help="experiments file (default: ./experiments.yaml, else the packaged copy)"
+    ),
+    db: Path | None = typer.Option(None, "--db", help="results database (default: $CTLRL_DB or results/ctlrl.db)"),
+):
+    state.experiments, state.db = experiments, db
+
+
+def catalog():
+    return load(state.experiments)
+
+
+def open_store(create: bool = True) -> Store:
+    return Store(state.db, create=create)
+
+
+class NoAliases(yaml.SafeDumper):
+    """YAML without anchors: a config shown whole, not as '&id001' / '*id001' references."""
+
+    def ignore_aliases(self, data):
+        return True
+
+
+Profile = Enum("Profile", {p: p for p in PROFILES}, type=str)
+"""smoke, quick or paper (spec.PROFILES): Typer checks the choice and lists them in --help."""
+
+
+class Device(str, Enum):
+    cpu = "cpu"
+    cuda = "cuda"
+
+
+class Arithmetic(str, Enum):
+    native = "native"
+    portable = "portable"
+
+
+class CheckArithmetic(str, Enum):
+    auto = "auto"
+    native = "native"
+    portable = "portable"
+
+
+class ExecutorKind(str, Enum):
+    process = "process"
+    ray = "ray"
+
+
+class ExportFormat(str, Enum):
+    csv = "csv"
+    json = "json"
+
+
+class ClaimFormat(str, Enum):
+    table = "table"
+    compact = "compact"
+    json = "json"
+    markdown = "markdown"
+
+
+def terminate(signum, frame):
+    raise KeyboardInterrupt
+
+
+def fail(message: str, code: int = 2):
+    err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+def guarded(fn):
+    """Turn the errors a user can act on into one clear message and exit code 2."""
+    import functools
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except CtlrlError as e:
+            fail(str(e))
+        except OSError as e:  # a path that passed its check and still could not be used (a race, a full disk)
+            if e.filename is None:
+                raise
+            fail(f"{e.filename}: {e.strerror or e}")
+
+    return wrapper
+
+
+def results_of(profile: Profile, from_file: Path | None):
+    """The results to read, and their profile: the database's at ``profile``, or a reference file's own."""
+    from ..reference import ReferenceResults
+    from ..results import StoreResults
+
+    profile = profile.value
+    if from_file is None:
+        return StoreResults(open_store(create=False), catalog()), profile
+    paths.readable_reference(from_file, "--from", hint="the committed results are results/reference/quick")
+    try:
+        results = ReferenceResults(from_file)
+        return results, results.data["profile"]
+    except (ValueError, KeyError, TypeError, AttributeError) as e:
+        raise UsageError(f"--from {from_file}: not a ctlrl reference file ({type(e).__name__}: {e})") from None
+
+
+def reference_file(path: Path, option: str) -> dict:
+    """A reference file read and normalised (reference.load), or exit 2 naming ``option`` and the path."""
+    paths.readable_reference(path, option, hint="write one with 'ctlrl export --reference'")
+    try:
+        return ref.load(path)
+    except (ValueError, KeyError, TypeError, AttributeError) as e:
+        raise UsageError(f"{option} {path}: not a ctlrl reference file ({type(e).__name__}: {e})") from None

@@ -1,0 +1,335 @@
+"""``ctlrl export``, ``plot``, ``verify``, ``register`` and ``plan``: what the stored results say."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+from pathlib import Path
+
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from .. import paths, readme
+from .. import reference as ref
+from ..errors import UsageError
+from ..spec import DEFAULT_PROFILE
+from ..store import default_db_path
+from .common import (
+    Arithmetic,
+    ClaimFormat,
+    Device,
+    ExecutorKind,
+    ExportFormat,
+    Profile,
+    app,
+    catalog,
+    err,
+    fail,
+    guarded,
+    open_store,
+    out,
+    results_of,
+    state,
+)
+from .running import run
+
+
+# -- export ------------------------------------------------------------------------------------
+@app.command()
+@guarded
+def export(
+    name: str | None = typer.Argument(None, help="experiment (all when omitted)"),
+    format: ExportFormat = typer.Option(ExportFormat.csv, "--format"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    out_file: Path | None = typer.Option(None, "--out", help="file to write (default: stdout)"),
+    reference: bool = typer.Option(
+        False, "--reference", help="write results/reference/PROFILE/ (one file per experiment; --out: elsewhere)"
+    ),
+    replace: bool = typer.Option(
+        False,
+        "--replace",
+        help="--reference: only the database's runs (default: also keep the "
+        "file's runs the database lacks, where their run ids still stand)",
+    ),
+):
+    """Export stored results: summaries, curves and per-grid-point evaluations."""
+    profile = profile.value
+    if out_file is not None and not (reference and ref.is_folder(out_file)):
+        paths.writable_file(out_file, "--out")
+    cat = catalog()
+    store = open_store(create=False)
+    data = ref.build(store, cat, profile)
+    if reference:
+        path = out_file or ref.reference_path(profile)
+        if ref.is_folder(path):
+            paths.writable_dir(path, "--out" if out_file else "the reference folder")
+        else:
+            paths.writable_file(path, "--out" if out_file else "the reference file")
+        if replace or not (path.is_file() or ref.folder_files(path)):
+            counts = {"database": len(data["runs"]), "kept": 0, "dropped": 0}
+        else:
+            try:
+                existing = ref.load(path)
+                data, counts = ref.merge(data, existing, cat, profile)
+            except (ValueError, KeyError, TypeError, AttributeError) as e:
+                raise UsageError(f"{path}: not a ctlrl reference file ({e}); --replace writes it anew") from None
+        written = ref.write(data, path)
+        err.print(
+            f"wrote {len(data['runs'])} runs to {path}: {counts['database']} from {store.path}, "
+            f"{counts['kept']} kept from the reference, {counts['dropped']} of its runs dropped "
+            f"(their run ids no longer in experiments.yaml); files rewritten: "
+            f"{', '.join(p.name for p in written) or 'none'}",
+            highlight=False,
+        )
+        return
+    if name is not None:
+        cat[name]
+        data["runs"] = [r for r in data["runs"] if r["experiment"] == name]
+    if not data["runs"]:
+        raise UsageError(f"no finished runs{' of ' + name if name else ''} at profile {profile!r} in {store.path}")
+    buf = io.StringIO()
+    if format == ExportFormat.json:
+        json.dump(data, buf, indent=1, sort_keys=True)
+    else:
+        w = csv.DictWriter(buf, fieldnames=ref.LONG_COLUMNS, lineterminator="\n")
+        w.writeheader()
+        w.writerows(ref.long_rows(data))
+    if out_file:
+        out_file.parent.mkdir(parents=True, exist_ok=True)
+        tmp = out_file.with_suffix(out_file.suffix + ".tmp")
+        tmp.write_text(buf.getvalue())
+        tmp.replace(out_file)
+        err.print(f"wrote {out_file}")
+    else:
+        sys.stdout.write(buf.getvalue())
+
+
+@app.command()
+@guarded
+def plot(
+    fig: str | None = typer.Option(None, "--fig", help="figure number, e.g. 3.4"),
+    all_: bool = typer.Option(False, "--all", help="every figure that has data"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    out_dir: Path = typer.Option(Path("plots"), "--out"),
+    from_file: Path | None = typer.Option(None, "--from", help="a reference folder or file instead of the database"),
+    formats: str = typer.Option("png,pdf", "--formats", help="comma-separated: png, pdf or both"),
+    dpi: int = typer.Option(150, "--dpi", min=10, max=1200, help="raster resolution of the PNGs"),
+):
+    """Draw figures from stored runs (PNG and PDF), or from a reference file's runs."""
+    from ..figures import FIGURES, MissingRuns, lookup, render
+
+    if (fig is None) == (not all_):
+        raise UsageError("give either --fig N or --all")
+    kinds = tuple(dict.fromkeys(f.strip() for f in formats.split(",") if f.strip()))
+    if not kinds or set(kinds) - {"png", "pdf"}:
+        raise UsageError(f"--formats {formats!r}: give png, pdf or png,pdf")
+    paths.writable_dir(out_dir, "--out")
+    results, profile = results_of(profile, from_file)
+    if hasattr(results, "machine_names"):
+        err.print(f"runs read from: {results.machine_names()}", highlight=False)
+    if fig is not None:
+        for p in render(lookup(fig), results, profile, out_dir, kinds, dpi):
+            out.print(f"wrote {p}")
+        return
+    drawn = 0
+    for fdef in FIGURES.values():
+        try:
+            written = render(fdef, results, profile, out_dir, kinds, dpi)
+        except MissingRuns as e:
+            err.print(f"skip figure {fdef.number}: {e}", highlight=False)
+            continue
+        drawn += 1
+        for p in written:
+            out.print(f"wrote {p}")
+    if not drawn:
+        raise UsageError(f"no figure has data at profile {profile!r}")
+
+
+@app.command()
+@guarded
+def verify(
+    names: list[str] | None = typer.Argument(None, help="only the claims reading these experiments"),
+    chapter: int | None = typer.Option(None, help="only the claims of this chapter"),
+    fig: str | None = typer.Option(None, "--fig", help="only the claims of this figure"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    from_file: Path | None = typer.Option(None, "--from", help="a reference folder or file instead of the database"),
+    format: ClaimFormat = typer.Option(
+        ClaimFormat.table, "--format", help="compact: one line per claim (id, status, estimate [interval], threshold)"
+    ),
+    status: list[str] | None = typer.Option(None, "--status", help="only claims with this status (repeatable)"),
+    show_missing: bool = typer.Option(
+        False, "--show-missing", help="table from the database: also list the claims without runs"
+    ),
+    allow_missing: bool = typer.Option(
+        False, "--allow-missing", help="claims without data or measured in part do not fail the exit code"
+    ),
+    into: Path | None = typer.Option(
+        None,
+        "--into",
+        help="with --format markdown: replace this source's "
+        "blocks in this file (the claims table in docs/claims.md, the "
+        "per-chapter table in README.md)",
+    ),
+):
+    """Check the dissertation's claims over stored numbers.
+
+    Scope: the claims of NAMES, --chapter or --fig; by default those of every experiment with a run.
+    Exit 0 every claim in scope holds; 1 one does not hold, its positive control fails, or a check
+    broke; 3 claims without data or measured in part (unless --allow-missing), and always when
+    nothing in scope was measured.
+    """
+    from .. import claims as cl
+
+    if into is not None:
+        paths.readable_file(into, "--into")
+        paths.writable_file(into, "--into")
+    results, profile = results_of(profile, from_file)
+    cat = catalog()
+    for n in names or []:
+        cat[n]  # an unknown experiment is exit 2, naming it
+    chapters = sorted({c.chapter for c in cl.CLAIMS.values()})
+    if chapter is not None and chapter not in chapters:
+        raise UsageError(f"--chapter {chapter}: no claims of that chapter; chapters with claims: {chapters}")
+    if fig is not None and fig not in {c.figure for c in cl.CLAIMS.values()}:
+        raise UsageError(f"--fig {fig}: no claim reads that figure (ctlrl list shows each experiment's figures)")
+    scope = cl.in_scope(results, profile, chapter, fig, names)
+    if not scope:
+        why = (
+            "no claim matches the scope given"
+            if names or chapter or fig
+            else f"nothing has run at profile {profile!r} in {results.source}"
+        )
+        fail(f"no claim in scope: {why}; nothing was verified", 3)
+    verdicts = cl.evaluate(results, profile, scope)
+    for s_ in status or []:
+        if s_ not in cl.STATUSES:
+            raise UsageError(f"--status {s_!r}: expected one of {', '.join(cl.STATUSES)}")
+    if status:
+        verdicts = [v for v in verdicts if v.status in status]
+    summary = cl.Summary.of(verdicts)
+    if format == ClaimFormat.compact:
+        sys.stdout.write(cl.compact(verdicts) + f"\n{summary.line()}\n")
+    elif format == ClaimFormat.json:
+        doc = {
+            "profile": profile,
+            "source": results.source,
+            "summary": summary.counts | {"controlled": summary.controlled},
+            "machines": getattr(results, "used", {}),
+            "claims": [v.as_dict() for v in verdicts],
+        }
+        sys.stdout.write(json.dumps(doc, indent=1) + "\n")
+    elif format == ClaimFormat.markdown:
+        text = cl.markdown(verdicts, profile, results.source, results)
+        if into is not None:
+            tables = {
+                readme.claims_block(profile, from_file): text,
+                readme.claims_block(profile, from_file, "chapters"): cl.chapter_table(
+                    verdicts, profile, results.source, results
+                ),
+            }
+            found = [name for name in tables if readme.block(into.read_text(), name) is not None]
+            if not found:
+                raise UsageError(f"--into {into}: no block '<!-- {' -->' or '<!-- '.join(tables)} -->' to replace")
+            for name in found:
+                readme.replace_block(into, name, tables[name])
+                err.print(f"wrote block '{name}' into {into}")
+        else:
+            sys.stdout.write(text)
+    else:
+        table = Table(title=f"claims ({profile}) from {results.source}")
+        for col in ("claim", "fig", "measured", "status"):
+            table.add_column(col, overflow="fold")
+        colour = {
+            cl.HOLDS: "green",
+            cl.FAILS: "red",
+            cl.UNDECIDED: "yellow",
+            cl.CONTROL_FAILS: "red",
+            cl.ERROR: "magenta",
+        }
+        unmade = [v for v in verdicts if v.status == cl.NO_DATA] if from_file is None and not show_missing else []
+        for v in verdicts:
+            if v in unmade:
+                continue
+            table.add_row(
+                escape(f"{v.claim.id}: {v.claim.text} ({v.claim.source})"),
+                v.claim.figure,
+                escape(v.measured),
+                f"[{colour.get(v.status, 'yellow')}]{v.status}[/]",
+            )
+        out.print(table)
+        if unmade:  # after a run: the claims of what it ran, not of the variants it did not
+            out.print(
+                f"{len(unmade)} claims in scope read runs this database lacks (not listed; --show-missing "
+                f"lists them with the command that makes each): {', '.join(v.claim.id for v in unmade)}",
+                highlight=False,
+            )
+        out.print(summary.line(), highlight=False)
+        if hasattr(results, "machine_names"):
+            out.print(f"runs read from: {results.machine_names()}", highlight=False)
+    code = summary.exit_code(allow_missing)
+    if code:
+        raise typer.Exit(code)
+
+
+@app.command()
+@guarded
+def register(
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    from_file: Path | None = typer.Option(None, "--from", help="the pilot (default: results/reference/PROFILE)"),
+):
+    """Fix the seed counts of the tests the pilot cannot decide (claims/registered.yaml), before their runs:
+    entries are added for tests without one, never changed (claims/registry.py)."""
+    from ..claims import evaluate, registry
+
+    source = from_file or ref.reference_path(profile.value)
+    results, profile_ = results_of(profile, source)
+    before = registry.load()
+    after = registry.propose(evaluate(results, profile_), profile_, str(source), before)
+    added = sum(len(t) for t in after.get(profile_, {}).values()) - sum(
+        len(t) for t in before.get(profile_, {}).values()
+    )
+    registry.write(after)
+    err.print(f"registered {added} tests at {profile_} from {source} in {registry.REGISTRY}", highlight=False)
+
+
+@app.command()
+@guarded
+def plan(
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    budget: float = typer.Option(20.0, min=0.0, help="core-hours of training to spend"),
+    from_file: Path | None = typer.Option(None, "--from", help="what is stored (default: results/reference/PROFILE)"),
+    as_json: bool = typer.Option(False, "--json", help="the schedule as JSON"),
+    execute: bool = typer.Option(False, "--run", help="run the schedule, task by task (each resumable)"),
+):
+    """The runs that decide the most registered claims per core-hour within BUDGET (ctlrl/plan.py)."""
+    from .. import plan as pl
+
+    source = from_file or ref.reference_path(profile.value)
+    results, profile_ = results_of(profile, source)
+    db = open_store(create=False) if (state.db or default_db_path()).is_file() else None  # its wall times, if any
+    tasks = pl.plan(catalog(), results, profile_, budget, store=db)
+    if as_json:
+        sys.stdout.write(json.dumps([t.as_dict() for t in tasks], indent=1) + "\n")
+    else:
+        out.print(pl.table(tasks, budget, profile_), markup=False, highlight=False, soft_wrap=True)
+    for t in tasks if execute else []:  # one task at a time, each as 'ctlrl run' does it (resumable)
+        run(
+            [t.experiment],
+            profile=Profile(profile_),
+            seeds=",".join(map(str, t.seeds)),
+            variant=[t.variant],
+            jobs=1,
+            device=Device.cpu,
+            arithmetic=Arithmetic.native,
+            threads=None,
+            force=False,
+            with_deps=True,
+            executor=ExecutorKind.process,
+            address=None,
+            artifacts=None,
+            quiet=False,
+            dry_run=False,
+        )

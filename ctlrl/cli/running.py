@@ -1,0 +1,237 @@
+"""``ctlrl run`` (and its ``--dry-run`` plan) and ``ctlrl status``."""
+
+from __future__ import annotations
+
+import signal
+import tempfile
+from pathlib import Path
+
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from .. import paths
+from ..errors import UsageError
+from ..schema import FieldError
+from ..spec import DEFAULT_PROFILE, parse_seeds
+from ..store import Store, alive, default_db_path, progress
+from .common import (
+    Arithmetic,
+    Device,
+    ExecutorKind,
+    Profile,
+    app,
+    catalog,
+    err,
+    guarded,
+    open_store,
+    out,
+    state,
+    terminate,
+)
+
+
+# -- run / status ------------------------------------------------------------------------------
+@app.command()
+@guarded
+def run(
+    names: list[str] = typer.Argument(..., help="experiment names (see 'ctlrl list')"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    seeds: str | None = typer.Option(None, help="seeds to run instead of the spec's, e.g. '0,1' or '0-4'"),
+    variant: list[str] | None = typer.Option(None, help="only these variants (repeatable)"),
+    jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="worker processes (1: run in this process)"),
+    device: Device = typer.Option(Device.cpu, help="cuda: a run of its own (the device enters the run id)"),
+    arithmetic: Arithmetic = typer.Option(
+        Arithmetic.native,
+        "--arithmetic",
+        help="portable: the CPU-independent arithmetic of 'ctlrl check' (about half the speed; enters the run id)",
+    ),
+    threads: int | None = typer.Option(
+        None,
+        "--threads",
+        min=1,
+        help="torch threads per task (default: the cores other processes leave free, re-checked as it runs)",
+    ),
+    force: bool = typer.Option(False, "--force", help="rerun finished and failed runs from scratch"),
+    with_deps: bool = typer.Option(
+        True, "--with-deps/--no-deps", help="also run the runs whose trained networks these load"
+    ),
+    executor: ExecutorKind = typer.Option(
+        ExecutorKind.process, "--executor", help="process: this machine (-j workers); ray: a Ray cluster"
+    ),
+    address: str | None = typer.Option(
+        None, "--address", help="ray: the cluster (auto or HOST:PORT); default a local Ray"
+    ),
+    artifacts: Path | None = typer.Option(
+        None, "--artifacts", help="ray: a directory every node reaches, for checkpoints (default: they travel as bytes)"
+    ),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bars"),
+    dry_run: bool = typer.Option(
+        False, "--dry-run", help="print the plan (runs, stored or to run, dependencies, estimates) and run nothing"
+    ),
+):
+    """Run experiments: skip finished runs, resume interrupted ones, store everything."""
+    from .. import runner
+
+    profile, device = profile.value, device.value
+    pool = None
+    if executor == ExecutorKind.ray:
+        from ..ray_executor import RayExecutor, import_ray
+
+        import_ray()  # exit 2 with the install command when it is missing
+        pool = RayExecutor(jobs, address, str(artifacts.resolve()) if artifacts else None)
+    elif address or artifacts:
+        raise UsageError("--address and --artifacts are options of --executor ray")
+    if artifacts:
+        paths.writable_dir(artifacts, "--artifacts")
+    if device == "cuda":
+        import torch
+
+        if not torch.cuda.is_available():
+            raise UsageError("--device cuda: no CUDA device is available here; use --device cpu")
+    try:
+        seed_list = parse_seeds(seeds) if seeds is not None else None
+    except FieldError as e:
+        raise UsageError(f"--seeds: {e}") from None
+    execution = {"device": device, "arithmetic": arithmetic.value}
+    stages = catalog().select(names, profile, seed_list, variant, with_deps, execution)
+    if dry_run:
+        return print_plan(stages, jobs, force)
+    store = open_store()
+    outcome = runner.Outcome()
+    signal.signal(signal.SIGTERM, terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
+    for specs in stages:  # an experiment that loads another's networks runs in a later stage
+        plan = runner.plan(store, specs, jobs=jobs, force=force, threads=threads)
+        if artifacts:  # checkpoints go where every node reads and writes them
+            for task in plan.tasks:
+                task.checkpoint_dir = str(artifacts.resolve())
+        for spec, why in plan.skipped:
+            err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
+        for c in plan.copies:
+            err.print(
+                f"copy {c.spec.experiment}/{c.spec.variant} seed {c.spec.seed}: the same computation as "
+                f"{c.source}{' (copied when it finishes)' if c.waits else ''}",
+                highlight=False,
+            )
+        crowded = runner.core_sharing(store, plan, jobs)
+        if crowded:
+            err.print(f"[yellow]warning:[/] {crowded}", highlight=False)
+        try:
+            done = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet, executor=pool)
+        except KeyboardInterrupt:
+            err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
+            raise typer.Exit(130) from None
+        for spec, why in done.skipped[len(plan.skipped) :]:
+            err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
+        outcome.merge(done)
+    err.print(
+        f"{len(outcome.finished)} finished, {len(outcome.copied)} copied, {len(outcome.failed)} failed, "
+        f"{len(outcome.interrupted)} interrupted, {len(outcome.skipped)} skipped -> {store.path}"
+    )
+    if outcome.failed:
+        for rid in outcome.failed:
+            row = store.run(rid)
+            err.print(
+                f"[red]failed[/] {row['experiment']}/{row['variant']} seed {row['seed']}: "
+                f"{(row['error'] or '').splitlines()[0]}",
+                highlight=False,
+            )
+        raise typer.Exit(1)
+    if outcome.interrupted:
+        raise typer.Exit(1)
+
+
+def print_plan(stages, jobs: int, force: bool) -> None:
+    """``ctlrl run --dry-run``: the plan against the database (an empty one if there is none), nothing written."""
+    from .. import runner
+
+    path = state.db or default_db_path()
+    with tempfile.TemporaryDirectory() as tmp:
+        store = Store(path, create=False) if path.exists() else Store(Path(tmp) / "empty.db")
+        rows = runner.dry_run(store, stages, jobs=jobs, force=force)
+        store.close()
+    table = Table(title=f"ctlrl run --dry-run: {len(rows)} runs against {path}{'' if path.exists() else ' (none yet)'}")
+    for col in ("experiment / variant", "seed", "action", "detail", "task (seed batch)", "estimate"):
+        table.add_column(col, overflow="fold")
+    estimates: dict[str, float] = {}
+    for r in rows:
+        if r.estimate_s is not None:
+            estimates[r.task] = r.estimate_s
+        table.add_row(
+            f"{r.spec.experiment}/{r.spec.variant}",
+            str(r.spec.seed),
+            r.action,
+            escape(r.detail),
+            escape(r.task),
+            f"{r.estimate_s / 60:.1f} min" if r.estimate_s is not None else "-",
+        )
+    out.print(table)
+    todo = sum(r.action in ("run", "resume") for r in rows)
+    unknown = len({r.task for r in rows if r.action in ("run", "resume") and r.estimate_s is None})
+    total = sum(estimates.values())
+    out.print(
+        f"{todo} to compute in {len({r.task for r in rows if r.action in ('run', 'resume')})} tasks, "
+        f"{sum(r.action == 'copy' for r in rows)} copies, {sum(r.action == 'skip' for r in rows)} skipped, "
+        f"{sum(r.action.startswith('after') for r in rows)} after an earlier stage; "
+        + (
+            f"estimate {total / 60:.0f} min of task time from the stored wall time per step (-j {jobs} runs "
+            f"{jobs} tasks at once)"
+            if estimates
+            else "no stored rates to estimate from"
+        )
+        + (f"; {unknown} tasks with no stored rate" if unknown and estimates else ""),
+        highlight=False,
+    )
+
+
+@app.command()
+@guarded
+def status(name: str | None = typer.Argument(None), profile: Profile | None = typer.Option(None)):
+    """Stored runs with their status, steps, wall time (a running run's so far, and an estimate of the time
+    left at its rate so far) and provenance."""
+    store = open_store(create=False)
+    table = Table(title=str(store.path))
+    for col in (
+        "experiment",
+        "variant",
+        "profile",
+        "seed",
+        "status",
+        "steps",
+        "wall s",
+        "left",
+        "threads",
+        "commit",
+        "id",
+        "error",
+    ):
+        table.add_column(col, overflow="fold")
+    for r in store.runs(experiment=name, profile=profile.value if profile else None):
+        note = (r["error"] or "").splitlines()[0][:60] if r["error"] else ""
+        if r["copied_from"]:
+            note = f"copy of {r['copied_from']} (the same computation)"
+        summary = store.summary(r["id"]) if r["status"] == "finished" else {}
+        if summary.get("fallback_solves"):  # stage 2's departure from (3.7), counted (agents/stage2.py)
+            note = (note + "; " if note else "") + (
+                f"stage-2 fallback to sum w_j mu_j: {summary['fallback_solves']:.0f} "
+                f"solves on {summary['fallback_systems']:.0f} systems"
+            )
+        status_ = r["status"]
+        wall, left = progress(r)
+        if status_ == "running" and not alive(r):
+            status_, left = "stale", None  # its driver is gone; 'ctlrl run' resumes it
+        table.add_row(
+            r["experiment"],
+            r["variant"],
+            r["profile"],
+            str(r["seed"]),
+            status_,
+            str(r["steps_done"]),
+            f"{wall:.1f}",
+            "" if left is None else f"~{left / 60:.0f} min",
+            r["threads"] or "",
+            (r["git_commit"] or "")[:10],
+            r["id"],
+            note,
+        )
+    out.print(table)

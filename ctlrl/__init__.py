@@ -16,6 +16,4 @@ __version__ = "0.1.0"
 os.environ.setdefault("MKL_CBWR", "AUTO,STRICT")
 
 
-# envs registers the systems (each also as a Gymnasium environment); jobs declares every algorithm's
-# parameters, which run ids read (identity.py)
-from . import envs, jobs  # noqa: F401
+from . import envs  # noqa: F401  (registers the systems, and each as a Gymnasium environment)

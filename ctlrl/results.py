@@ -86,15 +86,27 @@ def default_catalog():
     return load()
 
 
+LIVE = ("finished", "running", "interrupted")  # what a live view reads: the curves a run has stored so far
+
+
 class StoreResults:
     """Finished runs in the database whose config is the catalog's current one (a run made before its
     experiment, or the code version, changed is kept in the store but not shown), computed with
-    ``execution`` (spec.Experiment.runs; default: native on the CPU, what figures and claims read)."""
+    ``execution`` (spec.Experiment.runs; default: native on the CPU, what figures and claims read).
+    ``statuses=LIVE`` also reads running and interrupted runs up to their last stored point (a live
+    figure; claims read finished runs only)."""
 
-    def __init__(self, store: Store, catalog: Catalog | None = None, execution: dict | None = None):
+    def __init__(
+        self,
+        store: Store,
+        catalog: Catalog | None = None,
+        execution: dict | None = None,
+        statuses: tuple[str, ...] = ("finished",),
+    ):
         self.store, self.source = store, str(store.path)
         self.catalog = catalog if catalog is not None else default_catalog()
         self.execution = execution or {}
+        self.statuses = statuses
         self.machines: dict[str, dict] = {}  # machine key -> machine type, of the runs read so far
 
     def _current(self, row: dict) -> bool:
@@ -111,8 +123,12 @@ class StoreResults:
 
         return json.loads(row["machine"]) if row.get("machine") else run_machine(self.execution)
 
+    def _rows(self, experiment: str | None, profile: str) -> list[dict]:
+        rows = [r for st in self.statuses for r in self.store.runs(experiment=experiment, profile=profile, status=st)]
+        return sorted((r for r in rows if self._current(r)), key=lambda r: (r["experiment"], r["variant"], r["seed"]))
+
     def experiments(self, profile: str) -> set[str]:
-        return {row["experiment"] for row in self.store.runs(profile=profile, status="finished") if self._current(row)}
+        return {row["experiment"] for row in self._rows(None, profile)}
 
     def failures(self, experiment: str, profile: str) -> list[dict]:
         """The stored rows of the current runs of ``experiment`` that failed (a divergence is a result too)."""
@@ -124,9 +140,7 @@ class StoreResults:
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
         out = []
-        for row in self.store.runs(experiment=experiment, profile=profile, status="finished"):
-            if not self._current(row):
-                continue
+        for row in self._rows(experiment, profile):
             points, metrics = self.store.evaluations(row["id"])
             machine = self.machine(row)
             self.machines[machine_key(machine)] = machine
@@ -190,6 +204,15 @@ def require(results: Results, experiment: str, profile: str) -> list[RunResult]:
     if not runs:
         raise MissingRuns([experiment], profile, results.source)
     return runs
+
+
+def variant_runs(results: Results, profile: str, experiment: str, *variants: str) -> list[list[RunResult]]:
+    """The runs of each named variant of one experiment; MissingRuns naming it when any has none."""
+    runs = results.runs(experiment, profile)
+    out = [[r for r in runs if r.variant == v] for v in variants]
+    if not all(out):
+        raise MissingRuns([experiment], profile, results.source)
+    return out
 
 
 def feeding(results: Results, figure: str, profile: str) -> list[tuple[Experiment, dict[str, list[RunResult]]]]:

@@ -136,5 +136,7 @@ def declared(block: str, name: str) -> Schema:
     try:
         return DECLARED[(block, name)]
     except KeyError:
-        known = ", ".join(sorted(n for b, n in DECLARED if b == block)) or "(none: import ctlrl first)"
+        known = (
+            ", ".join(sorted(n for b, n in DECLARED if b == block)) or "(none yet: importing ctlrl.jobs declares them)"
+        )
         raise KeyError(f"no {block} {name!r} is declared; declared: {known}") from None

@@ -242,6 +242,8 @@ class Store:
         db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     def _migrate_1_to_2(self) -> None:
+        from . import jobs  # noqa: F401  (declares the algorithms' parameters, which work keys read; torch-free)
+
         self.db.execute("ALTER TABLE runs ADD COLUMN work_key TEXT")
         self.db.execute("ALTER TABLE runs ADD COLUMN copied_from TEXT")
         for row in list(self.db.query("SELECT id, config FROM runs")):

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from ctlrl import claims, envs, figures
+from ctlrl import claims, envs, figures, schema
 from ctlrl.cli import app
 from ctlrl.envs.base import BatchedEnv
 from ctlrl.envs.streams import Stream
@@ -72,10 +72,9 @@ ZERO_ACTION_RETURN = -(1 - 0.99**50) / (1 - 0.99)  # x stays at 1: sum_k gamma^k
 
 
 @pytest.fixture
-def toy(monkeypatch):
+def toy():
     """The toy plant, figure and claim, registered for this test only."""
-    monkeypatch.setattr(figures, "FIGURES", dict(figures.FIGURES))
-    monkeypatch.setattr(claims, "CLAIMS", dict(claims.CLAIMS))
+    before = dict(figures.FIGURES), dict(claims.CLAIMS)
     envs.register(
         "toy-integrator", ToyIntegrator, "a toy integrator (tests/test_extension.py)", gym_id="ctlrl/ToyIntegrator-v0"
     )
@@ -110,6 +109,10 @@ def toy(monkeypatch):
 
     yield
     del envs.SYSTEMS["toy-integrator"], gymnasium.registry["ctlrl/ToyIntegrator-v0"]
+    del schema.DECLARED[("system", "toy-integrator")]
+    for registry, entries in zip((figures.FIGURES, claims.CLAIMS), before):  # the registries as they were
+        registry.clear()
+        registry.update(entries)
 
 
 def test_a_toy_plant_runs_through_list_run_plot_and_verify(toy, tmp_path):

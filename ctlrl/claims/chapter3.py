@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from ..results import MissingRuns, Results, by_variant, require, variant_systems
+from ..results import MissingRuns, Results, by_variant, require, variant_runs, variant_systems
 from ..systems.xi_pendulum import GOOD_SCORE
 from .rule import SHARE_RANGE, exact, mean, share
 from .verdicts import Measurement, claim
@@ -76,12 +76,11 @@ def stage1_claim(
 
 def _all(results: Results, experiment: str, profile: str, variant: str | None = None):
     """The runs (seeds) of an experiment or of one of its variants; MissingRuns if absent."""
-    runs = require(results, experiment, profile)
-    if variant is not None:
-        runs = by_variant(runs).get(variant)
-        if not runs:
-            raise MissingRuns([experiment], profile, results.source)
-    return runs
+    return (
+        require(results, experiment, profile)
+        if variant is None
+        else variant_runs(results, profile, experiment, variant)[0]
+    )
 
 
 class Units(dict):

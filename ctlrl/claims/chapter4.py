@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..results import MissingRuns, feeding, last_means
+from ..results import MissingRuns, feeding, last_means, variant_runs
 from .rule import difference, mean, share
 from .verdicts import Measurement, claim, per_seed
 
@@ -37,7 +37,7 @@ SHARE = 2 / 3  # a time-response claim holds when at least this share of the see
 DELTA = 2.0**-4  # sampling period: the recorded trajectories are one point per period
 # The same claims at 2000 episodes (id suffix /2000ep): the episode count is the project's reading of a lost
 # axis (docs/choices.md); these show what the choice does, against the same thresholds.
-EP2000, SEC2000 = "2000ep:", "beyond the dissertation: 2000 episodes, Fig. "
+EP2000, SEC2000 = "/2000ep", "beyond the dissertation: 2000 episodes, Fig. "  # id suffix, source
 
 
 def _plant(runs) -> str:
@@ -47,15 +47,6 @@ def _plant(runs) -> str:
 def final(runs) -> dict[int, float]:
     """Per seed: the run's mean ``METRIC`` over its last LAST evaluations."""
     return per_seed(runs, last_means(runs, METRIC, LAST))
-
-
-def _variants(results, profile, experiment: str, *variants) -> list:
-    """The runs of each named variant of one experiment; MissingRuns naming it when any has none."""
-    runs = results.runs(experiment, profile)
-    out = [[r for r in runs if r.variant == v] for v in variants]
-    if not all(out):
-        raise MissingRuns([experiment], profile, results.source)
-    return out
 
 
 def _learns_test(name: str, runs):
@@ -76,7 +67,7 @@ def _below(low_name: str, low, high_name: str, high):
 
 def _no_delay_learns(experiment):
     def check(results, profile):
-        (runs,) = _variants(results, profile, experiment, "no-delay")
+        (runs,) = variant_runs(results, profile, experiment, "no-delay")
         return _learns("no delays", runs)
 
     return check
@@ -84,7 +75,7 @@ def _no_delay_learns(experiment):
 
 def _delays_fail(experiment):
     def check(results, profile):
-        nd, d = _variants(results, profile, experiment, "no-delay", "delays")
+        nd, d = variant_runs(results, profile, experiment, "no-delay", "delays")
         return Measurement((_below("delays", d, "no delays", nd),), "no delays - delays > 0")
 
     return check
@@ -121,7 +112,7 @@ def _extended_reaches(extended, latest):
         ext = results.runs(extended, profile)
         if not ext:
             raise MissingRuns([extended], profile, results.source)
-        (nd,) = _variants(results, profile, latest, "no-delay")
+        (nd,) = variant_runs(results, profile, latest, "no-delay")
         plant = _plant(ext)
         test = difference("extended - latest no delays", final(ext), final(nd), -MARGIN[plant], ">=")
         return Measurement((test,), f"extended - no delays >= -{MARGIN[plant]}")
@@ -129,12 +120,11 @@ def _extended_reaches(extended, latest):
     return check
 
 
-for _fig, _ext, _lat, _name, _sec in (
-    ("4.7", "chapter4-pendulum-extended", "chapter4-pendulum-latest", "Pendulum", "Sec. 4.3.1, Fig. 4.7"),
-    ("4.10", "chapter4-lorenz-extended", "chapter4-lorenz-latest", "Lorenz", "Sec. 4.3.1, Fig. 4.10"),
-    (EP2000 + "4.7", "chapter4-pendulum-extended-2000ep", "chapter4-pendulum-latest", "Pendulum", SEC2000 + "4.7"),
+for _fig, _suffix, _ext, _lat, _name, _sec in (
+    ("4.7", "", "chapter4-pendulum-extended", "chapter4-pendulum-latest", "Pendulum", "Sec. 4.3.1, Fig. 4.7"),
+    ("4.10", "", "chapter4-lorenz-extended", "chapter4-lorenz-latest", "Lorenz", "Sec. 4.3.1, Fig. 4.10"),
+    ("4.7", EP2000, "chapter4-pendulum-extended-2000ep", "chapter4-pendulum-latest", "Pendulum", SEC2000 + "4.7"),
 ):
-    _fig, _suffix = _fig.removeprefix(EP2000), "/2000ep" if _fig.startswith(EP2000) else ""
     claim(
         f"{_fig}-extended-learns{_suffix}",
         _fig,
@@ -179,15 +169,14 @@ def _settles(experiment, variant):
     return check
 
 
-for _fig, _exp, _var, _what in (
-    ("4.8", "chapter4-pendulum-extended", None, "pendulum, extended state: ends at [0, 0]"),
-    ("4.11", "chapter4-lorenz-extended", None, "Lorenz, extended state: settles at an equilibrium"),
-    ("4.14", "chapter4-pendulum-output", "s2", "pendulum, output-based s = 2: ends at [0, 0]"),
-    ("4.16", "chapter4-lorenz-output", "s3", "Lorenz, output-based s = 3: settles at an equilibrium"),
-    (EP2000 + "4.8", "chapter4-pendulum-extended-2000ep", None, "pendulum, extended state, 2000 episodes"),
-    (EP2000 + "4.14", "chapter4-pendulum-output-2000ep", "s2", "pendulum, output-based s = 2, 2000 episodes"),
+for _fig, _suffix, _exp, _var, _what in (
+    ("4.8", "", "chapter4-pendulum-extended", None, "pendulum, extended state: ends at [0, 0]"),
+    ("4.11", "", "chapter4-lorenz-extended", None, "Lorenz, extended state: settles at an equilibrium"),
+    ("4.14", "", "chapter4-pendulum-output", "s2", "pendulum, output-based s = 2: ends at [0, 0]"),
+    ("4.16", "", "chapter4-lorenz-output", "s3", "Lorenz, output-based s = 3: settles at an equilibrium"),
+    ("4.8", EP2000, "chapter4-pendulum-extended-2000ep", None, "pendulum, extended state, 2000 episodes"),
+    ("4.14", EP2000, "chapter4-pendulum-output-2000ep", "s2", "pendulum, output-based s = 2, 2000 episodes"),
 ):
-    _fig, _suffix = _fig.removeprefix(EP2000), "/2000ep" if _fig.startswith(EP2000) else ""
     claim(
         f"{_fig}-response-settles{_suffix}",
         _fig,
@@ -206,7 +195,7 @@ def _tau_runs(results, profile, experiment):
     return dict(
         zip(
             ("4", "6", "8", "10", "16"),
-            _variants(results, profile, experiment, "tau4", "tau6", "tau8", "tau10", "tau16"),
+            variant_runs(results, profile, experiment, "tau4", "tau6", "tau8", "tau10", "tau16"),
         )
     )
 
@@ -251,7 +240,7 @@ def _c412_short(results, profile):
 
 def _output_learns(experiment, good):
     def check(results, profile):
-        (runs,) = _variants(results, profile, experiment, good)
+        (runs,) = variant_runs(results, profile, experiment, good)
         return _learns(f"s = {good[1:]}", runs)
 
     return check
@@ -259,18 +248,17 @@ def _output_learns(experiment, good):
 
 def _output_s0_fails(experiment, good):
     def check(results, profile):
-        bad, g = _variants(results, profile, experiment, "s0", good)
+        bad, g = variant_runs(results, profile, experiment, "s0", good)
         return Measurement((_below("s = 0", bad, f"s = {good[1:]}", g),), f"s = {good[1:]} - s = 0 > 0")
 
     return check
 
 
-for _fig, _exp, _good, _name in (
-    ("4.13", "chapter4-pendulum-output", "s2", "Pendulum, y = x1"),
-    ("4.15", "chapter4-lorenz-output", "s3", "Lorenz, y = [x1, 0.1 x3]"),
-    (EP2000 + "4.13", "chapter4-pendulum-output-2000ep", "s2", "Pendulum, y = x1, 2000 episodes"),
+for _fig, _suffix, _exp, _good, _name in (
+    ("4.13", "", "chapter4-pendulum-output", "s2", "Pendulum, y = x1"),
+    ("4.15", "", "chapter4-lorenz-output", "s3", "Lorenz, y = [x1, 0.1 x3]"),
+    ("4.13", EP2000, "chapter4-pendulum-output-2000ep", "s2", "Pendulum, y = x1, 2000 episodes"),
 ):
-    _fig, _suffix = _fig.removeprefix(EP2000), "/2000ep" if _fig.startswith(EP2000) else ""
     _plant_key = "lorenz" if "Lorenz" in _name else "pendulum"
     claim(
         f"{_fig}-s{_good[1:]}-learns{_suffix}",

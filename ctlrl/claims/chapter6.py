@@ -18,7 +18,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..results import MissingRuns, first_means, last_means
+from ..results import MissingRuns, first_means, last_means, variant_runs
 from .rule import SIGNED_RANGE, difference, mean, median_share
 from .verdicts import Measurement, claim, per_seed
 
@@ -31,14 +31,6 @@ IMPROVES = 20.0  # Phi1 STL return (range -100 .. 0): "improves" = final at leas
 FLAT = 10.0  # "does not improve" = final at most 10 above the first
 FOLLOWS = 0.7  # "success follows the STL reward": Pearson r over a run's evaluations, mean over runs
 MOVED = 3  # a run enters that mean when its success rate is above 0 at this many evaluations or more
-
-
-def _runs(results, profile, experiment: str, *variants):
-    runs = results.runs(experiment, profile)
-    out = [[r for r in runs if r.variant == v] for v in variants]
-    if not all(out):
-        raise MissingRuns([experiment], profile, results.source)
-    return out
 
 
 def final(runs, metric: str) -> dict[int, float]:
@@ -117,7 +109,7 @@ def kappa_at(run, step: float) -> float:
 
 def _sooner(experiment):
     def check(results, profile):
-        c1, c2 = _runs(results, profile, experiment, "case1", "case2")
+        c1, c2 = variant_runs(results, profile, experiment, "case1", "case2")
         level = _l_stl(results, profile, experiment, "case2")
         (a, ca), (b, cb) = censored_reach(c1, level), censored_reach(c2, level)
         seeds = [s for s in b if s in a]
@@ -161,7 +153,7 @@ for _fig, _exp, _phi in (("6.6", "chapter6-phi1", "Phi1"), ("6.10", "chapter6-ph
 def _c67(results, profile):
     # Compared after equal numbers of kappa updates (changed with the interval rule): by the end of a run
     # Case 1 has had K_pre more updates, and with Adam's fixed step log kappa grows with their number.
-    c1, c2 = _runs(results, profile, "chapter6-phi1", "case1", "case2")
+    c1, c2 = variant_runs(results, profile, "chapter6-phi1", "case1", "case2")
     s1, s2 = (_k_pre(results, profile, "chapter6-phi1", v) for v in ("case1", "case2"))
     steps = min(float(r.curve("kappa")[0][-1]) for r in c1 + c2)
     n = steps - max(s1, s2)
@@ -200,7 +192,7 @@ def kappa_bound(results, profile) -> tuple[float, int]:
     experiments=("chapter6-phi1",),
 )
 def _c65(results, profile):
-    (c1,) = _runs(results, profile, "chapter6-phi1", "case1")
+    (c1,) = variant_runs(results, profile, "chapter6-phi1", "case1")
     tests = (
         mean("reward final - first", change(c1, "return"), 0.0, "<"),
         mean("STL final - first", change(c1, "stl_return"), 0.0, ">"),
@@ -220,7 +212,7 @@ def _follows(experiment):
         # Only runs whose success moved count (changed 2026-12-23, issue 43, before the runs that judge it):
         # a run that never learns, its one nonzero success at its first evaluation (Case 1 seeds 5 and 6 of
         # Phi2 at quick: 0.18 and 0.01 at 1e4, flat after), gave r = 1.000 from one point by construction.
-        runs = [r for group in _runs(results, profile, experiment, "case1", "case2") for r in group]
+        runs = [r for group in variant_runs(results, profile, experiment, "case1", "case2") for r in group]
         r_of, still = {}, 0
         for run in runs:
             s, p = run.values("stl_return"), run.values("success_rate")
@@ -263,7 +255,7 @@ for _fig, _exp, _phi in (("6.8", "chapter6-phi1", "Phi1"), ("6.11", "chapter6-ph
     experiments=("chapter6-phi2",),
 )
 def _c610_near(results, profile):
-    (c2,) = _runs(results, profile, "chapter6-phi2", "case2")
+    (c2,) = variant_runs(results, profile, "chapter6-phi2", "case2")
     level = _l_stl(results, profile, "chapter6-phi2", "case2") - PHI2_NEAR
     # Read by the typical seed (changed 2026-12-23, issue 43, before its registered seeds run): the quick
     # seeds split into learned and not (final 29.2, 34.3, 0.0), which a t interval averages.
@@ -281,7 +273,7 @@ def _c610_near(results, profile):
 )
 def _c610_below(results, profile):
     # Per seed its highest evaluation (was: the highest point of the seeds' mean curve).
-    (c1,) = _runs(results, profile, "chapter6-phi2", "case1")
+    (c1,) = variant_runs(results, profile, "chapter6-phi2", "case1")
     test = mean(
         "Case 1 highest STL return", per_seed(c1, [r.values("stl_return").max() for r in c1]), PHI2_FAR_BELOW, "<="
     )
@@ -302,7 +294,7 @@ def _c610_below(results, profile):
     experiments=("chapter6-preprocess",),
 )
 def _c612_with(results, profile):
-    (w,) = _runs(results, profile, "chapter6-preprocess", "with")
+    (w,) = variant_runs(results, profile, "chapter6-preprocess", "with")
     test = mean("with: STL final - first", change(w, "stl_return"), IMPROVES, ">=")
     return Measurement((test,), f"final - first >= {IMPROVES:g}", trade_off("with", w))
 
@@ -317,7 +309,7 @@ def _c612_with(results, profile):
     control="6.12-with-improves",
 )
 def _c612_without(results, profile):
-    (wo,) = _runs(results, profile, "chapter6-preprocess", "without")
+    (wo,) = variant_runs(results, profile, "chapter6-preprocess", "without")
     test = mean("without: STL final - first", change(wo, "stl_return"), FLAT, "<=")
     return Measurement((test,), f"final - first <= {FLAT:g}", trade_off("without", wo))
 
@@ -372,7 +364,7 @@ def _c614_above(results, profile):
     control="6.14-td3-sac-above",
 )
 def _c614_below(results, profile):
-    (runs,) = _runs(results, profile, "chapter6-ddpg", "case2")
+    (runs,) = variant_runs(results, profile, "chapter6-ddpg", "case2")
     level = _l_stl(results, profile, "chapter6-ddpg", "case2")
     # Read by the typical seed (changed 2026-12-23, issue 43): the quick seeds split (-49, -53, -98).
     test = median_share("DDPG-Lagrangian final STL return", final(runs, "stl_return"), level, "<")
@@ -411,7 +403,7 @@ def _c613(results, profile):
     experiments=("chapter6-double-q",),
 )
 def _c615(results, profile):
-    dq, sq = _runs(results, profile, "chapter6-double-q", "double-q", "single-q")
+    dq, sq = variant_runs(results, profile, "chapter6-double-q", "double-q", "single-q")
     test = difference("double - single Q final STL return", final(dq, "stl_return"), final(sq, "stl_return"), 0.0, ">")
     return Measurement((test,), "double - single > 0", trade_off("double Q", dq) | trade_off("single Q", sq))
 
@@ -434,8 +426,8 @@ def _c65_pid(results, profile):
     # whatever the PID run did), and a case where no seed of either reaches it has nothing to compare.
     tests, values = [], {}
     for case in ("case1", "case2"):
-        (grad,) = _runs(results, profile, "chapter6-phi1", case)
-        (pid,) = _runs(results, profile, "chapter6-pid", case)
+        (grad,) = variant_runs(results, profile, "chapter6-phi1", case)
+        (pid,) = variant_runs(results, profile, "chapter6-pid", case)
         level, start = _l_stl(results, profile, "chapter6-pid", case), _k_pre(results, profile, "chapter6-pid", case)
         (g, cg), (p, cp) = censored_reach(grad, level, start), censored_reach(pid, level, start)
         at_start = all(v <= start + 1e-9 for v in [*g.values(), *p.values()])

@@ -126,14 +126,25 @@ def guarded(fn):
     return wrapper
 
 
-def results_of(profile: Profile, from_file: Path | None):
-    """The results to read, and their profile: the database's at ``profile``, or a reference file's own."""
+def headless_figures() -> None:
+    """Draw without a display (plot and report write files): the Agg backend, chosen before pyplot loads.
+    A library user keeps their own backend: importing ctlrl.figures chooses none."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
+def results_of(profile: Profile, from_file: Path | None, live: bool = False):
+    """The results to read, and their profile: the database's at ``profile`` (``live``: running and
+    interrupted runs too, up to their last stored point), or a reference file's own."""
     from ..reference import ReferenceResults
-    from ..results import StoreResults
+    from ..results import LIVE, StoreResults
 
     profile = profile.value
+    if live and from_file is not None:
+        raise UsageError("--running reads the database's runs as they train; a reference file holds finished runs")
     if from_file is None:
-        return StoreResults(open_store(create=False), catalog()), profile
+        return StoreResults(open_store(create=False), catalog(), statuses=LIVE if live else ("finished",)), profile
     paths.readable_reference(from_file, "--from", hint="the committed results are results/reference/quick")
     try:
         results = ReferenceResults(from_file)

@@ -17,6 +17,7 @@ from .common import (
     app,
     err,
     guarded,
+    headless_figures,
     out,
     results_of,
 )
@@ -32,6 +33,7 @@ def report(
 ):
     """Write the stored results as Markdown: an index and one page per chapter with its figures, their
     captions, the verdicts of their claims and the chapter's reading (docs/readings/chapterN.md)."""
+    headless_figures()
     from .. import report as rp
 
     paths.writable_dir(out_dir, "--out")

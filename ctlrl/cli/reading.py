@@ -29,6 +29,7 @@ from .common import (
     err,
     fail,
     guarded,
+    headless_figures,
     open_store,
     out,
     results_of,
@@ -117,8 +118,12 @@ def plot(
     from_file: Path | None = typer.Option(None, "--from", help="a reference folder or file instead of the database"),
     formats: str = typer.Option("png,pdf", "--formats", help="comma-separated: png, pdf or both"),
     dpi: int = typer.Option(150, "--dpi", min=10, max=1200, help="raster resolution of the PNGs"),
+    running: bool = typer.Option(
+        False, "--running", help="also the runs still training (or interrupted), up to their last stored point"
+    ),
 ):
     """Draw figures from stored runs (PNG and PDF), or from a reference file's runs."""
+    headless_figures()
     from ..figures import FIGURES, MissingRuns, lookup, render
 
     if (fig is None) == (not all_):
@@ -127,7 +132,7 @@ def plot(
     if not kinds or set(kinds) - {"png", "pdf"}:
         raise UsageError(f"--formats {formats!r}: give png, pdf or png,pdf")
     paths.writable_dir(out_dir, "--out")
-    results, profile = results_of(profile, from_file)
+    results, profile = results_of(profile, from_file, live=running)
     if hasattr(results, "machine_names"):
         err.print(f"runs read from: {results.machine_names()}", highlight=False)
     if fig is not None:

@@ -235,3 +235,46 @@ def status(name: str | None = typer.Argument(None), profile: Profile | None = ty
             note,
         )
     out.print(table)
+
+
+@app.command()
+@guarded
+def watch(
+    name: str = typer.Argument(..., help="experiment"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE),
+    metric: str | None = typer.Option(None, help="curve to follow (default: the one its claims read)"),
+    every: float = typer.Option(30.0, "--every", min=1.0, help="seconds between refreshes"),
+    once: bool = typer.Option(False, "--once", help="print the view once and exit"),
+):
+    """The learning curves of NAME's runs as they train (text sparklines from the store, ctlrl/watch.py);
+    Ctrl-C leaves. 'ctlrl plot --running' draws the same runs as a figure."""
+    import time
+
+    from rich.live import Live
+
+    from .. import watch as w
+
+    cat = catalog()
+    cat[name]  # an unknown experiment: exit 2, naming it, before the database is opened
+    store = open_store(create=False)
+
+    def view() -> Table:
+        table = Table(title=f"{name} ({profile.value}) in {store.path}, {time.strftime('%H:%M:%S')}")
+        for col in ("run", "status", "steps", "metric", "last", "best", "curve", "left"):
+            table.add_column(col, no_wrap=col in ("run", "curve"))
+        for r in w.rows(store, cat, name, profile.value, metric):
+            fmt = lambda v: "-" if v is None else f"{v:.4g}"  # noqa: E731
+            left = "" if r.left_s is None else f"~{r.left_s / 60:.0f} min"
+            table.add_row(r.run, r.status, r.steps, r.metric, fmt(r.last), fmt(r.best), r.curve, left)
+        return table
+
+    if once:
+        out.print(view())
+        return
+    try:
+        with Live(view(), console=out, refresh_per_second=1) as live:
+            while True:
+                time.sleep(every)
+                live.update(view())
+    except KeyboardInterrupt:
+        return

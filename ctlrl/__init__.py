@@ -17,3 +17,10 @@ os.environ.setdefault("MKL_CBWR", "AUTO,STRICT")
 
 
 from . import envs  # noqa: F401  (registers the systems, and each as a Gymnasium environment)
+
+
+def load(source, profile=None, experiment=None):
+    """Stored results as a pandas DataFrame, one row per number (ctlrl/frames.py; the ``frames`` extra)."""
+    from .frames import load as load_frame
+
+    return load_frame(source, profile, experiment)

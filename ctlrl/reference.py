@@ -686,6 +686,11 @@ class ReferenceResults:
         for r in self._runs:
             self.used[r["machine"]] = self.used.get(r["machine"], 0) + 1
 
+    @property
+    def rows(self) -> list[dict]:
+        """The runs read, as the file stores them (one per experiment, variant and seed: the carrier)."""
+        return list(self._runs)
+
     def machine_names(self) -> str:
         """'Intel(R) Xeon(R) Processor (405 runs), AMD EPYC (12 runs)': the machine types the read runs come from."""
         label = lambda k: machine_label(self.data["machines"][k])  # noqa: E731

@@ -10,7 +10,7 @@ config whose hash identifies it in the results database.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -19,7 +19,7 @@ import numpy as np
 import yaml
 
 from .envs import SYSTEMS
-from .errors import CtlrlError
+from .errors import CtlrlError, UsageError
 from .identity import config_hash, work_key
 from .jobs import ALGORITHMS
 from .schema import FieldError, resolve_params
@@ -97,6 +97,7 @@ class Experiment:
     variant_labels: dict[str, str] = field(default_factory=dict)
     variant_figures: dict[str, list[str]] = field(default_factory=dict)
     variant_profiles: dict[str, dict[str, dict]] = field(default_factory=dict)
+    overrides: dict = field(default_factory=dict)  # ``ctlrl run --set key=value``: laid over everything
 
     @property
     def variant_names(self) -> list[str]:
@@ -471,6 +472,8 @@ class Catalog:
 
     def _origin(self, exp: Experiment, variant: str, profile: str, rel: tuple) -> tuple:
         at = ("experiments", exp.name)
+        if _has_path(exp.overrides, rel):
+            return ("--set", exp.name) + rel
         if _has_path(exp.variant_profiles.get(variant, {}).get(profile, {}), rel):
             return at + ("variants", variant, "profiles", profile) + rel
         if _has_path(exp.profiles.get(profile, {}), rel):
@@ -487,6 +490,7 @@ class Catalog:
             exp.variants.get(variant, {}),
             exp.profiles.get(profile, {}),
             exp.variant_profiles.get(variant, {}).get(profile, {}),
+            exp.overrides,
         )
 
         def fail(rel: tuple, msg: str):
@@ -596,6 +600,40 @@ class Catalog:
             visit(n)
         wanted = set(names) if names is not None else set(self.experiments)
         return [self[n] for n in seen if n in wanted]
+
+    def overridden(self, names: list[str], settings: list[str]) -> Catalog:
+        """A copy in which the named experiments take ``settings`` ('agent.params.actor_lr=3e-4', values read
+        as experiments.yaml reads them) over every variant and profile; the run ids follow, as for any setting.
+        A malformed setting is a UsageError naming it; an unknown key fails when a run resolves, naming it."""
+        from copy import copy
+
+        nested: dict = {}
+        for item in settings:
+            key, eq, text = item.partition("=")
+            path = tuple(key.strip().split("."))
+            if not eq or not all(path) or path[0] not in ("system", "agent", "protocol", "grid"):
+                raise UsageError(
+                    f"--set {item!r}: expected KEY=VALUE with KEY under system, agent, protocol or grid "
+                    "(e.g. agent.params.actor_lr=3e-4)"
+                )
+            at = nested
+            for part in path[:-1]:
+                at = at.setdefault(part, {})
+                if not isinstance(at, dict):
+                    raise UsageError(f"--set {item!r}: {key} is set twice")
+            at[path[-1]] = yaml.load(text, Loader=_Loader) if text.strip() else ""
+        out = copy(self)
+        out.experiments = dict(self.experiments)
+        for name in names:
+            exp = out.experiments[name] = replace(self[name], overrides=nested, catalog=out)
+            for v in exp.variant_names:  # every variant at every profile must still resolve
+                for p in PROFILES:
+                    try:
+                        exp.resolve(v, p)
+                    except SpecError as err:
+                        where = err.path.removeprefix(f"--set.{name}.")
+                        raise UsageError(f"--set {where}: {err.message} (experiment {name}, variant {v})") from None
+        return out
 
     def select(
         self,

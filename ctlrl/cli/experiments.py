@@ -68,9 +68,11 @@ def show(
     name: str,
     profile: Profile = typer.Option(DEFAULT_PROFILE),
     variant: str | None = typer.Option(None, help="only this variant"),
+    settings: list[str] | None = typer.Option(None, "--set", help="KEY=VALUE, as 'ctlrl run --set' takes it"),
 ):
     """The fully resolved config of an experiment, per variant, with its run ids."""
-    exp, profile = catalog()[name], profile.value
+    cat = catalog()
+    exp, profile = (cat.overridden([name], settings) if settings else cat)[name], profile.value
     variants = [variant] if variant else exp.variant_names
     doc = {
         "experiment": exp.name,

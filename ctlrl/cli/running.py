@@ -69,6 +69,9 @@ def run(
     dry_run: bool = typer.Option(
         False, "--dry-run", help="print the plan (runs, stored or to run, dependencies, estimates) and run nothing"
     ),
+    settings: list[str] | None = typer.Option(
+        None, "--set", help="KEY=VALUE over every variant of NAMES, e.g. agent.params.actor_lr=3e-4 (enters the run id)"
+    ),
 ):
     """Run experiments: skip finished runs, resume interrupted ones, store everything."""
     from .. import runner
@@ -94,7 +97,10 @@ def run(
     except FieldError as e:
         raise UsageError(f"--seeds: {e}") from None
     execution = {"device": device, "arithmetic": arithmetic.value}
-    stages = catalog().select(names, profile, seed_list, variant, with_deps, execution)
+    cat = catalog()
+    if settings:
+        cat = cat.overridden(names, settings)
+    stages = cat.select(names, profile, seed_list, variant, with_deps, execution)
     if dry_run:
         return print_plan(stages, jobs, force)
     store = open_store()

@@ -5,8 +5,7 @@ from pathlib import Path
 
 from conftest import REPO
 
-from ctlrl import cli as cli_module
-from ctlrl import reference
+from ctlrl import checking, reference
 from ctlrl.provenance import machine_key, name_only
 from ctlrl.store import Store
 
@@ -240,8 +239,8 @@ def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_port
         reference.write({**doc, "machines": machines, "runs": native + port, "failed": []}, ref_file)
 
     reruns = []  # (experiments, arithmetic) of each rerun the check makes
-    rerun = cli_module._rerun
-    monkeypatch.setattr(cli_module, "_rerun", lambda *a: reruns.append((a[2], a[4]["arithmetic"])) or rerun(*a))
+    rerun = checking.rerun
+    monkeypatch.setattr(checking, "rerun", lambda *a: reruns.append((a[2], a[4]["arithmetic"])) or rerun(*a))
     write(0.0, 0.0)  # this machine's own bits under the name-only type
     result = cli("check", "chapter3-lqr", "--profile", "smoke", "--reference", ref_file)
     assert result.exit_code == 0 and "gave every bit" in result.output and "native arithmetic" in result.output

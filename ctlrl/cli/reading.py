@@ -338,3 +338,22 @@ def plan(
             quiet=False,
             dry_run=False,
         )
+
+
+@app.command()
+@guarded
+def rollout(
+    run_id: str = typer.Argument(..., help="a finished run's id (ctlrl status lists them)"),
+    x0: str | None = typer.Option(None, "--x0", help="initial state, e.g. 'pi, 0' (default: drawn from its p0)"),
+    steps: int = typer.Option(0, "--steps", min=0, help="episode length (default: the run's evaluation length)"),
+    out_dir: Path = typer.Option(Path("plots"), "--out"),
+):
+    """Roll a stored policy out from a chosen initial state: its response as CSV and a figure (ctlrl/rollout.py)."""
+    headless_figures()
+    from .. import rollout as ro
+
+    paths.writable_dir(out_dir, "--out")
+    response = ro.rollout(open_store(create=False), run_id, ro.parse_x0(x0) if x0 else None, steps)
+    for p in ro.write(response, out_dir):
+        out.print(f"wrote {p}")
+    out.print(", ".join(f"{k} {v:.6g}" for k, v in response.metrics.items()), highlight=False)

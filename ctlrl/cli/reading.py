@@ -14,9 +14,10 @@ from rich.table import Table
 
 from .. import paths, readme
 from .. import reference as ref
+from ..claims.rule import fmt
 from ..errors import UsageError
 from ..spec import DEFAULT_PROFILE
-from ..store import default_db_path
+from ..store import Store, default_db_path
 from .common import (
     Arithmetic,
     ClaimFormat,
@@ -357,3 +358,57 @@ def rollout(
     for p in ro.write(response, out_dir):
         out.print(f"wrote {p}")
     out.print(", ".join(f"{k} {v:.6g}" for k, v in response.metrics.items()), highlight=False)
+
+
+def _source(path: Path, profile: str):
+    """A database (.db) at ``profile``, or a reference file/folder at its own profile: (results, profile)."""
+    from ..reference import ReferenceResults
+    from ..results import StoreResults
+
+    if path.suffix == ".db":
+        paths.readable_file(path, "compare")
+        return StoreResults(Store(path, create=False), catalog()), profile
+    paths.readable_reference(path, "compare", hint="a .db file, or a reference such as results/reference/quick")
+    results = ReferenceResults(path)
+    return results, results.data["profile"]
+
+
+@app.command()
+@guarded
+def compare(
+    a: Path = typer.Argument(..., help="results A: a .db file or a reference file/folder"),
+    b: Path = typer.Argument(..., help="results B: the same kinds"),
+    profile: Profile = typer.Option(DEFAULT_PROFILE, help="the profile of a database A (a reference has its own)"),
+    profile_b: Profile | None = typer.Option(None, "--profile-b", help="the profile of a database B (default: A's)"),
+    changed: bool = typer.Option(False, "--changed", help="only the claims whose status differs"),
+):
+    """A and B side by side: each claim's verdicts and estimates, then the rliable aggregates (IQM,
+    performance profile, probability of improvement) with 95% stratified bootstrap intervals (ctlrl/compare.py)."""
+    from .. import claims as cl
+    from .. import compare as cmp
+
+    ra, pa = _source(a, profile.value)
+    rb, pb = _source(b, (profile_b or profile).value)
+    rows = cmp.claim_deltas(cl.evaluate(ra, pa), cl.evaluate(rb, pb))
+    width = max((len(r["claim"]) for r in rows), default=10)
+    out.print(f"A: {a} ({pa})   B: {b} ({pb})", highlight=False)
+    for r in rows:
+        if changed and r["a"] == r["b"]:
+            continue
+        shown = "; ".join(f"{fmt(x)} -> {fmt(y)} ({fmt(y - x)})" for _, x, y in r["tests"][:2]) or "-"
+        more = f" (+{len(r['tests']) - 2} tests)" if len(r["tests"]) > 2 else ""
+        out.print(f"{r['claim']:<{width}}  {r['a']:<13} -> {r['b']:<13}  {shown}{more}", highlight=False)
+    agg = cmp.aggregate(cmp.scores(ra, pa, rb, pb))
+    if agg is None:
+        out.print("no experiment/variant has finished runs in both: no aggregate", highlight=False)
+        return
+    iv = lambda t: f"{t[0]:.3f} [{t[1]:.3f}, {t[2]:.3f}]"  # noqa: E731
+    out.print(
+        f"aggregates over {len(agg.tasks)} tasks (final values, min-max normalised per task over A and B; "
+        f"95% stratified bootstrap, {cmp.BOOTSTRAP} resamples):",
+        highlight=False,
+    )
+    out.print(f"  IQM                 A {iv(agg.iqm[0])}   B {iv(agg.iqm[1])}", highlight=False)
+    for tau, (sa, sb) in agg.profile.items():
+        out.print(f"  share above {tau:<5}   A {iv(sa)}   B {iv(sb)}", highlight=False)
+    out.print(f"  P(A > B)            {iv(agg.improvement)}", highlight=False)

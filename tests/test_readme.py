@@ -71,8 +71,10 @@ def test_the_cross_cpu_spread_the_docs_state_is_the_smoke_references():
     assert readme.block(page, f"spread:{source}") == reference.spread_tables(data), (
         "docs/reproducibility.md's spread tables are stale: regenerate them with reference.spread_tables"
     )
-    summary = readme.block(README, f"spread-summary:{source}")
-    assert summary == reference.spread_summary(data), "README's spread lines are stale: reference.spread_summary"
+    summary = readme.block(page, f"spread-summary:{source}")
+    assert summary == reference.spread_summary(data), (
+        "docs/reproducibility.md's spread lines are stale: reference.spread_summary"
+    )
 
 
 def test_the_speed_tables_are_the_stored_bench_runs():

@@ -288,3 +288,22 @@ def test_status_shows_a_running_run_s_wall_so_far_and_the_time_left(cli):
     rows = [[c.strip() for c in line.split("│")[1:-1]] for line in cli("status").output.splitlines() if "│" in line]
     by_seed = {row[3]: row[4:8] for row in rows}  # status, steps, wall s, left
     assert by_seed == {"0": ["running", "200000", "1200.0", "~40 min"], "1": ["stale", "100000", "600.0", ""]}
+
+
+def test_global_options_work_after_the_command_too(tmp_path):
+    """``ctlrl status --db X`` is ``ctlrl --db X status`` (main hoists them; Typer reads them before the command)."""
+    import subprocess
+    import sys
+
+    from ctlrl.cli.common import hoist_global_options
+
+    assert hoist_global_options(["run", "a", "--db", "x.db", "-j", "2"]) == ["--db", "x.db", "run", "a", "-j", "2"]
+    assert hoist_global_options(["verify", "--experiments=e.yaml"]) == ["--experiments=e.yaml", "verify"]
+    assert hoist_global_options(["--db", "x.db", "list"]) == ["--db", "x.db", "list"]
+    missing = tmp_path / "none.db"
+    run = subprocess.run(
+        [sys.executable, "-c", "from ctlrl.cli import main; main()", "status", "--db", str(missing)],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 2 and str(missing) in run.stderr.replace("\n", "")

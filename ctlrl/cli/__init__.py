@@ -18,8 +18,10 @@ from . import reading  # noqa: F401
 
 # isort: split
 from . import checks, pages  # noqa: F401
-from .common import app
+from .common import app, hoist_global_options
 
 
 def main():
-    app()
+    import sys
+
+    app(args=hoist_global_options(sys.argv[1:]))

@@ -47,6 +47,29 @@ def _global(
     state.experiments, state.db = experiments, db
 
 
+GLOBAL_OPTIONS = ("--db", "--experiments")
+
+
+def hoist_global_options(argv: list[str]) -> list[str]:
+    """``argv`` with the global options moved before the command, so that ``ctlrl run NAME --db X`` means
+    ``ctlrl --db X run NAME`` (Typer reads them only before it); ``--db=X`` too. Nothing after ``--``."""
+    front, rest, i = [], [], 0
+    while i < len(argv):
+        a = argv[i]
+        if a == "--":
+            rest += argv[i:]
+            break
+        name = a.split("=", 1)[0]
+        if name in GLOBAL_OPTIONS and rest:  # after the command: hoist it with its value
+            take = 1 if "=" in a else 2
+            front += argv[i : i + take]
+            i += take
+            continue
+        rest.append(a)
+        i += 1
+    return front + rest
+
+
 def catalog():
     return load(state.experiments)
 

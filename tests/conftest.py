@@ -69,6 +69,19 @@ EXAMPLES = {
         },
         "seeds": [0],
     },
+    "sb3-td3": {  # the TD3 peer: no shipped experiment trains it (jobs/peer.py)
+        "description": "test only: SB3's TD3 on the Chapter 4 pendulum",
+        "system": {"name": "ncs-pendulum", "params": {"state": "extended", "tau": 4, "episode_steps": 50}},
+        "agent": {"algo": "sb3-td3", "params": {"hidden": [16, 16], "batch_size": 16, "replay_capacity": 1000}},
+        "protocol": {
+            "steps": 300,
+            "eval_every": 150,
+            "eval_episodes": 2,
+            "checkpoint_every": 100,
+            "eval_x0": ["pi", 0],
+        },
+        "seeds": [0],
+    },
 }
 
 

@@ -9,6 +9,10 @@ import torch
 import yaml
 from typer.testing import CliRunner
 
+# The CLI's tables take $COLUMNS as the terminal's width (cli/common.py); pytest-xdist's workers set it to
+# their own, so the tests that read a table would see it folded: they read the 160 columns of a pipe.
+os.environ.pop("COLUMNS", None)
+
 from ctlrl import reference, spec
 from ctlrl.cli import app
 from ctlrl.store import Store

@@ -307,3 +307,24 @@ def test_global_options_work_after_the_command_too(tmp_path):
         text=True,
     )
     assert run.returncode == 2 and str(missing) in run.stderr.replace("\n", "")
+
+
+def test_list_fits_an_80_column_terminal_without_breaking_a_name():
+    """``COLUMNS=80 ctlrl list``: no line wider than 80, every experiment name whole on its row."""
+    import os
+    import subprocess
+    import sys
+
+    from ctlrl import spec
+
+    run = subprocess.run(
+        [sys.executable, "-c", "from ctlrl.cli import main; main()", "list"],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "80"},
+    )
+    assert run.returncode == 0, run.stderr
+    lines = run.stdout.splitlines()
+    assert max(len(ln) for ln in lines) <= 80
+    for exp in spec.load():
+        assert any(f"│ {exp.name} " in ln for ln in lines), exp.name

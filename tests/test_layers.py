@@ -16,7 +16,22 @@ LAYERS = (
     ("learners", ("jobs", "identity")),
     ("experiments and store", ("spec", "store", "worker", "executors", "ray_executor", "runner")),
     ("results", ("results", "reference")),
-    ("readers", ("claims", "figures", "report", "readme", "benchmarks", "plan", "checking")),
+    (
+        "readers",
+        (
+            "claims",
+            "figures",
+            "report",
+            "readme",
+            "benchmarks",
+            "plan",
+            "checking",
+            "compare",
+            "watch",
+            "frames",
+            "rollout",
+        ),
+    ),
     ("command line", ("cli", "__main__")),
 )
 

@@ -39,7 +39,7 @@ def _numbers(store: Store, run_id: str):
 @pytest.mark.parametrize("peer", sorted(PEERS))
 def test_a_peer_stores_what_the_projects_learner_stores(tmp_path, peer):
     """The same curve metrics and the same recorded response, under the same names, as its experiment."""
-    path = _file(tmp_path, 2)
+    path = _file(tmp_path, 4)
     (own_exp, own_variant) = PEERS[peer]
     store = Store(tmp_path / "r.db")
     runs = _runs(path, *peer) + _runs(path, own_exp, own_variant)
@@ -58,7 +58,7 @@ def test_a_peer_stores_what_the_projects_learner_stores(tmp_path, peer):
 @pytest.mark.parametrize("peer", sorted(PEERS))
 def test_a_resumed_peer_continues_exactly(tmp_path, monkeypatch, peer):
     """Killed right after its first checkpoint and run again: the numbers of one uninterrupted run."""
-    path = _file(tmp_path, 2)
+    path = _file(tmp_path, 4)
     (run,) = _runs(path, *peer)
     clean = Store(tmp_path / "clean.db")
     runner.execute(clean, runner.plan(clean, [run]), show_progress=False)

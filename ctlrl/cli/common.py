@@ -3,6 +3,7 @@ error handling (exit 2 with one message), and the results a command reads."""
 
 from __future__ import annotations
 
+import os
 import sys
 from enum import Enum
 from pathlib import Path
@@ -24,7 +25,19 @@ from ..store import Store
 app = typer.Typer(
     add_completion=False, no_args_is_help=True, help="Run, store, plot and verify the experiments of the dissertation."
 )
-_WIDTH = None if sys.stdout.isatty() else 160  # rich would wrap tables at 80 columns in pipes and CI
+
+
+def _width() -> int | None:
+    """$COLUMNS when it is set (a terminal of that width, or a pipe asked to fit one); else the terminal's own
+    in a terminal, and 160 in a pipe (rich would wrap tables at 80 columns in pipes and CI)."""
+    columns = os.environ.get("COLUMNS", "")
+    if columns.isdigit() and int(columns) >= 40:
+        return int(columns)
+    return None if sys.stdout.isatty() else 160
+
+
+_WIDTH = _width()
+NARROW = 120  # below this many columns a listing keeps only the columns a reader needs to choose
 out = Console(width=_WIDTH)
 err = Console(stderr=True, width=_WIDTH)
 

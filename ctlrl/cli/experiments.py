@@ -12,6 +12,7 @@ from rich.table import Table
 
 from ..spec import DEFAULT_PROFILE
 from .common import (
+    NARROW,
     NoAliases,
     Profile,
     app,
@@ -44,21 +45,22 @@ def list_experiments(
     if format == ListFormat.names:
         sys.stdout.write("".join(r["name"] + "\n" for r in rows))
         return
+    narrow = out.width < NARROW  # a narrow terminal: name, figures, description ('ctlrl show' has the rest)
     table = Table(title=f"experiments in {cat.file}")
     table.add_column("name", no_wrap=True)  # the column a user copies never breaks: the description folds
-    for col in ("figures", "system / algorithm", "variants", "seeds (paper)", "profiles"):
-        table.add_column(col, overflow="fold")
+    columns = ("figures",) if narrow else ("figures", "system / algorithm", "variants", "seeds (paper)", "profiles")
+    for col in columns:
+        table.add_column(col, overflow="fold", max_width=16 if narrow else None)
     table.add_column("description", overflow="fold", ratio=1)
     for r in rows:
-        table.add_row(
-            r["name"],
-            ", ".join(r["figures"]),
-            f"{r['system']} / {r['algorithm']}",
-            ", ".join(r["variants"]),
-            str(r["seeds_paper"]),
-            ", ".join(r["profiles"]),
-            r["description"],
-        )
+        cells = {
+            "figures": ", ".join(r["figures"]),
+            "system / algorithm": f"{r['system']} / {r['algorithm']}",
+            "variants": ", ".join(r["variants"]),
+            "seeds (paper)": str(r["seeds_paper"]),
+            "profiles": ", ".join(r["profiles"]),
+        }
+        table.add_row(r["name"], *(cells[c] for c in columns), r["description"])
     out.print(table)
 
 

@@ -13,14 +13,13 @@ classes for their schemas only.
 
 from __future__ import annotations
 
-import hashlib
 import importlib
-import json
 
 import numpy as np
 
 from .. import envs
 from ..agents.noise import NOISES
+from ..identity import work_key
 from ..schema import Field, FieldError
 from .base import Job
 
@@ -204,7 +203,7 @@ class TrainJob(Job):
             },
             "agent": {**config["agent"], "params": {k: v for k, v in p.items() if k not in cls.member_params}},
         }
-        return "members:" + hashlib.sha256(json.dumps(shared, sort_keys=True, default=float).encode()).hexdigest()[:16]
+        return "members:" + work_key(shared)
 
     @classmethod
     def check_config(cls, config):

@@ -328,3 +328,16 @@ def test_list_fits_an_80_column_terminal_without_breaking_a_name():
     assert max(len(ln) for ln in lines) <= 80
     for exp in spec.load():
         assert any(f"│ {exp.name} " in ln for ln in lines), exp.name
+
+
+def test_the_check_leaves_out_the_reference_runs_of_seeds_the_profile_no_longer_lists():
+    """A reference keeps a run whose run id still stands after its profile dropped the seed
+    (reference.merge); the check cannot rerun it, so it compares only the declared runs."""
+    from ctlrl import spec
+
+    cat = spec.load()
+    row = {"experiment": "chapter3-pretrain", "variant": "v1", "seed": 0}
+    doc = {"runs": [row, {**row, "seed": 1}], "failed": [{**row, "seed": 2, "error": "x"}]}
+    kept = checking.declared(doc, cat, "smoke")  # smoke declares seed 0 only
+    assert kept["runs"] == [row] and kept["failed"] == []
+    assert checking.declared(doc, cat, "quick")["runs"] == doc["runs"]  # quick declares seeds 0-2

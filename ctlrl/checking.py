@@ -36,11 +36,12 @@ def named(doc: dict, names: list[str]) -> dict:
     return {**doc, "runs": keep(doc["runs"]), "failed": keep(doc["failed"])}
 
 
-def declared(doc: dict, cat, profile: str) -> dict:
-    """``doc`` with only the runs and failures of the (experiment, variant, seed)s the catalog declares at
-    ``profile``: a reference keeps the runs of seeds a profile no longer lists (their run ids still stand,
-    reference.merge), which a rerun of the profile cannot make and so must not compare."""
-    wanted = {(e.name, v, s) for e in cat for v in e.variant_names for s in e.resolve(v, profile)["seeds"]}
+def declared(doc: dict, cat, profile: str, names: list[str] | None = None) -> dict:
+    """``doc`` with only the runs and failures a rerun of ``names`` (default all) makes at ``profile``, the
+    runs they load included: a reference keeps the runs of seeds a profile no longer lists (their run ids
+    still stand, reference.merge), which the rerun cannot make and so must not compare."""
+    stages = cat.select(names or [e.name for e in cat], profile)
+    wanted = {(r.experiment, r.variant, r.seed) for specs in stages for r in specs}
     keep = lambda rows: [r for r in rows if (r["experiment"], r["variant"], r["seed"]) in wanted]  # noqa: E731
     return {**doc, "runs": keep(doc["runs"]), "failed": keep(doc["failed"])}
 
@@ -91,7 +92,7 @@ def check(
     """Rerun ``names`` (default all) at ``profile`` and compare with the reference document ``stored`` (read
     from ``source``); ``say`` reports the policy's decisions as they are made."""
     arithmetic, name_only = arithmetic_for(stored, arithmetic, source, profile)
-    stored = declared(stored, cat, profile)
+    stored = declared(stored, cat, profile, names)
     if names:
         for n in names:
             cat[n]  # an unknown experiment: exit 2, naming it

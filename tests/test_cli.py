@@ -330,14 +330,15 @@ def test_list_fits_an_80_column_terminal_without_breaking_a_name():
         assert any(f"│ {exp.name} " in ln for ln in lines), exp.name
 
 
-def test_the_check_leaves_out_the_reference_runs_of_seeds_the_profile_no_longer_lists():
+def test_the_check_leaves_out_the_reference_runs_a_rerun_does_not_make():
     """A reference keeps a run whose run id still stands after its profile dropped the seed
-    (reference.merge); the check cannot rerun it, so it compares only the declared runs."""
+    (reference.merge); the check compares only what its rerun makes, the runs it loads included."""
     from ctlrl import spec
 
     cat = spec.load()
     row = {"experiment": "chapter3-pretrain", "variant": "v1", "seed": 0}
     doc = {"runs": [row, {**row, "seed": 1}], "failed": [{**row, "seed": 2, "error": "x"}]}
-    kept = checking.declared(doc, cat, "smoke")  # smoke declares seed 0 only
+    kept = checking.declared(doc, cat, "smoke", ["chapter3-pretrain"])  # smoke declares seed 0 only
     assert kept["runs"] == [row] and kept["failed"] == []
-    assert checking.declared(doc, cat, "quick")["runs"] == doc["runs"]  # quick declares seeds 0-2
+    # a selection at smoke competes pre-training seeds 0-2: checking everything reruns (and compares) them
+    assert checking.declared(doc, cat, "smoke")["runs"] == doc["runs"]

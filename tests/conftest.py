@@ -59,33 +59,26 @@ def cli(tmp_path, monkeypatch):
 
 
 # Jobs that no shipped experiment uses yet: a small experiment each (smoke-sized in its base).
+def _example(algo: str, what: str) -> dict:
+    """A test-only experiment: ``algo`` on the Chapter 4 pendulum, extended state, tau = 4, 300 steps."""
+    return {
+        "description": f"test only: {what} on the Chapter 4 pendulum",
+        "system": {"name": "ncs-pendulum", "params": {"state": "extended", "tau": 4, "episode_steps": 50}},
+        "agent": {"algo": algo, "params": {"hidden": [16, 16], "batch_size": 16, "replay_capacity": 1000}},
+        "protocol": {
+            "steps": 300,
+            "eval_every": 150,
+            "eval_episodes": 2,
+            "checkpoint_every": 100,
+            "eval_x0": ["pi", 0],
+        },
+        "seeds": [0],
+    }
+
+
 EXAMPLES = {
-    "ddpg": {
-        "description": "test only: DDPG on the Chapter 4 pendulum",
-        "system": {"name": "ncs-pendulum", "params": {"state": "extended", "tau": 4, "episode_steps": 50}},
-        "agent": {"algo": "ddpg", "params": {"hidden": [16, 16], "batch_size": 16, "replay_capacity": 1000}},
-        "protocol": {
-            "steps": 300,
-            "eval_every": 150,
-            "eval_episodes": 2,
-            "checkpoint_every": 100,
-            "eval_x0": ["pi", 0],
-        },
-        "seeds": [0],
-    },
-    "sb3-td3": {  # the TD3 peer: no shipped experiment trains it (jobs/peer.py)
-        "description": "test only: SB3's TD3 on the Chapter 4 pendulum",
-        "system": {"name": "ncs-pendulum", "params": {"state": "extended", "tau": 4, "episode_steps": 50}},
-        "agent": {"algo": "sb3-td3", "params": {"hidden": [16, 16], "batch_size": 16, "replay_capacity": 1000}},
-        "protocol": {
-            "steps": 300,
-            "eval_every": 150,
-            "eval_episodes": 2,
-            "checkpoint_every": 100,
-            "eval_x0": ["pi", 0],
-        },
-        "seeds": [0],
-    },
+    "ddpg": _example("ddpg", "DDPG"),
+    "sb3-td3": _example("sb3-td3", "SB3's TD3 (the peer no shipped experiment trains, jobs/peer.py)"),
 }
 
 

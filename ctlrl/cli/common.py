@@ -15,6 +15,8 @@ from rich.markup import escape
 
 from .. import paths
 from .. import reference as ref
+from ..arithmetic import ARITHMETICS
+from ..checking import ARITHMETICS as CHECK_ARITHMETICS
 from ..errors import CtlrlError, UsageError
 from ..spec import PROFILES, load
 from ..store import Store
@@ -107,15 +109,10 @@ class Device(str, Enum):
     cuda = "cuda"
 
 
-class Arithmetic(str, Enum):
-    native = "native"
-    portable = "portable"
-
-
-class CheckArithmetic(str, Enum):
-    auto = "auto"
-    native = "native"
-    portable = "portable"
+Arithmetic = Enum("Arithmetic", {a: a for a in ARITHMETICS}, type=str)
+"""native or portable (arithmetic.ARITHMETICS): how a run's floats may depend on the CPU."""
+CheckArithmetic = Enum("CheckArithmetic", {a: a for a in CHECK_ARITHMETICS}, type=str)
+"""auto, native or portable (checking.ARITHMETICS): the check's machine-type policy."""
 
 
 class ExecutorKind(str, Enum):

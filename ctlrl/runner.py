@@ -200,6 +200,9 @@ def _inputs(store: Store, spec: RunSpec) -> dict[str, dict]:
     out = {}
     for key, run_id in spec.config.get("inputs", {}).items():
         row = store.run(run_id)
+        if row and row["status"] == "failed" and spec.job.takes_diverged_inputs and _diverged(row):
+            out[key] = {"run": row["id"], "diverged": row["error"].splitlines()[0]}
+            continue
         ckpt = store.latest_checkpoint(run_id) if row and row["status"] == "finished" else None
         if ckpt is None or not Path(ckpt["path"]).is_file():
             experiment, variant, _ = key.split("/")
@@ -215,6 +218,11 @@ def _inputs(store: Store, spec: RunSpec) -> dict[str, dict]:
             row = store.run(row["copied_from"])
         out[key] = {"path": ckpt["path"], "run": row["id"]}
     return out
+
+
+def _diverged(row: dict) -> bool:
+    """Whether a failed run failed by diverging (a NaN loss or state, jobs.Diverged), not by an error."""
+    return (row["error"] or "").startswith("Diverged")
 
 
 @dataclass

@@ -57,3 +57,31 @@ def test_the_kept_network_is_the_best_candidate_on_its_own_system(pretrained, tm
         r["seed"] for r in data["runs"] if r["experiment"] == "chapter3-pretrain" and r["variant"] == "v5"
     }
     assert pretrain_seeds == {0, 1, 2}
+
+
+def test_a_diverged_candidate_is_left_out_of_the_selection(pretrained, tmp_path, monkeypatch):
+    """A pre-training run that diverged (stored failed, jobs.Diverged) cannot be selected: the other
+    candidates compete as before and the selection counts it; a candidate that failed otherwise still
+    stops the selection with the command that reruns it."""
+    work = tmp_path / "w"
+    shutil.copytree(pretrained, work)
+    monkeypatch.chdir(work)
+    args = ["--db", "results/ctlrl.db", "--experiments", str(work / "experiments.yaml")]
+    select = [*args, "run", "chapter3-pretrain-selected", "--variant", "v5", "--profile", "smoke", "-q"]
+    cat = spec.load(work / "experiments.yaml")
+    (run1,) = cat["chapter3-pretrain"].runs("smoke", [1], ["v5"])
+    for error in ("RuntimeError: disk full", "Diverged: q_loss became non-finite at step 17"):
+        store = Store(work / "results" / "ctlrl.db")
+        store.set_status([run1.id], "failed", f"{error}\ntraceback")
+        store.close()
+        result = CliRunner().invoke(app, select, catch_exceptions=False)
+        if error.startswith("RuntimeError"):
+            assert result.exit_code != 0 and "chapter3-pretrain/v5" in result.output, result.output
+    assert result.exit_code == 0, result.output
+    store = Store(work / "results" / "ctlrl.db")
+    data = reference.build(store, cat, "smoke")
+    store.close()
+    (run,) = [r for r in data["runs"] if r["experiment"] == "chapter3-pretrain-selected"]
+    assert run["evaluations"]["points"]["seed"] == [0.0, 2.0]
+    assert run["summary"]["diverged_candidates"] == 1.0 and run["summary"]["chosen_seed"] in (0.0, 2.0)
+    assert run["summary"]["own_system_score"] == max(run["evaluations"]["metrics"]["own_system_score"])

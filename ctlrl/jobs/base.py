@@ -24,6 +24,10 @@ class Job(ABC):
     systems: tuple[str, ...] | None = ()  # the systems it runs on; None: every registered one (envs/registry.py)
     params: Schema = {}
     protocol: Schema = {}
+    # an input run that diverged (stored failed with "Diverged: ...") is handed to ``run`` as
+    # {"run": id, "diverged": message} instead of refusing the task: a job that ranks its inputs can
+    # count a diverged one as the outcome it is (SelectedNAFJob: a candidate that cannot be selected)
+    takes_diverged_inputs: bool = False
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)

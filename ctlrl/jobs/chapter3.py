@@ -283,9 +283,15 @@ class SelectedNAFJob(Job):
 
     The run's seed s names an independent selection: the candidates shifted by s times their count
     (seed 0: 0, 1, 2; seed 1: 3, 4, 5; seed 2: 6, 7, 8), so the selections of different seeds share no
-    pre-training run (``candidate_seeds``). Nothing random happens in the job itself."""
+    pre-training run (``candidate_seeds``). Nothing random happens in the job itself.
+
+    A candidate whose pre-training diverged (a NaN loss: its run stored failed, jobs.Diverged) has no
+    network to select: it is left out of the competition and counted in ``diverged_candidates``, the
+    rule unchanged for the others (the project's choice; the text has no selection rule). A selection
+    all of whose candidates diverged fails the same way."""
 
     name = "naf-select"
+    takes_diverged_inputs = True
     systems = ("xi-pendulum",)
     params = {
         "pretrained": Field("str", required=True, doc="the variant (virtual system) of `pretrain` whose seeds compete"),
@@ -326,8 +332,11 @@ class SelectedNAFJob(Job):
 
         p, sp = task.config["agent"]["params"], task.config["system"]["params"]
         (seed,) = task.seeds
-        seeds = self.candidate_seeds(p["candidates"], seed)
-        states = [_member_network(task, f"{p['pretrain']}/{p['pretrained']}/{s}") for s in seeds]
+        keys = {s: f"{p['pretrain']}/{p['pretrained']}/{s}" for s in self.candidate_seeds(p["candidates"], seed)}
+        seeds = [s for s, key in keys.items() if "diverged" not in task.inputs[key]]
+        if not seeds:
+            raise Diverged(f"every candidate's pre-training diverged ({', '.join(keys.values())})")
+        states = [_member_network(task, keys[s]) for s in seeds]
         nets = NAF(list(range(len(seeds))), 3, 1, HyperParams(hidden=[128] * 4, act_scale=1.0))
         nets.net.load_state_dict({k: torch.cat([st[k] for st in states]) for k in states[0]})
         policy = greedy_policies(nets, 1)  # candidate j on row j, each on the one own system
@@ -346,13 +355,14 @@ class SelectedNAFJob(Job):
         ctx.evaluations(0, {"seed": [float(s) for s in seeds]}, {"own_system_score": scores.tolist()})
         ctx.checkpoint(task.config["protocol"]["steps"], {"agent": {"net/net": states[best]}})
         ctx.progress(1, 1)
-        return {
-            0: {
-                "own_system_score": float(scores[best]),
-                "chosen_seed": float(seeds[best]),
-                "final_norm": float(np.linalg.norm(x[best])),
-            }
+        summary = {
+            "own_system_score": float(scores[best]),
+            "chosen_seed": float(seeds[best]),
+            "final_norm": float(np.linalg.norm(x[best])),
         }
+        if len(seeds) < len(keys):  # only then: the selections stored before this rule keep their rows
+            summary["diverged_candidates"] = float(len(keys) - len(seeds))
+        return {0: summary}
 
 
 NOISES = ("decay", "gated", "gated-hold")

@@ -1,5 +1,5 @@
 # pip install -e '.[docs]' && mkdocs build --strict: the report and the docs pages as a site (plain
-# MkDocs theme: no dependency beyond mkdocs, and these pages are text, tables and images)
+# MkDocs theme; pymdown-extensions' arithmatex marks the captions' $...$ for MathJax, loaded by the page)
 site_name: ctlrl
 docs_dir: docs
 site_dir: build/site
@@ -22,6 +22,14 @@ nav:
   - Extending: extending.md
   - Layout: layout.md
   - Status: status.md
+markdown_extensions:
+  - pymdownx.arithmatex:
+      generic: true
+extra_css:
+  - css/verdicts.css
+extra_javascript:
+  - js/mathjax.js
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-chtml.js
 not_in_nav: |
   readings/*.md
 validation:

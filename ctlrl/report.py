@@ -33,6 +33,30 @@ def captions() -> dict[str, str]:
     return yaml.safe_load(resources.files("ctlrl").joinpath("data/captions.yaml").read_text())
 
 
+COLOURS = re.compile(r"\b(red|blue|green|purple)\b")
+
+
+def figure_notes(number: str, caption: str | None, results: Results, profile: str) -> list[str]:
+    """What the dissertation's caption says that this figure does not: its colours (here the legend's), and
+    K_pre, the end of pre-training, at this profile (Chapter 6: pre-training updates plus the steps before
+    updates begin, in environment steps, as the figure's dotted line; figures/chapter6.pretrain_end)."""
+    from .figures.chapter6 import pretrain_end
+
+    notes = []
+    if caption and COLOURS.search(caption):
+        notes.append("the colours are the legend's, not the dissertation's")
+    if caption and "K_{pre}" in caption:
+        ends = {
+            end
+            for exp in results.catalog.feeding(number)
+            for v in exp.feeds(number)
+            if (end := pretrain_end(exp, v, profile))
+        }
+        if ends:
+            notes.append(f"K_pre at `{profile}` is {' and '.join(f'{e:,}' for e in sorted(ends))} steps (dotted line)")
+    return notes
+
+
 def chapter_of(fdef: FigureDef, results: Results) -> int:
     """A figure's chapter: its number's, else that of the experiments that feed it ('lqr' -> 3)."""
     m = re.match(r"(\d+)\.", fdef.number)
@@ -48,6 +72,7 @@ class FigureEntry:
     fdef: FigureDef
     has_data: bool
     verdicts: list[cl.Verdict]
+    notes: list[str]  # where the dissertation's caption does not describe this figure (figure_notes)
 
 
 def _has_data(fdef: FigureDef, results: Results, profile: str) -> bool:
@@ -62,9 +87,12 @@ def chapters(results: Results, profile: str) -> dict[int, list[FigureEntry]]:
     """Each chapter's figures (registry order) with whether their runs exist and the verdicts of their claims."""
     verdicts = cl.evaluate(results, profile, list(cl.CLAIMS.values()))
     out: dict[int, list[FigureEntry]] = {}
+    caps = captions()
     for fdef in FIGURES.values():
         mine = [v for v in verdicts if v.claim.figure == fdef.number]
-        out.setdefault(chapter_of(fdef, results), []).append(FigureEntry(fdef, _has_data(fdef, results, profile), mine))
+        notes = figure_notes(fdef.number, caps.get(fdef.number), results, profile)
+        entry = FigureEntry(fdef, _has_data(fdef, results, profile), mine, notes)
+        out.setdefault(chapter_of(fdef, results), []).append(entry)
     return dict(sorted(out.items()))
 
 
@@ -157,10 +185,13 @@ def chapter_page(chapter: int, entries: list[FigureEntry], profile: str, reading
         lines.append("")
         caption = caps.get(number)
         lines.append(f"*Dissertation:* {caption}" if caption else f"*Beyond the dissertation:* {e.fdef.title}.")
+        if e.notes:
+            lines += ["", f"*Here:* {'; '.join(e.notes)}."]
         lines.append("")
         if e.has_data:
             alt = e.fdef.title.replace("[", "(").replace("]", ")")  # brackets would end Markdown's alt text
-            lines.append(f"![Fig. {number}: {alt}](figures/{file_stem(number, profile)}.png)")
+            image = f"figures/{file_stem(number, profile)}.png"
+            lines.append(f"[![Fig. {number}: {alt}]({image})]({image})")  # a click opens it full size
             if chapter >= 4:
                 lines += ["", BANDS]
         else:
@@ -171,12 +202,17 @@ def chapter_page(chapter: int, entries: list[FigureEntry], profile: str, reading
             for v in e.verdicts:
                 lines.append(
                     f"| **{v.claim.id}**: {_cell(v.claim.text)} ({_cell(v.claim.source)}) | {_cell(v.measured)} | "
-                    f"{v.status} |"
+                    f"{verdict_badge(v.status)} |"
                 )
             lines.append("")
     lines += ["## Reading", ""]
     lines.append(reading.strip() + "\n" if reading else f"(no reading yet: write {READINGS}/chapter{chapter}.md)\n")
     return "\n".join(lines)
+
+
+def verdict_badge(status: str) -> str:
+    """A verdict as a coloured label on the site (docs/css/verdicts.css), plain text where CSS is not read."""
+    return f'<span class="verdict {status.replace(" ", "-")}">{status}</span>'
 
 
 def write(

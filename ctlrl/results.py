@@ -237,15 +237,18 @@ def variant_systems(results: Results, figure: str, profile: str, algo: str) -> d
 
 
 def mean_interval(
-    runs: list[RunResult], metric: str, skip_nan: bool = False
+    runs: list[RunResult], metric: str, skip_nan: bool = False, window: int = 1
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Curves of one metric across seeds, on the steps every seed has: (steps, mean, half-width of the 95%
     Student-t interval of the mean (ddof 1; NaN below two seeds), seeds counted): the interval the verdicts
     use (claims/rule.py). With ``skip_nan`` a step's mean is over the seeds that have a value there (NaN only
-    where none has)."""
+    where none has). ``window`` > 1 (figures only): each seed's curve first replaced by its trailing mean
+    over that many points (fewer at the start), so the band is the interval of the smoothed curves."""
     curves = [r.curve(metric) for r in runs]
     common = sorted(set.intersection(*(set(s.tolist()) for s, _ in curves)))
     values = np.array([[dict(zip(s.tolist(), v))[k] for k in common] for s, v in curves], dtype=float)
+    if window > 1:
+        values = np.where(np.isnan(values), np.nan, trailing_mean(values, window))  # a gap stays a gap
     if not skip_nan:
         values = np.where(np.isnan(values).any(0), np.nan, values)  # a NaN anywhere: NaN there, as a plain mean
     n = np.isfinite(values).sum(0)
@@ -256,6 +259,19 @@ def mean_interval(
         q = np.array([t_quantile((1 + CONFIDENCE) / 2, k - 1) for k in n[spread]])
         half[spread] = q * np.nanstd(values[:, spread], 0, ddof=1) / np.sqrt(n[spread])
     return np.array(common), m, half, n
+
+
+def trailing_mean(values: np.ndarray, window: int) -> np.ndarray:
+    """Each row's mean over its last ``window`` columns up to each column (fewer at the start) [seeds, steps]."""
+    c = np.cumsum(np.nan_to_num(values), 1)
+    k = np.cumsum(np.isfinite(values), 1)
+    c = np.concatenate([np.zeros((len(values), 1)), c], 1)
+    k = np.concatenate([np.zeros((len(values), 1)), k], 1)
+    hi = np.arange(1, values.shape[1] + 1)
+    lo = np.maximum(hi - window, 0)
+    count = k[:, hi] - k[:, lo]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(count > 0, (c[:, hi] - c[:, lo]) / count, np.nan)
 
 
 def last_means(runs: list[RunResult], metric: str, n: int) -> np.ndarray:

@@ -13,6 +13,7 @@ from ctlrl.reference import ReferenceResults
 REPO = Path(__file__).resolve().parent.parent
 README = (REPO / "README.md").read_text()
 CLAIMS = (REPO / "docs" / "claims.md").read_text()
+HOME = REPO / "docs" / "index.md"
 CHOICES = (REPO / "docs" / "choices.md").read_text()
 
 
@@ -51,9 +52,13 @@ def test_the_claims_tables_are_the_verify_output(source, monkeypatch):
         f"docs/claims.md's table of {source} is stale: {fix.replace('FILE', 'docs/claims.md')}"
     )
     chapters = readme.block(README, readme.claims_block(profile, Path(source), "chapters"))
-    if source == REFERENCES[0]:  # README's results table reads the quick reference
+    if source == REFERENCES[0]:  # README's and the site's home page's results tables read the quick reference
         assert chapters == claims.chapter_table(verdicts, profile, source, results), (
             f"README's results table is stale: {fix.replace('FILE', 'README.md')}"
+        )
+        home = readme.block(HOME.read_text(), readme.claims_block(profile, Path(source), "chapters"))
+        assert home == claims.chapter_table(verdicts, profile, source, results, docs="."), (
+            f"docs/index.md's results table is stale: {fix.replace('FILE', 'docs/index.md')}"
         )
 
 

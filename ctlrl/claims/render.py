@@ -112,14 +112,12 @@ CHAPTER_TITLES = {
 }
 
 
-def chapter_table(
-    verdicts: list[Verdict], profile: str, source: str, results=None, link: str = "docs/claims.md"
-) -> str:
+def chapter_table(verdicts: list[Verdict], profile: str, source: str, results=None, docs: str = "docs") -> str:
     """README's results table: one row per chapter, the count of each status that occurs, and a link to
     the claims and readings."""
     present = [s for s in STATUSES if any(v.status == s for v in verdicts)]
     rows = [
-        f"Claims at `{profile}` (profile settings: [docs/experiments.md](docs/experiments.md)), from "
+        f"Claims at `{profile}` (profile settings: [docs/experiments.md]({docs}/experiments.md)), from "
         f"`{source}`: {Summary.of(verdicts).line()}.{_runs_from(results)} {family_line(verdicts)}",
         "",
         "| chapter | claims | " + " | ".join(present) + " | details |",
@@ -128,7 +126,6 @@ def chapter_table(
     for chapter in sorted({v.claim.chapter for v in verdicts}):
         mine = [v for v in verdicts if v.claim.chapter == chapter]
         counts = " | ".join(str(sum(v.status == s for v in mine)) for s in present)
-        rows.append(
-            f"| {chapter}: {CHAPTER_TITLES.get(chapter, '')} | {len(mine)} | {counts} | [claims and reading]({link}) |"
-        )
+        title = f"{chapter}: {CHAPTER_TITLES.get(chapter, '')}"
+        rows.append(f"| {title} | {len(mine)} | {counts} | [claims and reading]({docs}/claims.md) |")
     return "\n".join(rows) + "\n"

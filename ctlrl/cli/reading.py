@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -233,7 +234,7 @@ def verify(
             tables = {
                 readme.claims_block(profile, from_file): text,
                 readme.claims_block(profile, from_file, "chapters"): cl.chapter_table(
-                    verdicts, profile, results.source, results
+                    verdicts, profile, results.source, results, os.path.relpath("docs", into.parent)
                 ),
             }
             found = [name for name in tables if readme.block(into.read_text(), name) is not None]

@@ -54,15 +54,21 @@ def _grid_figure(panels: list[tuple[str, RunResult | None, str]], title: str, co
     absent = [name for name, run, _ in panels if run is None]
     panels = [p for p in panels if p[1] is not None]
     rows = -(-len(panels) // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.9 * rows + (0.5 if absent else 0)), squeeze=False)
-    fig.subplots_adjust(hspace=0.55, wspace=0.3)
+    height = 3.9 * rows + (0.5 if absent else 0)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, height), squeeze=False)
+    fig.subplots_adjust(hspace=0.55, wspace=0.3, top=1 - 1.25 / height)  # the title just above the panels' titles
     mesh = None
     for ax, (name, run, metric) in zip(axes.flat, panels):
         mesh = draw_score_grid(ax, run, name, metric)
     for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     fig.colorbar(mesh, ax=axes.ravel().tolist(), label=f"score G (3.15), clipped to [{VMIN:g}, {VMAX:g}]")
-    fig.suptitle(title, fontsize=11)
+    fig.suptitle(
+        f"{title}\nred dot: a system with G <= {GOOD_SCORE:g} (one the policy fails on)",
+        fontsize=11,
+        y=1 - 0.1 / height,
+        va="top",
+    )
     if absent:
         grouped: dict[str, list[str]] = {}  # "case 1, project's stage 1" -> {"project's stage 1": ["case 1"]}
         for n in absent:
@@ -249,10 +255,10 @@ def _response(results, number: str, profile: str, title: str, weights: bool = Tr
     for col, (label, runs) in zip(axes.T, cols):
         run = runs[0]
         k, x1 = run.curve("x1")
-        col[0].plot(k, x1, label="x1")
-        col[0].plot(*run.curve("x2"), label="x2")
+        col[0].plot(k, np.unwrap(x1), label="x1 [rad], unwrapped (upright: 2 pi k)")  # stored wrapped to (-pi, pi]
+        col[0].plot(*run.curve("x2"), label="x2 [rad/s]")
         col[0].axhline(0, color="k", lw=0.5)
-        col[0].legend(loc="upper right")
+        col[0].legend(loc="upper right", fontsize=8)
         col[0].set_ylabel("state")
         seeds = f"seed {run.seed} of {len(runs)}" if len(runs) > 1 else f"seed {run.seed}"
         col[0].set_title(f"{label} ({seeds})", fontsize=10)
@@ -268,8 +274,9 @@ def _response(results, number: str, profile: str, title: str, weights: bool = Tr
                 col[-1].semilogy(*r.curve("norm"), lw=0.7)
             col[-1].axhline(0.05, color="k", ls="--", lw=0.7)
             col[-1].set_ylabel(f"||x||, {len(runs)} seeds")
-        col[-1].set_xlabel("k")
+        col[-1].set_xlabel("time step k")
     fig.suptitle(title)
+    fig.tight_layout()
     return fig
 
 

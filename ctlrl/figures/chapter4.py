@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..systems.continuous import PERIOD
-from .curves import shaded
+from .curves import shaded, smoothing_window
 from .registry import MissingRuns, drawn, figure
 
 METRICS = (
@@ -28,16 +28,20 @@ def _episode_steps(runs) -> int:
 
 def _learning(results, profile, number: str):
     rows = [(exp, by_v) for exp, by_v in drawn(results, number, profile) if by_v]
-    fig, axes = plt.subplots(len(rows), 2, figsize=(12, 3.6 * len(rows)), squeeze=False)
+    fig, axes = plt.subplots(len(rows), 2, figsize=(13, 3.6 * len(rows)), squeeze=False)
+    windows = set()
     for (exp, by_v), pair in zip(rows, axes):
         for ax, (metric, title) in zip(pair, METRICS):
             for variant, runs in by_v.items():
-                shaded(ax, runs, metric, exp.variant_label(variant), 1.0 / _episode_steps(runs))
+                w = smoothing_window(len(runs[0].curve(metric)[0]))
+                windows.add(w)
+                shaded(ax, runs, metric, exp.variant_label(variant), 1.0 / _episode_steps(runs), window=w)
             ax.set_title(f"{exp.label or exp.name}: {title}", fontsize=9)
             ax.set_xlabel("episode")
-            ax.set_ylabel("average reward")
-            ax.legend(fontsize=7)
-    fig.suptitle(f"Fig. {number} ({profile})")
+            ax.set_ylabel("average reward per step")
+        pair[1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
+    smooth = ", ".join(str(w) for w in sorted(windows))
+    fig.suptitle(f"Fig. {number} ({profile}); each seed's trailing mean over {smooth} evaluations, then over seeds")
     fig.tight_layout()
     return fig
 
@@ -67,14 +71,39 @@ def draw_responses(column, runs, names: list[str]) -> None:
         t = run.axis("t")[first] * PERIOD
         for ax, name in zip(column, names):
             y = run.evaluation(name)[first]
-            if name == "state0" and run.system.get("name") == "ncs-pendulum":  # wrapped angle: no line across +-pi
-                y = np.where(np.abs(np.diff(y, prepend=y[0])) > np.pi, np.nan, y)
+            if name == "state0" and pendulum(run):  # the stored angle is wrapped to (-pi, pi]: unwrapped, no jumps
+                y = np.unwrap(y)
             ax.plot(t, y, lw=1, label=f"seed {run.seed}")
     for ax, name in zip(column, names):
-        ax.set_ylabel(f"x{int(name[-1]) + 1}" if name.startswith("state") else f"u{int(name[-1]) + 1}")
+        ax.set_ylabel(signal_label(runs[0], name), fontsize=8)
         ax.axhline(0.0, color="0.6", lw=0.5)
+        if name == "state0" and pendulum(runs[0]):
+            upright_lines(ax)
     column[-1].set_xlabel("t [s]")
-    column[0].legend(fontsize=7, ncol=4)
+    column[0].legend(fontsize=7, ncol=4, loc="upper left", bbox_to_anchor=(0.0, 1.32), frameon=False)
+
+
+def pendulum(run) -> bool:
+    return run.system.get("name") == "ncs-pendulum"
+
+
+def signal_label(run, name: str) -> str:
+    """The y label of a response signal: the pendulum's with units (x1 the angle in rad, 0 upright,
+    x2 rad/s), the Lorenz system's as its state names (the text gives no units)."""
+    i = int(name[-1]) + 1
+    if name.startswith("input"):
+        return f"u{i} (held input)"
+    if pendulum(run):
+        return ("x1 [rad], unwrapped", "x2 [rad/s]")[i - 1]
+    return f"x{i}"
+
+
+def upright_lines(ax) -> None:
+    """Dashed lines at the upright positions 2 pi k the unwrapped angle passes (0 is drawn already)."""
+    low, high = ax.get_ylim()
+    for k in range(int(np.ceil(low / (2 * np.pi))), int(np.floor(high / (2 * np.pi))) + 1):
+        if k:
+            ax.axhline(2 * np.pi * k, color="0.6", lw=0.5, ls="--")
 
 
 def _response(results, profile, number: str):
@@ -82,10 +111,12 @@ def _response(results, profile, number: str):
     names = response_signals(runs[0])
     fig, axes = plt.subplots(len(names), 1, figsize=(7, 1.9 * len(names)), sharex=True, squeeze=False)
     draw_responses(axes[:, 0], runs, names)
-    first_run = runs[0]
+    exp = results.catalog[runs[0].experiment]
+    names = dict.fromkeys([exp.label or exp.name, exp.variant_label(runs[0].variant)])  # each once
+    upright = "; dashed: upright (2 pi k)" if pendulum(runs[0]) else ""
     fig.suptitle(
-        f"Fig. {number}: {first_run.experiment}/{first_run.variant}, final policy from the evaluation "
-        f"initial state ({profile})",
+        f"Fig. {number} ({profile}): {', '.join(names)}: each seed's final policy from the evaluation "
+        f"initial state{upright}",
         fontsize=9,
     )
     fig.tight_layout()

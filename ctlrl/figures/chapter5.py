@@ -13,9 +13,9 @@ def _panel(ax, exp, runs_by_variant: dict, metric: str, title: str, ylabel: str)
     for variant, runs in runs_by_variant.items():
         shaded(ax, runs, metric, exp.variant_label(variant), bounds=(0.0, 1.0) if metric == "success_rate" else None)
     ax.set_title(title, fontsize=10)
-    ax.set_xlabel("steps")
+    ax.set_xlabel("environment steps")
     ax.set_ylabel(ylabel)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)  # off the curves
 
 
 def _curves(results, profile, number: str, metric: str, ylabel: str):
@@ -25,6 +25,7 @@ def _curves(results, profile, number: str, metric: str, ylabel: str):
     for ax, (exp, by_v) in zip(axes[0], have):
         _panel(ax, exp, by_v, metric, exp.label or exp.name, ylabel)
     fig.suptitle(f"Fig. {number} ({profile})")
+    fig.tight_layout()
     return fig
 
 
@@ -55,6 +56,7 @@ def random_delay(results, profile):
     _panel(axes[0], exp, by_v, "return", "(a) learning curve", "mean discounted return")
     _panel(axes[1], exp, by_v, "success_rate", "(b) success rate", "success rate")
     fig.suptitle(f"Fig. 5.16 ({profile})")
+    fig.tight_layout()
     return fig
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 
-from .curves import shaded
+from .curves import legend_below, shaded
 from .registry import drawn, figure
 
 TITLES = {
@@ -24,6 +24,14 @@ TITLES = {
     "return_satisfying": "discounted reward sum of the satisfying trajectories",
 }
 TRADE_OFF = ("violation_share", "return_satisfying")
+AXES = {  # the y-axis label of each panel: what is summed or counted (the STL reward is (5.5)'s, kappa (6.17)'s)
+    "return": "discounted reward",
+    "stl_return": "discounted STL reward",
+    "kappa": "kappa (Lagrange multiplier)",
+    "success_rate": "share satisfying the formula",
+    "violation_share": "share violating the formula",
+    "return_satisfying": "discounted reward",
+}
 RANGES = {"violation_share": (0.0, 1.0), "success_rate": (0.0, 1.0), "kappa": (0.0, float("inf"))}  # band ranges
 
 
@@ -38,6 +46,7 @@ def _curves(results, profile, number: str, metrics: tuple[str, ...]):
     several = len(parts) > 1
     panels = (*metrics, *TRADE_OFF)
     fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 3.8), squeeze=False)
+    k_pres = set()
     for ax, metric in zip(axes[0], panels):
         for exp, by_v in parts:
             for variant, runs in by_v.items():
@@ -53,14 +62,18 @@ def _curves(results, profile, number: str, metrics: tuple[str, ...]):
                 k_pre = pretrain_end(exp, variant, profile)
                 if k_pre:
                     ax.axvline(k_pre, color=line.get_color(), ls=":", lw=1)
+                    k_pres.add(k_pre)
             if metric == "stl_return":
                 l_stl = exp.resolve(next(iter(by_v)), profile)["agent"]["params"]["l_stl"]
                 ax.axhline(l_stl, color="k", ls="--", lw=1, label=f"l_STL = {l_stl:g}" if exp is parts[0][0] else None)
         ax.set_title(TITLES[metric], fontsize=9)
-        ax.set_xlabel("steps")
-        ax.legend(fontsize=6)
-    fig.suptitle(f"Fig. {number} ({profile}); dotted: end of pre-training (K_pre)")
+        ax.set_xlabel("environment steps")
+        ax.set_ylabel(AXES[metric])
+    ends = ", ".join(f"{k:,}" for k in sorted(k_pres))
+    dotted = f"; dotted: end of pre-training, K_pre at step {ends}" if ends else ""
+    fig.suptitle(f"Fig. {number} ({profile}){dotted}")
     fig.tight_layout()
+    legend_below(fig, axes[0])
     return fig
 
 

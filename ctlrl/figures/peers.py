@@ -10,20 +10,24 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 
 from .chapter4 import draw_responses, response_runs, response_signals
-from .curves import shaded
+from .curves import shaded, smoothing_window
 from .registry import drawn, figure
 
 
 def _learners(results, profile, number: str, metric: str, ylabel: str, per_episode: bool):
     fig, ax = plt.subplots(figsize=(8, 4))
+    windows = set()
     for exp, by_v in drawn(results, number, profile):
         for runs in by_v.values():
             steps = int(runs[0].system.get("params", {}).get("episode_steps", 1)) if per_episode else 1
-            shaded(ax, runs, metric, f"{exp.label or exp.name} [{exp.algo}]", 1.0 / steps)
-    ax.set_xlabel("episode" if per_episode else "environment step")
+            w = smoothing_window(len(runs[0].curve(metric)[0])) if per_episode else 1
+            windows.add(w)
+            shaded(ax, runs, metric, f"{exp.label or exp.name} [{exp.algo}]", 1.0 / steps, window=w)
+    ax.set_xlabel("episode" if per_episode else "environment steps")
     ax.set_ylabel(ylabel)
-    ax.legend(fontsize=7)
-    ax.set_title(f"Fig. {number} ({profile}): the project's learner and SB3's on the same task", fontsize=9)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
+    smooth = f"; each seed's trailing mean over {max(windows)} evaluations" if max(windows, default=1) > 1 else ""
+    ax.set_title(f"Fig. {number} ({profile}): the project's learner and SB3's on the same task{smooth}", fontsize=9)
     fig.tight_layout()
     return fig
 
@@ -37,7 +41,8 @@ def _responses(results, profile, number: str):
     )
     for column, (experiment, algo) in zip(axes.T, learners):
         draw_responses(column, [r for r in runs if r.experiment == experiment], names)
-        column[0].set_title(f"{algo}: {experiment}", fontsize=9)
+        exp = results.catalog[experiment]
+        column[0].set_title(f"{algo}: {exp.label or exp.name}", fontsize=9, pad=22)
     fig.suptitle(f"Fig. {number} ({profile}): final policies from the evaluation initial state", fontsize=9)
     fig.tight_layout()
     return fig

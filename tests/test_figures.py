@@ -1,0 +1,49 @@
+"""Every figure the committed references can draw has both axes of each panel with data labelled and a
+title (issue 47)."""
+
+import matplotlib.pyplot as plt
+import pytest
+
+from ctlrl import figures  # noqa: F401  (registers the figures)
+from ctlrl.figures.registry import FIGURES
+from ctlrl.reference import ReferenceResults, reference_path
+from ctlrl.results import MissingRuns
+
+SOURCES = {p: reference_path(p) for p in ("smoke", "quick")}
+
+
+@pytest.fixture(scope="module")
+def results():
+    return {p: ReferenceResults(path) for p, path in SOURCES.items()}
+
+
+def _drawn(results, number):
+    """The figure from the smoke reference, else from the quick one (the figures smoke cannot fill)."""
+    for profile in ("smoke", "quick"):
+        try:
+            return FIGURES[number].draw(results[profile], profile)
+        except MissingRuns:
+            continue
+    return None
+
+
+def _has_data(ax) -> bool:
+    return bool(ax.lines or ax.collections or ax.images) and ax.get_visible() and ax.axison
+
+
+@pytest.mark.parametrize("number", sorted(FIGURES))
+def test_every_panel_with_data_has_labelled_axes(results, number):
+    fig = _drawn(results, number)
+    if fig is None:
+        pytest.skip(f"no reference holds runs for figure {number}")
+    try:
+        panels = [ax for ax in fig.axes if _has_data(ax) and ax.get_label() != "<colorbar>"]
+        assert panels, f"figure {number} drew no panel with data"
+        for ax in panels:
+            where = f"figure {number}, panel {ax.get_title()!r}"
+            assert ax.get_ylabel().strip(), f"{where}: no y label"
+            shared = ax.get_shared_x_axes().get_siblings(ax)  # a column of shared x: the bottom one is labelled
+            assert any(a.get_xlabel().strip() for a in shared), f"{where}: no x label"
+        assert fig.get_suptitle() or any(ax.get_title() for ax in fig.axes), f"figure {number}: no title"
+    finally:
+        plt.close(fig)

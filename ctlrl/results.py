@@ -25,11 +25,12 @@ if TYPE_CHECKING:
 class MissingRuns(CtlrlError):
     """A figure or claim needs runs the results do not have; the message says how to make them."""
 
-    def __init__(self, experiments: list[str], profile: str, source: str):
+    def __init__(self, experiments: list[str], profile: str, source: str, hint: str = ""):
         self.experiments, self.profile = experiments, profile
         cmds = "; ".join(f"ctlrl run {e} --profile {profile}" for e in experiments)
         super().__init__(
-            f"no finished runs of {', '.join(experiments)} at profile {profile!r} in {source}; to make them: {cmds}"
+            f"no finished runs of {', '.join(experiments)} at profile {profile!r} in {source}{hint or ''}; "
+            f"to make them: {cmds}"
         )
 
 

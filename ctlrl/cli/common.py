@@ -24,6 +24,16 @@ from ..store import Store
 # ``runner`` (and with it torch) is imported by the commands that run something: ``ctlrl list``,
 # ``show``, ``status`` and ``--help`` load no torch (docs/layout.md).
 
+_value_type = typer.core.TyperOption.display_type_rich
+
+
+def _no_type_for_flags(self, ctx):
+    """Typer's help prints a flag's type as '<bool>', as if it took a value: a flag gets no type column."""
+    return None if self.is_flag else _value_type(self, ctx)
+
+
+typer.core.TyperOption.display_type_rich = _no_type_for_flags
+
 app = typer.Typer(
     add_completion=False, no_args_is_help=True, help="Run, store, plot and verify the experiments of the dissertation."
 )
@@ -184,6 +194,17 @@ def results_of(profile: Profile, from_file: Path | None, live: bool = False):
         return results, results.data["profile"]
     except (ValueError, KeyError, TypeError, AttributeError) as e:
         raise UsageError(f"--from {from_file}: not a ctlrl reference file ({type(e).__name__}: {e})") from None
+
+
+def profile_hint(results, profile: str, experiments=None) -> str:
+    """Where the results hold runs (of ``experiments``, default any) at other profiles than ``profile``:
+    the option that reads them, e.g. after a smoke run read with the default profile; '' when none."""
+    others = [
+        p
+        for p in PROFILES
+        if p != profile and (held := results.experiments(p)) and (experiments is None or held & set(experiments))
+    ]
+    return f"; {results.source} holds runs at {', '.join(others)}: add --profile {others[0]}" if others else ""
 
 
 def reference_file(path: Path, option: str) -> dict:

@@ -34,6 +34,7 @@ from .common import (
     headless_figures,
     open_store,
     out,
+    profile_hint,
     results_of,
     state,
 )
@@ -92,7 +93,11 @@ def export(
         cat[name]
         data["runs"] = [r for r in data["runs"] if r["experiment"] == name]
     if not data["runs"]:
-        raise UsageError(f"no finished runs{' of ' + name if name else ''} at profile {profile!r} in {store.path}")
+        from ..results import StoreResults
+
+        held = profile_hint(StoreResults(store, cat), profile, [name] if name else None)
+        what = f" of {name}" if name else ""
+        raise UsageError(f"no finished runs{what} at profile {profile!r} in {store.path}{held}")
     buf = io.StringIO()
     if format == ExportFormat.json:
         json.dump(data, buf, indent=1, sort_keys=True)
@@ -138,7 +143,12 @@ def plot(
     if hasattr(results, "machine_names"):
         err.print(f"runs read from: {results.machine_names()}", highlight=False)
     if fig is not None:
-        for p in render(lookup(fig), results, profile, out_dir, kinds, dpi):
+        try:
+            written = render(lookup(fig), results, profile, out_dir, kinds, dpi)
+        except MissingRuns as e:
+            hint = profile_hint(results, profile, e.experiments)
+            raise MissingRuns(e.experiments, profile, results.source, hint) from None
+        for p in written:
             out.print(f"wrote {p}")
         return
     drawn = 0
@@ -152,7 +162,7 @@ def plot(
         for p in written:
             out.print(f"wrote {p}")
     if not drawn:
-        raise UsageError(f"no figure has data at profile {profile!r}")
+        raise UsageError(f"no figure has data at profile {profile!r}{profile_hint(results, profile)}")
 
 
 @app.command()
@@ -277,6 +287,8 @@ def verify(
         if hasattr(results, "machine_names"):
             out.print(f"runs read from: {results.machine_names()}", highlight=False)
     code = summary.exit_code(allow_missing)
+    if verdicts and all(v.status == cl.NO_DATA for v in verdicts):
+        err.print(f"no claim has data at profile {profile!r}{profile_hint(results, profile)}", highlight=False)
     if code:
         raise typer.Exit(code)
 

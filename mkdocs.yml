@@ -21,6 +21,7 @@ nav:
   - Ray cluster: cluster.md
   - Extending: extending.md
   - Layout: layout.md
+  - Architecture: architecture.md
   - Status: status.md
 markdown_extensions:
   - pymdownx.arithmatex:

@@ -453,7 +453,7 @@ class Catalog:
         agent = merged.get("agent")
         name = agent.get("algo") if isinstance(agent, dict) else None
         algo = ALGORITHMS.get(name) if isinstance(name, str) else None
-        sizes = {("seeds",)}
+        sizes: set[tuple] = {("seeds",)}
         if algo is not None:
             sizes |= {("protocol", k) for k, f in algo.protocol.items() if f.size}
             sizes |= {("agent", "params", k) for k, f in algo.params.items() if f.size}
@@ -654,7 +654,7 @@ class Catalog:
         wanted: dict[str, list[RunSpec]] = {}
         for exp in named:
             mine = [v for v in variants if v in exp.variant_names] if variants else None
-            if mine == []:
+            if variants and mine == []:
                 raise SpecError(
                     self.file,
                     f"experiments.{exp.name}",
@@ -685,7 +685,10 @@ class Catalog:
         return out
 
 
-class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+_BaseLoader: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _Loader(_BaseLoader):
     """SafeLoader (libyaml's when PyYAML has it: 3x faster) that also reads 3e-4 as a float (YAML 1.2),
     not as the string '3e-4' (YAML 1.1)."""
 

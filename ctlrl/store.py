@@ -140,7 +140,7 @@ class Store:
             conn = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
         except (OSError, sqlite3.OperationalError) as err:
             blocker = next((p for p in self.path.parents if p.exists() and not p.is_dir()), None)
-            why = f"{blocker} is a file, not a directory" if blocker else (err.strerror or str(err))
+            why = f"{blocker} is a file, not a directory" if blocker else (getattr(err, "strerror", None) or str(err))
             raise StoreError(f"{self.path}: cannot open or create the results database here ({why})") from None
         self.root = self.path.resolve().parent  # checkpoint paths are stored relative to it
         self.db = sqlite_utils.Database(conn)
@@ -205,8 +205,8 @@ class Store:
 
     def _create_tables(self) -> None:
         db = self.db
-        db["meta"].create({"key": str, "value": str}, pk="key", if_not_exists=True)
-        db["runs"].create(
+        db.table("meta").create({"key": str, "value": str}, pk="key", if_not_exists=True)
+        db.table("runs").create(
             {
                 "id": str,
                 "experiment": str,
@@ -236,10 +236,10 @@ class Store:
             if_not_exists=True,
         )
         for name, (columns, pk) in PER_RUN_TABLES.items():
-            db[name].create(columns, pk=pk, foreign_keys=[("run_id", "runs", "id")], if_not_exists=True)
-        db["runs"].create_index(["experiment", "profile", "status"], if_not_exists=True)
-        db["runs"].create_index(["work_key", "status"], if_not_exists=True)
-        db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
+            db.table(name).create(columns, pk=pk, foreign_keys=[("run_id", "runs", "id")], if_not_exists=True)
+        db.table("runs").create_index(["experiment", "profile", "status"], if_not_exists=True)
+        db.table("runs").create_index(["work_key", "status"], if_not_exists=True)
+        db.table("meta").upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     def _migrate_1_to_2(self) -> None:
         from . import jobs  # noqa: F401  (declares the algorithms' parameters, which work keys read; torch-free)
@@ -247,8 +247,8 @@ class Store:
         self.db.execute("ALTER TABLE runs ADD COLUMN work_key TEXT")
         self.db.execute("ALTER TABLE runs ADD COLUMN copied_from TEXT")
         for row in list(self.db.query("SELECT id, config FROM runs")):
-            self.db["runs"].update(row["id"], {"work_key": work_key(json.loads(row["config"]))})
-        self.db["runs"].create_index(["work_key", "status"], if_not_exists=True)
+            self.db.table("runs").update(row["id"], {"work_key": work_key(json.loads(row["config"]))})
+        self.db.table("runs").create_index(["work_key", "status"], if_not_exists=True)
 
     def _migrate_2_to_3(self) -> None:
         self.db.execute("ALTER TABLE runs ADD COLUMN threads TEXT")
@@ -267,7 +267,7 @@ class Store:
                 "UPDATE checkpoints SET path = ? WHERE run_id = ? AND step = ?",
                 [str(Path(*parts[i:])), row["run_id"], row["step"]],
             )
-        self.db["meta"].upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
+        self.db.table("meta").upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     @contextmanager
     def transaction(self) -> Iterator[sqlite_utils.Database]:
@@ -325,10 +325,10 @@ class Store:
         }
         if existing is None:
             row.update(created_at=t, steps_done=0, wall_s=0.0)
-            self.db["runs"].insert(row)
+            self.db.table("runs").insert(row)
         else:
             # a segment whose driver died (still 'running') keeps its time up to its last heartbeat
-            self.db["runs"].update(spec.id, {**row, "wall_s": progress(existing)[0]})
+            self.db.table("runs").update(spec.id, {**row, "wall_s": progress(existing)[0]})
 
     def twin(self, spec, status: str = "finished") -> dict | None:
         """A run other than ``spec`` with the same work key (the same computation) and this status."""
@@ -349,6 +349,8 @@ class Store:
         rerunning the source with --force does not take it away.
         """
         src = self.run(source_id)
+        if src is None:
+            raise StoreError(f"{self.path}: no run {source_id} to copy")
         t = now()
         self.delete_results(spec.id)
         row = {
@@ -371,7 +373,7 @@ class Store:
             "copied_from": source_id,
             **provenance,
         }
-        self.db["runs"].upsert(row, pk="id")
+        self.db.table("runs").upsert(row, pk="id")
         for table, cols in (
             ("curves", "step, metric, value"),
             ("evaluations", "point, metric, value"),
@@ -382,7 +384,7 @@ class Store:
                 f"INSERT INTO {table} (run_id, {cols}) SELECT ?, {cols} FROM {table} WHERE run_id = ?",
                 [spec.id, source_id],
             )
-        self.db["runs"].update(spec.id, {"machine": src.get("machine")})
+        self.db.table("runs").update(spec.id, {"machine": src.get("machine")})
         ckpt = self.latest_checkpoint(source_id)
         if ckpt is not None and Path(ckpt["path"]).is_file():
             target = self.checkpoint_dir / "copies" / spec.id / Path(ckpt["path"]).name
@@ -403,7 +405,7 @@ class Store:
                 continue
             extra = {"finished_at": t} if status in ("finished", "failed") else {}
             wall = (row["wall_s"] or 0.0) + (t - row["started_at"] if row["started_at"] else 0.0)
-            self.db["runs"].update(
+            self.db.table("runs").update(
                 rid, {"status": status, "error": error, "heartbeat_at": t, "wall_s": wall, "started_at": None, **extra}
             )
 
@@ -412,7 +414,7 @@ class Store:
         switched ('2,1 (5 switches)'; '1' for a fixed count)."""
         text = ",".join(dict.fromkeys(map(str, used))) + (f" ({len(used) - 1} switches)" if len(used) > 1 else "")
         for rid in run_ids:
-            self.db["runs"].update(rid, {"threads": text})
+            self.db.table("runs").update(rid, {"threads": text})
 
     def heartbeat(self, run_ids: Iterable[str], steps_done: int | None = None) -> None:
         t = now()
@@ -420,7 +422,7 @@ class Store:
             values = {"heartbeat_at": t}
             if steps_done is not None:
                 values["steps_done"] = steps_done
-            self.db["runs"].update(rid, values)
+            self.db.table("runs").update(rid, values)
 
     def delete_results(self, run_id: str, after_step: int = -1) -> None:
         """Drop what a run produced after ``after_step`` (everything for -1): for resume and --force."""
@@ -435,10 +437,10 @@ class Store:
 
     # -- results ------------------------------------------------------------------------
     def add_curve_points(self, rows: list[dict]) -> None:
-        self.db["curves"].upsert_all(rows, pk=("run_id", "metric", "step"))
+        self.db.table("curves").upsert_all(rows, pk=("run_id", "metric", "step"))
 
     def add_evaluations(self, run_id: str, points: dict[str, list[float]], metrics: dict[str, list[float]]) -> None:
-        self.db["grid_points"].upsert_all(
+        self.db.table("grid_points").upsert_all(
             (
                 {"run_id": run_id, "point": i, "axis": axis, "value": v}
                 for axis, vals in points.items()
@@ -446,7 +448,7 @@ class Store:
             ),
             pk=("run_id", "axis", "point"),
         )
-        self.db["evaluations"].upsert_all(
+        self.db.table("evaluations").upsert_all(
             (
                 {"run_id": run_id, "point": i, "metric": m, "value": v}
                 for m, vals in metrics.items()
@@ -456,12 +458,12 @@ class Store:
         )
 
     def set_summary(self, run_id: str, summary: dict[str, float]) -> None:
-        self.db["summaries"].upsert_all(
+        self.db.table("summaries").upsert_all(
             ({"run_id": run_id, "metric": k, "value": float(v)} for k, v in summary.items()), pk=("run_id", "metric")
         )
 
     def add_checkpoint(self, run_id: str, step: int, path: str, size: int) -> None:
-        self.db["checkpoints"].upsert(
+        self.db.table("checkpoints").upsert(
             {"run_id": run_id, "step": step, "path": self._relative(path), "bytes": size, "created_at": now()},
             pk=("run_id", "step"),
         )

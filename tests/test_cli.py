@@ -44,12 +44,17 @@ def test_plot_before_any_run_names_the_command(cli):
     assert result.exit_code == 2 and "ctlrl run chapter3-lqr --profile quick" in result.output
     # after a smoke run the default profile (quick) reads nothing: each reader names the profile that has runs
     hint = "holds runs at smoke: add --profile smoke"
-    assert hint in result.output
-    assert cli("plot", "--all").exit_code == 2 and hint in cli("plot", "--all").output
+
+    def said(result):
+        return " ".join(result.output.split())  # a message wrapped at the console's width reads the same
+
+    assert hint in said(result)
+    result = cli("plot", "--all")
+    assert result.exit_code == 2 and hint in said(result)
     result = cli("export", "chapter3-lqr")
-    assert result.exit_code == 2 and hint in result.output
+    assert result.exit_code == 2 and hint in said(result)
     result = cli("verify", "chapter3-lqr")
-    assert result.exit_code == 3 and hint in result.output
+    assert result.exit_code == 3 and hint in said(result)
     result = cli("plot", "--fig", "9.99", "--profile", "smoke")
     assert result.exit_code == 2 and "no figure '9.99'" in result.output
 

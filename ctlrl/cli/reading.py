@@ -288,7 +288,9 @@ def verify(
             out.print(f"runs read from: {results.machine_names()}", highlight=False)
     code = summary.exit_code(allow_missing)
     if verdicts and all(v.status == cl.NO_DATA for v in verdicts):
-        err.print(f"no claim has data at profile {profile!r}{profile_hint(results, profile)}", highlight=False)
+        err.print(
+            f"no claim has data at profile {profile!r}{profile_hint(results, profile)}", highlight=False, soft_wrap=True
+        )
     if code:
         raise typer.Exit(code)
 

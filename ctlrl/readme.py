@@ -33,3 +33,24 @@ def claims_block(profile: str, from_file: Path | None, kind: str = "claims") -> 
     """The name of the block holding the claims table (``kind`` 'claims', docs/claims.md) or the per-chapter
     table ('chapters', README.md) of a reference file (or of the database)."""
     return f"{kind}:{from_file.as_posix()}" if from_file is not None else f"{kind}:database:{profile}"
+
+
+def write_claim_blocks(into: Path, verdicts, profile: str, from_file: Path | None, results) -> list[str]:
+    """Replace ``into``'s blocks of this source (the claims table, the per-chapter table) with the verdicts'
+    tables, links relative to ``into``; the names of the blocks written (a UsageError when it has none)."""
+    import os
+
+    from . import claims as cl
+
+    tables = {
+        claims_block(profile, from_file): cl.markdown(verdicts, profile, results.source, results),
+        claims_block(profile, from_file, "chapters"): cl.chapter_table(
+            verdicts, profile, results.source, results, os.path.relpath("docs", into.parent)
+        ),
+    }
+    found = [name for name in tables if block(into.read_text(), name) is not None]
+    if not found:
+        raise UsageError(f"--into {into}: no block '<!-- {' -->' or '<!-- '.join(tables)} -->' to replace")
+    for name in found:
+        replace_block(into, name, tables[name])
+    return found

@@ -29,7 +29,7 @@ Benjamini-Hochberg step-up at a false-discovery rate of 5% says which decided ve
 """
 
 from . import chapter3, chapter4, chapter5, chapter6  # noqa: F401  (registers the claims)
-from .render import CHAPTER_TITLES, Summary, chapter_table, compact, family_line, markdown
+from .render import CHAPTER_TITLES, Summary, as_json, chapter_table, compact, family_line, markdown, rich_table
 from .rule import FAILS, HOLDS, UNDECIDED, Test, difference, exact, mean, share
 from .verdicts import (
     CLAIMS,
@@ -41,6 +41,7 @@ from .verdicts import (
     Claim,
     Measurement,
     MissingRuns,
+    NothingInScope,
     Verdict,
     apply_registry,
     claim,
@@ -51,6 +52,7 @@ from .verdicts import (
     judge,
     per_seed,
     registry,
+    selected,
     undeclared_seeds,
 )
 
@@ -68,10 +70,12 @@ __all__ = [
     "Claim",
     "Measurement",
     "MissingRuns",
+    "NothingInScope",
     "Summary",
     "Test",
     "Verdict",
     "apply_registry",
+    "as_json",
     "chapter_table",
     "claim",
     "claim_p_value",
@@ -87,6 +91,8 @@ __all__ = [
     "mean",
     "per_seed",
     "registry",
+    "rich_table",
+    "selected",
     "share",
     "undeclared_seeds",
 ]

@@ -129,3 +129,36 @@ def chapter_table(verdicts: list[Verdict], profile: str, source: str, results=No
         title = f"{chapter}: {CHAPTER_TITLES.get(chapter, '')}"
         rows.append(f"| {title} | {len(mine)} | {counts} | [claims and reading]({docs}/claims.md) |")
     return "\n".join(rows) + "\n"
+
+
+def as_json(verdicts: list[Verdict], profile: str, results) -> dict:
+    """``verify --format json``: the profile, source, summary, machine types read and every verdict."""
+    summary = Summary.of(verdicts)
+    return {
+        "profile": profile,
+        "source": results.source,
+        "summary": summary.counts | {"controlled": summary.controlled},
+        "machines": getattr(results, "used", {}),
+        "claims": [v.as_dict() for v in verdicts],
+    }
+
+
+COLOURS = {HOLDS: "green", FAILS: "red", UNDECIDED: "yellow", CONTROL_FAILS: "red", ERROR: "magenta"}
+
+
+def rich_table(verdicts: list[Verdict], profile: str, source: str):
+    """``verify``'s terminal table: claim (id, text, source), figure, what was measured, the status coloured."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    table = Table(title=f"claims ({profile}) from {source}")
+    for col in ("claim", "fig", "measured", "status"):
+        table.add_column(col, overflow="fold")
+    for v in verdicts:
+        table.add_row(
+            escape(f"{v.claim.id}: {v.claim.text} ({v.claim.source})"),
+            v.claim.figure,
+            escape(v.measured),
+            f"[{COLOURS.get(v.status, 'yellow')}]{v.status}[/]",
+        )
+    return table

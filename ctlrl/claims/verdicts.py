@@ -7,6 +7,7 @@ import traceback
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
+from ..errors import CtlrlError, UsageError
 from ..results import MissingRuns, Recording, Results
 from . import registry
 from .rule import FAILS, HOLDS, UNDECIDED, Test, combine, fmt
@@ -210,6 +211,41 @@ def in_scope(
         and (figure is None or c.figure == figure)
         and (not experiments or set(experiments) & set(c.reads(results.catalog)))
     ]
+
+
+class NothingInScope(CtlrlError):
+    """No claim matches what a verification names (exit 3: nothing was measured, not bad input)."""
+
+
+def selected(
+    results: Results,
+    profile: str,
+    chapter: int | None = None,
+    figure: str | None = None,
+    experiments: list[str] | None = None,
+    statuses: list[str] | None = None,
+) -> list[Verdict]:
+    """The verdicts of ``in_scope``'s claims, only those with one of ``statuses`` when given. A chapter, a
+    figure or a status no claim has is a UsageError naming the option; an empty scope NothingInScope."""
+    chapters = sorted({c.chapter for c in CLAIMS.values()})
+    if chapter is not None and chapter not in chapters:
+        raise UsageError(f"--chapter {chapter}: no claims of that chapter; chapters with claims: {chapters}")
+    if figure is not None and figure not in {c.figure for c in CLAIMS.values()}:
+        raise UsageError(f"--fig {figure}: no claim reads that figure (ctlrl list shows each experiment's figures)")
+    for s in statuses or []:
+        if s not in STATUSES:
+            raise UsageError(f"--status {s!r}: expected one of {', '.join(STATUSES)}")
+    scope = in_scope(results, profile, chapter, figure, experiments)
+    if not scope:
+        named = experiments or chapter is not None or figure is not None
+        why = (
+            "no claim matches the scope given"
+            if named
+            else f"nothing has run at profile {profile!r} in {results.source}"
+        )
+        raise NothingInScope(f"no claim in scope: {why}; nothing was verified")
+    verdicts = evaluate(results, profile, scope)
+    return [v for v in verdicts if v.status in statuses] if statuses else verdicts
 
 
 def judge(claim_: Claim, results: Results, profile: str, registered: dict | None = None) -> Verdict:

@@ -5,13 +5,10 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
 import sys
 from pathlib import Path
 
 import typer
-from rich.markup import escape
-from rich.table import Table
 
 from .. import paths, readme
 from .. import reference as ref
@@ -204,80 +201,26 @@ def verify(
         paths.readable_file(into, "--into")
         paths.writable_file(into, "--into")
     results, profile = results_of(profile, from_file)
-    cat = catalog()
     for n in names or []:
-        cat[n]  # an unknown experiment is exit 2, naming it
-    chapters = sorted({c.chapter for c in cl.CLAIMS.values()})
-    if chapter is not None and chapter not in chapters:
-        raise UsageError(f"--chapter {chapter}: no claims of that chapter; chapters with claims: {chapters}")
-    if fig is not None and fig not in {c.figure for c in cl.CLAIMS.values()}:
-        raise UsageError(f"--fig {fig}: no claim reads that figure (ctlrl list shows each experiment's figures)")
-    scope = cl.in_scope(results, profile, chapter, fig, names)
-    if not scope:
-        why = (
-            "no claim matches the scope given"
-            if names or chapter or fig
-            else f"nothing has run at profile {profile!r} in {results.source}"
-        )
-        fail(f"no claim in scope: {why}; nothing was verified", 3)
-    verdicts = cl.evaluate(results, profile, scope)
-    for s_ in status or []:
-        if s_ not in cl.STATUSES:
-            raise UsageError(f"--status {s_!r}: expected one of {', '.join(cl.STATUSES)}")
-    if status:
-        verdicts = [v for v in verdicts if v.status in status]
+        catalog()[n]  # an unknown experiment is exit 2, naming it
+    try:
+        verdicts = cl.selected(results, profile, chapter, fig, names, status)
+    except cl.NothingInScope as e:
+        fail(str(e), 3)
     summary = cl.Summary.of(verdicts)
     if format == ClaimFormat.compact:
         sys.stdout.write(cl.compact(verdicts) + f"\n{summary.line()}\n")
     elif format == ClaimFormat.json:
-        doc = {
-            "profile": profile,
-            "source": results.source,
-            "summary": summary.counts | {"controlled": summary.controlled},
-            "machines": getattr(results, "used", {}),
-            "claims": [v.as_dict() for v in verdicts],
-        }
-        sys.stdout.write(json.dumps(doc, indent=1) + "\n")
+        sys.stdout.write(json.dumps(cl.as_json(verdicts, profile, results), indent=1) + "\n")
+    elif format == ClaimFormat.markdown and into is not None:
+        for name in readme.write_claim_blocks(into, verdicts, profile, from_file, results):
+            err.print(f"wrote block '{name}' into {into}")
     elif format == ClaimFormat.markdown:
-        text = cl.markdown(verdicts, profile, results.source, results)
-        if into is not None:
-            tables = {
-                readme.claims_block(profile, from_file): text,
-                readme.claims_block(profile, from_file, "chapters"): cl.chapter_table(
-                    verdicts, profile, results.source, results, os.path.relpath("docs", into.parent)
-                ),
-            }
-            found = [name for name in tables if readme.block(into.read_text(), name) is not None]
-            if not found:
-                raise UsageError(f"--into {into}: no block '<!-- {' -->' or '<!-- '.join(tables)} -->' to replace")
-            for name in found:
-                readme.replace_block(into, name, tables[name])
-                err.print(f"wrote block '{name}' into {into}")
-        else:
-            sys.stdout.write(text)
-    else:
-        table = Table(title=f"claims ({profile}) from {results.source}")
-        for col in ("claim", "fig", "measured", "status"):
-            table.add_column(col, overflow="fold")
-        colour = {
-            cl.HOLDS: "green",
-            cl.FAILS: "red",
-            cl.UNDECIDED: "yellow",
-            cl.CONTROL_FAILS: "red",
-            cl.ERROR: "magenta",
-        }
+        sys.stdout.write(cl.markdown(verdicts, profile, results.source, results))
+    else:  # after a run, the table lists the claims of what it ran, not of the variants it did not
         unmade = [v for v in verdicts if v.status == cl.NO_DATA] if from_file is None and not show_missing else []
-        for v in verdicts:
-            if v in unmade:
-                continue
-            table.add_row(
-                escape(f"{v.claim.id}: {v.claim.text} ({v.claim.source})"),
-                v.claim.figure,
-                escape(v.measured),
-                f"[{colour.get(v.status, 'yellow')}]{v.status}[/]",
-            )
-        out.print(table)
-        if unmade:  # after a run: the claims of what it ran, not of the variants it did not
+        out.print(cl.rich_table([v for v in verdicts if v not in unmade], profile, results.source))
+        if unmade:
             out.print(
                 f"{len(unmade)} claims in scope read runs this database lacks (not listed; --show-missing "
                 f"lists them with the command that makes each): {', '.join(v.claim.id for v in unmade)}",
@@ -286,11 +229,9 @@ def verify(
         out.print(summary.line(), highlight=False)
         if hasattr(results, "machine_names"):
             out.print(f"runs read from: {results.machine_names()}", highlight=False)
-    code = summary.exit_code(allow_missing)
     if verdicts and all(v.status == cl.NO_DATA for v in verdicts):
-        err.print(
-            f"no claim has data at profile {profile!r}{profile_hint(results, profile)}", highlight=False, soft_wrap=True
-        )
+        err.print(f"no claim has data at profile {profile!r}{profile_hint(results, profile)}", soft_wrap=True)
+    code = summary.exit_code(allow_missing)
     if code:
         raise typer.Exit(code)
 

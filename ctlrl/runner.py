@@ -474,3 +474,40 @@ def execute(
         for c in waiting:
             driver.outcome.skipped.append((c.spec, f"the same computation as {c.source}, which did not finish"))
     return driver.outcome
+
+
+def run_stages(
+    store: Store,
+    stages: list[list[RunSpec]],
+    jobs: int = 1,
+    force: bool = False,
+    threads: int | None = None,
+    checkpoint_dir: str | None = None,
+    console: Console | None = None,
+    show_progress: bool = True,
+    executor=None,
+) -> Outcome:
+    """``ctlrl run``: plan and execute each stage in turn (an experiment that loads another's networks runs
+    in a later stage), saying on ``console`` what is skipped or copied and when the cores are crowded.
+    ``checkpoint_dir``: where every task writes its checkpoints (a directory every Ray node reaches).
+    Ctrl-C re-raises KeyboardInterrupt after the active runs are marked interrupted."""
+    say = console.print if console is not None else (lambda *a, **k: None)
+    outcome = Outcome()
+    for specs in stages:
+        plan_ = plan(store, specs, jobs=jobs, force=force, threads=threads)
+        for task in plan_.tasks if checkpoint_dir else []:
+            task.checkpoint_dir = checkpoint_dir
+        for spec, why in plan_.skipped:
+            say(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
+        for c in plan_.copies:
+            later = " (copied when it finishes)" if c.waits else ""
+            what = f"{c.spec.experiment}/{c.spec.variant} seed {c.spec.seed}"
+            say(f"copy {what}: the same computation as {c.source}{later}", highlight=False)
+        crowded = core_sharing(store, plan_, jobs)
+        if crowded:
+            say(f"[yellow]warning:[/] {crowded}", highlight=False)
+        done = execute(store, plan_, jobs=jobs, console=console, show_progress=show_progress, executor=executor)
+        for spec, why in done.skipped[len(plan_.skipped) :]:
+            say(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
+        outcome.merge(done)
+    return outcome

@@ -104,32 +104,13 @@ def run(
     if dry_run:
         return print_plan(stages, jobs, force)
     store = open_store()
-    outcome = runner.Outcome()
     signal.signal(signal.SIGTERM, terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
-    for specs in stages:  # an experiment that loads another's networks runs in a later stage
-        plan = runner.plan(store, specs, jobs=jobs, force=force, threads=threads)
-        if artifacts:  # checkpoints go where every node reads and writes them
-            for task in plan.tasks:
-                task.checkpoint_dir = str(artifacts.resolve())
-        for spec, why in plan.skipped:
-            err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
-        for c in plan.copies:
-            err.print(
-                f"copy {c.spec.experiment}/{c.spec.variant} seed {c.spec.seed}: the same computation as "
-                f"{c.source}{' (copied when it finishes)' if c.waits else ''}",
-                highlight=False,
-            )
-        crowded = runner.core_sharing(store, plan, jobs)
-        if crowded:
-            err.print(f"[yellow]warning:[/] {crowded}", highlight=False)
-        try:
-            done = runner.execute(store, plan, jobs=jobs, console=err, show_progress=not quiet, executor=pool)
-        except KeyboardInterrupt:
-            err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
-            raise typer.Exit(130) from None
-        for spec, why in done.skipped[len(plan.skipped) :]:
-            err.print(f"skip {spec.experiment}/{spec.variant} seed {spec.seed}: {why}", highlight=False)
-        outcome.merge(done)
+    try:
+        checkpoints = str(artifacts.resolve()) if artifacts else None
+        outcome = runner.run_stages(store, stages, jobs, force, threads, checkpoints, err, not quiet, pool)
+    except KeyboardInterrupt:
+        err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
+        raise typer.Exit(130) from None
     err.print(
         f"{len(outcome.finished)} finished, {len(outcome.copied)} copied, {len(outcome.failed)} failed, "
         f"{len(outcome.interrupted)} interrupted, {len(outcome.skipped)} skipped -> {store.path}"

@@ -47,3 +47,18 @@ def test_every_panel_with_data_has_labelled_axes(results, number):
         assert fig.get_suptitle() or any(ax.get_title() for ax in fig.axes), f"figure {number}: no title"
     finally:
         plt.close(fig)
+
+
+def test_a_figure_s_registered_table_is_written_beside_it(results, tmp_path):
+    """Fig. 3.6's coverage (figures/chapter3.coverage_rows, registered with figure_table) comes out as a CSV
+    beside the image, one row per stage-2 and LQR run the figure draws."""
+    import csv
+
+    from ctlrl.figures.registry import render
+
+    written = render(FIGURES["3.6"], results["smoke"], "smoke", tmp_path, formats=("png",))
+    (table,) = [p for p in written if p.suffix == ".csv"]
+    assert table.name == "fig-3_6-smoke-coverage.csv"
+    rows = list(csv.DictReader(table.open()))
+    assert rows and all(0.0 <= float(r["good_fraction"]) <= 1.0 for r in rows)
+    assert {r["experiment"] for r in rows} >= {"chapter3-case1", "chapter3-lqr"}

@@ -8,7 +8,7 @@ import numpy as np
 from ..results import RunResult, feeding, variant_systems
 from ..systems.xi_pendulum import GOOD_SCORE
 from .grids import VMAX, VMIN, draw_score_grid
-from .registry import drawn, figure
+from .registry import drawn, figure, figure_table
 
 
 def _lqr_runs(results, number: str, profile: str) -> list[tuple[str, RunResult]]:
@@ -161,6 +161,7 @@ def _row(method: str, experiment: str, s: np.ndarray, seed: int = 0) -> dict:
     }
 
 
+@figure_table("3.6", "coverage")
 def coverage_rows(results, profile) -> list[dict]:
     """For every method with grid scores (Figs 3.4, 3.6, 3.9): the fraction of Xi_plot with G > -2000 and
     the worst score."""
@@ -233,9 +234,7 @@ def stage1_training(results, profile):
 def stage2_cases(results, profile):
     panels = _stage2_panels(results, "3.6", profile)
     panels += [(t, r, "score") for t, r in _lqr_runs(results, "3.6", profile)]
-    fig = _grid_figure(panels, f"Fig. 3.6: stage-2 scores, Table 3.1 cases ({profile})", cols=5, number="3.6")
-    fig._ctlrl_tables = {"coverage": coverage_rows(results, profile)}
-    return fig
+    return _grid_figure(panels, f"Fig. 3.6: stage-2 scores, Table 3.1 cases ({profile})", cols=5, number="3.6")
 
 
 @figure("3.9", "Stage-2 scores over Xi_plot for {Q1,Q2}, {Q1,Q2,Q4} and all 8 (+ LQR)")

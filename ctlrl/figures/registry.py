@@ -21,6 +21,7 @@ class FigureDef:
 
 
 FIGURES: dict[str, FigureDef] = {}
+TABLES: dict[str, dict[str, Callable[[Results, str], list[dict]]]] = {}  # figure -> {name: rows}, written beside it
 
 
 def figure(number: str, title: str):
@@ -28,6 +29,17 @@ def figure(number: str, title: str):
         if number in FIGURES:
             raise ValueError(f"figure {number!r} registered twice")
         FIGURES[number] = FigureDef(number, title, fn)
+        return fn
+
+    return register
+
+
+def figure_table(number: str, name: str):
+    """Register ``fn(results, profile) -> rows`` as a CSV table written beside figure ``number``
+    (``fig-N_M-PROFILE-NAME.csv``): the numbers a reader of the figure would otherwise read off it."""
+
+    def register(fn):
+        TABLES.setdefault(number, {})[name] = fn
         return fn
 
     return register
@@ -70,7 +82,8 @@ def render(
     paths = [out_dir / f"{stem}.{ext}" for ext in formats]
     for p in paths:
         fig.savefig(p, dpi=dpi, bbox_inches="tight")
-    for name, rows in getattr(fig, "_ctlrl_tables", {}).items():  # tables a figure carries, e.g. Fig. 3.6's coverage
+    for name, table in TABLES.get(fig_def.number, {}).items():
+        rows = table(results, profile)
         path = out_dir / f"{stem}-{name}.csv"
         with path.open("w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["empty"])

@@ -17,7 +17,17 @@ _PI_RE = re.compile(r"^\s*(?P<sign>-)?\s*(?P<coef>\d+(\.\d*)?)?\s*\*?\s*pi\s*(/\
 
 
 class FieldError(ValueError):
-    """A value that does not fit its field; the spec loader adds file and YAML path."""
+    """A value that does not fit its field. ``path``: where, as dotted keys relative to the caller's
+    mapping (e.g. ``agent.params.tau``; empty when the caller knows); the spec loader adds the file and
+    the experiment's YAML path before it."""
+
+    def __init__(self, message: str, path: str = ""):
+        super().__init__(f"{path}: {message}" if path else message)
+        self.message, self.path = message, path
+
+    def under(self, key: str) -> FieldError:
+        """The same error one mapping further out (``key`` prefixed to its path)."""
+        return FieldError(self.message, f"{key}.{self.path}" if self.path else key)
 
 
 def parse_angle(value: Any) -> float:
@@ -99,23 +109,23 @@ Schema = dict[str, Field]
 def resolve_params(schema: Schema, given: dict, where: str) -> dict:
     """Check ``given`` against ``schema`` and return it with defaults filled.
 
-    Raises ``FieldError`` whose message starts with the offending key (relative to ``where``).
+    Raises ``FieldError`` whose ``path`` is the offending key (relative to ``where``'s parent).
     """
     if not isinstance(given, dict):
-        raise FieldError(f"{where}: expected a mapping, got {given!r}")
+        raise FieldError(f"expected a mapping, got {given!r}", where)
     out = {}
     for key in given:
         if key not in schema:
             known = ", ".join(sorted(schema)) or "(none)"
-            raise FieldError(f"{where}.{key}: unknown key; expected one of: {known}")
+            raise FieldError(f"unknown key; expected one of: {known}", f"{where}.{key}")
     for key, field in schema.items():
         if key in given:
             try:
                 out[key] = field.validate(given[key])
             except FieldError as err:
-                raise FieldError(f"{where}.{key}: {err}") from None
+                raise err.under(key).under(where) from None
         elif field.required:
-            raise FieldError(f"{where}.{key}: required key is missing ({field.doc or field.kind})")
+            raise FieldError(f"required key is missing ({field.doc or field.kind})", f"{where}.{key}")
         else:
             out[key] = field.default
     return out

@@ -513,8 +513,7 @@ class Catalog:
             try:
                 params = resolve_params(registry[ident].params, body.get("params") or {}, "params")
             except FieldError as err:
-                rel, _, msg = str(err).partition(": ")
-                raise fail((block,) + tuple(rel.split(".")), msg) from None
+                raise fail((block, *err.path.split(".")), err.message) from None
             out[block] = {id_key: ident, "params": params}
         algo = ALGORITHMS[out["agent"]["algo"]]
         system = SYSTEMS[out["system"]["name"]]
@@ -526,8 +525,7 @@ class Catalog:
         try:
             out["protocol"] = resolve_params(algo.protocol, merged.get("protocol") or {}, "protocol")
         except FieldError as err:
-            rel, _, msg = str(err).partition(": ")
-            raise fail(tuple(rel.split(".")), msg) from None
+            raise fail(tuple(err.path.split(".")) if err.path else (), err.message) from None
         grid = merged.get("grid") or {}
         if not isinstance(grid, dict):
             raise fail(("grid",), "expected a mapping of axis names to values")
@@ -556,8 +554,7 @@ class Catalog:
         try:
             algo.check_config(out)
         except FieldError as err:
-            rel, _, msg = str(err).partition(": ")
-            raise fail(tuple(rel.split(".")), msg) from None
+            raise fail(tuple(err.path.split(".")) if err.path else (), err.message) from None
         return out
 
     # -- lookup -------------------------------------------------------------------------

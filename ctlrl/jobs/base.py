@@ -54,7 +54,7 @@ class Job(ABC):
 
     @classmethod  # noqa: B027  (a hook with no default checks, not an abstract method)
     def check_config(cls, config: dict) -> None:
-        """Cross-field checks on a resolved config; raise schema.FieldError('path: message')."""
+        """Cross-field checks on a resolved config; raise schema.FieldError(message, path)."""
 
     @abstractmethod
     def run(self, task, ctx) -> dict[int, dict[str, float]]:

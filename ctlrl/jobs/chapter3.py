@@ -72,10 +72,10 @@ def _stage1_seed_field():
 def _check_stage1_seed(config: dict) -> None:
     p = config["agent"]["params"]
     if p["stage1_seed"] < 0:
-        raise FieldError(f"agent.params.stage1_seed: expected a seed >= 0, got {p['stage1_seed']}")
+        raise FieldError(f"expected a seed >= 0, got {p['stage1_seed']}", "agent.params.stage1_seed")
     if p["stage1_seed"] and p["stage1"] not in TRAINED:
         raise FieldError(
-            f"agent.params.stage1_seed: the {p['stage1']} stage 1 has one seed (0), got {p['stage1_seed']}"
+            f"the {p['stage1']} stage 1 has one seed (0), got {p['stage1_seed']}", "agent.params.stage1_seed"
         )
 
 

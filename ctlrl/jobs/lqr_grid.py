@@ -60,7 +60,7 @@ class LQRGridJob(Job):
     def check_config(cls, config):
         for key in ("steps", "checkpoint_every"):
             if config["protocol"][key] < 1:
-                raise FieldError(f"protocol.{key}: must be at least 1, got {config['protocol'][key]}")
+                raise FieldError(f"must be at least 1, got {config['protocol'][key]}", f"protocol.{key}")
 
     def run(self, task, ctx):
         cfg = task.config

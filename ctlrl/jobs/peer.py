@@ -291,7 +291,7 @@ class PeerJob(Job):
         cls.peer_of.check_config(config)
         p = config["agent"]["params"]
         if p.get("l_stl") is not None:
-            raise FieldError("agent.params.l_stl: SB3 has no Lagrangian (tau-CMDP) form; a peer cannot run it")
+            raise FieldError("SB3 has no Lagrangian (tau-CMDP) form; a peer cannot run it", "agent.params.l_stl")
 
     def run(self, task, ctx):
         (seed,) = task.seeds  # batches_seeds is false: the runner gives a peer one seed per task

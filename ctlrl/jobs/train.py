@@ -210,12 +210,13 @@ class TrainJob(Job):
         p, proto = config["agent"]["params"], config["protocol"]
         for key in ("steps", "eval_every", "checkpoint_every", "eval_episodes"):
             if proto[key] < 1:
-                raise FieldError(f"protocol.{key}: must be at least 1, got {proto[key]}")
+                raise FieldError(f"must be at least 1, got {proto[key]}", f"protocol.{key}")
         system = config["system"]
         if p.get("l_stl") is not None and not envs.lookup(system["name"]).entry.constrained(system["params"]):
             raise FieldError(
-                f"agent.params.l_stl: the Lagrangian form needs a constrained MDP (a second reward, "
-                f"Sec. 6.4); system {system['name']!r} with these params is not one"
+                f"the Lagrangian form needs a constrained MDP (a second reward, Sec. 6.4); system "
+                f"{system['name']!r} with these params is not one",
+                "agent.params.l_stl",
             )
 
     @classmethod

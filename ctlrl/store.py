@@ -17,6 +17,7 @@ import time
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from urllib.parse import quote
 
 import sqlite_utils
 
@@ -122,6 +123,16 @@ def progress(row: dict) -> tuple[float, float | None]:
     return wall, max(0.0, total - row["steps_done"]) * wall / row["steps_done"]
 
 
+def _writable(path: Path) -> bool:
+    """Whether this process can open ``path`` for writing (as root too: a read-only mount or an immutable
+    file refuses it, where permission bits would not)."""
+    try:
+        os.close(os.open(path, os.O_RDWR))
+    except OSError:
+        return False
+    return True
+
+
 class Store:
     def __init__(self, path: str | Path | None = None, create: bool = True):
         self.path = Path(path) if path is not None else default_db_path()
@@ -135,9 +146,22 @@ class Store:
             raise StoreError(
                 f"{self.path}: is a {'directory' if self.path.is_dir() else 'special file'}, not a results database"
             )
+        # a file this process cannot write (permissions, a read-only mount, chattr +i): a command that
+        # writes stops here, naming it; a reader opens it immutable, so SQLite leaves no -wal/-shm beside it
+        self.read_only = self.path.exists() and not _writable(self.path)
+        if self.read_only and create:
+            raise StoreError(
+                f"{self.path}: the results database is read-only here (it cannot be opened for writing); "
+                "point --db at a writable copy"
+            )
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            conn = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
+            if self.read_only:  # immutable only without a -wal (whose commits it would not read)
+                wal = self.path.with_name(self.path.name + "-wal").exists()
+                uri = f"file:{quote(str(self.path.resolve()))}?mode=ro" + ("" if wal else "&immutable=1")
+                conn = sqlite3.connect(uri, uri=True, timeout=60.0, isolation_level=None)
+            else:
+                conn = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
         except (OSError, sqlite3.OperationalError) as err:
             blocker = next((p for p in self.path.parents if p.exists() and not p.is_dir()), None)
             why = f"{blocker} is a file, not a directory" if blocker else (getattr(err, "strerror", None) or str(err))
@@ -146,6 +170,9 @@ class Store:
         self.db = sqlite_utils.Database(conn)
         try:
             self.db.execute("PRAGMA busy_timeout = 60000")
+            if self.read_only:
+                self._check_schema()
+                return
             if self.db.journal_mode != "wal":
                 self.db.enable_wal()
             # WAL with synchronous=NORMAL: a commit is durable against a crash of the process (what a

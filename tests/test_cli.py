@@ -355,3 +355,17 @@ def test_the_check_leaves_out_the_reference_runs_a_rerun_does_not_make():
     assert kept["runs"] == [row] and kept["failed"] == []
     # a selection at smoke competes pre-training seeds 0-2: checking everything reruns (and compares) them
     assert checking.declared(doc, cat, "smoke")["runs"] == doc["runs"]
+
+
+def test_a_read_only_database_stops_a_run_naming_it_and_still_reads(cli, monkeypatch):
+    """A database this process cannot write (a read-only mount, chattr +i: root is refused too) is exit 2
+    for a run, naming the file, and nothing is written beside it; plot and verify still read it."""
+    from ctlrl import store
+
+    assert cli("run", "chapter3-lqr", "--profile", "smoke", "-q").exit_code == 0
+    before = sorted(p.name for p in cli.db.parent.iterdir())
+    monkeypatch.setattr(store, "_writable", lambda path: False)
+    result = cli("run", "chapter3-lqr", "--profile", "smoke", "--force", "-q")
+    assert result.exit_code == 2 and str(cli.db) in result.output and "read-only" in result.output
+    assert cli("verify", "chapter3-lqr", "--profile", "smoke").exit_code == 0
+    assert {p.name for p in cli.db.parent.iterdir()} <= set(before)  # no -wal / -shm left beside it

@@ -43,10 +43,12 @@ class Summary:
 
     def line(self) -> str:
         rest = ", ".join(f"{n} {st}" for st, n in self.counts.items() if n and st != HOLDS)
-        return (
-            f"{self.counts[HOLDS]} of {self.total} hold, {self.controlled} of them failure claims with a "
-            f"holding control" + (f"; {rest}" if rest else "")
+        checked = (
+            f" ({self.controlled} of them say that something fails, each beside a positive control that works)"
+            if self.controlled
+            else ""
         )
+        return f"{self.counts[HOLDS]} of {self.total} hold{checked}" + (f"; {rest}" if rest else "")
 
     def exit_code(self, allow_missing: bool = False) -> int:
         """0 every claim holds; 1 one does not hold, its control fails, or a check broke; 3 claims without

@@ -33,6 +33,7 @@ extra_javascript:
   - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-chtml.js
 not_in_nav: |
   readings/*.md
+  journal/*.md
 validation:
   links:
     not_found: warn

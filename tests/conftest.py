@@ -173,3 +173,10 @@ def shrink(path: Path, experiment: str, variant: str, factor: int) -> None:
     if agent:
         smoke["agent"] = {**smoke.get("agent", {}), "params": {**smoke.get("agent", {}).get("params", {}), **agent}}
     path.write_text(yaml.safe_dump(data))
+
+
+def pytest_collection_modifyitems(config, items):
+    """An expensive test is slow too, so that -m 'not slow' leaves out both tiers above the quick one."""
+    for item in items:
+        if item.get_closest_marker("expensive") and not item.get_closest_marker("slow"):
+            item.add_marker(pytest.mark.slow)

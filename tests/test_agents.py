@@ -19,6 +19,7 @@ from ctlrl.jobs.train import SACJob, TD3Job
 from ctlrl.store import Store
 
 
+@pytest.mark.slow
 def test_adam_on_stacked_parameters_equals_k_separate_adams():
     torch.manual_seed(0)
     stacked = torch.nn.Parameter(torch.randn(3, 4, 5))
@@ -37,6 +38,7 @@ def test_adam_on_stacked_parameters_equals_k_separate_adams():
         torch.testing.assert_close(stacked.detach()[i], singles[i].detach(), rtol=1e-6, atol=1e-7)
 
 
+@pytest.mark.slow
 def test_adam_direct_step_is_bit_identical_to_torch_adam_step():
     """BatchedAdam calls torch's kernels directly after the first step (agents/optim.py): the fused
     group (per-member sizes a multiple of 64) and the foreach rest (an output bias, a log alpha) give
@@ -71,6 +73,7 @@ def test_members_are_initialised_independently_of_the_batch():
         torch.testing.assert_close(pa.detach()[1], pb.detach()[0])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("job", [TD3Job, SACJob])
 def test_seed_in_a_batch_of_three_matches_the_seed_alone(job):
     """200 updates of seed 1 trained with seeds 0 and 2 beside it, and alone: the same to 1e-5."""
@@ -172,6 +175,7 @@ def learn_spec(tmp_path, algo, steps=3000):
     return spec.load(path)
 
 
+@pytest.mark.expensive
 @pytest.mark.parametrize("algo", ["naf", "ddpg", "td3", "sac"])
 def test_each_algorithm_learns_the_chapter3_pendulum(tmp_path, algo):
     """Score (3.15) from (pi, 0) over 1000 steps: about -9900 hanging; learning must reach > -2000 within 3000
@@ -184,6 +188,7 @@ def test_each_algorithm_learns_the_chapter3_pendulum(tmp_path, algo):
     assert max(scores) > -2000, scores
 
 
+@pytest.mark.expensive
 def test_resume_gives_bit_identical_curves(tmp_path, monkeypatch):
     cat = learn_spec(tmp_path, "td3", steps=2000)
     runs = cat["learn-td3"].runs("paper")
@@ -335,6 +340,7 @@ def _naf_preactivation(mu_penalty: float, checkpoints=(250, 1000)) -> list[float
     return out
 
 
+@pytest.mark.slow
 def test_naf_mu_penalty_stops_the_preactivation_running_away_at_the_bound():
     free_early, free_late = _naf_preactivation(0.0)
     held_early, held_late = _naf_preactivation(0.01)
@@ -343,6 +349,7 @@ def test_naf_mu_penalty_stops_the_preactivation_running_away_at_the_bound():
     assert held_late < free_late - 0.5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("learner", ["ddpg", "sac-lagrangian"])
 def test_the_flop_account_counts_the_products_torch_counts(learner):
     """ctlrl bench's FLOP account (benchmarks/agents.py) reads each product's shapes from the profiler;
@@ -378,6 +385,7 @@ def test_the_time_split_accounts_for_the_whole_profiled_update():
     assert tuple(split) == SPLIT and all(v > 0 for v in split.values())
 
 
+@pytest.mark.slow
 def test_an_optimiser_never_imports_torch_compiler_stack():
     """torch.optim imports torch._dynamo (about 2.5 s) on its first step and state_dict; BatchedAdam avoids both."""
     script = (

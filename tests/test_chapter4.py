@@ -19,6 +19,7 @@ def _step(env, a):
     return x_before, past, r, info
 
 
+@pytest.mark.slow
 def test_lorenz_rewards_weigh_x3_as_the_text_defines_x_k():
     env = NCSEnv([0], plant="lorenz", state="latest", delays=False)
     env.reset(x0=np.array([9.0, -9.0, 18.0]))
@@ -84,6 +85,7 @@ def _judge(claim_id, results):
     return CLAIMS[claim_id].check(results, "quick")
 
 
+@pytest.mark.slow
 def test_latest_state_claims_judge_both_directions():
     learns = Synthetic(
         {
@@ -103,6 +105,7 @@ def test_latest_state_claims_judge_both_directions():
     assert not _judge("4.6-no-delay-learns", never).holds
 
 
+@pytest.mark.slow
 def test_the_tau_claims_need_short_tau_below_every_long_tau():
     good = {
         f"tau{t}": [v - 0.1, v, v + 0.1] for t, v in (("4", -9.0), ("6", -8.0), ("8", -2.3), ("10", -2.0), ("16", -2.6))
@@ -144,6 +147,7 @@ def test_a_response_claim_reads_the_last_five_seconds(settles):
     assert m.tests[0].seeds_to_decide == (8 if settles else None)
 
 
+@pytest.mark.slow
 def test_a_lorenz_response_settles_at_any_point_not_only_the_origin():
     still = _response(lambda t: [8.0 + 10 * math.exp(-t), 8.0, 27.0])
     chaotic = _response(lambda t: [10 * math.sin(3 * t), 10 * math.cos(2 * t), 25 + 8 * math.sin(t)])

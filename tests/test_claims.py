@@ -39,6 +39,7 @@ def _verdicts(results):
     return {v.claim.id: v for v in evaluate(results, "smoke")}
 
 
+@pytest.mark.slow
 def test_a_claim_about_both_algorithms_measured_on_one_is_partial(tmp_path):
     full = _verdicts(ReferenceResults(SMOKE))
     part = _verdicts(_without(tmp_path, "chapter5-sac", "chapter5-preprocess-sac"))
@@ -49,6 +50,7 @@ def test_a_claim_about_both_algorithms_measured_on_one_is_partial(tmp_path):
     assert part["5.13-td3-at-or-above-sac"].status == NO_DATA  # a comparison of the two needs both
 
 
+@pytest.mark.slow
 def test_claims_are_data_rendered_into_text():
     v = _verdicts(ReferenceResults(SMOKE))["3.6-cases-1-5-everywhere"]
     d = v.as_dict()["measurement"]
@@ -60,6 +62,7 @@ def test_claims_are_data_rendered_into_text():
         assert t["name"] in v.measured and "one seed" in v.measured
 
 
+@pytest.mark.slow
 def test_an_empty_reference_verifies_nothing_and_never_exits_0(tmp_path, cli):
     path = tmp_path / "empty.json"
     path.write_text(json.dumps({"profile": "smoke", "runs": [], "failed": []}))
@@ -68,6 +71,7 @@ def test_an_empty_reference_verifies_nothing_and_never_exits_0(tmp_path, cli):
         assert result.exit_code == 3, (extra, result.output)
 
 
+@pytest.mark.slow
 def test_missing_data_in_scope_fails_unless_allowed(tmp_path, cli):
     doc = reference.load(SMOKE)
     doc["runs"] = [r for r in doc["runs"] if r["experiment"] != "chapter3-case5"]
@@ -82,6 +86,7 @@ def test_missing_data_in_scope_fails_unless_allowed(tmp_path, cli):
     assert allowed.exit_code in (0, 1) and allowed.exit_code != 3
 
 
+@pytest.mark.slow
 def test_a_broken_check_is_an_error_not_a_result(monkeypatch):
     def broken(results, profile):
         raise IndexError("index 0 is out of bounds")
@@ -93,6 +98,7 @@ def test_a_broken_check_is_an_error_not_a_result(monkeypatch):
     assert Summary.of([v]).exit_code() == 1
 
 
+@pytest.mark.slow
 def test_a_failure_claim_holds_only_with_its_control(monkeypatch):
     fails = claims.CLAIMS["3.8-case2-does-not"]
     assert fails.control == "3.7-case1-stabilises"
@@ -129,6 +135,7 @@ def test_every_failure_claims_control_is_a_registered_claim_without_its_own_cont
     assert control.control is None
 
 
+@pytest.mark.slow
 def test_a_failed_seed_is_never_silently_dropped(tmp_path):
     """A run that failed (diverged) leaves its claim partial, naming it, whatever the survivors show."""
     doc = reference.load(SMOKE)

@@ -3,6 +3,7 @@
 import json
 from pathlib import Path
 
+import pytest
 from conftest import REPO
 
 from ctlrl import checking, reference
@@ -10,6 +11,7 @@ from ctlrl.provenance import machine_key, name_only
 from ctlrl.store import Store
 
 
+@pytest.mark.slow
 def test_list_and_show(cli):
     result = cli("list")
     assert result.exit_code == 0 and "chapter3-lqr" in result.output and "lqr" in result.output
@@ -38,6 +40,7 @@ def test_bad_options_exit_2(cli):
     assert cli("run", "chapter3-lqr", "--device", "tpu").exit_code == 2
 
 
+@pytest.mark.slow
 def test_plot_before_any_run_names_the_command(cli):
     cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
     result = cli("plot", "--fig", "lqr", "--profile", "quick")
@@ -59,6 +62,7 @@ def test_plot_before_any_run_names_the_command(cli):
     assert result.exit_code == 2 and "no figure '9.99'" in result.output
 
 
+@pytest.mark.expensive
 def test_run_plot_verify_export_check(cli, tmp_path):
     result = cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
     assert result.exit_code == 0 and "2 finished" in result.output
@@ -99,6 +103,7 @@ def test_run_plot_verify_export_check(cli, tmp_path):
     assert result.exit_code == 1 and "summary.good_fraction" in result.output
 
 
+@pytest.mark.slow
 def test_reference_export_keeps_the_files_runs_a_fresh_database_lacks(cli, tmp_path):
     ref_file = tmp_path / "ref.json"
     cli("run", "chapter3-lqr", "--variant", "nominal", "--profile", "smoke", "-q")
@@ -140,6 +145,7 @@ def test_reference_export_keeps_the_files_runs_a_fresh_database_lacks(cli, tmp_p
     assert json.loads(ref_file.read_text()) == json.loads((tmp_path / "other.json").read_text())
 
 
+@pytest.mark.slow
 def test_verify_exits_1_when_a_claim_with_data_does_not_hold(cli, tmp_path):
     cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
     cli("export", "--reference", "--profile", "smoke", "--out", tmp_path / "ref.json")
@@ -152,6 +158,7 @@ def test_verify_exits_1_when_a_claim_with_data_does_not_hold(cli, tmp_path):
     assert result.exit_code == 1 and "does not hold" in result.output
 
 
+@pytest.mark.slow
 def test_bench_json_records(cli, monkeypatch):
     monkeypatch.setenv("CTLRL_BENCH_MIN_TIME", "0.005")
     result = cli("bench", "--only", "systems", "--json")
@@ -164,6 +171,7 @@ def test_bench_json_records(cli, monkeypatch):
     assert cli("bench", "--only", "nothing").exit_code == 2
 
 
+@pytest.mark.expensive
 def test_an_experiment_that_loads_trained_networks_needs_them_first(cli):
     result = cli("run", "chapter3-plain-naf", "--variant", "rising", "--profile", "smoke", "-q", "--no-deps")
     assert result.exit_code == 2 and "ctlrl run chapter3-pretrain --variant v2 --profile smoke" in result.output
@@ -173,6 +181,7 @@ def test_an_experiment_that_loads_trained_networks_needs_them_first(cli):
     assert "2 finished" in result.output
 
 
+@pytest.mark.expensive
 def test_every_figure_is_drawn_from_the_committed_smoke_reference(cli, tmp_path):
     from ctlrl.figures import FIGURES
 
@@ -205,6 +214,7 @@ def test_without_ray_the_executor_is_a_usage_error(cli, monkeypatch):
     assert result.exit_code == 2 and "pip install -e '.[ray]'" in result.output
 
 
+@pytest.mark.slow
 def test_list_for_scripts_and_names_that_never_break(cli):
     names = cli("list", "--format", "names").output.split()
     rows = json.loads(cli("list", "--format", "json").output)
@@ -214,6 +224,7 @@ def test_list_for_scripts_and_names_that_never_break(cli):
     assert all(any(n in line for line in table.splitlines()) for n in names)
 
 
+@pytest.mark.slow
 def test_a_dry_run_prints_the_plan_and_runs_nothing(cli):
     result = cli("run", "chapter3-case1", "--variant", "reproduced", "--profile", "smoke", "--dry-run")
     assert result.exit_code == 0 and not cli.db.exists()
@@ -225,6 +236,7 @@ def test_a_dry_run_prints_the_plan_and_runs_nothing(cli):
     assert {r["status"] for r in Store(cli.db).runs()} == {"finished"} and len(Store(cli.db).runs()) == 2
 
 
+@pytest.mark.expensive
 def test_the_check_compares_with_a_name_only_machine_type_and_falls_back_to_portable(cli, tmp_path, monkeypatch):
     """A machine type stored before the CPU identity (issue 30: two "AMD EPYC" of other instruction sets
     under one key): auto compares natively with it where this machine matches it by name; where the bits
@@ -303,6 +315,7 @@ def test_status_shows_a_running_run_s_wall_so_far_and_the_time_left(cli):
     assert by_seed == {"0": ["running", "200000", "1200.0", "~40 min"], "1": ["stale", "100000", "600.0", ""]}
 
 
+@pytest.mark.slow
 def test_global_options_work_after_the_command_too(tmp_path):
     """``ctlrl status --db X`` is ``ctlrl --db X status`` (main hoists them; Typer reads them before the command)."""
     import subprocess
@@ -322,6 +335,7 @@ def test_global_options_work_after_the_command_too(tmp_path):
     assert run.returncode == 2 and str(missing) in run.stderr.replace("\n", "")
 
 
+@pytest.mark.slow
 def test_list_fits_an_80_column_terminal_without_breaking_a_name():
     """``COLUMNS=80 ctlrl list``: no line wider than 80, every experiment name whole on its row."""
     import os
@@ -343,6 +357,7 @@ def test_list_fits_an_80_column_terminal_without_breaking_a_name():
         assert any(f"│ {exp.name} " in ln for ln in lines), exp.name
 
 
+@pytest.mark.slow
 def test_the_check_leaves_out_the_reference_runs_a_rerun_does_not_make():
     """A reference keeps a run whose run id still stands after its profile dropped the seed
     (reference.merge); the check compares only what its rerun makes, the runs it loads included."""
@@ -357,6 +372,7 @@ def test_the_check_leaves_out_the_reference_runs_a_rerun_does_not_make():
     assert checking.declared(doc, cat, "smoke")["runs"] == doc["runs"]
 
 
+@pytest.mark.slow
 def test_a_read_only_database_stops_a_run_naming_it_and_still_reads(cli, monkeypatch):
     """A database this process cannot write (a read-only mount, chattr +i: root is refused too) is exit 2
     for a run, naming the file, and nothing is written beside it; plot and verify still read it."""

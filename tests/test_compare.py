@@ -18,6 +18,7 @@ def test_the_probability_of_improvement_counts_ties_half():
     assert cmp.improvement(np.ones(3), np.ones(4)) == 0.5
 
 
+@pytest.mark.slow
 def test_the_aggregates_normalise_per_task_and_bootstrap_within_tasks():
     raw = {
         "big/x": ("r", np.array([100.0, 200.0, 300.0]), np.array([0.0, 100.0, 200.0])),
@@ -32,6 +33,7 @@ def test_the_aggregates_normalise_per_task_and_bootstrap_within_tasks():
     assert cmp.aggregate(raw).iqm == agg.iqm  # seeded: the same intervals every time
 
 
+@pytest.mark.expensive
 def test_a_reference_against_itself_changes_nothing(cli):
     smoke = REPO / "results" / "reference" / "smoke"
     result = cli("compare", smoke, smoke, "--changed")

@@ -17,6 +17,7 @@ from ctlrl.store import Store
 pytestmark = pytest.mark.xdist_group("drivers")  # its module fixture is built once, on one worker (--dist loadgroup)
 
 
+@pytest.mark.slow
 def test_a_dead_driver_here_is_resumed_at_once_one_elsewhere_once_its_heartbeat_is_stale(tmp_path):
     expected = uninterrupted(tmp_path)
     db = tmp_path / "r.db"
@@ -38,6 +39,7 @@ def test_a_dead_driver_here_is_resumed_at_once_one_elsewhere_once_its_heartbeat_
     assert numbers(Store(db)) == expected
 
 
+@pytest.mark.expensive
 def test_a_driver_killed_with_sigkill_is_resumed_by_the_next_command_at_once(tmp_path):
     expected = uninterrupted(tmp_path)
     db = tmp_path / "r.db"
@@ -87,6 +89,7 @@ def computed_alone(tmp_path_factory, shared_experiments):
     return numbers(Store(db), shared_experiments)
 
 
+@pytest.mark.expensive
 @pytest.mark.parametrize("offset", [0.0, 1.0, 2.0])
 def test_two_drivers_on_one_database_never_compute_a_run_twice(tmp_path, offset, shared_experiments, computed_alone):
     """Two real drivers, the second started ``offset`` s after the first, each running the runs one after

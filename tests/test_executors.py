@@ -4,6 +4,8 @@ reported as a crash of its task and replaced for the next one."""
 import os
 from dataclasses import dataclass
 
+import pytest
+
 from ctlrl.executors import ProcessExecutor
 
 
@@ -28,6 +30,7 @@ def _run(ids, jobs=2):
     return messages
 
 
+@pytest.mark.slow
 def test_a_pool_of_two_processes_runs_six_tasks():
     messages = _run([f"t{i}" for i in range(6)])
     finished = {m[1]: m[2]["pid"] for m in messages if m[0] == "finished"}
@@ -36,6 +39,7 @@ def test_a_pool_of_two_processes_runs_six_tasks():
     assert [m[0] for m in messages].count("started") == 6
 
 
+@pytest.mark.slow
 def test_a_dead_process_is_a_crashed_task_and_the_rest_still_run():
     messages = _run(["t0", "die", "t1", "t2", "t3"])
     crashed = [m for m in messages if m[0] == "crashed"]

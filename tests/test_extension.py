@@ -115,6 +115,7 @@ def toy():
         registry.update(entries)
 
 
+@pytest.mark.slow
 def test_a_toy_plant_runs_through_list_run_plot_and_verify(toy, tmp_path):
     spec = tmp_path / "experiments.yaml"
     spec.write_text(TOY_YAML)

@@ -31,6 +31,7 @@ def _has_data(ax) -> bool:
     return bool(ax.lines or ax.collections or ax.images) and ax.get_visible() and ax.axison
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("number", sorted(FIGURES))
 def test_every_panel_with_data_has_labelled_axes(results, number):
     fig = _drawn(results, number)
@@ -49,6 +50,7 @@ def test_every_panel_with_data_has_labelled_axes(results, number):
         plt.close(fig)
 
 
+@pytest.mark.slow
 def test_a_figure_s_registered_table_is_written_beside_it(results, tmp_path):
     """Fig. 3.6's coverage (figures/chapter3.coverage_rows, registered with figure_table) comes out as a CSV
     beside the image, one row per stage-2 and LQR run the figure draws."""

@@ -11,6 +11,7 @@ from ctlrl.errors import CtlrlError
 pd = pytest.importorskip("pandas")
 
 
+@pytest.mark.expensive
 def test_a_database_loads_as_the_rows_the_csv_export_writes(cli):
     assert cli("run", "chapter4-pendulum-latest", "--profile", "smoke", "-q").exit_code == 0
     exported = cli("export", "--profile", "smoke", "--format", "csv")
@@ -25,6 +26,7 @@ def test_a_database_loads_as_the_rows_the_csv_export_writes(cli):
     assert float(match.value.iloc[0]) == float(first["value"])
 
 
+@pytest.mark.slow
 def test_a_reference_folder_loads_one_carrier_per_run():
     df = ctlrl.load("results/reference/smoke", experiment="chapter3-lqr")
     assert set(df.experiment) == {"chapter3-lqr"}

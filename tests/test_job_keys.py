@@ -105,6 +105,7 @@ def _numbers(shrunk, pretrained, tmp_path, name, experiment, variant, edit):
     return out
 
 
+@pytest.mark.expensive
 @pytest.mark.parametrize("job,block,key", KEYS)
 def test_every_chapter3_job_key_changes_what_is_stored(job, block, key, pretrained, tmp_path):
     assert (job, block, key) in CHANGES, f"{job}: no change for {block}.{key} in tests/test_job_keys.py; add one"

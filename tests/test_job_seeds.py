@@ -57,6 +57,7 @@ def _computed_inputs(pretrained: Path, path: Path, experiment: str, variant: str
     }
 
 
+@pytest.mark.expensive
 @pytest.mark.parametrize("job", sorted(ALGORITHMS))
 def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pretrained, tmp_path, monkeypatch):
     experiment, variant = _experiment_for(job)
@@ -102,6 +103,7 @@ def test_a_run_id_fixes_its_numbers_whatever_j_and_the_seeds_beside_it(job, pret
         assert s0 != s1 and first != second
 
 
+@pytest.mark.expensive
 def test_variants_batched_as_members_compute_what_each_computes_alone(tmp_path, monkeypatch):
     """chapter3-pretrain's v2, v5, v6 share a learning rate and differ in xi only: one task of three
     members (their episodes end apart, at |x2| > 15) stores what each variant run alone stores."""

@@ -153,6 +153,7 @@ def test_sac_entropy_enters_the_stl_value_only_in_pre_training(monkeypatch):
             assert torch.equal(stl_entropy, torch.zeros_like(stl_entropy))
 
 
+@pytest.mark.slow
 def test_the_initial_state_buffer_holds_draws_of_p0_and_each_episode_start():
     from ctlrl.jobs.train import SACJob, initial_observations
 
@@ -231,6 +232,7 @@ def _seed(stl, n=30, **extra):
     }
 
 
+@pytest.mark.slow
 def test_case2_sooner_is_judged_per_seed():
     from ctlrl.claims import CLAIMS
 
@@ -309,6 +311,7 @@ def test_the_trade_off_panels_average_the_seeds_that_have_a_value_and_keep_share
     plt.close(fig)
 
 
+@pytest.mark.expensive
 @pytest.mark.parametrize(
     ("experiment", "variant"),
     [("chapter6-pid", "case2")],

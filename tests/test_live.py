@@ -17,6 +17,7 @@ def half_run(cli, monkeypatch):
     return cli
 
 
+@pytest.mark.slow
 def test_watch_shows_an_unfinished_run_with_its_stored_curve(half_run):
     result = half_run("watch", "chapter4-pendulum-latest", "--profile", "smoke", "--once")
     assert result.exit_code == 0, result.output
@@ -24,6 +25,7 @@ def test_watch_shows_an_unfinished_run_with_its_stored_curve(half_run):
     assert "average_latest_reward" in result.output
 
 
+@pytest.mark.slow
 def test_plot_running_draws_what_a_plain_plot_refuses(half_run, tmp_path):
     plain = half_run("plot", "--fig", "4.6", "--profile", "smoke", "--out", tmp_path / "p")
     assert plain.exit_code == 2  # no finished run

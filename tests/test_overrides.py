@@ -20,11 +20,13 @@ def test_a_setting_enters_the_run_id_and_only_the_named_experiments_take_it():
     assert [r.id for r in same["chapter4-pendulum-latest"].runs("smoke")] == [r.id for r in plain]
 
 
+@pytest.mark.slow
 def test_a_setting_beats_the_profile(cli):
     result = cli("show", "chapter4-pendulum-latest", "--profile", "smoke", "--set", "protocol.steps=1200")
     assert result.exit_code == 0 and "steps: 1200" in result.output
 
 
+@pytest.mark.slow
 def test_run_stores_the_setting_under_its_own_run_id(cli):
     changed = spec.load().overridden(["chapter4-pendulum-latest"], ["agent.params.critic_lr=5e-4"])
     ids = {r.id for r in changed["chapter4-pendulum-latest"].runs("smoke", variants=["delays"])}

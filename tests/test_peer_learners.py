@@ -36,6 +36,7 @@ def _numbers(store: Store, run_id: str):
     return store.summary(run_id), store.curves(run_id), store.evaluations(run_id)
 
 
+@pytest.mark.expensive
 @pytest.mark.parametrize("peer", sorted(PEERS))
 def test_a_peer_stores_what_the_projects_learner_stores(tmp_path, peer):
     """The same curve metrics and the same recorded response, under the same names, as its experiment."""
@@ -55,6 +56,7 @@ def test_a_peer_stores_what_the_projects_learner_stores(tmp_path, peer):
     assert any(peer_curves[m] != own_curves[m] for m in peer_curves)  # another learner: other numbers
 
 
+@pytest.mark.expensive
 @pytest.mark.parametrize("peer", sorted(PEERS))
 def test_a_resumed_peer_continues_exactly(tmp_path, monkeypatch, peer):
     """Killed right after its first checkpoint and run again: the numbers of one uninterrupted run."""
@@ -74,6 +76,7 @@ def test_a_resumed_peer_continues_exactly(tmp_path, monkeypatch, peer):
     assert _numbers(store, run.id) == _numbers(clean, run.id)
 
 
+@pytest.mark.expensive
 def test_a_peer_computes_the_same_whatever_its_thread_count(tmp_path):
     path = _file(tmp_path, 4)
     (run,) = _runs(path, "chapter5-sac-sb3", "taud-mdp")
@@ -110,6 +113,7 @@ def test_the_peers_noise_is_the_projects_schedule_in_scaled_actions():
         own.reset()
 
 
+@pytest.mark.expensive
 def test_each_network_learns_at_its_own_rate(tmp_path):
     """SB3 has one learning rate; the peer sets the experiment's per network (actor, critic, temperature)."""
     path = _file(tmp_path, 4)

@@ -56,6 +56,7 @@ def numbers(tmp_path, name: str, mode: str, emulate: dict) -> dict:
     return {(r["experiment"], r["variant"]): (r["summary"], r["curves"], r["evaluations"]) for r in doc["runs"]}
 
 
+@pytest.mark.expensive
 def test_portable_numbers_do_not_move_on_a_weaker_cpu_while_native_ones_do(tmp_path):
     portable = numbers(tmp_path, "portable", "portable", {})
     assert numbers(tmp_path, "portable-weak", "portable", WEAKER_CPU) == portable

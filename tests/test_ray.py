@@ -73,6 +73,7 @@ def _inline(experiments_path: Path, names: list[str], variants: list[str], tmp_p
     return _INLINE[key]
 
 
+@pytest.mark.expensive
 def test_ray_stores_the_numbers_of_the_other_executors(local_ray, cli, tmp_path):
     """Chapter 3 stage 2 loads the authors' converted networks (shipped to the Ray task as bytes); Chapter 5
     trains TD3 and checkpoints (shipped back as bytes, landing in the driver's checkpoint directory)."""
@@ -106,6 +107,7 @@ def test_ray_stores_the_numbers_of_the_other_executors(local_ray, cli, tmp_path)
     assert paths and all(p.is_file() and p.is_relative_to(cli.db.parent / "checkpoints") for p in paths)
 
 
+@pytest.mark.expensive
 def test_a_killed_ray_worker_leaves_its_run_resumable_to_the_same_numbers(local_ray, cli, monkeypatch, tmp_path):
     path = _experiments(tmp_path)
     args = ("run", "chapter5-td3", "--variant", "taud-mdp", "--profile", "smoke", "--executor", "ray", "-q")
@@ -123,6 +125,7 @@ def test_a_killed_ray_worker_leaves_its_run_resumable_to_the_same_numbers(local_
     assert len(got) == 1 and all(got[k] == want[k] for k in got)
 
 
+@pytest.mark.slow
 def test_with_a_shared_artifacts_directory_checkpoints_are_written_there(local_ray, cli, tmp_path):
     shared, path = tmp_path / "shared", _experiments(tmp_path)
     result = cli(

@@ -40,6 +40,7 @@ REFERENCES = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("source", REFERENCES)
 def test_the_claims_tables_are_the_verify_output(source, monkeypatch):
     monkeypatch.chdir(REPO)
@@ -68,6 +69,7 @@ def test_the_readme_is_a_short_front_door():
         assert f"]({link})" in README and (REPO / link).is_file()
 
 
+@pytest.mark.slow
 def test_the_cross_cpu_spread_the_docs_state_is_the_smoke_references():
     page = (REPO / "docs" / "reproducibility.md").read_text()
     source = "results/reference/smoke"

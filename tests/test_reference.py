@@ -3,6 +3,8 @@ the check compares a run only with the run of its own machine type, readers say 
 
 import json
 
+import pytest
+
 from ctlrl import reference, spec
 from ctlrl.provenance import cpu_identity, machine_key, machine_label
 from ctlrl.reference import ReferenceResults
@@ -31,6 +33,7 @@ def doc(machines: dict, runs: list[dict]) -> dict:
     return {"format": 2, "profile": "smoke", "machines": machines, "runs": runs, "failed": []}
 
 
+@pytest.mark.slow
 def test_an_export_on_one_machine_type_keeps_every_other_machine_types_runs():
     existing = doc({KA: A, KB: B}, [run("nominal", KA, 0.1), run("nominal", KB, 0.2), run("matched", KB, 0.3)])
     fresh = doc({KA: A}, [run("nominal", KA, 0.5)])  # machine A exports its rerun of nominal
@@ -45,6 +48,7 @@ def test_an_export_on_one_machine_type_keeps_every_other_machine_types_runs():
     assert counts["dropped"] == 1 and [r["variant"] for r in merged["runs"]] == ["nominal"]
 
 
+@pytest.mark.slow
 def test_the_check_compares_each_run_only_with_its_own_machine_types_run():
     ref = doc({KA: A, KB: B}, [run("nominal", KA, 0.1), run("nominal", KB, 0.2)])
     compared, diffs = reference.compare(ref, doc({KA: A}, [run("nominal", KA, 0.1)]))
@@ -55,6 +59,7 @@ def test_the_check_compares_each_run_only_with_its_own_machine_types_run():
     assert reference.compare(ref, doc({machine_key(C): C}, [run("nominal", machine_key(C), 0.1)])) == ([], [])
 
 
+@pytest.mark.slow
 def test_readers_take_the_files_main_machine_where_both_have_a_run_and_say_so(tmp_path):
     path = tmp_path / "ref.json"
     path.write_text(
@@ -129,6 +134,7 @@ def test_the_packed_file_gives_back_every_bit(tmp_path):
     assert path.read_bytes()[:6] == b"\xfd7zXZ\x00"
 
 
+@pytest.mark.slow
 def test_one_run_per_seed_carries_arrays_the_others_are_checked_by_digest(tmp_path):
     """The main machine's run keeps its arrays; another machine type's run of the same seed keeps its summary
     and a digest per array: the check still finds a changed value there, and names the array."""
@@ -150,6 +156,7 @@ def test_one_run_per_seed_carries_arrays_the_others_are_checked_by_digest(tmp_pa
     assert any("good_fraction" in d and "0.15" in d for d in reference.compare(stored, summary)[1])
 
 
+@pytest.mark.slow
 def test_later_seeds_keep_only_the_curves_figures_and_claims_read(tmp_path):
     """chapter3-varying's later seeds keep ||x|| (reference.SEED_CURVES): Figs 3.10/3.11 and their claims come
     out the same from the thinned file as from the full one, and the check still sees a moved value."""
@@ -193,6 +200,7 @@ def _lqr_and_grid_doc(score: float) -> dict:
     return doc({KA: A}, [run("nominal", KA, score), grid])
 
 
+@pytest.mark.slow
 def test_an_export_of_one_experiment_rewrites_only_its_file(tmp_path):
     """A reference folder holds one file per experiment: writing a document in which one experiment's runs
     changed rewrites that file alone; every other file keeps its bytes and is not written at all."""
@@ -221,6 +229,7 @@ def test_a_folder_drops_the_file_of_an_experiment_gone_from_the_document(tmp_pat
     assert [p.name for p in reference.folder_files(folder)] == ["chapter3-lqr.ref.xz"]
 
 
+@pytest.mark.slow
 def test_the_committed_folders_read_as_one_reference():
     """Every committed profile is a folder; it reads as one document of one profile."""
     for profile in ("smoke", "quick", "paper"):

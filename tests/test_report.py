@@ -4,6 +4,7 @@ its images exist, are readable and sized for the web; with the docs extra, the s
 import re
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -34,6 +35,7 @@ def monkeypatch_module():
     mp.undo()
 
 
+@pytest.mark.slow
 def test_the_committed_pages_are_what_the_report_writes_now(generated):
     pages = sorted(p.name for p in generated.glob("*.md"))
     assert pages == ["chapter3.md", "chapter4.md", "chapter5.md", "chapter6.md", "index.md"]
@@ -58,17 +60,19 @@ def test_every_figure_the_project_draws_is_on_a_page_with_a_readable_image():
             assert min(im.size) > 100
 
 
+@pytest.mark.slow
 def test_a_reading_is_included_as_written(generated):
     reading = (REPO / "docs" / "readings" / "chapter6.md").read_text().strip()
     assert reading in (generated / "chapter6.md").read_text()
 
 
+@pytest.mark.slow
 def test_the_site_builds_with_strict_links(tmp_path):
     pytest.importorskip("mkdocs")
     shutil.copytree(REPO / "docs", tmp_path / "docs")
     shutil.copy(REPO / "mkdocs.yml", tmp_path / "mkdocs.yml")
     proc = subprocess.run(
-        ["mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
         cwd=tmp_path,
         capture_output=True,
         text=True,

@@ -4,6 +4,7 @@ the run recorded when it finished (the same initial state and length), and write
 import csv
 
 import numpy as np
+import pytest
 
 from ctlrl.store import Store
 
@@ -14,6 +15,7 @@ def _finished(cli, experiment: str, variant: str | None = None) -> str:
     return Store(cli.db).runs(experiment=experiment, status="finished")[0]["id"]
 
 
+@pytest.mark.slow
 def test_a_rollout_from_the_evaluation_state_is_the_response_the_run_recorded(cli, tmp_path):
     run_id = _finished(cli, "chapter4-pendulum-latest", "delays")
     result = cli("rollout", run_id, "--x0", "pi, 0", "--out", tmp_path)
@@ -27,6 +29,7 @@ def test_a_rollout_from_the_evaluation_state_is_the_response_the_run_recorded(cl
     assert (tmp_path / f"rollout-{run_id}.png").stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_a_rollout_of_a_chosen_state_and_length(cli, tmp_path):
     run_id = _finished(cli, "chapter4-pendulum-latest", "delays")
     result = cli("rollout", run_id, "--x0", "pi/2, 1", "--steps", "50", "--out", tmp_path)
@@ -36,6 +39,7 @@ def test_a_rollout_of_a_chosen_state_and_length(cli, tmp_path):
     assert len(rows) == 51 and float(rows[0]["state0"]) == np.pi / 2 and float(rows[0]["state1"]) == 1.0
 
 
+@pytest.mark.slow
 def test_bad_rollouts_exit_2_naming_the_cause(cli, tmp_path):
     run_id = _finished(cli, "chapter4-pendulum-latest", "delays")
     for args, named in (

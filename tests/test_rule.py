@@ -44,6 +44,7 @@ def test_one_seed_on_a_side_is_undecided_whatever_the_number():
     assert r.exact("lqr", 100.0, 0.5).status == r.HOLDS  # no seed moves an exact number
 
 
+@pytest.mark.slow
 def test_a_bounded_mean_or_difference_cuts_its_interval_to_the_range_and_never_moves_a_verdict():
     """6.11 at quick read a correlation as 0.97 [0.88, 1.06]: a mean (or difference) of a quantity with a range
     reports its interval cut to it, and because the threshold lies inside the range the verdict and the seeds
@@ -95,6 +96,7 @@ def test_the_seeds_to_decide_are_the_first_n_with_an_80_percent_chance_of_decidi
     assert r.mean("m", {0: 0.5, 1: 0.4, 2: 0.6}, 0.5).seeds_to_decide is None  # the mean on the threshold
 
 
+@pytest.mark.expensive
 def test_the_seeds_to_decide_equal_a_scan_of_every_n_and_the_quantile_the_full_bisection():
     """seeds_to_decide bisects over n (the chance of deciding grows with n for a mean or difference) and
     t_quantile stops halving once its ends stop moving: the same numbers as scanning n = 2, 3, ... and as
@@ -142,6 +144,7 @@ def test_a_flatness_claim_no_longer_fails_more_easily_with_more_seeds():
     assert many.status == r.HOLDS and few.interval[1] >= many.interval[1]
 
 
+@pytest.mark.slow
 def test_verify_json_carries_per_seed_values_and_an_interval_for_every_measured_claim(cli):
     import json
 
@@ -166,6 +169,7 @@ def test_verify_json_carries_per_seed_values_and_an_interval_for_every_measured_
                     assert len(t["per_seed"]) >= 2 and len(t.get("baseline_per_seed", [0, 0])) >= 2, c["id"]
 
 
+@pytest.mark.slow
 def test_6_5_is_read_from_its_runs_and_the_kappa_bound_is_shown_beside():
     """Issue 43: a budget no longer replaces what 6.5 measures (before: 'out of budget' at quick whatever the
     runs did); the bound is context: quick's 3e5 steps - 1e4 allow kappa <= e^(1e-5 * 290000) = 18."""
@@ -213,6 +217,7 @@ def test_a_figure_band_is_the_interval_the_verdicts_read():
         plt.close(f)
 
 
+@pytest.mark.slow
 def test_the_quantiles_agree_with_scipy_at_real_degrees_of_freedom():
     stats = pytest.importorskip("scipy.stats")
     for df in (1.3, 2.0, 2.7, 4.5, 17.0, 250.0):

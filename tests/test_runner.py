@@ -4,6 +4,8 @@ import copy
 import os
 import time
 
+import pytest
+
 from ctlrl import reference, runner, spec
 from ctlrl.store import Store
 
@@ -27,6 +29,7 @@ def uninterrupted(tmp_path):
     return numbers(store)
 
 
+@pytest.mark.slow
 def test_finished_runs_are_skipped_by_config_hash(tmp_path):
     store = Store(tmp_path / "r.db")
     first = runner.plan(store, smoke_runs())
@@ -38,6 +41,7 @@ def test_finished_runs_are_skipped_by_config_hash(tmp_path):
     assert len(forced.runs) == 2
 
 
+@pytest.mark.expensive
 def test_killed_worker_resumes_to_the_same_numbers(tmp_path, monkeypatch):
     expected = uninterrupted(tmp_path)
     store = Store(tmp_path / "r.db")
@@ -57,6 +61,7 @@ def test_killed_worker_resumes_to_the_same_numbers(tmp_path, monkeypatch):
     assert numbers(store) == expected
 
 
+@pytest.mark.slow
 def test_ctrl_c_marks_interrupted_and_the_same_command_resumes(cli, tmp_path, monkeypatch):
     expected = uninterrupted(tmp_path)
     monkeypatch.setenv("CTLRL_FAULT", "interrupt@4")
@@ -70,6 +75,7 @@ def test_ctrl_c_marks_interrupted_and_the_same_command_resumes(cli, tmp_path, mo
     assert numbers(Store(cli.db)) == expected
 
 
+@pytest.mark.slow
 def test_diverging_run_is_stored_as_failed(cli, experiments, shipped):
     exp = shipped["experiments"]["chapter3-lqr"]
     exp["grid"] = {"xi1": [-50.0], "xi2": [5.5]}  # negative damping: the state overflows
@@ -99,6 +105,7 @@ def _twin_catalog(experiments, shipped):
     return spec.load(experiments(shipped))
 
 
+@pytest.mark.slow
 def test_the_same_computation_under_another_name_runs_once(tmp_path, experiments, shipped):
     cat = _twin_catalog(experiments, shipped)
     source, twin = cat["chapter3-lqr"].runs("smoke"), cat["chapter3-lqr-twin"].runs("smoke")
@@ -121,6 +128,7 @@ def test_the_same_computation_under_another_name_runs_once(tmp_path, experiments
     assert all(os.path.isfile(store.latest_checkpoint(t.id)["path"]) for t in twin)
 
 
+@pytest.mark.slow
 def test_a_finished_twin_is_copied_without_running(tmp_path, experiments, shipped):
     cat = _twin_catalog(experiments, shipped)
     store = Store(tmp_path / "r.db")
@@ -136,6 +144,7 @@ def test_a_finished_twin_is_copied_without_running(tmp_path, experiments, shippe
     assert not waiting.tasks and "running in another process" in waiting.skipped[0][1]
 
 
+@pytest.mark.slow
 def test_schema_1_database_is_migrated_with_work_keys(tmp_path):
     db = tmp_path / "r.db"
     store = Store(db)
@@ -177,6 +186,7 @@ def test_independent_experiments_share_a_stage():
     assert [{r.experiment for r in st} for st in alone] == [{"chapter3-case1"}]
 
 
+@pytest.mark.slow
 def test_more_processes_than_cores_is_warned_about(tmp_path, monkeypatch):
     store = Store(tmp_path / "r.db")
     both = runner.plan(store, smoke_runs(), jobs=2)

@@ -165,6 +165,7 @@ ALGO_KEYS = [(algo, key) for algo, job in sorted(ALGORITHM_JOBS.items()) for key
 PROTOCOL_KEYS = sorted(TrainJob.protocol)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algo,key", ALGO_KEYS)
 def test_every_algorithm_key_changes_the_first_steps(algo, key):
     job = ALGORITHM_JOBS[algo]

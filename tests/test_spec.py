@@ -82,6 +82,7 @@ def test_profile_that_changes_the_method(experiments, shipped):
     assert "only sizes" in e.message and "would change the method" in e.message
 
 
+@pytest.mark.slow
 def test_a_variant_profile_applies_after_the_experiments_and_changes_sizes_only(experiments, shipped):
     cat = spec.load()
     resolve = cat["chapter6-phi1"].resolve
@@ -158,6 +159,7 @@ def test_angles_parse_without_eval():
         parse_angle("__import__('os')")
 
 
+@pytest.mark.slow
 def test_config_hash_changes_with_config_not_with_description(experiments, shipped):
     a = spec.load(experiments(shipped))["chapter3-lqr"].runs("quick")
     shipped["experiments"]["chapter3-lqr"]["description"] = "changed words"
@@ -173,6 +175,7 @@ def test_seed_text():
     assert spec.parse_seeds(3) == [0, 1, 2]
 
 
+@pytest.mark.slow
 def test_loading_specs_and_the_cli_imports_no_torch_numba_or_matplotlib():
     """Specs are data: `ctlrl list`, `show`, `status` and `--help` must not pay for the learners (issue 13)."""
     import subprocess

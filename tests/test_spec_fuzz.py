@@ -4,6 +4,7 @@ list, a mapping, a string, a number or null) and feeds the result to both comman
 
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
@@ -29,6 +30,7 @@ def _mutate(lines: list[str], kind: str, i: int, value: str) -> list[str]:
     return out
 
 
+@pytest.mark.expensive
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(
     st.lists(
@@ -99,6 +101,7 @@ PATH_ARGUMENTS = [
 ]
 
 
+@pytest.mark.slow
 def test_every_path_argument_given_a_bad_path_exits_2_naming_it_and_writes_nothing(tmp_path, monkeypatch):
     import pytest
 

@@ -33,6 +33,7 @@ def test_every_selection_scores_on_the_system_its_candidates_trained_on(selectio
         ]
 
 
+@pytest.mark.slow
 def test_the_kept_network_is_the_best_candidate_on_its_own_system(pretrained, tmp_path, monkeypatch):
     work = tmp_path / "w"
     shutil.copytree(pretrained, work)
@@ -59,6 +60,7 @@ def test_the_kept_network_is_the_best_candidate_on_its_own_system(pretrained, tm
     assert pretrain_seeds == {0, 1, 2}
 
 
+@pytest.mark.slow
 def test_a_diverged_candidate_is_left_out_of_the_selection(pretrained, tmp_path, monkeypatch):
     """A pre-training run that diverged (stored failed, jobs.Diverged) cannot be selected: the other
     candidates compete as before and the selection counts it; a candidate that failed otherwise still

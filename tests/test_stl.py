@@ -221,6 +221,7 @@ def test_batched_equals_per_trajectory_and_text_round_trips(phi, batch):
 sub_bodies = st.sampled_from(["x >= 0", "x <= 0.5 & y >= -1", "!(y > 1)", "x + y < 0.25"])
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None)
 @given(
     st.lists(st.tuples(st.sampled_from("GF"), st.integers(0, 6), sub_bodies), min_size=1, max_size=3),

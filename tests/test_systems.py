@@ -280,6 +280,7 @@ def test_xi_pendulum_spread_starts_draw_per_element_and_yield_to_an_explicit_x0(
     assert set(batch.streams()) == {"x0"} and XiPendulumEnv([0], xi=(1.0, 5.0)).streams() == {}
 
 
+@pytest.mark.slow
 def test_the_rk4_kernel_is_compiled_once_then_loaded_from_numba_s_cache_in_a_new_process():
     """A closure kernel missed numba's disk cache in every process (about 10 s each); the module-level one hits."""
     script = (

@@ -116,6 +116,7 @@ def test_a_p_value_below_005_exactly_when_a_test_is_decided():
         assert (s.p_value < 0.05) == (s.status != UNDECIDED), k
 
 
+@pytest.mark.slow
 def test_every_claim_can_reach_both_verdicts_with_the_seeds_its_profile_gives():
     """Decidable by design: with the registered seed count (or, where a test is not registered, the seeds it
     reads), every seed passing by a margin must give `holds` and every seed failing `does not hold`. Before:
@@ -179,6 +180,7 @@ def test_seeds_declared_but_not_stored_make_a_claim_partial():
     assert m.missing == ("the other case of seed 2",)
 
 
+@pytest.mark.slow
 def test_a_control_without_data_leaves_a_failure_claim_undecided(monkeypatch):
     """Before: a holding failure claim whose control had no data read `control fails` (exit 1)."""
 
@@ -231,6 +233,7 @@ def test_the_family_keeps_what_benjamini_hochberg_keeps():
     assert fam["a"] == HOLDS and fam["b"] == UNDECIDED and fam["c"] == UNDECIDED
 
 
+@pytest.mark.slow
 def test_plan_prints_a_schedule_within_its_budget_and_as_json(tmp_path, monkeypatch):
     """`ctlrl plan --profile quick --budget 20`: tasks within the budget, each with its command, cost and the
     registered claims it helps decide; --json the same as data."""
@@ -253,6 +256,7 @@ def test_plan_prints_a_schedule_within_its_budget_and_as_json(tmp_path, monkeypa
     assert text.exit_code == 0 and "core-hours" in text.output and not db.exists()
 
 
+@pytest.mark.slow
 def test_careless_scope_and_seed_input_exits_2(tmp_path, monkeypatch):
     """Issue 47's probes: `verify --chapter 9` exited 3 (missing data) and `run --seeds 3-1` exited 0
     having run nothing; both are bad input."""

@@ -21,6 +21,6 @@ from . import envs  # noqa: F401  (registers the systems, and each as a Gymnasiu
 
 def load(source, profile=None, experiment=None):
     """Stored results as a pandas DataFrame, one row per number (ctlrl/frames.py; the ``frames`` extra)."""
-    from .frames import load as load_frame
+    from .frames import load as load_frame  # here: `import ctlrl` stays light (no store, no pandas)
 
     return load_frame(source, profile, experiment)

@@ -17,6 +17,9 @@ from pathlib import Path
 
 from . import reference as ref
 from .errors import CtlrlError
+from .spec import DEFAULT_PROFILE
+from .spec import load as load_catalog
+from .store import Store
 
 INSTALL = "ctlrl.load needs pandas: pip install -e '.[frames]'"
 
@@ -30,10 +33,6 @@ def load(source: str | Path, profile: str | None = None, experiment: str | None 
         raise CtlrlError(INSTALL) from None
     path = Path(source)
     if path.suffix == ".db":
-        from .spec import DEFAULT_PROFILE
-        from .spec import load as load_catalog
-        from .store import Store
-
         if not path.is_file():
             raise CtlrlError(f"{path}: no results database there")
         store = Store(path, create=False)

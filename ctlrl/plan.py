@@ -22,6 +22,7 @@ from pathlib import Path
 
 from .claims import CLAIMS, FAILS, HOLDS, evaluate, registry
 from .results import Recording
+from .runner import seconds_per_step
 
 BENCH_DIR = Path("results") / "bench"
 
@@ -124,7 +125,7 @@ def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[
 
 def _missing_inputs(catalog, profile: str, spec, stored: dict, found: set) -> None:
     """Add to ``found`` every input run of ``spec`` (and of its inputs) that ``stored`` lacks."""
-    for e, v, s in spec.job.requires(spec.config):
+    for e, v, s in spec.algorithm.requires(spec.config):
         if (e, v, s) in found or s in stored.get((e, v), set()):
             continue
         found.add((e, v, s))
@@ -165,8 +166,6 @@ def plan(catalog, results, profile: str, budget: float = math.inf, store=None, r
         algo = cfg["agent"]["algo"]
         per_step = None
         if store is not None:
-            from .runner import seconds_per_step  # the runner's progress bars are not needed to plan
-
             per_step = seconds_per_step(store, e, profile)
         if per_step:  # a stored run's wall per step is its task's (3 seeds batched, mostly): scaled by seeds / 3
             hours, source = per_step * steps * max(1.0, len(seeds) / 3) / 3600, "stored wall time"

@@ -11,6 +11,8 @@ from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 
+from .arithmetic import libc
+
 PACKAGES = ("ctlrl", "numpy", "torch", "gymnasium", "sqlite-utils", "matplotlib", "typer", "pyyaml")
 
 
@@ -126,8 +128,6 @@ def machine_type(arithmetic: str = "native") -> dict[str, str]:
     }
     if arithmetic == "native":
         return {**common, "cpu": cpu_model(), **cpu_identity()}
-    from .arithmetic import libc
-
     return {**common, "arithmetic": arithmetic, "libc": libc()}
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from . import claims as cl
 from .errors import UsageError
 
 
@@ -39,8 +40,6 @@ def write_claim_blocks(into: Path, verdicts, profile: str, from_file: Path | Non
     """Replace ``into``'s blocks of this source (the claims table, the per-chapter table) with the verdicts'
     tables, links relative to ``into``; the names of the blocks written (a UsageError when it has none)."""
     import os
-
-    from . import claims as cl
 
     tables = {
         claims_block(profile, from_file): cl.markdown(verdicts, profile, results.source, results),

@@ -118,6 +118,7 @@ def pack(data: dict) -> bytes:
 
 
 def unpack(raw: bytes) -> dict:
+    """The document of a packed reference file's bytes (``pack``'s inverse)."""
     raw = lzma.decompress(raw)
     if not raw.startswith(MAGIC):
         raise ValueError("an xz stream, but not a packed ctlrl reference")
@@ -697,9 +698,11 @@ class ReferenceResults:
         return ", ".join(f"{label(k)} ({n} runs)" for k, n in sorted(self.used.items(), key=lambda kv: -kv[1]))
 
     def experiments(self, profile: str) -> set[str]:
+        """The experiments with runs at ``profile`` (none at another profile: a file holds one)."""
         return {r["experiment"] for r in self._runs} if self.data.get("profile") == profile else set()
 
     def failures(self, experiment: str, profile: str) -> list[dict]:
+        """The failed runs of ``experiment`` at ``profile`` that no finished run of the same key replaced."""
         if self.data.get("profile") != profile:
             return []
         done = {(r["experiment"], r["variant"], r["seed"]) for r in self._runs}
@@ -710,6 +713,7 @@ class ReferenceResults:
         ]
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
+        """The finished runs of ``experiment`` at ``profile``, one machine type each (the file's main one first)."""
         if self.data.get("profile") != profile:
             return []
         out = []

@@ -17,7 +17,9 @@ from pathlib import Path
 import yaml
 
 from . import claims as cl
+from . import plan as pl
 from .figures import FIGURES, FigureDef, MissingRuns, drawn, file_stem, render
+from .figures.chapter6 import pretrain_end
 from .results import Results
 
 WEB_DPI = 60  # the report's images: a page of 10 figures loads in well under a second
@@ -40,8 +42,6 @@ def figure_notes(number: str, caption: str | None, results: Results, profile: st
     """What the dissertation's caption says that this figure does not: its colours (here the legend's), and
     K_pre, the end of pre-training, at this profile (Chapter 6: pre-training updates plus the steps before
     updates begin, in environment steps, as the figure's dotted line; figures/chapter6.pretrain_end)."""
-    from .figures.chapter6 import pretrain_end
-
     notes = []
     if caption and COLOURS.search(caption):
         notes.append("the colours are the legend's, not the dissertation's")
@@ -147,8 +147,6 @@ def index(results: Results, profile: str, source: str, pages: dict[int, list[Fig
 def decide_section(results: Results, profile: str, verdicts: list[cl.Verdict]) -> list[str]:
     """What would decide each open claim: its registered seeds (claims/registered.yaml), the way it leans,
     and the core-hours of the runs it still needs (``ctlrl plan``'s estimate)."""
-    from . import plan as pl
-
     need = pl.budgets(pl.plan(results.catalog, results, profile))
     open_ = [v for v in verdicts if v.status in (cl.UNDECIDED, cl.PARTIAL) and v.claim.id in need]
     if not open_:

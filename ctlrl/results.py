@@ -14,7 +14,8 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from .errors import CtlrlError
-from .provenance import machine_key
+from .provenance import machine_key, run_machine
+from .spec import load
 from .stats import CONFIDENCE, t_quantile
 from .store import Store
 
@@ -36,6 +37,8 @@ class MissingRuns(CtlrlError):
 
 @dataclass
 class RunResult:
+    """One finished run as figures and claims read it: its config, summary, curves and evaluations."""
+
     experiment: str
     variant: str
     profile: str
@@ -49,6 +52,7 @@ class RunResult:
     machine: str = ""  # provenance.machine_key of the machine type that computed it
 
     def curve(self, metric: str) -> tuple[np.ndarray, np.ndarray]:
+        """(steps, values) of ``metric``'s curve; empty arrays where the run has none."""
         rows = self.curves.get(metric, [])
         return np.array([s for s, _ in rows], dtype=int), np.array([v for _, v in rows], dtype=float)
 
@@ -61,13 +65,17 @@ class RunResult:
         return v
 
     def evaluation(self, metric: str) -> np.ndarray:
+        """The per-grid-point values of ``metric`` (empty where the run has none)."""
         return np.asarray(self.metrics.get(metric, []), dtype=float)
 
     def axis(self, name: str) -> np.ndarray:
+        """The grid points' values on axis ``name`` (empty where the run has none)."""
         return np.asarray(self.points.get(name, []), dtype=float)
 
 
 class Results(Protocol):
+    """What figures and claims read: a database's runs (StoreResults) or a reference's (ReferenceResults)."""
+
     source: str
     catalog: Catalog  # the experiments these results are read against: which figure draws which, labels
 
@@ -82,8 +90,7 @@ class Results(Protocol):
 
 
 def default_catalog():
-    from .spec import load
-
+    """The experiments file's catalog (spec.load), for results read without one."""
     return load()
 
 
@@ -120,8 +127,6 @@ class StoreResults:
 
     def machine(self, row: dict) -> dict:
         """The machine type a row was computed on (rows before schema 4: this machine's, as exports assumed)."""
-        from .provenance import run_machine
-
         return json.loads(row["machine"]) if row.get("machine") else run_machine(self.execution)
 
     def _rows(self, experiment: str | None, profile: str) -> list[dict]:
@@ -129,6 +134,7 @@ class StoreResults:
         return sorted((r for r in rows if self._current(r)), key=lambda r: (r["experiment"], r["variant"], r["seed"]))
 
     def experiments(self, profile: str) -> set[str]:
+        """The experiments with finished runs at ``profile``."""
         return {row["experiment"] for row in self._rows(None, profile)}
 
     def failures(self, experiment: str, profile: str) -> list[dict]:
@@ -140,6 +146,7 @@ class StoreResults:
         ]
 
     def runs(self, experiment: str, profile: str) -> list[RunResult]:
+        """The finished runs of ``experiment`` at ``profile``, with their curves and evaluations."""
         out = []
         for row in self._rows(experiment, profile):
             points, metrics = self.store.evaluations(row["id"])
@@ -194,6 +201,7 @@ class Recording:
         self._results, self._seen = results, seen
 
     def runs(self, experiment: str, profile: str):
+        """The runs, each remembering which of its values a reader looked at."""
         return [_Watched(r, self._seen) for r in self._results.runs(experiment, profile)]
 
     def __getattr__(self, name):
@@ -201,6 +209,7 @@ class Recording:
 
 
 def require(results: Results, experiment: str, profile: str) -> list[RunResult]:
+    """The runs of ``experiment`` at ``profile``; MissingRuns naming the command that makes them when none."""
     runs = results.runs(experiment, profile)
     if not runs:
         raise MissingRuns([experiment], profile, results.source)
@@ -286,6 +295,7 @@ def first_means(runs: list[RunResult], metric: str, n: int) -> np.ndarray:
 
 
 def by_variant(runs: list[RunResult]) -> dict[str, list[RunResult]]:
+    """The runs grouped by variant, in their order."""
     out: dict[str, list[RunResult]] = {}
     for r in runs:
         out.setdefault(r.variant, []).append(r)

@@ -15,6 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .algorithms import ALGORITHMS
+from .algorithms.peer import PeerAlgorithm
+from .algorithms.train import TrainAlgorithm
 from .errors import CtlrlError
 from .schema import FieldError, parse_angle
 
@@ -49,9 +52,8 @@ def rollout(store, run_id: str, x0: list[float] | None = None, steps: int = 0, d
 
     import torch
 
-    from .jobs import ALGORITHMS
-    from .jobs.peer import PeerJob, PeerTrainer, _Policy
-    from .jobs.train import TrainJob, evaluator
+    from .jobs.peer import PeerTrainer, _Policy  # the run code and torch: not at the CLI's start
+    from .jobs.train import evaluator
 
     row = store.run(run_id)
     if row is None:
@@ -59,22 +61,22 @@ def rollout(store, run_id: str, x0: list[float] | None = None, steps: int = 0, d
     if row["status"] != "finished":
         raise CtlrlError(f"run {run_id} is {row['status']}: only a finished run's final policy is stored")
     config, seed = json.loads(row["config"]), int(row["seed"])
-    job = ALGORITHMS[config["agent"]["algo"]]
-    if not issubclass(job, TrainJob | PeerJob):
+    algorithm = ALGORITHMS[config["agent"]["algo"]]
+    if not issubclass(algorithm, TrainAlgorithm | PeerAlgorithm):
         raise CtlrlError(
-            f"run {run_id} is a {job.name!r} run: rollout loads a trained policy (naf, ddpg, td3, sac, sb3-*)"
+            f"run {run_id} is a {algorithm.name!r} run: rollout loads a trained policy (naf, ddpg, td3, sac, sb3-*)"
         )
     ckpt = store.latest_checkpoint(run_id)
     if ckpt is None or not Path(ckpt["path"]).is_file():
         raise CtlrlError(f"run {run_id}: its final checkpoint is not on this machine ({ckpt and ckpt['path']})")
     state = torch.load(ckpt["path"], weights_only=True)["job"]
     protocol = {**config["protocol"], "eval_episodes": 1, "eval_x0": list(x0 or []), "eval_steps": steps}
-    if issubclass(job, PeerJob):
-        trainer = PeerTrainer(job, config, seed, device)
+    if issubclass(algorithm, PeerAlgorithm):
+        trainer = PeerTrainer(algorithm, config, seed, device)
         trainer.load(state)
         policy = _Policy(trainer.model)
     else:
-        trainer = job().build(config, [seed], device)
+        trainer = algorithm.job().build(config, [seed], device)
         trainer.load(state)
         policy = trainer.agent
     try:

@@ -171,7 +171,7 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
                 fresh.setdefault(_batch(r), []).append(r)
     groups = []
     for runs in fresh.values():  # a job that cannot batch its seeds gets one task per seed
-        groups.extend([runs] if runs[0].job.batches_seeds(runs[0].config) else [[r] for r in runs])
+        groups.extend([runs] if runs[0].algorithm.batches_seeds(runs[0].config) else [[r] for r in runs])
     while groups and len(groups) + len(out.tasks) < jobs and max(len(g) for g in groups) > 1:
         biggest = max(range(len(groups)), key=lambda i: len(groups[i]))
         groups[biggest : biggest + 1] = _split(groups[biggest], 2)
@@ -185,8 +185,8 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
 
 
 def _batch(spec: RunSpec) -> tuple[str, str]:
-    """The runs that may share a task: one experiment's runs with the same ``Job.batch_key``."""
-    return spec.experiment, spec.job.batch_key(spec.config)
+    """The runs that may share a task: one experiment's runs with the same ``Algorithm.batch_key``."""
+    return spec.experiment, spec.algorithm.batch_key(spec.config)
 
 
 def _label(run: dict) -> str:
@@ -200,7 +200,7 @@ def _inputs(store: Store, spec: RunSpec) -> dict[str, dict]:
     out = {}
     for key, run_id in spec.config.get("inputs", {}).items():
         row = store.run(run_id)
-        if row and row["status"] == "failed" and spec.job.takes_diverged_inputs and _diverged(row):
+        if row and row["status"] == "failed" and spec.algorithm.takes_diverged_inputs and _diverged(row):
             out[key] = {"run": row["id"], "diverged": row["error"].splitlines()[0]}
             continue
         ckpt = store.latest_checkpoint(run_id) if row and row["status"] == "finished" else None

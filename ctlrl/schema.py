@@ -93,6 +93,7 @@ class Field:
     added: bool = False  # added to a schema after runs were stored: left out of the run id at its default
 
     def validate(self, value: Any) -> Any:
+        """The value checked and normalised (its type's or ``check``'s rule); FieldError when it does not fit."""
         if self.check is not None:
             return self.check(value)
         value = _check_type(self.kind, value)
@@ -133,11 +134,12 @@ def resolve_params(schema: Schema, given: dict, where: str) -> dict:
 
 DECLARED: dict[tuple[str, str], Schema] = {}
 """The parameter schemas of every algorithm and system by (block, name): ("agent", algo) from each job class
-(jobs.Job.__init_subclass__), ("system", name) from envs.registry.register. identity.py reads them here, so
+(algorithms.Algorithm.__init_subclass__), ("system", name) from envs.registry.register. identity.py reads them here, so
 that the run id depends on the declarations, not on the code that runs them."""
 
 
 def declare(block: str, name: str, params: Schema) -> None:
+    """Register the params schema of ``name`` in ``block`` ('agent' or 'system'), which run ids read."""
     DECLARED[(block, name)] = params
 
 
@@ -147,6 +149,7 @@ def declared(block: str, name: str) -> Schema:
         return DECLARED[(block, name)]
     except KeyError:
         known = (
-            ", ".join(sorted(n for b, n in DECLARED if b == block)) or "(none yet: importing ctlrl.jobs declares them)"
+            ", ".join(sorted(n for b, n in DECLARED if b == block))
+            or "(none yet: importing ctlrl.algorithms declares them)"
         )
         raise KeyError(f"no {block} {name!r} is declared; declared: {known}") from None

@@ -18,10 +18,10 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .envs import SYSTEMS
+from .algorithms import ALGORITHMS, Algorithm
+from .envs import SYSTEMS, System
 from .errors import CtlrlError, UsageError
 from .identity import config_hash, work_key
-from .jobs import ALGORITHMS
 from .schema import FieldError, resolve_params
 
 PROFILES = ("smoke", "quick", "paper")
@@ -68,14 +68,17 @@ class RunSpec:
 
     @property
     def algo(self) -> str:
+        """The algorithm's name (``agent.algo``)."""
         return self.config["agent"]["algo"]
 
     @property
-    def job(self):
+    def algorithm(self):
+        """The algorithm's declaration (algorithms/): its schemas, rules and run code's entry point."""
         return ALGORITHMS[self.algo]
 
     @property
     def work_key(self) -> str:
+        """The hash of what the run computes (identity.work_key): equal keys are the same computation."""
         return work_key(self.config)
 
     @property
@@ -86,6 +89,8 @@ class RunSpec:
 
 @dataclass
 class Experiment:
+    """One experiment of experiments.yaml: its base settings, variants, profiles and the figures it feeds."""
+
     name: str
     description: str
     figures: list[str]
@@ -101,6 +106,7 @@ class Experiment:
 
     @property
     def variant_names(self) -> list[str]:
+        """The variants' names (``default`` for an experiment without variants)."""
         return list(self.variants) or ["default"]
 
     def summary(self) -> dict:
@@ -160,7 +166,7 @@ class Experiment:
                     f"no variant {v!r}; this experiment has: {', '.join(self.variant_names)}",
                 )
             cfg = self.resolve(v, profile)
-            job = ALGORITHMS[cfg["agent"]["algo"]]
+            job = self.catalog.algorithms[cfg["agent"]["algo"]]
             if seeds is not None and job.deterministic and len(seeds) > 1:
                 raise SpecError(
                     self.catalog.file,
@@ -330,8 +336,19 @@ def _grid_axis(spec: Any) -> list[float]:
 class Catalog:
     """All experiments of one experiments.yaml, validated at load time."""
 
-    def __init__(self, file: Path, data: Any, lines: dict[tuple, int]):
+    def __init__(
+        self,
+        file: Path,
+        data: Any,
+        lines: dict[tuple, int],
+        systems: dict[str, System] | None = None,
+        algorithms: dict[str, type[Algorithm]] | None = None,
+    ):
+        """Validate ``data`` (read from ``file``, ``lines`` the YAML line of each path) against ``systems``
+        and ``algorithms`` (default: the registered ones, envs/registry.py and algorithms/)."""
         self.file, self._lines = file, lines
+        self.systems = SYSTEMS if systems is None else systems
+        self.algorithms = ALGORITHMS if algorithms is None else algorithms
         self.experiments: dict[str, Experiment] = {}
         if not isinstance(data, dict):
             raise self._error((), "expected a mapping with the keys 'version' and 'experiments'")
@@ -349,7 +366,7 @@ class Catalog:
             for v in exp.variant_names:
                 for p in PROFILES:
                     cfg = exp.resolve(v, p)
-                    for e, ev, _ in ALGORITHMS[cfg["agent"]["algo"]].requires(cfg):
+                    for e, ev, _ in self.algorithms[cfg["agent"]["algo"]].requires(cfg):
                         if e not in self.experiments or ev not in self.experiments[e].variant_names:
                             raise self._error(
                                 self._origin(exp, v, p, ("agent", "params")),
@@ -452,7 +469,7 @@ class Catalog:
     def _size_paths(self, merged: dict) -> set[tuple]:
         agent = merged.get("agent")
         name = agent.get("algo") if isinstance(agent, dict) else None
-        algo = ALGORITHMS.get(name) if isinstance(name, str) else None
+        algo = self.algorithms.get(name) if isinstance(name, str) else None
         sizes: set[tuple] = {("seeds",)}
         if algo is not None:
             sizes |= {("protocol", k) for k, f in algo.protocol.items() if f.size}
@@ -498,8 +515,8 @@ class Catalog:
 
         out: dict[str, Any] = {}
         for block, id_key, registry, kind in (
-            ("system", "name", SYSTEMS, "system"),
-            ("agent", "algo", ALGORITHMS, "algorithm"),
+            ("system", "name", self.systems, "system"),
+            ("agent", "algo", self.algorithms, "algorithm"),
         ):
             body = merged.get(block)
             if not isinstance(body, dict):
@@ -515,8 +532,8 @@ class Catalog:
             except FieldError as err:
                 raise fail((block, *err.path.split(".")), err.message) from None
             out[block] = {id_key: ident, "params": params}
-        algo = ALGORITHMS[out["agent"]["algo"]]
-        system = SYSTEMS[out["system"]["name"]]
+        algo = self.algorithms[out["agent"]["algo"]]
+        system = self.systems[out["system"]["name"]]
         if algo.systems is not None and system.name not in algo.systems:
             raise fail(
                 ("agent", "algo"),
@@ -578,7 +595,7 @@ class Catalog:
         out = set()
         for v in exp.variant_names:
             cfg = exp.resolve(v, "paper")
-            out |= {e for e, _, _ in ALGORITHMS[cfg["agent"]["algo"]].requires(cfg)}
+            out |= {e for e, _, _ in self.algorithms[cfg["agent"]["algo"]].requires(cfg)}
         return out
 
     def ordered(self, names: list[str] | None = None) -> list[Experiment]:
@@ -661,7 +678,7 @@ class Catalog:
         todo = [s for specs in wanted.values() for s in specs] if with_dependencies else []
         while todo:
             spec = todo.pop()
-            for e, v, seed in spec.job.requires(spec.config):
+            for e, v, seed in spec.algorithm.requires(spec.config):
                 have = wanted.setdefault(e, [])
                 new = [d for d in self[e].runs(profile, [seed], [v], execution) if d.id not in {h.id for h in have}]
                 have.extend(new)
@@ -712,7 +729,13 @@ def default_experiments_file() -> Path:
     return Path(str(resources.files("ctlrl") / "experiments.yaml"))
 
 
-def load(path: str | Path | None = None) -> Catalog:
+def load(
+    path: str | Path | None = None,
+    systems: dict[str, System] | None = None,
+    algorithms: dict[str, type[Algorithm]] | None = None,
+) -> Catalog:
+    """The catalog of ``path`` (default: the package's experiments.yaml) against ``systems`` and ``algorithms``
+    (default: the registered ones); SpecError naming the key when invalid."""
     file = Path(path) if path is not None else default_experiments_file()
     try:
         text = file.read_text()
@@ -735,4 +758,4 @@ def load(path: str | Path | None = None) -> Catalog:
         raise SpecError(
             file, ".".join(map(str, loop)), "an alias refers to a mapping that contains it (a loop)", lines.get(loop)
         )
-    return Catalog(file, data, lines)
+    return Catalog(file, data, lines, systems, algorithms)

@@ -60,4 +60,5 @@ def t_quantile(p: float, df: float) -> float:
 
 
 def normal_cdf(x: float) -> float:
+    """Phi(x), the standard normal distribution function."""
     return 0.5 * (1.0 + math.erf(x / math.sqrt(2.0)))

@@ -21,6 +21,7 @@ from urllib.parse import quote
 
 import sqlite_utils
 
+from . import algorithms  # noqa: F401  (declares the algorithms' parameters, which work keys read)
 from .errors import CtlrlError
 from .identity import work_key
 
@@ -49,10 +50,12 @@ class StoreError(CtlrlError):
 
 
 def default_db_path() -> Path:
+    """The database path: $CTLRL_DB, else results/ctlrl.db."""
     return Path(os.environ.get("CTLRL_DB") or DEFAULT_DB)
 
 
 def now() -> float:
+    """The wall-clock time the store writes (seconds since the epoch)."""
     return time.time()
 
 
@@ -134,6 +137,8 @@ def _writable(path: Path) -> bool:
 
 
 class Store:
+    """The SQLite results database (sqlite-utils): runs, curves, evaluations, summaries, checkpoints."""
+
     def __init__(self, path: str | Path | None = None, create: bool = True):
         self.path = Path(path) if path is not None else default_db_path()
         if not create and not self.path.exists():
@@ -188,6 +193,7 @@ class Store:
 
     @property
     def checkpoint_dir(self) -> Path:
+        """Where the runs' checkpoint files live: beside the database."""
         return self.root / "checkpoints"
 
     def _relative(self, path: str) -> str:
@@ -200,6 +206,7 @@ class Store:
         return {**row, "path": str(self.root / row["path"])}  # an absolute stored path stays as it is
 
     def close(self) -> None:
+        """Close the connection."""
         self.db.close()
 
     # -- schema -------------------------------------------------------------------------
@@ -269,8 +276,6 @@ class Store:
         db.table("meta").upsert({"key": "schema_version", "value": str(SCHEMA_VERSION)}, pk="key")
 
     def _migrate_1_to_2(self) -> None:
-        from . import jobs  # noqa: F401  (declares the algorithms' parameters, which work keys read; torch-free)
-
         self.db.execute("ALTER TABLE runs ADD COLUMN work_key TEXT")
         self.db.execute("ALTER TABLE runs ADD COLUMN copied_from TEXT")
         for row in list(self.db.query("SELECT id, config FROM runs")):
@@ -310,10 +315,12 @@ class Store:
 
     # -- runs ---------------------------------------------------------------------------
     def run(self, run_id: str) -> dict | None:
+        """The row of run ``run_id``, or None."""
         rows = list(self.db.query("SELECT * FROM runs WHERE id = ?", [run_id]))
         return rows[0] if rows else None
 
     def runs(self, experiment: str | None = None, profile: str | None = None, status: str | None = None) -> list[dict]:
+        """The rows of the runs that match every filter given."""
         where, args = [], []
         for col, val in (("experiment", experiment), ("profile", profile), ("status", status)):
             if val is not None:
@@ -424,6 +431,7 @@ class Store:
             self.add_checkpoint(spec.id, ckpt["step"], str(target), ckpt["bytes"])
 
     def set_status(self, run_ids: Iterable[str], status: str, error: str | None = None) -> None:
+        """Set the status (and error) of the runs."""
         assert status in STATUSES
         t = now()
         for rid in run_ids:
@@ -444,6 +452,7 @@ class Store:
             self.db.table("runs").update(rid, {"threads": text})
 
     def heartbeat(self, run_ids: Iterable[str], steps_done: int | None = None) -> None:
+        """Mark the runs alive now (and how far they are)."""
         t = now()
         for rid in run_ids:
             values = {"heartbeat_at": t}
@@ -464,9 +473,11 @@ class Store:
 
     # -- results ------------------------------------------------------------------------
     def add_curve_points(self, rows: list[dict]) -> None:
+        """Store curve points {run_id, metric, step, value} (a point written twice keeps the last)."""
         self.db.table("curves").upsert_all(rows, pk=("run_id", "metric", "step"))
 
     def add_evaluations(self, run_id: str, points: dict[str, list[float]], metrics: dict[str, list[float]]) -> None:
+        """Store a run's per-grid-point results: points[axis][p] and metrics[name][p]."""
         self.db.table("grid_points").upsert_all(
             (
                 {"run_id": run_id, "point": i, "axis": axis, "value": v}
@@ -485,11 +496,13 @@ class Store:
         )
 
     def set_summary(self, run_id: str, summary: dict[str, float]) -> None:
+        """Store a run's summary metrics."""
         self.db.table("summaries").upsert_all(
             ({"run_id": run_id, "metric": k, "value": float(v)} for k, v in summary.items()), pk=("run_id", "metric")
         )
 
     def add_checkpoint(self, run_id: str, step: int, path: str, size: int) -> None:
+        """Record a checkpoint file of a run (its path relative to the database's folder)."""
         self.db.table("checkpoints").upsert(
             {"run_id": run_id, "step": step, "path": self._relative(path), "bytes": size, "created_at": now()},
             pk=("run_id", "step"),
@@ -501,6 +514,7 @@ class Store:
         return self._resolved(rows[0]) if rows else None
 
     def older_checkpoints(self, run_id: str, keep_step: int) -> list[dict]:
+        """The checkpoint rows of a run older than ``keep_step`` (to delete)."""
         return [
             self._resolved(r)
             for r in self.db.query("SELECT * FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, keep_step])
@@ -514,15 +528,18 @@ class Store:
         )
 
     def drop_checkpoint_rows(self, run_id: str, before_step: int) -> None:
+        """Forget a run's checkpoint rows older than ``before_step``."""
         self.db.execute("DELETE FROM checkpoints WHERE run_id = ? AND step < ?", [run_id, before_step])
 
     def summary(self, run_id: str) -> dict[str, float]:
+        """A run's summary metrics."""
         return {
             r["metric"]: r["value"]
             for r in self.db.query("SELECT metric, value FROM summaries WHERE run_id = ?", [run_id])
         }
 
     def curves(self, run_id: str) -> dict[str, list[tuple[int, float]]]:
+        """A run's curves: {metric: [(step, value), ...]} in step order."""
         out: dict[str, list[tuple[int, float]]] = {}
         for r in self.db.query(
             "SELECT metric, step, value FROM curves WHERE run_id = ? ORDER BY metric, step", [run_id]
@@ -531,6 +548,7 @@ class Store:
         return out
 
     def evaluations(self, run_id: str) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
+        """A run's per-grid-point results: (points[axis], metrics[name])."""
         points: dict[str, list[float]] = {}
         for r in self.db.query("SELECT axis, value FROM grid_points WHERE run_id = ? ORDER BY axis, point", [run_id]):
             points.setdefault(r["axis"], []).append(r["value"])

@@ -13,10 +13,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import torch
-
 from . import arithmetic
+from .algorithms import ALGORITHMS
 from .spec import RunSpec
+from .threads import ThreadPolicy
 
 Send = Callable[[tuple], None]
 FAULT_ENV = "CTLRL_FAULT"  # test hook, after checkpoint N: 'exit@N' kills the process, 'interrupt@N' raises
@@ -58,14 +58,14 @@ class RunContext:
     """What a job reports through: progress, curves, evaluations, checkpoints, failed members."""
 
     def __init__(self, task: Task, send: Send):
-        from .threads import ThreadPolicy
-
         self.task, self._send = task, send
         self.threads = ThreadPolicy(task.threads, task.fixed_threads)
         self._checkpoints = 0
         self.resume: dict | None = None
         self.resume_step = 0
         if task.resume_path:
+            import torch  # here and below, not at the top: the driver and the CLI import this module without torch
+
             state = torch.load(task.resume_path, weights_only=True)
             ids = [r.id for r in task.runs]
             if state.get("seeds") != task.seeds or state.get("runs", ids) != ids:
@@ -101,6 +101,8 @@ class RunContext:
         directory.mkdir(parents=True, exist_ok=True)
         path = directory / f"step-{step:09d}.pt"
         tmp = path.with_suffix(".tmp")
+        import torch
+
         torch.save({"seeds": self.task.seeds, "runs": [r.id for r in self.task.runs], "step": step, "job": state}, tmp)
         os.replace(tmp, path)
         self.send("checkpoint", step=step, path=str(path), bytes=path.stat().st_size)
@@ -126,7 +128,7 @@ class RunContext:
 
 def execute_task(task: Task, send: Send) -> None:
     """Run one task to the end, reporting through ``send``; never raises except on Ctrl-C."""
-    from .jobs import ALGORITHMS
+    import torch
 
     # Subnormal floats (|x| < 1.2e-38) that build up in trained networks and their Adam moments take
     # the CPU's slow path: a TD3 update after 3.5e5 steps cost 14.6 ms instead of 7.2 ms. Flushing
@@ -137,7 +139,7 @@ def execute_task(task: Task, send: Send) -> None:
         ctx = RunContext(task, send)
         ctx.threads.start()
         send(("threads", task.id, {"used": list(ctx.threads.used)}))
-        job = ALGORITHMS[task.runs[0].algo]()
+        job = ALGORITHMS[task.runs[0].algo].job()
         summaries = job.run(task, ctx)
         send(("finished", task.id, {"summaries": summaries}))
     except KeyboardInterrupt:

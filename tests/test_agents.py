@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -9,13 +10,14 @@ import torch
 
 from ctlrl import runner, spec
 from ctlrl.agents.actor_critic import DeterministicActorCritic
-from ctlrl.agents.base import HyperParams, Lagrangian
+from ctlrl.agents.hyperparams import Lagrangian
 from ctlrl.agents.naf import NAF
 from ctlrl.agents.nets import make_mlp
 from ctlrl.agents.optim import BatchedAdam
 from ctlrl.agents.sac import SAC
 from ctlrl.agents.stage2 import LinearQ
-from ctlrl.jobs.train import SACJob, TD3Job
+from ctlrl.algorithms import ALGORITHMS
+from ctlrl.algorithms.train import DDPGAlgorithm, NAFAlgorithm, SACAlgorithm, TD3Algorithm
 from ctlrl.store import Store
 
 
@@ -74,7 +76,7 @@ def test_members_are_initialised_independently_of_the_batch():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("job", [TD3Job, SACJob])
+@pytest.mark.parametrize("job", [TD3Algorithm, SACAlgorithm])
 def test_seed_in_a_batch_of_three_matches_the_seed_alone(job):
     """200 updates of seed 1 trained with seeds 0 and 2 beside it, and alone: the same to 1e-5."""
     config = job.make_config(
@@ -85,7 +87,7 @@ def test_seed_in_a_batch_of_three_matches_the_seed_alone(job):
     )
     trained = {}
     for seeds in ([0, 1, 2], [1]):
-        trainer = job().build(config, seeds)
+        trainer = job.job().build(config, seeds)
 
         class Ctx:
             resume = None
@@ -110,7 +112,7 @@ def test_seed_in_a_batch_of_three_matches_the_seed_alone(job):
 
 
 def test_naf_greedy_action_maximises_its_q():
-    hp = HyperParams(hidden=[16, 16], act_scale=2.0)
+    hp = NAFAlgorithm.hyperparams(hidden=[16, 16], act_scale=2.0)
     naf = NAF([0, 1], obs_dim=3, act_dim=2, hp=hp)
     x = torch.randn(2, 5, 3)
     _, mu, P = naf.heads(x)
@@ -125,7 +127,7 @@ def test_naf_greedy_action_maximises_its_q():
 
 
 def test_stage2_keeps_w_on_the_simplex_and_acts_greedily():
-    basis = NAF([3, 4, 5], obs_dim=3, act_dim=1, hp=HyperParams(hidden=[16, 16]))
+    basis = NAF([3, 4, 5], obs_dim=3, act_dim=1, hp=NAFAlgorithm.hyperparams(hidden=[16, 16]))
     learner = LinearQ(basis, systems=6, alpha=0.5)  # a large rate forces the step halving
     rng = np.random.default_rng(0)
     for _ in range(30):
@@ -144,8 +146,8 @@ def test_stage2_keeps_w_on_the_simplex_and_acts_greedily():
 def test_a_lagrangian_agent_has_a_reward_and_an_stl_critic_head():
     """(6.7)/(6.8): two heads; the direction of kappa and pre-training are tested in tests/test_lagrangian.py."""
     lag = Lagrangian(-1.0, 1e-5, 1.0, 0, 0, "gradient", 0.05, 5e-6, 0.0)
-    ddpg = DeterministicActorCritic([0], 5, 2, HyperParams(hidden=[16], twin=False, lagrangian=lag))
-    sac = SAC([0, 1], obs_dim=5, act_dim=2, hp=HyperParams(hidden=[16], lagrangian=lag))
+    ddpg = DeterministicActorCritic([0], 5, 2, replace(ALGORITHMS["ddpg"].hyperparams(hidden=[16]), lagrangian=lag))
+    sac = SAC([0, 1], obs_dim=5, act_dim=2, hp=replace(ALGORITHMS["sac"].hyperparams(hidden=[16]), lagrangian=lag))
     assert (ddpg.critics.heads, ddpg.critics.copies) == (2, 1) and (sac.critics.heads, sac.critics.copies) == (2, 2)
 
 
@@ -210,7 +212,7 @@ def test_all_basis_policies_rolled_out_as_one_batch_equal_one_at_a_time():
     from ctlrl.jobs.chapter3 import greedy_policies
     from ctlrl.systems import xi_pendulum as plant
 
-    basis = NAF([0, 1, 2], obs_dim=3, act_dim=1, hp=HyperParams(hidden=[16, 16], act_scale=1.0))
+    basis = NAF([0, 1, 2], obs_dim=3, act_dim=1, hp=NAFAlgorithm.hyperparams(hidden=[16, 16]))
     xi = np.array([[0.1, 5.5], [0.5, 20.0], [0.9, 49.5], [0.3, 7.5]])
     x0 = np.tile([np.pi, 0.0], (3 * len(xi), 1))
     x, total = plant.rollout_score(greedy_policies(basis, len(xi)), np.tile(xi, (3, 1)), x0, 50)
@@ -226,7 +228,7 @@ def test_all_basis_policies_rolled_out_as_one_batch_equal_one_at_a_time():
 
 
 def test_stage2_reusing_the_heads_of_x_prime_changes_nothing():
-    basis = NAF([3, 4], obs_dim=3, act_dim=1, hp=HyperParams(hidden=[16, 16]))
+    basis = NAF([3, 4], obs_dim=3, act_dim=1, hp=NAFAlgorithm.hyperparams(hidden=[16, 16]))
     cached, fresh = LinearQ(basis, systems=5, alpha=0.05), LinearQ(basis, systems=5, alpha=0.05)
     rng = np.random.default_rng(1)
     obs = rng.normal(size=(5, 3))
@@ -244,7 +246,7 @@ def test_stage2_reusing_the_heads_of_x_prime_changes_nothing():
 
 
 def test_a_stage2_step_that_is_not_finite_keeps_the_weights_and_is_counted(monkeypatch):
-    basis = NAF([3, 4], obs_dim=3, act_dim=1, hp=HyperParams(hidden=[16, 16]))
+    basis = NAF([3, 4], obs_dim=3, act_dim=1, hp=NAFAlgorithm.hyperparams(hidden=[16, 16]))
     learner = LinearQ(basis, systems=3, alpha=0.05)
     rng = np.random.default_rng(2)
     obs, nxt = rng.normal(size=(3, 3)), rng.normal(size=(3, 3))
@@ -286,10 +288,9 @@ def test_chapter4_noise_schedules_follow_4_9_and_4_10():
 def test_the_loop_weights_the_generated_noise_by_the_episode_schedule():
     """With no updates the policy is fixed and the noise draws are the same, so the explored action is
     mu + w(ep) eps: equal to plain OU up to episode 400, then (400 / ep) times its deviation (4.9)."""
-    from ctlrl.jobs.train import DDPGJob
 
     def explored(noise):
-        cfg = DDPGJob.make_config(
+        cfg = DDPGAlgorithm.make_config(
             "xi-pendulum",
             {"episode_steps": 1},
             {
@@ -302,7 +303,7 @@ def test_the_loop_weights_the_generated_noise_by_the_episode_schedule():
             },
             {"steps": 420, "eval_every": 420, "eval_episodes": 1, "checkpoint_every": 420},
         )
-        trainer = DDPGJob().build(cfg, [0])
+        trainer = DDPGAlgorithm.job().build(cfg, [0])
 
         class Ctx:
             resume = None
@@ -326,7 +327,7 @@ def test_the_loop_weights_the_generated_noise_by_the_episode_schedule():
 
 def _naf_preactivation(mu_penalty: float, checkpoints=(250, 1000)) -> list[float]:
     """Median |mu pre-activation| of a small NAF fitted to a reward whose best action, 2, lies beyond the bound 1."""
-    agent = NAF([0], 3, 1, HyperParams(hidden=[16, 16], lr=1e-2, mu_penalty=mu_penalty, act_scale=1.0))
+    agent = NAF([0], 3, 1, NAFAlgorithm.hyperparams(hidden=[16, 16], lr=1e-2, mu_penalty=mu_penalty))
     g = torch.Generator().manual_seed(0)
     probe, out = torch.randn(1, 256, 3, generator=g), []
     for i in range(1, max(checkpoints) + 1):

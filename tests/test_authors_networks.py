@@ -7,9 +7,10 @@ import pytest
 import torch
 import torch.nn.functional as F
 
-from ctlrl.agents.base import HyperParams
 from ctlrl.agents.naf import NAF
-from ctlrl.jobs.chapter3 import AUTHORS_DIR, AUTHORS_FILES, published_network
+from ctlrl.algorithms.chapter3 import AUTHORS_FILES
+from ctlrl.algorithms.train import NAFAlgorithm
+from ctlrl.jobs.chapter3 import AUTHORS_DIR, published_network
 
 
 def _their_forward(state: dict, x: torch.Tensor):
@@ -26,7 +27,7 @@ def _their_forward(state: dict, x: torch.Tensor):
 @pytest.mark.parametrize("file", AUTHORS_FILES)
 def test_a_converted_network_computes_what_the_authors_network_computes(file):
     theirs = torch.load(AUTHORS_DIR / file, weights_only=True)
-    net = NAF([0], 3, 1, HyperParams(hidden=[128] * 4, act_scale=1.0))
+    net = NAF([0], 3, 1, NAFAlgorithm.hyperparams(hidden=[128] * 4))
     net.net.load_state_dict(published_network(file))
     g = torch.Generator().manual_seed(0)
     states = torch.stack([torch.rand(256, generator=g) * 2 * np.pi - np.pi, torch.rand(256, generator=g) * 16 - 8], 1)

@@ -11,7 +11,7 @@ import yaml
 from conftest import shrink, smoke_run, stored_runs
 
 from ctlrl import spec
-from ctlrl.jobs import ALGORITHMS
+from ctlrl.algorithms import ALGORITHMS
 
 # (job, block, key) -> (context: other keys of the same block, new value)
 CHANGES = {

@@ -22,8 +22,8 @@ from conftest import experiments_file as _experiments_file
 from typer.testing import CliRunner
 
 from ctlrl import spec
+from ctlrl.algorithms import ALGORITHMS
 from ctlrl.cli import app
-from ctlrl.jobs import ALGORITHMS
 from ctlrl.store import Store
 
 
@@ -51,7 +51,7 @@ def _computed_inputs(pretrained: Path, path: Path, experiment: str, variant: str
     return {
         (e, v)
         for run in cat[experiment].runs("smoke", None, [variant])
-        for e, v, seed in run.job.requires(run.config)
+        for e, v, seed in run.algorithm.requires(run.config)
         for need in cat[e].runs("smoke", [seed], [v])
         if need.id not in have
     }

@@ -2,14 +2,17 @@
 moves in pre-training, and the loop's initial-state buffer holds draws of p0 and every episode's start;
 a Lagrangian run's numbers do not depend on -j, the threads or the seeds batched beside it."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import torch
 from conftest import experiments_file, shrink, store_numbers
 
 from ctlrl.agents.actor_critic import Critics, DeterministicActorCritic
-from ctlrl.agents.base import HyperParams, Lagrangian
+from ctlrl.agents.hyperparams import Lagrangian
 from ctlrl.agents.sac import SAC
+from ctlrl.algorithms import ALGORITHMS
 
 L_STL = -40.0
 
@@ -26,15 +29,7 @@ def _agent(kind: str, multiplier: str = "gradient", pretrain: int = 0, kappa0: f
         kappa_ki=1e-3,
         kappa_kd=0.0,
     )
-    hp = HyperParams(
-        hidden=[8],
-        actor_lr=1e-3,
-        critic_lr=1e-3,
-        twin=kind != "ddpg",
-        lagrangian=lag,
-        smoothing_sigma=0.2 if kind == "td3" else 0.0,
-        policy_delay=2 if kind == "td3" else 1,
-    )
+    hp = replace(ALGORITHMS[kind].hyperparams(hidden=[8], actor_lr=1e-3, critic_lr=1e-3), lagrangian=lag)
     cls = SAC if kind == "sac" else DeterministicActorCritic
     return cls([0, 1], 2, 1, hp)
 
@@ -155,7 +150,8 @@ def test_sac_entropy_enters_the_stl_value_only_in_pre_training(monkeypatch):
 
 @pytest.mark.slow
 def test_the_initial_state_buffer_holds_draws_of_p0_and_each_episode_start():
-    from ctlrl.jobs.train import SACJob, initial_observations
+    from ctlrl.algorithms.train import SACAlgorithm
+    from ctlrl.jobs.train import initial_observations
 
     formula = "G[0,20] (F[0,4] (3.5 <= x <= 4.5 & 3.5 <= y <= 4.5))"
     system = {
@@ -165,13 +161,13 @@ def test_the_initial_state_buffer_holds_draws_of_p0_and_each_episode_start():
         "x0_low": [0.5, 0.5, -1.5],
         "x0_high": [2.5, 2.5, 1.5],
     }
-    cfg = SACJob.make_config(
+    cfg = SACAlgorithm.make_config(
         "stl-robot",
         system,
         {"hidden": [8], "batch_size": 8, "l_stl": -40.0},
         {"steps": 60, "eval_every": 60, "eval_episodes": 1, "checkpoint_every": 60},
     )
-    trainer = SACJob().build(cfg, [0, 1])
+    trainer = SACAlgorithm.job().build(cfg, [0, 1])
     buf = trainer.init_states
     assert buf.size == 2000 and buf.capacity == 2000 + 60 // 30 + 1
     drawn = initial_observations([cfg["system"]] * 2, [0, 1], 2000)

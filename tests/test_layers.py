@@ -2,6 +2,8 @@
 cycle anywhere, and each layer imports only from the layers below it. A failing test names the import."""
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -13,8 +15,11 @@ PACKAGE = Path(__file__).resolve().parent.parent / "ctlrl"
 LAYERS = (
     ("base", ("errors", "schema", "stats", "paths", "arithmetic", "threads", "provenance")),
     ("numerical core", ("systems", "stl", "envs", "agents")),
-    ("learners", ("jobs", "identity")),
-    ("experiments and store", ("spec", "store", "worker", "executors", "ray_executor", "runner")),
+    ("run identity", ("identity",)),
+    ("algorithm declarations", ("algorithms",)),
+    ("experiments and store", ("spec", "store")),
+    ("run code", ("jobs",)),
+    ("execution", ("worker", "executors", "ray_executor", "runner")),
     ("results", ("results", "reference")),
     (
         "readers",
@@ -122,5 +127,41 @@ def test_each_layer_imports_only_from_the_layers_below():
 
 
 def test_the_graph_sees_function_local_imports():
-    """A positive control: jobs/train.py imports its learners inside a function, and the graph holds the edge."""
-    assert "ctlrl.agents.loop" in GRAPH["ctlrl.jobs.train"]
+    """A positive control: rollout.py imports its run code inside a function, and the graph holds the edge."""
+    assert "ctlrl.jobs.train" in GRAPH["ctlrl.rollout"]
+
+
+def test_the_spec_imports_no_run_code_and_no_torch():
+    """Experiments load from the declarations alone (algorithms/): no ctlrl.jobs module, no torch."""
+    code = "import sys, ctlrl.spec; print(sorted(m for m in sys.modules if m.startswith(('ctlrl.jobs', 'torch'))))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]", out
+
+
+def test_every_declaration_names_run_code_that_exists():
+    """Each algorithm's entry point is a Job class under ctlrl.jobs, built around its declaration."""
+    from ctlrl.algorithms import ALGORITHMS
+    from ctlrl.jobs import Job
+
+    for name, algorithm in ALGORITHMS.items():
+        job = algorithm.job()
+        assert isinstance(job, Job) and job.algorithm is algorithm, name
+
+
+def test_few_function_local_imports_each_saying_why():
+    """Imports of ctlrl modules sit at the top of the module; the few inside a function (fewer than 10)
+    say why on their line or the line above (torch or matplotlib kept out of the CLI's start, ...)."""
+    local = []
+    for module, path in MODULES.items():
+        lines = path.read_text().splitlines()
+        for fn in ast.walk(ast.parse(path.read_text())):
+            if isinstance(fn, ast.FunctionDef | ast.AsyncFunctionDef):
+                for node in ast.walk(fn):
+                    if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("ctlrl")):
+                        local.append((module, node.lineno, lines[node.lineno - 1], lines[node.lineno - 2]))
+    assert len(local) < 10, [f"{m}:{n}" for m, n, _, _ in local]
+    unexplained = [f"{m}:{n}" for m, n, line, above in local if "#" not in line and not above.strip().startswith("#")]
+    # an import in a block of imports is explained by the comment on the block's first line
+    blocks = {(m, n) for m, n, _, _ in local}
+    unexplained = [u for u in unexplained if (u.split(":")[0], int(u.split(":")[1]) - 1) not in blocks]
+    assert not unexplained, f"function-local imports without a reason: {unexplained}"

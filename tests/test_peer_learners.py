@@ -7,7 +7,7 @@ import pytest
 from conftest import experiments_file, shrink
 
 from ctlrl import runner, spec
-from ctlrl.jobs import ALGORITHMS
+from ctlrl.algorithms import ALGORITHMS
 from ctlrl.jobs.peer import PeerTrainer, ScheduledNoise
 from ctlrl.store import Store
 

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from ctlrl import envs
+from ctlrl.algorithms.train import LEARNERS, TrainAlgorithm
 from ctlrl.envs import SYSTEMS
-from ctlrl.jobs.train import ALGORITHM_JOBS, TrainJob
 from ctlrl.schema import resolve_params
 
 SHORT_FORMULA = "G[0,10] (F[0,4] (x >= 1.5) & F[0,4] (y <= 1.0))"
@@ -21,8 +21,18 @@ EASY_FORMULA = "G[0,10] (F[0,4] (x >= 0.0) & F[0,4] (y >= 0.0))"  # satisfied fr
 # A context where each key matters, and the value to change it to (else: the generic change below).
 SYSTEM_CONTEXT = {
     "xi-pendulum": {"x2_limit": ({}, 0.5), "xi2_ramp": ({}, [5.5, 40.0, 10]), "x0_spread": ({}, [1.0, 0.5])},
-    "ncs-pendulum": {"s": ({"state": "output"}, 2), "tau": ({"state": "extended"}, 3)},
-    "ncs-lorenz": {"s": ({"state": "output"}, 2), "tau": ({"state": "extended"}, 3)},
+    "ncs-pendulum": {
+        "s": ({"state": "output"}, 2),
+        "tau": ({"state": "extended"}, 3),
+        "output_encoding": ({"state": "output"}, "trig"),
+        "output_actions": ({"state": "output", "s": 1}, "s"),
+    },
+    "ncs-lorenz": {
+        "s": ({"state": "output"}, 2),
+        "tau": ({"state": "extended"}, 3),
+        "output_encoding": ({"state": "output"}, "trig"),
+        "output_actions": ({"state": "output", "s": 1}, "s"),
+    },
     "stl-robot": {
         "stl_reward": ({"mdp": "tau-c"}, "normalised"),
         "d": ({"mdp": "tau-d"}, 4),
@@ -31,6 +41,7 @@ SYSTEM_CONTEXT = {
         "beta": ({"formula": EASY_FORMULA}, 3.0),
     },
 }
+REFUSED = {("ncs-lorenz", "output_encoding"): "pendulum's angle"}  # (system, key): what the error says
 ALGO_CONTEXT = {
     "noise_theta": ({"noise": "ou"}, 0.5),
     "noise_sigma": ({"noise": "gaussian"}, 0.6),
@@ -115,6 +126,10 @@ def test_every_system_key_changes_the_environment(name, key):
     current = resolve_params(SYSTEMS[name].params, base, "params")[key]
     if value is None:
         value = _changed(field, current, key)
+    if (name, key) in REFUSED:  # a value this system has no meaning for: refused, naming why
+        with pytest.raises(ValueError, match=REFUSED[name, key]):
+            _env_numbers(name, {**base, key: value})
+        return
     assert _env_numbers(name, base) != _env_numbers(name, {**base, key: value}), (
         f"system {name}: changing {key} from {current!r} to {value!r} changed nothing"
     )
@@ -142,10 +157,10 @@ class _Record:
         pass
 
 
-def _train_numbers(job: type[TrainJob], system: str, system_params: dict, params: dict, protocol: dict) -> str:
+def _train_numbers(job: type[TrainAlgorithm], system: str, system_params: dict, params: dict, protocol: dict) -> str:
     config = job.make_config(system, system_params, params, protocol)
     ctx = _Record()
-    summary = job().build(config, [0]).run(ctx)
+    summary = job.job().build(config, [0]).run(ctx)
     return _digest(*ctx.numbers, *[v for s in summary.values() for _, v in sorted(s.items())])
 
 
@@ -161,14 +176,14 @@ def _setting(job, key):
     return "xi-pendulum", {"episode_steps": 20}, params, protocol
 
 
-ALGO_KEYS = [(algo, key) for algo, job in sorted(ALGORITHM_JOBS.items()) for key in sorted(job.params)]
-PROTOCOL_KEYS = sorted(TrainJob.protocol)
+ALGO_KEYS = [(algo, key) for algo, job in sorted(LEARNERS.items()) for key in sorted(job.params)]
+PROTOCOL_KEYS = sorted(TrainAlgorithm.protocol)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("algo,key", ALGO_KEYS)
 def test_every_algorithm_key_changes_the_first_steps(algo, key):
-    job = ALGORITHM_JOBS[algo]
+    job = LEARNERS[algo]
     system, sp, params, protocol = _setting(job, key)
     context, value = ALGO_CONTEXT.get(key, ({}, None))
     params = {**params, **context}
@@ -182,7 +197,7 @@ def test_every_algorithm_key_changes_the_first_steps(algo, key):
 
 @pytest.mark.parametrize("key", [k for k in PROTOCOL_KEYS if k != "steps"])
 def test_every_protocol_key_changes_what_is_stored(key):
-    job = ALGORITHM_JOBS["td3"]
+    job = LEARNERS["td3"]
     system, sp, params, protocol = _setting(job, key)
     if key in ("eval_episodes", "eval_seed"):  # they matter where initial states are drawn, not fixed
         system, sp = "ncs-pendulum", {"tau": 3, "episode_steps": 20}

@@ -187,3 +187,28 @@ def test_loading_specs_and_the_cli_imports_no_torch_numba_or_matplotlib():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_a_catalog_validates_against_the_registries_it_is_given(tmp_path):
+    """Catalog/load take their registries as arguments: a test adds an algorithm without touching a global."""
+    from ctlrl.algorithms import ALGORITHMS, Algorithm
+    from ctlrl.schema import Field
+
+    class Toy(Algorithm):
+        params = {"gain": Field("float", 1.0)}
+        protocol = {"steps": Field("int", 10, size=True)}
+        systems = None
+        entry_point = "nowhere:Nothing"
+
+    Toy.name = "toy-algorithm"  # set after the class: a named subclass would declare itself globally
+    path = tmp_path / "experiments.yaml"
+    path.write_text(
+        "version: 1\nexperiments:\n  toy:\n    description: a toy\n    figures: []\n    seeds: [0]\n"
+        "    system: {name: xi-pendulum}\n    agent: {algo: toy-algorithm, params: {gain: 2.0}}\n"
+        "    protocol: {steps: 5}\n"
+    )
+    cat = spec.load(path, algorithms={**ALGORITHMS, "toy-algorithm": Toy})
+    assert cat["toy"].resolve("default", "smoke")["agent"]["params"] == {"gain": 2.0}
+    assert "toy-algorithm" not in ALGORITHMS
+    with pytest.raises(spec.SpecError, match="unknown algorithm 'toy-algorithm'"):
+        spec.load(path)

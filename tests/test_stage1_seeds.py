@@ -4,14 +4,15 @@ import numpy as np
 import pytest
 
 from ctlrl import spec
-from ctlrl.jobs.chapter3 import Exploration, LinearQJob, SelectedNAFJob
+from ctlrl.algorithms.chapter3 import LinearQAlgorithm, SelectedNAFAlgorithm
+from ctlrl.jobs.chapter3 import Exploration
 from ctlrl.schema import FieldError
 
 
 def test_a_selection_seed_competes_its_own_disjoint_candidates():
-    assert SelectedNAFJob.candidate_seeds([0, 1, 2], 0) == [0, 1, 2]
-    assert SelectedNAFJob.candidate_seeds([0, 1, 2], 1) == [3, 4, 5]
-    assert SelectedNAFJob.candidate_seeds([0, 1, 2], 3) == [9, 10, 11]
+    assert SelectedNAFAlgorithm.candidate_seeds([0, 1, 2], 0) == [0, 1, 2]
+    assert SelectedNAFAlgorithm.candidate_seeds([0, 1, 2], 1) == [3, 4, 5]
+    assert SelectedNAFAlgorithm.candidate_seeds([0, 1, 2], 3) == [9, 10, 11]
     (r,) = spec.load()["chapter3-pretrain-selected"].runs("quick", [2], ["v4"])
     assert [k for k in r.config["inputs"]] == [f"chapter3-pretrain/v4/{s}" for s in (6, 7, 8)]
 
@@ -33,7 +34,7 @@ def test_the_added_stage1_seed_leaves_the_stored_run_ids_and_the_smoke_runs_as_t
     assert cat["chapter3-case1"].runs("smoke", variants=["reproduced-s1"]) == []
     assert cat["chapter3-case1"].resolve("reproduced-s1", "quick")["seeds"] == [0, 1, 2]
     with pytest.raises(FieldError, match="stage1_seed"):
-        LinearQJob.check_config({"agent": {"params": {"stage1": "authors", "stage1_seed": 1}}})
+        LinearQAlgorithm.check_config({"agent": {"params": {"stage1": "authors", "stage1_seed": 1}}})
 
 
 def test_the_noise_of_another_stage1_seed_is_drawn_apart_and_seed_0_is_unchanged():

@@ -8,8 +8,8 @@ import pytest
 from typer.testing import CliRunner
 
 from ctlrl import reference, spec
+from ctlrl.algorithms import ALGORITHMS
 from ctlrl.cli import app
-from ctlrl.jobs import ALGORITHMS
 from ctlrl.store import Store
 
 

@@ -1,54 +1,11 @@
-"""What every batched agent shares: hyper-parameters, tensors in and out, per-seed losses."""
+"""What every batched agent shares: tensors in and out, per-seed losses (its settings: agents/hyperparams.py)."""
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, field
 
 import numpy as np
 import torch
-
-
-@dataclass
-class Lagrangian:
-    """The tau-CMDP part of an agent (Sec. 6.4): STL critics, kappa, and the two-phase schedule. No
-    defaults here: they live in the algorithms' schema (jobs/train.py ``LAGRANGIAN_PARAMS``)."""
-
-    l_stl: float
-    kappa_lr: float
-    kappa0: float
-    pretrain_updates: int  # K_pre of Algorithms 5, 7, 8
-    handover_updates: int  # > 0: blend the actor objective from pre-training to fine-tuning (Remark of 6.4.3)
-    multiplier: str  # gradient ((6.11)/(6.17)) | pid (agents/multiplier.py)
-    kappa_kp: float  # PID gains (pid only)
-    kappa_ki: float
-    kappa_kd: float
-
-
-@dataclass
-class HyperParams:
-    """Every hyper-parameter an agent reads. An experiment's values, defaults included, come from its
-    algorithm's schema (jobs/train.py, one per algorithm: the one home of an experiment's defaults),
-    which sets every field it names; the defaults below serve code that builds an agent directly
-    (tests, benchmarks, the stage-2 basis)."""
-
-    hidden: list[int] = field(default_factory=lambda: [256, 256])
-    actor_lr: float = 3e-4
-    critic_lr: float = 3e-4
-    lr: list[float] | float = 3e-4  # NAF: one rate, or one per member
-    gamma: float = 0.99
-    tau: float = 0.005  # soft update rate (2.18)
-    twin: bool = True  # double Q (off for Fig. 6.15)
-    smoothing_sigma: float = 0.0  # TD3 target smoothing (2.26)
-    smoothing_clip: float = 0.5
-    policy_delay: int = 1
-    act_scale: float = 1.0  # tanh x act_scale
-    alpha0: float = 1.0  # SAC
-    alpha_lr: float = 3e-4
-    target_entropy: float | None = None  # SAC H0 (default -act_dim)
-    grad_clip: float | None = None
-    mu_penalty: float = 0.0  # NAF: L2 on mu's pre-activation (the project's, beyond the text)
-    lagrangian: Lagrangian | None = None
 
 
 class Agent(ABC):

@@ -18,7 +18,8 @@ import copy
 import numpy as np
 import torch
 
-from .base import Agent, HyperParams, flat, per_member_mse
+from .base import Agent, flat, per_member_mse
+from .hyperparams import HyperParams
 from .nets import make_mlp, soft_update
 from .optim import BatchedAdam
 

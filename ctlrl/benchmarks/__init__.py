@@ -9,7 +9,7 @@ per-element loop over the same equations, or a peer library), ``ratio`` value / 
 from __future__ import annotations
 
 from ..errors import UsageError
-from . import agents, stl, systems, threads  # noqa: F401  (registers the benchmarks; none imports torch at the top)
+from . import agents, stl, systems, threads  # noqa: F401  (registers the benchmarks; torch and numba with them)
 from .base import BENCHES, Record, load, markdown
 
 __all__ = ["BENCHES", "Record", "load", "markdown", "run"]

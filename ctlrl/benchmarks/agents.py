@@ -8,7 +8,10 @@ import time
 
 import numpy as np
 
-from ..jobs.train import ALGORITHM_JOBS
+from .. import spec
+from ..agents.naf import NAF
+from ..agents.stage2 import LinearQ
+from ..algorithms import ALGORITHMS
 from .base import bench, rate, record
 
 ALGOS = ("ddpg", "td3", "sac", "naf")
@@ -34,14 +37,14 @@ class _Quiet:
 
 def _trainer(algo: str, k: int, batch: int, device: str = "cpu"):
     """A K-seed trainer on the Chapter 3 pendulum, its buffer filled and warmed up."""
-    job = ALGORITHM_JOBS[algo]
-    config = job.make_config(
+    algorithm = ALGORITHMS[algo]
+    config = algorithm.make_config(
         "xi-pendulum",
         {"xi1": 0.95, "xi2": 30.0},
         {"hidden": [256, 256], "batch_size": batch, "replay_capacity": 10_000},
         {"steps": batch + 50, "eval_every": 10**9, "eval_episodes": 1, "checkpoint_every": 10**9},
     )
-    trainer = job().build(config, list(range(k)), device)
+    trainer = algorithm.job().build(config, list(range(k)), device)
     trainer.evaluate = lambda agent: {}
     trainer.run(_Quiet())
     return trainer
@@ -117,11 +120,7 @@ def training_throughput() -> list:
 @bench("agents")
 def stage2_grid() -> list:
     """Algorithm 1 on the 450 systems of Xi_plot as one batch vs the same learners one after another."""
-    from ..agents.base import HyperParams
-    from ..agents.naf import NAF
-    from ..agents.stage2 import LinearQ
-
-    basis = NAF([0, 1, 2, 3], 3, 1, HyperParams(hidden=[128] * 4))
+    basis = NAF([0, 1, 2, 3], 3, 1, ALGORITHMS["naf"].hyperparams(hidden=[128] * 4))
     rng = np.random.default_rng(0)
 
     def steps(G: int, n: int = 20):
@@ -180,10 +179,8 @@ def _agent_and_batch(experiment: str, variant: str, k: int):
     its shapes drawn at random (the FLOPs and the time of an update do not depend on the values)."""
     import torch
 
-    from .. import spec
-
     cfg = spec.load()[experiment].resolve(variant, "quick")
-    job = ALGORITHM_JOBS[cfg["agent"]["algo"]]()
+    job = ALGORITHMS[cfg["agent"]["algo"]].job()
     trainer = job.build(cfg, list(range(k)))
     agent, env, b = trainer.agent, trainer.env, cfg["agent"]["params"]["batch_size"]
     lag = getattr(agent, "lag", None)

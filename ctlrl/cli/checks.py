@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 from rich.markup import escape
 
+from .. import checking
 from .. import reference as ref
 from .common import (
     CheckArithmetic,
@@ -34,21 +35,34 @@ def check(
         "where the reference holds this machine type (or one stored by CPU name only that this machine "
         "matches, then portable if its bits differ), else portable",
     ),
+    covering: bool = typer.Option(
+        False,
+        "--covering",
+        help="only one run per code path (algorithm, system, MDP form, state, Lagrangian form), the "
+        "cheapest, with what it loads (checking.covering): what CI checks",
+    ),
 ):
     """Rerun every experiment (or NAMES and what they load) at PROFILE into a temporary database and
     compare the named ones, bit for bit, with the reference's runs of the same machine type (ctlrl/checking.py)."""
-    from .. import checking
-
     profile = profile.value
     path = reference or ref.reference_path(profile)
     stored = reference_file(path, "--reference")
     result = checking.check(
-        catalog(), stored, str(path), profile, names, jobs, arithmetic.value, lambda s: out.print(s, highlight=False)
+        catalog(),
+        stored,
+        str(path),
+        profile,
+        names,
+        jobs,
+        arithmetic.value,
+        lambda s: out.print(s, highlight=False),
+        sample=covering,
     )
     for d in result.diffs:
         out.print(f"[red]differs[/] {escape(d)}", highlight=False)
+    sample = ", the covering sample" if covering else ""
     out.print(
-        f"check ({profile}, {result.arithmetic} arithmetic): {result.runs} runs compared with {path}'s "
+        f"check ({profile}, {result.arithmetic} arithmetic{sample}): {result.runs} runs compared with {path}'s "
         f"runs of machine type {', '.join(result.compared)}, bit for bit: "
         f"{'OK' if not result.diffs else f'{len(result.diffs)} differences'}",
         highlight=False,

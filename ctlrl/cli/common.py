@@ -18,6 +18,8 @@ from .. import reference as ref
 from ..arithmetic import ARITHMETICS
 from ..checking import ARITHMETICS as CHECK_ARITHMETICS
 from ..errors import CtlrlError, UsageError
+from ..reference import ReferenceResults
+from ..results import LIVE, StoreResults
 from ..spec import PROFILES, load
 from ..store import Store
 
@@ -180,9 +182,6 @@ def headless_figures() -> None:
 def results_of(profile: Profile, from_file: Path | None, live: bool = False):
     """The results to read, and their profile: the database's at ``profile`` (``live``: running and
     interrupted runs too, up to their last stored point), or a reference file's own."""
-    from ..reference import ReferenceResults
-    from ..results import LIVE, StoreResults
-
     profile = profile.value
     if live and from_file is not None:
         raise UsageError("--running reads the database's runs as they train; a reference file holds finished runs")

@@ -34,7 +34,7 @@ def report(
     """Write the stored results as Markdown: an index and one page per chapter with its figures, their
     captions, the verdicts of their claims and the chapter's reading (docs/readings/chapterN.md)."""
     headless_figures()
-    from .. import report as rp
+    from .. import report as rp  # matplotlib: not at the CLI's start
 
     paths.writable_dir(out_dir, "--out")
     results, profile = results_of(profile, from_file)
@@ -57,7 +57,7 @@ def bench(
     ),
 ):
     """Measure ctlrl against its own per-element baseline and its peers, side by side."""
-    from .. import benchmarks
+    from .. import benchmarks  # torch and numba: not at the CLI's start
 
     if into is not None and from_file is None:
         raise UsageError("--into writes a stored run's table: give the run with --from FILE")

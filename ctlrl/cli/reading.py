@@ -10,10 +10,17 @@ from pathlib import Path
 
 import typer
 
+from .. import claims as cl
+from .. import compare as cmp
 from .. import paths, readme
+from .. import plan as pl
 from .. import reference as ref
+from .. import rollout as ro
+from ..claims import evaluate, registry
 from ..claims.rule import fmt
 from ..errors import UsageError
+from ..reference import ReferenceResults
+from ..results import StoreResults
 from ..spec import DEFAULT_PROFILE
 from ..store import Store, default_db_path
 from .common import (
@@ -90,8 +97,6 @@ def export(
         cat[name]
         data["runs"] = [r for r in data["runs"] if r["experiment"] == name]
     if not data["runs"]:
-        from ..results import StoreResults
-
         held = profile_hint(StoreResults(store, cat), profile, [name] if name else None)
         what = f" of {name}" if name else ""
         raise UsageError(f"no finished runs{what} at profile {profile!r} in {store.path}{held}")
@@ -128,7 +133,7 @@ def plot(
 ):
     """Draw figures from stored runs (PNG and PDF), or from a reference file's runs."""
     headless_figures()
-    from ..figures import FIGURES, MissingRuns, lookup, render
+    from ..figures import FIGURES, MissingRuns, lookup, render  # matplotlib: not at the CLI's start
 
     if (fig is None) == (not all_):
         raise UsageError("give either --fig N or --all")
@@ -195,8 +200,6 @@ def verify(
     broke; 3 claims without data or measured in part (unless --allow-missing), and always when
     nothing in scope was measured.
     """
-    from .. import claims as cl
-
     if into is not None:
         paths.readable_file(into, "--into")
         paths.writable_file(into, "--into")
@@ -244,8 +247,6 @@ def register(
 ):
     """Fix the seed counts of the tests the pilot cannot decide (claims/registered.yaml), before their runs:
     entries are added for tests without one, never changed (claims/registry.py)."""
-    from ..claims import evaluate, registry
-
     source = from_file or ref.reference_path(profile.value)
     results, profile_ = results_of(profile, source)
     before = registry.load()
@@ -267,8 +268,6 @@ def plan(
     execute: bool = typer.Option(False, "--run", help="run the schedule, task by task (each resumable)"),
 ):
     """The runs that decide the most registered claims per core-hour within BUDGET (ctlrl/plan.py)."""
-    from .. import plan as pl
-
     source = from_file or ref.reference_path(profile.value)
     results, profile_ = results_of(profile, source)
     db = open_store(create=False) if (state.db or default_db_path()).is_file() else None  # its wall times, if any
@@ -307,8 +306,6 @@ def rollout(
 ):
     """Roll a stored policy out from a chosen initial state: its response as CSV and a figure (ctlrl/rollout.py)."""
     headless_figures()
-    from .. import rollout as ro
-
     paths.writable_dir(out_dir, "--out")
     response = ro.rollout(open_store(create=False), run_id, ro.parse_x0(x0) if x0 else None, steps)
     for p in ro.write(response, out_dir):
@@ -318,9 +315,6 @@ def rollout(
 
 def _source(path: Path, profile: str):
     """A database (.db) at ``profile``, or a reference file/folder at its own profile: (results, profile)."""
-    from ..reference import ReferenceResults
-    from ..results import StoreResults
-
     if path.suffix == ".db":
         paths.readable_file(path, "compare")
         return StoreResults(Store(path, create=False), catalog()), profile
@@ -340,9 +334,6 @@ def compare(
 ):
     """A and B side by side: each claim's verdicts and estimates, then the rliable aggregates (IQM,
     performance profile, probability of improvement) with 95% stratified bootstrap intervals (ctlrl/compare.py)."""
-    from .. import claims as cl
-    from .. import compare as cmp
-
     ra, pa = _source(a, profile.value)
     rb, pb = _source(b, (profile_b or profile).value)
     rows = cmp.claim_deltas(cl.evaluate(ra, pa), cl.evaluate(rb, pb))

@@ -10,8 +10,10 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from .. import paths
+from .. import paths, runner
+from .. import watch as w
 from ..errors import UsageError
+from ..ray_executor import RayExecutor, import_ray
 from ..schema import FieldError
 from ..spec import DEFAULT_PROFILE, parse_seeds
 from ..store import Store, alive, default_db_path, progress
@@ -74,13 +76,9 @@ def run(
     ),
 ):
     """Run experiments: skip finished runs, resume interrupted ones, store everything."""
-    from .. import runner
-
     profile, device = profile.value, device.value
     pool = None
     if executor == ExecutorKind.ray:
-        from ..ray_executor import RayExecutor, import_ray
-
         import_ray()  # exit 2 with the install command when it is missing
         pool = RayExecutor(jobs, address, str(artifacts.resolve()) if artifacts else None)
     elif address or artifacts:
@@ -130,8 +128,6 @@ def run(
 
 def print_plan(stages, jobs: int, force: bool) -> None:
     """``ctlrl run --dry-run``: the plan against the database (an empty one if there is none), nothing written."""
-    from .. import runner
-
     path = state.db or default_db_path()
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(path, create=False) if path.exists() else Store(Path(tmp) / "empty.db")
@@ -238,8 +234,6 @@ def watch(
     import time
 
     from rich.live import Live
-
-    from .. import watch as w
 
     cat = catalog()
     cat[name]  # an unknown experiment: exit 2, naming it, before the database is opened

@@ -1,4 +1,5 @@
-"""Each registered system as a ``gymnasium.Env`` (a batch of one), registered on ``import ctlrl``.
+"""Each registered system as a ``gymnasium.Env`` (a batch of one), registered on ``import ctlrl`` by the
+string entry point ``ctlrl.envs.gym:GymEnv`` (envs/registry.py), so the registry never imports this module.
 
     import gymnasium as gym, ctlrl
     env = gym.make("ctlrl/NCSPendulum-v0", state="output", s=2)
@@ -12,14 +13,16 @@ from __future__ import annotations
 import gymnasium
 import numpy as np
 
+from .registry import lookup
+
 
 class GymEnv(gymnasium.Env):
     """A single environment of a registered ctlrl system (envs/registry.System), with the Gymnasium API."""
 
     metadata = {"render_modes": []}
 
-    def __init__(self, system, **params):
-        self._system = system
+    def __init__(self, system: str, **params):
+        self._system = lookup(system)
         self._params = self._system.entry.resolve(params)
         self._env = self._system.make([0], self._params)
         self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (self._env.obs_dim,), np.float32)
@@ -44,15 +47,3 @@ class GymEnv(gymnasium.Env):
         obs, reward, terminated, truncated, info = self._env.step(np.asarray(action, float)[None])
         info = {k: np.array(v[0]) for k, v in info.items()}
         return obs[0].astype(np.float32), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
-
-
-def register(system) -> None:
-    """Register one ctlrl system under its ``gym_id`` (envs/registry.py calls this for every system that has one)."""
-    if system.gym_id not in gymnasium.registry:
-        gymnasium.register(
-            id=system.gym_id,
-            entry_point=GymEnv,
-            kwargs={"system": system},
-            max_episode_steps=None,
-            disable_env_checker=False,
-        )

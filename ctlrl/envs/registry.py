@@ -13,6 +13,8 @@ from __future__ import annotations
 import difflib
 from dataclasses import dataclass, field
 
+import gymnasium
+
 from ..schema import Schema, declare
 from .base import BatchedEnv
 
@@ -48,10 +50,8 @@ def register(
         raise ValueError(f"system {name!r} is registered already")
     SYSTEMS[name] = system = System(name, entry, description, dict(kwargs or {}), gym_id)
     declare("system", name, entry.params)
-    if gym_id:
-        from .gym import register as register_gym
-
-        register_gym(system)
+    if gym_id and gym_id not in gymnasium.registry:  # by string, as Gymnasium's own: the class is imported at make
+        gymnasium.register(id=gym_id, entry_point="ctlrl.envs.gym:GymEnv", kwargs={"system": name})
     return system
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .. import stl
+from ..envs.stl_robot import SIGNALS
 from .curves import shaded
 from .registry import MissingRuns, drawn, figure
 
@@ -66,9 +68,6 @@ def trajectories(results, profile):
     window of the task's inner formula ending there is satisfied (robustness >= 0, as in (5.7));
     the first tau - 1 steps, before any window is complete, are drawn grey. The regions are the
     box-shaped sub-goals of the run's own formula (so a changed formula is drawn as it is)."""
-    from .. import stl
-    from ..envs.stl_robot import SIGNALS
-
     parts = drawn(results, "5.11", profile)
     runs = [r for _, by_v in parts for rs in by_v.values() for r in rs if "state0" in r.metrics]
     if not runs:

@@ -8,7 +8,7 @@
 - ``naf-online``: plain NAF learning online on the real system, from scratch or from one
   pre-trained network (Figs 3.12-3.14).
 The pre-trained networks arrive as the final checkpoints of the chapter3-pretrain runs.
-The learners (torch) are imported inside ``run``: the spec loader imports this module for the schemas.
+What each reads is declared in algorithms/chapter3.py; this module is imported by the worker only.
 """
 
 from __future__ import annotations
@@ -19,90 +19,35 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
+import torch
 
+from ..agents.naf import NAF
+from ..agents.noise import stage2_scale
+from ..agents.replay import Replay
+from ..agents.stage2 import LinearQ
+from ..algorithms.chapter3 import stage1_runs
+from ..algorithms.train import NAFAlgorithm
 from ..envs.streams import Stream
 from ..envs.xi_pendulum import XiPendulumEnv
-from ..schema import Field, FieldError
 from ..systems import xi_pendulum as plant
 from .base import Diverged, Job
 from .lqr_grid import grid_points
 
-STAGE1 = {
-    "reproduced": "chapter3-pretrain",
-    "authors": "chapter3-authors",
-    "selected": "chapter3-pretrain-selected",
-    "spread": "chapter3-pretrain-spread-selected",
-}
-"""Where the basis networks come from: the project's own NAF pre-training, the authors' published
-networks, the project's pre-training with the best of several seeds per virtual system kept, or the same
-selection over the project's revised pre-training (L2 on mu's pre-activation, spread starts)."""
-PRETRAIN = STAGE1["reproduced"]
-TRAINED = ("reproduced", "selected", "spread")  # the sources a training seed moves: each has stage-1 seeds
-
-
-def _names(value):
-    if isinstance(value, list) and value and all(isinstance(v, str) for v in value):
-        return value
-    raise FieldError(f"expected a non-empty list of stage-1 variant names such as [v1, v2], got {value!r}")
-
-
-def _stage1_field():
-    return Field(
-        "str",
-        "reproduced",
-        choices=tuple(STAGE1),
-        doc=f"the basis networks: {STAGE1['reproduced']} (the project's pre-training), "
-        f"{STAGE1['authors']} (the authors' published networks), {STAGE1['selected']} "
-        f"(the project's pre-training, best of several seeds per virtual system) or {STAGE1['spread']} "
-        f"(the same selection over chapter3-pretrain-l2-spread)",
-    )
-
-
-def _stage1_seed_field():
-    return Field(
-        "int",
-        0,
-        added=True,
-        doc="which stage-1 seed the basis comes from: the seed of the chapter3-pretrain run (reproduced), or of "
-        "the selection run (selected, spread: its seed-th disjoint set of candidates, SelectedNAFJob); "
-        "the authors' networks have one (0)",
-    )
-
-
-def _check_stage1_seed(config: dict) -> None:
-    p = config["agent"]["params"]
-    if p["stage1_seed"] < 0:
-        raise FieldError(f"expected a seed >= 0, got {p['stage1_seed']}", "agent.params.stage1_seed")
-    if p["stage1_seed"] and p["stage1"] not in TRAINED:
-        raise FieldError(
-            f"the {p['stage1']} stage 1 has one seed (0), got {p['stage1_seed']}", "agent.params.stage1_seed"
-        )
-
-
-def stage1_runs(p: dict, names: list[str]) -> list[tuple[str, str, int]]:
-    """The stage-1 runs (experiment, variant, seed) whose networks form the basis ``names``."""
-    return [(STAGE1[p["stage1"]], n, p["stage1_seed"]) for n in names]
-
 
 def load_basis(task, names: list[str]):
     """The stage-1 NAF networks as one NAF whose N members are the named virtual systems."""
-    import torch
-
-    from ..agents.base import HyperParams
-    from ..agents.naf import NAF
 
     p = task.config["agent"]["params"]
     states = [_member_network(task, "/".join(map(str, key))) for key in stage1_runs(p, names)]
     weights = [k for k in states[0] if k.endswith("weight")]
     sizes = [states[0][weights[0]].shape[1]] + [states[0][w].shape[2] for w in weights]
     act_dim = 1
-    basis = NAF(list(range(len(names))), sizes[0], act_dim, HyperParams(hidden=sizes[1:-1], act_scale=1.0))
+    basis = NAF(list(range(len(names))), sizes[0], act_dim, NAFAlgorithm.hyperparams(hidden=sizes[1:-1]))
     basis.net.load_state_dict({k: torch.cat([s[k] for s in states]) for k in states[0]})
     return basis
 
 
 AUTHORS_DIR = Path(str(resources.files("ctlrl") / "data" / "authors_ch3"))
-AUTHORS_FILES = tuple(f"weight_{j}.pth" for j in range(1, 9))  # weight_j is theta_Qj of Table 3.1 (SOURCE.md)
 
 
 def published_network(file: str, directory: Path = AUTHORS_DIR) -> dict:
@@ -114,7 +59,6 @@ def published_network(file: str, directory: Path = AUTHORS_DIR) -> dict:
     last layer whose outputs are [V, mu, L] (agents/naf.py: mu = tanh, L's diagonal exponentiated, as
     theirs). Hidden weights are transposed into [1, in, out]; the heads are stacked side by side.
     """
-    import torch
 
     path = directory / file
     sums = dict(reversed(line.split()) for line in (directory / "SHA256SUMS").read_text().splitlines() if line.strip())
@@ -142,7 +86,6 @@ def published_network(file: str, directory: Path = AUTHORS_DIR) -> dict:
 def _member_network(task, key: str) -> dict:
     """The trained network of the input run ``key`` ("experiment/variant/seed"): its member's slice of the
     final checkpoint of its task (which holds several members when variants trained as one batch)."""
-    import torch
 
     found = task.inputs[key]
     state = torch.load(found["path"], weights_only=True)
@@ -173,30 +116,8 @@ def score_summary(score: np.ndarray, prefix: str = "") -> dict[str, float]:
     }
 
 
-class _Basis(Job):
-    systems = ("xi-pendulum",)
-    basis_key = "basis"
-
-    @classmethod
-    def requires(cls, config):
-        p = config["agent"]["params"]
-        names = [p[cls.basis_key]] if isinstance(p[cls.basis_key], str) else p[cls.basis_key]
-        return stage1_runs(p, [n for n in names if n])
-
-    @classmethod
-    def check_config(cls, config):
-        _check_stage1_seed(config)
-
-
-class NAFScoreJob(_Basis):
-    name = "naf-score"
-    deterministic = True
-    params = {
-        "basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
-        "stage1": _stage1_field(),
-        "stage1_seed": _stage1_seed_field(),
-    }
-    protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15)")}
+class NAFScoreJob(Job):
+    """The score (3.15) of every basis policy mu_j* on every grid system, one batch of N x G rollouts."""
 
     def run(self, task, ctx):
         names = task.config["agent"]["params"]["basis"]
@@ -218,17 +139,8 @@ class NAFScoreJob(_Basis):
         return {0: summary}
 
 
-class NAFPolicyMapJob(_Basis):
-    name = "naf-policy-map"
-    deterministic = True
-    params = {
-        "basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
-        "stage1": _stage1_field(),
-        "stage1_seed": _stage1_seed_field(),
-        "x2_max": Field("float", 8.0),
-        "resolution": Field("int", 61, size=True),
-    }
-    protocol = {}
+class NAFPolicyMapJob(Job):
+    """mu_j*(x) of every basis network over the state plane, and at the origin."""
 
     def run(self, task, ctx):
         p = task.config["agent"]["params"]
@@ -245,21 +157,12 @@ class NAFPolicyMapJob(_Basis):
 
 
 class PublishedNAFJob(Job):
-    """Stage 1 from the authors' published networks: one network per variant, checked, converted and
-    scored (3.15) on its own virtual system from x0; its checkpoint is what the stage-2 jobs load."""
-
-    name = "naf-published"
-    deterministic = True
-    systems = ("xi-pendulum",)
-    params = {"file": Field("str", required=True, choices=AUTHORS_FILES, doc="weight_j.pth is theta_Qj")}
-    protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15) on its own system")}
+    """The authors' network, checked, converted and scored (3.15) on its own virtual system."""
 
     def run(self, task, ctx):
-        from ..agents.base import HyperParams
-        from ..agents.naf import NAF
 
         state = published_network(task.config["agent"]["params"]["file"])
-        net = NAF([0], 3, 1, HyperParams(hidden=[128] * 4, act_scale=1.0))
+        net = NAF([0], 3, 1, NAFAlgorithm.hyperparams(hidden=[128] * 4))
         net.net.load_state_dict(state)
         sp, steps = task.config["system"]["params"], task.config["protocol"]["steps"]
         policy = greedy_policies(net, 1)
@@ -274,70 +177,20 @@ class PublishedNAFJob(Job):
 
 
 class SelectedNAFJob(Job):
-    """Stage 1 with selection: of the pre-training runs of one virtual system (experiment ``pretrain``, seeds
-    ``candidates``),
-    the network whose greedy policy scores best (3.15) on that system from x0 is kept (the first on a
-    tie); its checkpoint is what the stage-2 jobs load. Every candidate's score and the chosen seed are
-    stored. The text gives 2e4-4e4 interactions per system (Sec. 3.3) and no selection rule; this is
-    the project's, an explicit setting (README: choices).
-
-    The run's seed s names an independent selection: the candidates shifted by s times their count
-    (seed 0: 0, 1, 2; seed 1: 3, 4, 5; seed 2: 6, 7, 8), so the selections of different seeds share no
-    pre-training run (``candidate_seeds``). Nothing random happens in the job itself.
-
-    A candidate whose pre-training diverged (a NaN loss: its run stored failed, jobs.Diverged) has no
-    network to select: it is left out of the competition and counted in ``diverged_candidates``, the
-    rule unchanged for the others (the project's choice; the text has no selection rule). A selection
-    all of whose candidates diverged fails the same way."""
-
-    name = "naf-select"
-    takes_diverged_inputs = True
-    systems = ("xi-pendulum",)
-    params = {
-        "pretrained": Field("str", required=True, doc="the variant (virtual system) of `pretrain` whose seeds compete"),
-        "candidates": Field(
-            "list[int]", [0, 1, 2], size=True, doc="the seeds of `pretrain` that compete (a size: smoke may run fewer)"
-        ),
-        "pretrain": Field(
-            "str",
-            PRETRAIN,
-            added=True,
-            doc="the stage-1 training experiment whose runs compete (NAF networks of its layout)",
-        ),
-    }
-    protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15) on its own system")}
-
-    @staticmethod
-    def candidate_seeds(candidates: list[int], seed: int) -> list[int]:
-        """The pre-training seeds that compete in selection ``seed``: disjoint for different seeds."""
-        return [int(c) + seed * len(candidates) for c in candidates]
-
-    @classmethod
-    def requires(cls, config):
-        p = config["agent"]["params"]
-        # the catalog's name check resolves a variant without a seed: any seed names the same experiments
-        seeds = cls.candidate_seeds(p["candidates"], config.get("seed", 0))
-        return [(p["pretrain"], p["pretrained"], s) for s in seeds]
-
-    @classmethod
-    def batches_seeds(cls, config):
-        """No: each seed loads its own candidates (a task of one seed; the job is a few rollouts)."""
-        return False
+    """The selection of ``SelectedNAFAlgorithm``: every candidate scored on its own system, the best kept."""
 
     def run(self, task, ctx):
-        import torch
-
-        from ..agents.base import HyperParams
-        from ..agents.naf import NAF
 
         p, sp = task.config["agent"]["params"], task.config["system"]["params"]
         (seed,) = task.seeds
-        keys = {s: f"{p['pretrain']}/{p['pretrained']}/{s}" for s in self.candidate_seeds(p["candidates"], seed)}
+        keys = {
+            s: f"{p['pretrain']}/{p['pretrained']}/{s}" for s in self.algorithm.candidate_seeds(p["candidates"], seed)
+        }
         seeds = [s for s, key in keys.items() if "diverged" not in task.inputs[key]]
         if not seeds:
             raise Diverged(f"every candidate's pre-training diverged ({', '.join(keys.values())})")
         states = [_member_network(task, keys[s]) for s in seeds]
-        nets = NAF(list(range(len(seeds))), 3, 1, HyperParams(hidden=[128] * 4, act_scale=1.0))
+        nets = NAF(list(range(len(seeds))), 3, 1, NAFAlgorithm.hyperparams(hidden=[128] * 4))
         nets.net.load_state_dict({k: torch.cat([st[k] for st in states]) for k in states[0]})
         policy = greedy_policies(nets, 1)  # candidate j on row j, each on the one own system
         K = len(seeds)
@@ -365,24 +218,6 @@ class SelectedNAFJob(Job):
         return {0: summary}
 
 
-NOISES = ("decay", "gated", "gated-hold")
-
-
-def _noise_params():
-    return {
-        "noise": Field(
-            "str",
-            "decay",
-            choices=NOISES,
-            doc="decay: (3.17) 0.1 N(0,1) scaled to 0 over 400 steps; gated: 0.1 N(0,1) while ||x|| >= 0.05, "
-            "0 below (the text); gated-hold: below 0.05 the last sample is kept (the authors' code)",
-        ),
-        "noise_scale": Field("float", 0.1),
-        "noise_until": Field("int", 400),
-        "gate": Field("float", 0.05),
-    }
-
-
 class Exploration:
     """The stage-2 / online exploration noise (Sec. 3.3.1 / 3.3.2) of B systems, one N(0, 1) stream each.
 
@@ -401,7 +236,6 @@ class Exploration:
 
     def __call__(self, k: int, x: np.ndarray) -> np.ndarray:
         """The noise at step k for states x [B, 2]."""
-        from ..agents.noise import stage2_scale
 
         p, normal = self.p, self.stream.draw()[:, 0]
         if p["noise"] == "decay":
@@ -419,31 +253,10 @@ def _trace(ctx, k: int, x: np.ndarray, a: np.ndarray, extra: dict | None = None)
     ctx.curve(k, values)
 
 
-class LinearQJob(_Basis):
-    """Algorithm 1 online on every system of the grid at once, for every seed at once.
-
-    Seed s owns the exploration noise of its G systems (a stream per (seed, system)); the batch
-    is S x G systems, seed-major, so seed s of a batch computes what seed s computes alone.
-    """
-
-    name = "linear-q"
-    params = {
-        "basis": Field("names", ["v1", "v2", "v3", "v4"], check=_names),
-        "alpha": Field("float", 5e-5),
-        "eta": Field("float", 1e-7),
-        "eps_w": Field("float", 1e-9),
-        "gamma": Field("float", 0.99),
-        "stage1": _stage1_field(),
-        "stage1_seed": _stage1_seed_field(),
-        **_noise_params(),
-    }
-    protocol = {
-        "steps": Field("int", 1000, size=True, doc="K of Algorithm 1"),
-        "trace": Field("bool", False, doc="store x, a and w_j at every step (single-system runs)"),
-    }
+class LinearQJob(Job):
+    """Algorithm 1 on S x G systems, seed-major (``LinearQAlgorithm``)."""
 
     def run(self, task, ctx):
-        from ..agents.stage2 import LinearQ
 
         cfg, p = task.config, task.config["agent"]["params"]
         sp, steps, seeds = cfg["system"]["params"], cfg["protocol"]["steps"], task.seeds
@@ -515,38 +328,10 @@ class LinearQJob(_Basis):
         return total + plant.terminal_reward(policy, x)
 
 
-class NAFOnlineJob(_Basis):
-    """Standard NAF on the real system for K steps (Sec. 3.3.3), from random weights or one pre-trained net."""
-
-    name = "naf-online"
-    basis_key = "init_from"
-
-    @classmethod
-    def batches_seeds(cls, config):
-        """No: a transition is kept only when its action is within [-1, 1] (the authors' code), so the
-        seeds' buffers fill at different rates, and the batched Adam steps all members together."""
-        return False
-
-    params = {
-        "init_from": Field("str", "", doc="a chapter3-pretrain variant to start from; empty: random"),
-        "lr": Field("float", 5e-5),
-        "batch_size": Field("int", 128),
-        "gamma": Field("float", 0.99),
-        "tau": Field("float", 0.005),
-        "grad_clip": Field("float", 1.0),
-        "hidden": Field("list[int]", [128] * 4),
-        "stage1": _stage1_field(),
-        "stage1_seed": _stage1_seed_field(),
-        **_noise_params(),
-    }
-    protocol = {"steps": Field("int", 1000, size=True), "trace": Field("bool", True)}
+class NAFOnlineJob(Job):
+    """Plain NAF online on the real system, one seed a task (``NAFOnlineAlgorithm``)."""
 
     def run(self, task, ctx):
-        import torch
-
-        from ..agents.base import HyperParams
-        from ..agents.naf import NAF
-        from ..agents.replay import Replay
 
         cfg, p = task.config, task.config["agent"]["params"]
         sp, steps, seeds = cfg["system"]["params"], cfg["protocol"]["steps"], task.seeds
@@ -554,7 +339,7 @@ class NAFOnlineJob(_Basis):
         env = XiPendulumEnv(
             seeds, xi=(sp["xi1"], sp["xi2"]), x0=sp["x0"], episode_steps=steps + 1, xi_ramp=ramp, g=sp["g"], dt=sp["dt"]
         )
-        hp = HyperParams(hidden=p["hidden"], lr=p["lr"], gamma=p["gamma"], tau=p["tau"], grad_clip=p["grad_clip"])
+        hp = NAFAlgorithm.hyperparams({k: p[k] for k in ("hidden", "lr", "gamma", "tau", "grad_clip")})
         agent = NAF(seeds, env.obs_dim, env.act_dim, hp, task.device)
         if p["init_from"]:
             state = load_basis(task, [p["init_from"]]).net.state_dict()

@@ -13,24 +13,12 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
+import torch
 
 from .. import envs
 from ..agents.lqr import lqr_gain
-from ..schema import Field, FieldError
 from ..systems import xi_pendulum as plant
 from .base import Diverged, Job
-
-
-def _design(value):
-    if value == "matched":
-        return value
-    if (
-        isinstance(value, list)
-        and len(value) == 2
-        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-    ):
-        return [float(v) for v in value]
-    raise FieldError(f"expected 'matched' or a model [xi1, xi2] to design on, got {value!r}")
 
 
 def grid_points(config: dict) -> tuple[list[str], np.ndarray]:
@@ -42,25 +30,7 @@ def grid_points(config: dict) -> tuple[list[str], np.ndarray]:
 
 
 class LQRGridJob(Job):
-    name = "lqr"
-    version = 1
-    deterministic = True
-    systems = ("xi-pendulum",)
-    params = {
-        "design": Field(
-            "design", [0.5, 27.5], check=_design, doc="'matched' or [xi1, xi2] of the model the gain is designed on"
-        )
-    }
-    protocol = {
-        "steps": Field("int", 1000, size=True, doc="K of the score (3.15): rewards k = 0..K"),
-        "checkpoint_every": Field("int", 100, size=True, doc="steps between checkpoints and curve points"),
-    }
-
-    @classmethod
-    def check_config(cls, config):
-        for key in ("steps", "checkpoint_every"):
-            if config["protocol"][key] < 1:
-                raise FieldError(f"must be at least 1, got {config['protocol'][key]}", f"protocol.{key}")
+    """The run of ``LQRGridAlgorithm``: the gain designed once, every grid system scored in one batch."""
 
     def run(self, task, ctx):
         cfg = task.config
@@ -90,8 +60,6 @@ class LQRGridJob(Job):
             ctx.curve(
                 step, {"settled_fraction": [settled] * n_seeds, "mean_partial_score": [float(score.mean())] * n_seeds}
             )
-            import torch  # checkpoints are torch files (weights_only); the spec loader imports this module without it
-
             ctx.checkpoint(step, {"x": torch.from_numpy(x), "score": torch.from_numpy(score)})
             ctx.progress(step, proto["steps"], settled=settled)
         final = score + plant.terminal_reward(policy, x)

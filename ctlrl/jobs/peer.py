@@ -21,27 +21,29 @@ from __future__ import annotations
 
 import io
 import pickle
+import random
 
 import numpy as np
+import torch
 
 from .. import envs
+from ..agents.loop import record_trajectories
+from ..agents.noise import SCHEDULES, GaussianNoise, OUNoise
+from ..algorithms.peer import PeerAlgorithm
 from ..errors import CtlrlError
-from ..schema import FieldError
 from .base import Job
-from .train import PROTOCOL, DDPGJob, SACJob, TD3Job, TrainJob, evaluator
+from .train import evaluator
 
 INSTALL = "the peer learners need Stable-Baselines3: pip install -e '.[peers]'"
 
 
 def _tensor(data: bytes):
     """``data`` as a uint8 tensor: a checkpoint holds tensors only (worker.RunContext.checkpoint)."""
-    import torch
-
     return torch.frombuffer(bytearray(data), dtype=torch.uint8)
 
 
 def _pickled(obj):
-    import cloudpickle
+    import cloudpickle  # SB3's own dependency: with the peers extra only
 
     return _tensor(cloudpickle.dumps(obj))
 
@@ -58,8 +60,6 @@ class ScheduledNoise:
     episode's end)."""
 
     def __init__(self, seed: int, act_dim: int, params: dict, act_high: np.ndarray):
-        from ..agents.noise import GaussianNoise, OUNoise
-
         if params["noise"].startswith("ou"):
             self.noise = OUNoise([seed], act_dim, params["noise_theta"], 0.0, params["noise_sigma"])
         else:
@@ -69,8 +69,6 @@ class ScheduledNoise:
         self.episode, self.calls = 1, 0
 
     def __call__(self) -> np.ndarray:
-        from ..agents.noise import SCHEDULES
-
         self.calls += 1
         if self.calls <= self.warmup:
             return np.zeros_like(self.scale)
@@ -86,7 +84,7 @@ def _peer_classes():
     """SB3's DDPG, TD3 and SAC with two hooks: a learning rate per optimiser (SB3 has one for all) and
     random warm-up actions for ``peer_warmup`` steps, apart from when updates begin (SB3 ties both to
     ``learning_starts``). Built on first use: SB3 is imported only when a peer runs."""
-    import stable_baselines3 as sb3
+    import stable_baselines3 as sb3  # the peers extra: imported when a peer runs
 
     class PerOptimiserRates:
         peer_rates: dict[str, float] = {}
@@ -130,8 +128,6 @@ class _Policy:
 
     @property
     def alpha(self):
-        import torch
-
         log = getattr(self.model, "log_ent_coef", None)
         return None if log is None else torch.exp(log.detach()).reshape(1).double()
 
@@ -139,18 +135,18 @@ class _Policy:
 class PeerTrainer:
     """One seed of an SB3 learner, trained in chunks that end at evaluations and checkpoints."""
 
-    def __init__(self, job: type[PeerJob], config: dict, seed: int, device: str = "cpu"):
+    def __init__(self, algorithm: type[PeerAlgorithm], config: dict, seed: int, device: str = "cpu"):
         try:
             import gymnasium
             from stable_baselines3.common.logger import Logger
             from stable_baselines3.common.vec_env import DummyVecEnv
         except ImportError:
             raise CtlrlError(INSTALL) from None
-        self.job, self.config, self.seed, self.device = job, config, seed, device
+        self.algorithm, self.config, self.seed, self.device = algorithm, config, seed, device
         self.p, self.proto, self.system = config["agent"]["params"], config["protocol"], config["system"]
         gym_id = envs.lookup(self.system["name"]).gym_id
         self.env = DummyVecEnv([lambda: gymnasium.make(gym_id, **self.system["params"])])
-        self.cls = _peer_classes()[job.peer_of.name]
+        self.cls = _peer_classes()[algorithm.peer_of.name]
         self.logger = Logger(folder=None, output_formats=[])  # SB3's default writes a /tmp folder per learn
         self.model = None
         self.evaluate = evaluator([self.system], [seed], self.proto, self.p["gamma"])
@@ -174,7 +170,7 @@ class PeerTrainer:
         )
         if p["noise"] != "none":
             kwargs["action_noise"] = ScheduledNoise(self.seed, env.action_space.shape[0], p, high)
-        name = self.job.peer_of.name
+        name = self.algorithm.peer_of.name
         if name in ("td3", "sac"):
             kwargs["policy_kwargs"]["n_critics"] = 2 if p["twin"] else 1
         if name == "td3":  # SB3 smooths in actions scaled to [-1, 1]; the project in action units (2.26)
@@ -195,10 +191,6 @@ class PeerTrainer:
 
     # -- checkpoints ----------------------------------------------------------------------------------
     def state(self) -> dict:
-        import random
-
-        import torch
-
         weights, replay = io.BytesIO(), io.BytesIO()
         self.model.save(weights)
         self.model.save_replay_buffer(replay)
@@ -217,10 +209,6 @@ class PeerTrainer:
         }
 
     def load(self, state: dict) -> None:
-        import random
-
-        import torch
-
         self.env.envs = _unpickled(state["env"])
         model = self.cls.load(
             io.BytesIO(state["model"].numpy().tobytes()), env=self.env, device=self.device, force_reset=False
@@ -235,13 +223,9 @@ class PeerTrainer:
 
     # -- the loop -------------------------------------------------------------------------------------
     def _finite(self) -> bool:
-        import torch
-
         return all(torch.isfinite(t).all() for t in self.model.policy.state_dict().values())
 
     def run(self, ctx) -> dict[int, dict[str, float]]:
-        from ..agents.loop import record_trajectories
-
         proto = self.proto
         if ctx.resume is not None:
             self.load(ctx.resume)
@@ -274,46 +258,8 @@ class PeerTrainer:
 
 
 class PeerJob(Job):
-    """An SB3 learner reading the settings of the project's ``peer_of`` (the same schema, so a peer variant
-    changes ``agent.algo`` only); settings SB3 cannot express are refused at load, naming the key."""
-
-    systems = None
-    protocol = PROTOCOL
-    peer_of: type[TrainJob] = DDPGJob
-    version = 1
-
-    @classmethod
-    def batches_seeds(cls, config):
-        return False  # SB3 trains one environment and one network per process
-
-    @classmethod
-    def check_config(cls, config):
-        cls.peer_of.check_config(config)
-        p = config["agent"]["params"]
-        if p.get("l_stl") is not None:
-            raise FieldError("SB3 has no Lagrangian (tau-CMDP) form; a peer cannot run it", "agent.params.l_stl")
+    """The run of a ``PeerAlgorithm``: one seed of SB3's learner (``PeerTrainer``)."""
 
     def run(self, task, ctx):
         (seed,) = task.seeds  # batches_seeds is false: the runner gives a peer one seed per task
-        return PeerTrainer(type(self), task.config, seed, task.device).run(ctx)
-
-
-class SB3DDPGJob(PeerJob):
-    """SB3's DDPG (TD3 with one critic, no smoothing, no delay): the peer of ``ddpg``."""
-
-    name, peer_of, params = "sb3-ddpg", DDPGJob, DDPGJob.params
-
-
-class SB3TD3Job(PeerJob):
-    """SB3's TD3: the peer of ``td3``."""
-
-    name, peer_of, params = "sb3-td3", TD3Job, TD3Job.params
-
-
-class SB3SACJob(PeerJob):
-    """SB3's SAC with the temperature learned towards H0: the peer of ``sac``."""
-
-    name, peer_of, params = "sb3-sac", SACJob, SACJob.params
-
-
-PEER_JOBS = {job.name: job for job in (SB3DDPGJob, SB3TD3Job, SB3SACJob)}
+        return PeerTrainer(self.algorithm, task.config, seed, task.device).run(ctx)

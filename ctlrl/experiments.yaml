@@ -586,6 +586,21 @@ experiments:
     figures: []
     protocol: {steps: 800000, eval_every: 400, eval_episodes: 1, eval_x0: [pi, 0], checkpoint_every: 20000,
                record_trajectories: 1}
+  chapter4-pendulum-output-readings:
+    <<: *ch4out
+    description: >-
+      chapter4-pendulum-output's s = 2 under the text's other readings of the output-based state (Sec.
+      4.3.3; docs/choices.md): y entered as (sin y, cos y) as Sec. 4.3.1 encodes x1, instead of the wrapped
+      angle that jumps by 2 pi at the bottom; and s = 2 past actions, the count the prose also gives,
+      instead of tau + s. Declared, with their claims' seed counts, before any run (issue 45)
+    label: output y = x1, other readings
+    figures: ['4.13']
+    variants:
+      s2-trig: {label: "s = 2, y as (sin y, cos y)", system: {params: {s: 2, output_encoding: trig}}}
+      s2-s-actions: {label: "s = 2, s past actions", system: {params: {s: 2, output_actions: s}}}
+    profiles:
+      smoke: {protocol: {steps: 800, eval_every: 400, checkpoint_every: 400}, seeds: []}
+      quick: {seeds: 3}
   chapter4-pendulum-output-2000ep:
     <<: *ch4out
     description: >-

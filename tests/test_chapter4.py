@@ -157,3 +157,30 @@ def test_a_lorenz_response_settles_at_any_point_not_only_the_origin():
             {("chapter4-lorenz-extended", "default"): response},
         )
         assert _judge("4.11-response-settles", results).holds is expected
+
+
+def test_the_output_state_readings_change_the_state_not_the_reward():
+    """output_encoding trig feeds (sin y, cos y) of the same outputs; output_actions s keeps s past actions
+    instead of tau + s; the reward (4.17) reads y itself. The defaults are the stored runs' state."""
+    from ctlrl import envs
+
+    def make(**extra):
+        params = {"state": "output", "s": 2, "tau": 10, **extra}
+        return envs.make({"name": "ncs-pendulum", "params": envs.lookup("ncs-pendulum").entry.resolve(params)}, [3, 4])
+
+    raw, trig, few = make(), make(output_encoding="trig"), make(output_actions="s")
+    assert (raw.obs_dim, trig.obs_dim, few.obs_dim) == (3 + 12, 6 + 12, 3 + 2)
+    rng = np.random.default_rng(0)
+    o_raw, o_trig, o_few = raw.reset(), trig.reset(), few.reset()
+    for _ in range(5):
+        a = rng.uniform(-2, 2, (2, 1))
+        (o_raw, r_raw, *_), (o_trig, r_trig, *_) = raw.step(a), trig.step(a)
+        np.testing.assert_array_equal(r_raw, r_trig)
+        y = o_raw[:, :3]
+        np.testing.assert_allclose(o_trig[:, :6], np.stack([np.sin(y), np.cos(y)], -1).reshape(2, 6))
+        np.testing.assert_array_equal(o_trig[:, 6:], o_raw[:, 3:])
+    o_few, *_ = few.step(np.ones((2, 1)))
+    assert o_few.shape == (2, 5)
+    lorenz = envs.lookup("ncs-lorenz").entry.resolve({"state": "output", "output_encoding": "trig"})
+    with pytest.raises(ValueError, match="pendulum"):
+        envs.make({"name": "ncs-lorenz", "params": lorenz}, [0])

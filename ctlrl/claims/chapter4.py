@@ -278,6 +278,33 @@ for _fig, _suffix, _exp, _good, _name in (
     )(_output_s0_fails(_exp, _good))
 
 
+# -- The text's other readings of the output-based state (issue 45: where neither learner reaches 4.13) ---------
+
+READINGS = "beyond the dissertation: a reading of Sec. 4.3.3 the text leaves open (docs/choices.md), Fig. "
+
+
+def _reading_learns(variant):
+    def check(results, profile):
+        (runs,) = variant_runs(results, profile, "chapter4-pendulum-output-readings", variant)
+        return _learns("s = 2", runs)
+
+    return check
+
+
+for _var, _what in (
+    ("s2-trig", "y entered as (sin y, cos y) instead of the wrapped angle"),
+    ("s2-s-actions", "s = 2 past actions instead of tau + s"),
+):
+    claim(
+        f"4.13-s2-learns/{_var}",
+        "4.13",
+        f"Pendulum, output-based state under random delays with s = 2 and {_what}: the policy learns "
+        f"(final (4.11) at least {LEARNS['pendulum']})",
+        READINGS + "4.13",
+        experiments=("chapter4-pendulum-output-readings",),
+    )(_reading_learns(_var))
+
+
 # -- Beyond the dissertation: the tau study with TD3 and SAC ----------------------------------------------
 
 

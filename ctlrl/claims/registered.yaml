@@ -1538,6 +1538,24 @@ profiles:
           seeds: 0
           source: 'none: declared before any peer run (issue 45)'
           status: not run
+    4.13-s2-learns/s2-s-actions:
+      s = 2 final:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-23'
+          seeds: 0
+          source: 'none: declared before any run of the reading (issue 45)'
+          status: not run
+    4.13-s2-learns/s2-trig:
+      s = 2 final:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-23'
+          seeds: 0
+          source: 'none: declared before any run of the reading (issue 45)'
+          status: not run
     4.13-s2-learns/sb3:
       s = 2 final:
         design_min: 2

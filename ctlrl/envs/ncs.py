@@ -1,7 +1,8 @@
 """Chapter 4: a continuous-time plant controlled over a network with random delays, batched.
 
 State choices (Sec. 4.2): ``latest`` (x_k only), ``extended`` (4.5) z_k = [x_k, a_{k-1}..a_{k-tau}]
-and ``output`` (4.6) z_k = [y_k..y_{k-s}, a_{k-1}..a_{k-(tau+s)}]. One step is one sampling
+and ``output`` (4.6) z_k = [y_k..y_{k-s}, a_{k-1}..a_{k-(tau+s)}] (``output_encoding`` and
+``output_actions`` give the text's other readings of it: docs/choices.md). One step is one sampling
 period Delta = 2^-4: 64 RK4 sub-steps of 2^-10 during which the held input switches exactly at
 the sub-step where a delayed action arrives (4.3); u = 0 until the first action arrives.
 """
@@ -19,6 +20,8 @@ from .history import History
 from .streams import Stream
 
 STATES = ("latest", "extended", "output")
+OUTPUT_ENCODINGS = ("raw", "trig")  # the readings of how y enters the output-based state (docs/choices.md)
+OUTPUT_ACTIONS = ("tau+s", "s")
 
 
 PLANTS = ("pendulum", "lorenz")
@@ -33,6 +36,23 @@ class NCSEnv(BatchedEnv):
         "state": Field("str", "extended", choices=STATES, doc="latest | extended (4.5) | output (4.6)"),
         "tau": Field("int", 10, doc="past actions in the extended state"),
         "s": Field("int", 0, doc="past outputs of the output-based state (4.6)"),
+        "output_encoding": Field(
+            "str",
+            "raw",
+            choices=OUTPUT_ENCODINGS,
+            added=True,
+            doc="output state, how y enters it: raw (as sensed: the pendulum's angle wrapped into [-pi, pi), "
+            "which jumps by 2 pi at the bottom) or trig (sin y, cos y, as Sec. 4.3.1 encodes x1; pendulum only); "
+            "the reward (4.17) reads y itself either way",
+        ),
+        "output_actions": Field(
+            "str",
+            "tau+s",
+            choices=OUTPUT_ACTIONS,
+            added=True,
+            doc="output state, its past actions: tau+s (a_{k-1}..a_{k-(tau+s)}, (4.6)) or s (the count the text's "
+            "prose also gives); the reward (4.17) sums the same window",
+        ),
         "delays": Field("bool", True, doc="Appendix C random delays; false: the no-delay baseline"),
         "episode_steps": Field("int", 400, doc="t in [0, 25] at Delta = 2^-4"),
     }
@@ -51,13 +71,16 @@ class NCSEnv(BatchedEnv):
         p, K = self.plant, self.batch
         self.act_dim = p.n_u
         self.action_low, self.action_high = -p.u_max * np.ones(p.n_u), p.u_max * np.ones(p.n_u)
-        n_past = {"latest": 0, "extended": tau, "output": tau + s}[state]
+        if cfg["output_encoding"] == "trig" and plant != "pendulum":
+            raise ValueError(f"output_encoding 'trig' encodes the pendulum's angle output; {plant}'s are not angles")
+        self.trig_outputs = state == "output" and cfg["output_encoding"] == "trig"
+        output_past = tau + s if cfg["output_actions"] == "tau+s" else s
+        n_past = {"latest": 0, "extended": tau, "output": output_past}[state]
         self.actions = History(K, n_past, p.n_u)
         self.outputs = History(K, s + 1 if state == "output" else 0, p.output(np.zeros((1, p.n_x))).shape[1])
         enc_dim = p.encode(np.zeros((1, p.n_x))).shape[1]
-        self.obs_dim = (
-            self.outputs.length * self.outputs.items.shape[2] if state == "output" else enc_dim
-        ) + n_past * p.n_u
+        per_output = self.outputs.items.shape[2] * (2 if self.trig_outputs else 1)
+        self.obs_dim = (self.outputs.length * per_output if state == "output" else enc_dim) + n_past * p.n_u
         self.delays = Chapter4Delays(K, enabled=cfg["delays"])
         self.queue = ActionQueue(K, p.n_u)
         self.x = np.zeros((K, p.n_x))
@@ -76,7 +99,10 @@ class NCSEnv(BatchedEnv):
 
     def observation(self) -> np.ndarray:
         if self.state_kind == "output":
-            return np.concatenate([self.outputs.flat(), self.actions.flat()], axis=1)
+            y = self.outputs.flat()
+            if self.trig_outputs:  # [sin y_k, cos y_k, sin y_{k-1}, ...]
+                y = np.stack([np.sin(y), np.cos(y)], axis=-1).reshape(len(y), -1)
+            return np.concatenate([y, self.actions.flat()], axis=1)
         return np.concatenate([self.plant.encode(self.observed), self.actions.flat()], axis=1)
 
     # -- dynamics -------------------------------------------------------------------------------

@@ -1,4 +1,5 @@
-"""Generated blocks of README.md and docs/: text between ``<!-- NAME -->`` and ``<!-- /NAME -->`` markers."""
+"""Generated blocks of README.md and docs/: text between ``<!-- NAME -->`` and ``<!-- /NAME -->`` markers, and
+the value blocks of the hand-written readings (``fill_values``)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ import re
 from pathlib import Path
 
 from . import claims as cl
+from .claims.rule import fmt
 from .errors import UsageError
 
 
@@ -53,3 +55,39 @@ def write_claim_blocks(into: Path, verdicts, profile: str, from_file: Path | Non
     for name in found:
         replace_block(into, name, tables[name])
     return found
+
+
+VALUE = re.compile(
+    r"<!-- value:(?P<claim>[^\s#>:]+)(?:#(?P<test>\d+))?(?::(?P<what>estimate|seeds|status))? -->"
+    r"(?P<old>.*?)<!-- /value -->",
+    re.S,
+)
+"""A number of a hand-written reading that the stored runs give: ``<!-- value:CLAIM[#TEST][:WHAT] -->...
+<!-- /value -->``, WHAT ``estimate`` (default: the estimate with its 95% interval, as the tables print it),
+``seeds`` (the per-seed values) or ``status`` (the verdict); TEST the claim's test, in order (default 0)."""
+
+
+def value_text(verdict, test: int = 0, what: str = "estimate") -> str:
+    """What a value block of ``verdict`` holds (``VALUE``)."""
+    if what == "status":
+        return verdict.status
+    if verdict.measurement is None or test >= len(verdict.measurement.tests):
+        raise UsageError(f"claim {verdict.claim.id} has no test {test} ({verdict.status}: {verdict.message})")
+    t = verdict.measurement.tests[test]
+    if what == "seeds":
+        return ", ".join(fmt(v) for v in t.values)
+    iv = t.interval
+    return fmt(t.estimate) + (f" [{fmt(iv[0])}, {fmt(iv[1])}]" if iv and t.kind != "exact" else "")
+
+
+def fill_values(text: str, verdicts: dict, where: str) -> str:
+    """``text`` with every value block holding what ``verdicts`` ({claim id: Verdict}) give now; a UsageError
+    naming ``where`` and the claim when a block names a claim without a verdict."""
+
+    def fill(m: re.Match) -> str:
+        if m["claim"] not in verdicts:
+            raise UsageError(f"{where}: a value block names claim {m['claim']!r}, which has no verdict here")
+        value = value_text(verdicts[m["claim"]], int(m["test"] or 0), m["what"] or "estimate")
+        return m.group(0).replace(f"-->{m['old']}<!--", f"-->{value}<!--", 1)
+
+    return VALUE.sub(fill, text)

@@ -19,7 +19,9 @@ that differs. ``.json`` files (format 1 or 2, plain JSON) are read as well and w
 
 from __future__ import annotations
 
+import csv
 import hashlib
+import io
 import json
 import lzma
 import math
@@ -28,6 +30,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .errors import UsageError
 from .provenance import machine_key, machine_label, name_only
 from .results import RunResult, StoreResults, default_catalog
 
@@ -737,3 +740,29 @@ class ReferenceResults:
                 )
             )
         return sorted(out, key=lambda x: (x.variant, x.seed))
+
+
+def export(data: dict, path: Path, catalog: Catalog, profile: str, replace: bool = False) -> tuple[dict, dict, list]:
+    """Write the built document ``data`` to the reference ``path`` (a folder or a file): merged with the
+    runs it holds whose run ids still stand (``merge``), or alone with ``replace``. Returns (the document
+    written, {database, kept, dropped} run counts, the files rewritten)."""
+    if replace or not (path.is_file() or folder_files(path)):
+        counts = {"database": len(data["runs"]), "kept": 0, "dropped": 0}
+    else:
+        try:
+            data, counts = merge(data, load(path), catalog, profile)
+        except (ValueError, KeyError, TypeError, AttributeError) as e:
+            raise UsageError(f"{path}: not a ctlrl reference file ({e}); --replace writes it anew") from None
+    return data, counts, write(data, path)
+
+
+def as_text(data: dict, fmt: str) -> str:
+    """The document as indented JSON (``fmt`` 'json') or as the long CSV rows (LONG_COLUMNS)."""
+    buf = io.StringIO()
+    if fmt == "json":
+        json.dump(data, buf, indent=1, sort_keys=True)
+    else:
+        w = csv.DictWriter(buf, fieldnames=LONG_COLUMNS, lineterminator="\n")
+        w.writeheader()
+        w.writerows(long_rows(data))
+    return buf.getvalue()

@@ -3,8 +3,9 @@
 The index has one row per chapter (figures drawn, claims by status, the profile's steps and seeds);
 a chapter page has, per figure, the image, the dissertation's caption (``data/captions.yaml``) and
 the claims it supports with their verdicts and measured values, then the chapter's reading, prose
-kept in ``docs/readings/chapterN.md`` and included as it is. Every number in the generated part
-comes from the results; the images are drawn from them (``figures.render``).
+kept in ``docs/readings/chapterN.md`` and included with its value blocks filled from the same verdicts
+(``readme.fill_values``, written back to the reading). Every number in the generated part comes from the
+results; the images are drawn from them (``figures.render``).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from . import claims as cl
 from . import plan as pl
 from .figures import FIGURES, FigureDef, MissingRuns, drawn, file_stem, render
 from .figures.chapter6 import pretrain_end
+from .readme import fill_values
 from .results import Results
 
 WEB_DPI = 60  # the report's images: a page of 10 figures loads in well under a second
@@ -214,16 +216,30 @@ def verdict_badge(status: str) -> str:
 
 
 def write(
-    results: Results, profile: str, source: str, out_dir: Path, readings: Path = READINGS, images: bool = True
+    results: Results,
+    profile: str,
+    source: str,
+    out_dir: Path,
+    readings: Path = READINGS,
+    images: bool = True,
+    update_readings: bool = False,
 ) -> list[Path]:
-    """Write index.md, chapterN.md and (``images``) figures/*.png under ``out_dir``; returns the pages."""
+    """Write index.md, chapterN.md and (``images``) figures/*.png under ``out_dir``; ``update_readings``: also
+    write the readings' filled value blocks back to them. Returns the files written."""
     pages = chapters(results, profile)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = [out_dir / "index.md"]
     written[0].write_text(index(results, profile, source, pages))
+    verdicts = {v.claim.id: v for entries in pages.values() for e in entries for v in e.verdicts}
     for chapter, entries in pages.items():
         reading_file = readings / f"chapter{chapter}.md"
-        reading = reading_file.read_text() if reading_file.is_file() else None
+        reading = None
+        if reading_file.is_file():  # its value blocks hold the stored runs' numbers (readme.fill_values)
+            text = reading_file.read_text()
+            reading = fill_values(text, verdicts, str(reading_file))
+            if update_readings and reading != text:
+                reading_file.write_text(reading)
+                written.append(reading_file)
         page = out_dir / f"chapter{chapter}.md"
         page.write_text(chapter_page(chapter, entries, profile, reading))
         written.append(page)

@@ -1,4 +1,5 @@
-"""``ctlrl watch``: the learning curves of an experiment's runs as they grow, from what the store holds.
+"""``ctlrl watch`` and ``ctlrl status``: the learning curves of an experiment's runs as they grow, and each
+stored run's state, from what the store holds.
 
 The store commits each evaluation as a run goes (runner.Driver), so a live view needs no logger of its
 own: every refresh reads each run's stored curve and draws it as a text sparkline with its last and best
@@ -76,3 +77,55 @@ def rows(store: Store, catalog, experiment: str, profile: str, metric: str | Non
             )
         )
     return out
+
+
+STATUS_COLUMNS = (
+    "experiment",
+    "variant",
+    "profile",
+    "seed",
+    "status",
+    "steps",
+    "wall s",
+    "left",
+    "threads",
+    "commit",
+    "id",
+    "error",
+)
+
+
+def status_rows(store: Store, experiment: str | None = None, profile: str | None = None) -> list[tuple[str, ...]]:
+    """``ctlrl status``'s rows (STATUS_COLUMNS): a running run's wall time so far and the time left at its rate,
+    ``stale`` where its driver is gone, a copy's source, and stage 2's fallback solves (agents/stage2.py)."""
+    rows = []
+    for r in store.runs(experiment=experiment, profile=profile):
+        note = (r["error"] or "").splitlines()[0][:60] if r["error"] else ""
+        if r["copied_from"]:
+            note = f"copy of {r['copied_from']} (the same computation)"
+        summary = store.summary(r["id"]) if r["status"] == "finished" else {}
+        if summary.get("fallback_solves"):  # stage 2's departure from (3.7), counted
+            note = (note + "; " if note else "") + (
+                f"stage-2 fallback to sum w_j mu_j: {summary['fallback_solves']:.0f} "
+                f"solves on {summary['fallback_systems']:.0f} systems"
+            )
+        status, (wall, left) = r["status"], progress(r)
+        if status == "running" and not alive(r):
+            status, left = "stale", None  # its driver is gone; 'ctlrl run' resumes it
+        rows.append(
+            (
+                r["experiment"],
+                r["variant"],
+                r["profile"],
+                str(r["seed"]),
+                status,
+                str(r["steps_done"]),
+                f"{wall:.1f}",
+                "" if left is None else f"~{left / 60:.0f} min",
+                r["threads"] or "",
+                (r["git_commit"] or "")[:10],
+                r["id"],
+                note,
+            )
+        )
+    return rows

@@ -165,3 +165,17 @@ def test_few_function_local_imports_each_saying_why():
     blocks = {(m, n) for m, n, _, _ in local}
     unexplained = [u for u in unexplained if (u.split(":")[0], int(u.split(":")[1]) - 1) not in blocks]
     assert not unexplained, f"function-local imports without a reason: {unexplained}"
+
+
+def test_the_commands_are_thin():
+    """A command parses, calls the library and renders: no command body (after its docstring) over 40 lines,
+    the options it declares aside."""
+    long = []
+    for path in sorted((PACKAGE / "cli").glob("*.py")):
+        for fn in ast.parse(path.read_text()).body:
+            commands = [d for d in getattr(fn, "decorator_list", []) if "command" in ast.unparse(d)]
+            if isinstance(fn, ast.FunctionDef) and commands:
+                body = fn.body[1:] if isinstance(fn.body[0], ast.Expr) else fn.body
+                if body[-1].end_lineno - body[0].lineno + 1 > 40:
+                    long.append(f"{path.name}:{fn.name}")
+    assert not long, f"commands over 40 lines: {long}"

@@ -78,3 +78,23 @@ def test_the_site_builds_with_strict_links(tmp_path):
         text=True,
     )
     assert proc.returncode == 0, proc.stderr
+
+
+def test_the_readings_value_blocks_hold_what_the_reference_gives_now():
+    """A number of a reading inside a value block is the stored runs' (readme.fill_values, which `ctlrl
+    report` writes back): a stale block fails here; a block naming a claim without a verdict is refused."""
+    import ctlrl.claims as cl
+    from ctlrl import readme
+    from ctlrl.errors import UsageError
+
+    verdicts = {v.claim.id: v for v in cl.evaluate(ReferenceResults(REPO / "results/reference/quick"), "quick")}
+    blocks = 0
+    for reading in sorted((REPO / "docs" / "readings").glob("chapter*.md")):
+        text = reading.read_text()
+        blocks += len(readme.VALUE.findall(text))
+        assert readme.fill_values(text, verdicts, str(reading)) == text, f"{reading}: run ctlrl report --from ..."
+    assert blocks >= 10
+    stale = "<!-- value:3.3-actions-near-zero/spread -->0.5 [0.4, 0.6]<!-- /value -->"
+    assert readme.fill_values(stale, verdicts, "x") != stale  # the positive control: a stale number is rewritten
+    with pytest.raises(UsageError, match="no-such-claim"):
+        readme.fill_values("<!-- value:no-such-claim -->1<!-- /value -->", verdicts, "x")

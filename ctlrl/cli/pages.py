@@ -32,13 +32,14 @@ def report(
     images: bool = typer.Option(True, "--images/--no-images", help="draw the figures (PNG for the web)"),
 ):
     """Write the stored results as Markdown: an index and one page per chapter with its figures, their
-    captions, the verdicts of their claims and the chapter's reading (docs/readings/chapterN.md)."""
+    captions, the verdicts of their claims and the chapter's reading (docs/readings/chapterN.md, whose
+    value blocks it fills from the same verdicts, in the reading too)."""
     headless_figures()
     from .. import report as rp  # matplotlib: not at the CLI's start
 
     paths.writable_dir(out_dir, "--out")
     results, profile = results_of(profile, from_file)
-    written = rp.write(results, profile, str(from_file or results.source), out_dir, images=images)
+    written = rp.write(results, profile, str(from_file or results.source), out_dir, images=images, update_readings=True)
     for p in written:
         out.print(f"wrote {p}")
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import sys
 from pathlib import Path
@@ -76,15 +74,7 @@ def export(
             paths.writable_dir(path, "--out" if out_file else "the reference folder")
         else:
             paths.writable_file(path, "--out" if out_file else "the reference file")
-        if replace or not (path.is_file() or ref.folder_files(path)):
-            counts = {"database": len(data["runs"]), "kept": 0, "dropped": 0}
-        else:
-            try:
-                existing = ref.load(path)
-                data, counts = ref.merge(data, existing, cat, profile)
-            except (ValueError, KeyError, TypeError, AttributeError) as e:
-                raise UsageError(f"{path}: not a ctlrl reference file ({e}); --replace writes it anew") from None
-        written = ref.write(data, path)
+        data, counts, written = ref.export(data, path, cat, profile, replace)
         err.print(
             f"wrote {len(data['runs'])} runs to {path}: {counts['database']} from {store.path}, "
             f"{counts['kept']} kept from the reference, {counts['dropped']} of its runs dropped "
@@ -100,21 +90,15 @@ def export(
         held = profile_hint(StoreResults(store, cat), profile, [name] if name else None)
         what = f" of {name}" if name else ""
         raise UsageError(f"no finished runs{what} at profile {profile!r} in {store.path}{held}")
-    buf = io.StringIO()
-    if format == ExportFormat.json:
-        json.dump(data, buf, indent=1, sort_keys=True)
-    else:
-        w = csv.DictWriter(buf, fieldnames=ref.LONG_COLUMNS, lineterminator="\n")
-        w.writeheader()
-        w.writerows(ref.long_rows(data))
+    text = ref.as_text(data, format.value)
     if out_file:
         out_file.parent.mkdir(parents=True, exist_ok=True)
         tmp = out_file.with_suffix(out_file.suffix + ".tmp")
-        tmp.write_text(buf.getvalue())
+        tmp.write_text(text)
         tmp.replace(out_file)
         err.print(f"wrote {out_file}")
     else:
-        sys.stdout.write(buf.getvalue())
+        sys.stdout.write(text)
 
 
 @app.command()

@@ -16,7 +16,7 @@ from ..errors import UsageError
 from ..ray_executor import RayExecutor, import_ray
 from ..schema import FieldError
 from ..spec import DEFAULT_PROFILE, parse_seeds
-from ..store import Store, alive, default_db_path, progress
+from ..store import Store, default_db_path
 from .common import (
     Arithmetic,
     Device,
@@ -77,14 +77,7 @@ def run(
 ):
     """Run experiments: skip finished runs, resume interrupted ones, store everything."""
     profile, device = profile.value, device.value
-    pool = None
-    if executor == ExecutorKind.ray:
-        import_ray()  # exit 2 with the install command when it is missing
-        pool = RayExecutor(jobs, address, str(artifacts.resolve()) if artifacts else None)
-    elif address or artifacts:
-        raise UsageError("--address and --artifacts are options of --executor ray")
-    if artifacts:
-        paths.writable_dir(artifacts, "--artifacts")
+    pool = _pool(executor, jobs, address, artifacts)
     if device == "cuda":
         import torch
 
@@ -109,20 +102,35 @@ def run(
     except KeyboardInterrupt:
         err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
         raise typer.Exit(130) from None
+    _render_outcome(store, outcome)
+
+
+def _pool(executor: ExecutorKind, jobs: int, address: str | None, artifacts: Path | None):
+    """The Ray executor for ``--executor ray`` (None: this machine's processes); its options refused elsewhere."""
+    if executor != ExecutorKind.ray:
+        if address or artifacts:
+            raise UsageError("--address and --artifacts are options of --executor ray")
+        return None
+    import_ray()  # exit 2 with the install command when it is missing
+    if artifacts:
+        paths.writable_dir(artifacts, "--artifacts")
+    return RayExecutor(jobs, address, str(artifacts.resolve()) if artifacts else None)
+
+
+def _render_outcome(store: Store, outcome) -> None:
+    """The counts, then each failed run with the first line of its error; exit 1 on a failure or an interruption."""
     err.print(
         f"{len(outcome.finished)} finished, {len(outcome.copied)} copied, {len(outcome.failed)} failed, "
         f"{len(outcome.interrupted)} interrupted, {len(outcome.skipped)} skipped -> {store.path}"
     )
-    if outcome.failed:
-        for rid in outcome.failed:
-            row = store.run(rid)
-            err.print(
-                f"[red]failed[/] {row['experiment']}/{row['variant']} seed {row['seed']}: "
-                f"{(row['error'] or '').splitlines()[0]}",
-                highlight=False,
-            )
-        raise typer.Exit(1)
-    if outcome.interrupted:
+    for rid in outcome.failed:
+        row = store.run(rid)
+        err.print(
+            f"[red]failed[/] {row['experiment']}/{row['variant']} seed {row['seed']}: "
+            f"{(row['error'] or '').splitlines()[0]}",
+            highlight=False,
+        )
+    if outcome.failed or outcome.interrupted:
         raise typer.Exit(1)
 
 
@@ -174,49 +182,10 @@ def status(name: str | None = typer.Argument(None), profile: Profile | None = ty
     left at its rate so far) and provenance."""
     store = open_store(create=False)
     table = Table(title=str(store.path))
-    for col in (
-        "experiment",
-        "variant",
-        "profile",
-        "seed",
-        "status",
-        "steps",
-        "wall s",
-        "left",
-        "threads",
-        "commit",
-        "id",
-        "error",
-    ):
+    for col in w.STATUS_COLUMNS:
         table.add_column(col, overflow="fold")
-    for r in store.runs(experiment=name, profile=profile.value if profile else None):
-        note = (r["error"] or "").splitlines()[0][:60] if r["error"] else ""
-        if r["copied_from"]:
-            note = f"copy of {r['copied_from']} (the same computation)"
-        summary = store.summary(r["id"]) if r["status"] == "finished" else {}
-        if summary.get("fallback_solves"):  # stage 2's departure from (3.7), counted (agents/stage2.py)
-            note = (note + "; " if note else "") + (
-                f"stage-2 fallback to sum w_j mu_j: {summary['fallback_solves']:.0f} "
-                f"solves on {summary['fallback_systems']:.0f} systems"
-            )
-        status_ = r["status"]
-        wall, left = progress(r)
-        if status_ == "running" and not alive(r):
-            status_, left = "stale", None  # its driver is gone; 'ctlrl run' resumes it
-        table.add_row(
-            r["experiment"],
-            r["variant"],
-            r["profile"],
-            str(r["seed"]),
-            status_,
-            str(r["steps_done"]),
-            f"{wall:.1f}",
-            "" if left is None else f"~{left / 60:.0f} min",
-            r["threads"] or "",
-            (r["git_commit"] or "")[:10],
-            r["id"],
-            note,
-        )
+    for row in w.status_rows(store, name, profile.value if profile else None):
+        table.add_row(*row)
     out.print(table)
 
 

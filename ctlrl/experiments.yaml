@@ -109,7 +109,7 @@ experiments:
     system: {name: xi-pendulum, params: {x0: [pi, 0]}}
     agent: {algo: naf-select, params: {pretrained: v1}}
     protocol: {steps: 1000}
-    seeds: [0, 1, 2, 3]  # seed s: the selection among candidates 3s .. 3s + 2 (jobs/chapter3.py SelectedNAFJob)
+    seeds: [0, 1, 2, 3]  # seed s: the selection among candidates 3s .. 3s + 2 (algorithms/chapter3.py SelectedNAFAlgorithm.candidate_seeds)
     profiles:
       smoke: {seeds: [0]}
     variants:

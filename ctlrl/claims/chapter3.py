@@ -32,7 +32,7 @@ from .rule import SHARE_RANGE, exact, mean, share
 from .verdicts import Measurement, claim
 
 GOOD = f"> {GOOD_SCORE:.0f}"
-TRAINED = ("reproduced", "selected", "spread")  # the sources a training seed moves (jobs/chapter3.py)
+TRAINED = ("reproduced", "selected", "spread")  # the sources a training seed moves (algorithms/chapter3.py)
 SETTLED = 0.05  # ||x|| below which the state is at x* (Figs 3.7-3.14)
 SHARE = 0.8  # Figs 3.10/3.11 show one run; the claims ask this share of the noise seeds (fixed before the runs)
 SOURCES = {

@@ -35,8 +35,9 @@ def _names(value):
     raise FieldError(f"expected a non-empty list of stage-1 variant names such as [v1, v2], got {value!r}")
 
 
-def _stage1_field():
-    return Field(
+def _stage1_params() -> dict:
+    """Which stage-1 networks a Chapter 3 job loads: the source and its stage-1 seed."""
+    stage1 = Field(
         "str",
         "reproduced",
         choices=tuple(STAGE1),
@@ -45,10 +46,7 @@ def _stage1_field():
         f"(the project's pre-training, best of several seeds per virtual system) or {STAGE1['spread']} "
         f"(the same selection over chapter3-pretrain-l2-spread)",
     )
-
-
-def _stage1_seed_field():
-    return Field(
+    seed = Field(
         "int",
         0,
         added=True,
@@ -56,6 +54,12 @@ def _stage1_seed_field():
         "the selection run (selected, spread: its seed-th disjoint set of candidates, SelectedNAFAlgorithm); "
         "the authors' networks have one (0)",
     )
+    return {"stage1": stage1, "stage1_seed": seed}
+
+
+def _every_basis() -> dict:
+    """The params of a job on all 8 pre-trained networks (the basis of Table 3.1) of a stage-1 source."""
+    return {"basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names), **_stage1_params()}
 
 
 def _check_stage1_seed(config: dict) -> None:
@@ -120,9 +124,7 @@ class NAFScoreAlgorithm(BasisAlgorithm):
     entry_point = "chapter3:NAFScoreJob"
     deterministic = True
     params = {
-        "basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
-        "stage1": _stage1_field(),
-        "stage1_seed": _stage1_seed_field(),
+        **_every_basis(),
     }
     protocol = {"steps": Field("int", 1000, size=True, doc="K of the score (3.15)")}
 
@@ -134,9 +136,7 @@ class NAFPolicyMapAlgorithm(BasisAlgorithm):
     entry_point = "chapter3:NAFPolicyMapJob"
     deterministic = True
     params = {
-        "basis": Field("names", ["v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"], check=_names),
-        "stage1": _stage1_field(),
-        "stage1_seed": _stage1_seed_field(),
+        **_every_basis(),
         "x2_max": Field("float", 8.0),
         "resolution": Field("int", 61, size=True),
     }
@@ -224,8 +224,7 @@ class LinearQAlgorithm(BasisAlgorithm):
         "eta": Field("float", 1e-7),
         "eps_w": Field("float", 1e-9),
         "gamma": Field("float", 0.99),
-        "stage1": _stage1_field(),
-        "stage1_seed": _stage1_seed_field(),
+        **_stage1_params(),
         **_noise_params(),
     }
     protocol = {
@@ -255,8 +254,7 @@ class NAFOnlineAlgorithm(BasisAlgorithm):
         "tau": Field("float", 0.005),
         "grad_clip": Field("float", 1.0),
         "hidden": Field("list[int]", [128] * 4),
-        "stage1": _stage1_field(),
-        "stage1_seed": _stage1_seed_field(),
+        **_stage1_params(),
         **_noise_params(),
     }
     protocol = {"steps": Field("int", 1000, size=True), "trace": Field("bool", True)}

@@ -1,14 +1,7 @@
-"""Chapter 3 jobs that use the NAF networks pre-trained on virtual systems (experiment chapter3-pretrain).
-
-- ``naf-published``: stage 1 from the authors' published networks (ctlrl/data/authors_ch3/SOURCE.md).
-- ``naf-select``: stage 1 as the best of several pre-training seeds per virtual system, scored on its own system.
-- ``naf-score``: the score (3.15) of each pre-trained greedy policy mu_j* on every grid system (Fig. 3.4).
-- ``naf-policy-map``: mu_j*(x) over the state plane (Fig. 3.3).
-- ``linear-q``: stage 2, Algorithm 1, online on every grid system at once (Figs 3.6-3.11).
-- ``naf-online``: plain NAF learning online on the real system, from scratch or from one
-  pre-trained network (Figs 3.12-3.14).
-The pre-trained networks arrive as the final checkpoints of the chapter3-pretrain runs.
-What each reads is declared in algorithms/chapter3.py; this module is imported by the worker only.
+"""The run code of Chapter 3's jobs on the NAF networks pre-trained on virtual systems: the stage-1
+sources (published, selected), the scores and maps of the basis, stage 2 (Algorithm 1) and plain NAF online.
+What each is and reads is declared in algorithms/chapter3.py; the pre-trained networks arrive as the final
+checkpoints of their runs. This module is imported by the worker only.
 """
 
 from __future__ import annotations

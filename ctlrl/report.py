@@ -119,7 +119,9 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
-def index(results: Results, profile: str, source: str, pages: dict[int, list[FigureEntry]]) -> str:
+def index(
+    results: Results, profile: str, source: str, pages: dict[int, list[FigureEntry]], need: dict[str, float]
+) -> str:
     verdicts = [v for entries in pages.values() for e in entries for v in e.verdicts]
     present = [s for s in cl.STATUSES if any(v.status == s for v in verdicts)]
     runs_from = getattr(results, "machine_names", lambda: "")()
@@ -142,19 +144,25 @@ def index(results: Results, profile: str, source: str, pages: dict[int, list[Fig
             f"{counts} | {_settings(results, profile, chapter)} |"
         )
     lines += ["", f"Claims over all chapters: {cl.Summary.of(verdicts).line()}. {cl.family_line(verdicts)}", ""]
-    lines += decide_section(results, profile, verdicts)
+    lines += decide_section(need, profile, verdicts)
     return "\n".join(lines)
 
 
-def decide_section(results: Results, profile: str, verdicts: list[cl.Verdict]) -> list[str]:
-    """What would decide each open claim: its registered seeds (claims/registered.yaml), the way it leans,
-    and the core-hours of the runs it still needs (``ctlrl plan``'s estimate)."""
-    need = pl.budgets(pl.plan(results.catalog, results, profile))
+def open_budgets(results: Results, profile: str) -> dict[str, float]:
+    """{claim id: core-hours of the runs its registered seeds still need} (``ctlrl plan``'s estimate)."""
+    return pl.budgets(pl.plan(results.catalog, results, profile))
+
+
+def decide_section(
+    need: dict[str, float], profile: str, verdicts: list[cl.Verdict], chapter: int | None = None
+) -> list[str]:
+    """What would decide each open claim (of ``chapter``, else of all): its registered seeds
+    (claims/registered.yaml), the way it leans, and the core-hours of the runs it still needs (``need``)."""
     open_ = [v for v in verdicts if v.status in (cl.UNDECIDED, cl.PARTIAL) and v.claim.id in need]
     if not open_:
         return []
     lines = [
-        "## What would decide the open claims",
+        "## What would decide the open claims" + (f" of Chapter {chapter}" if chapter else ""),
         "",
         f"Each open claim with the seeds registered for it, the way its tests lean, and the estimated "
         f"core-hours of the runs it still needs (`ctlrl plan --profile {profile}` schedules them; where no run "
@@ -176,7 +184,9 @@ def decide_section(results: Results, profile: str, verdicts: list[cl.Verdict]) -
     return lines + [""]
 
 
-def chapter_page(chapter: int, entries: list[FigureEntry], profile: str, reading: str | None) -> str:
+def chapter_page(
+    chapter: int, entries: list[FigureEntry], profile: str, reading: str | None, need: dict[str, float]
+) -> str:
     caps = captions()
     lines = [f"# Chapter {chapter}: {cl.CHAPTER_TITLES.get(chapter, '')}", "", "[Back to the index](index.md)", ""]
     for e in entries:
@@ -205,6 +215,7 @@ def chapter_page(chapter: int, entries: list[FigureEntry], profile: str, reading
                     f"{verdict_badge(v.status)} |"
                 )
             lines.append("")
+    lines += decide_section(need, profile, [v for e in entries for v in e.verdicts], chapter)
     lines += ["## Reading", ""]
     lines.append(reading.strip() + "\n" if reading else f"(no reading yet: write {READINGS}/chapter{chapter}.md)\n")
     return "\n".join(lines)
@@ -229,7 +240,8 @@ def write(
     pages = chapters(results, profile)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = [out_dir / "index.md"]
-    written[0].write_text(index(results, profile, source, pages))
+    need = open_budgets(results, profile)
+    written[0].write_text(index(results, profile, source, pages, need))
     verdicts = {v.claim.id: v for entries in pages.values() for e in entries for v in e.verdicts}
     for chapter, entries in pages.items():
         reading_file = readings / f"chapter{chapter}.md"
@@ -241,7 +253,7 @@ def write(
                 reading_file.write_text(reading)
                 written.append(reading_file)
         page = out_dir / f"chapter{chapter}.md"
-        page.write_text(chapter_page(chapter, entries, profile, reading))
+        page.write_text(chapter_page(chapter, entries, profile, reading, need))
         written.append(page)
         if images:
             for e in entries:

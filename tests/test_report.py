@@ -98,3 +98,16 @@ def test_the_readings_value_blocks_hold_what_the_reference_gives_now():
     assert readme.fill_values(stale, verdicts, "x") != stale  # the positive control: a stale number is rewritten
     with pytest.raises(UsageError, match="no-such-claim"):
         readme.fill_values("<!-- value:no-such-claim -->1<!-- /value -->", verdicts, "x")
+
+
+@pytest.mark.slow
+def test_each_chapter_page_lists_what_would_decide_its_own_open_claims(generated):
+    """The index's table of open claims is split over the chapter pages: every row on the page of the
+    claim's chapter, none elsewhere."""
+    rows = lambda text: set(re.findall(r"^\| (\d\.[^ |]+) \| (?:undecided|partial) \|", text, re.M))  # noqa: E731
+    everywhere = rows((generated / "index.md").read_text())
+    assert everywhere, "the quick reference has open claims with runs still to do"
+    for n in (3, 4, 5, 6):
+        page = (generated / f"chapter{n}.md").read_text()
+        assert rows(page) == {c for c in everywhere if c.startswith(f"{n}.")}
+        assert ("## What would decide the open claims of Chapter" in page) == bool(rows(page))

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..results import MissingRuns, feeding, last_means, variant_runs
+from ..results import MissingRuns, feeding, last_means, require, variant_runs
 from .rule import difference, mean, share
 from .verdicts import Measurement, claim, per_seed
 
@@ -388,6 +388,20 @@ claim(
     PEER + "4.13-peer",
     experiments=("chapter4-pendulum-output-sb3",),
 )(_output_learns("chapter4-pendulum-output-sb3", "s2"))
+
+
+@claim(  # declared 2026-12-24, before any run of chapter4-pendulum-extended-sb3 finished
+    "4.12-tau10-learns/sb3",
+    "4.7-peer",
+    "4.12-algorithms' first test with Stable-Baselines3's DDPG: on the extended state with tau = 10 the "
+    f"pendulum learns (final (4.11) at least {LEARNS['pendulum']})",
+    PEER + "4.7-peer",
+    experiments=("chapter4-pendulum-extended-sb3",),
+)
+def _c412_tau10_sb3(results, profile):
+    return _learns("SB3 tau 10", require(results, "chapter4-pendulum-extended-sb3", profile))
+
+
 for _fig, _exp, _var, _what in (
     ("4.8", "chapter4-pendulum-extended-sb3", None, "extended state"),
     ("4.14", "chapter4-pendulum-output-sb3", "s2", "output-based s = 2"),

@@ -1529,6 +1529,15 @@ profiles:
           source: results/reference/quick
           status: undecided
         power_n: 188
+    4.12-tau10-learns/sb3:
+      SB3 tau 10 final:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-24'
+          seeds: 0
+          source: 'none: declared before any run of chapter4-pendulum-extended-sb3 finished (issue 45)'
+          status: not run
     4.13-peer-parity:
       project DDPG - SB3 DDPG final:
         design_min: 2

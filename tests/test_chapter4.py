@@ -106,6 +106,20 @@ def test_latest_state_claims_judge_both_directions():
 
 
 @pytest.mark.slow
+def test_the_peer_reads_4_12s_learn_line_and_the_parity_margin():
+    """4.12-tau10-learns/sb3 is 4.12-algorithms' -4.0 line on SB3's runs; 4.7-peer-parity holds while the
+    project's DDPG is within the margin of SB3's and fails when it is clearly below."""
+    ours = ("chapter4-pendulum-extended", "default")
+    peer = ("chapter4-pendulum-extended-sb3", "default")
+    learns = Synthetic({ours: [-3.0, -3.1, -2.9], peer: [-3.2, -3.0, -3.1]})
+    assert _judge("4.12-tau10-learns/sb3", learns).holds and _judge("4.7-peer-parity", learns).holds
+    below = Synthetic({ours: [-5.0, -5.2, -4.9], peer: [-3.2, -3.0, -3.1]})  # ours 2 under SB3's: the gap is ours
+    assert not _judge("4.7-peer-parity", below).holds
+    stuck = Synthetic({ours: [-5.0, -5.2, -4.9], peer: [-5.1, -5.0, -5.3]})
+    assert not _judge("4.12-tau10-learns/sb3", stuck).holds and _judge("4.7-peer-parity", stuck).holds
+
+
+@pytest.mark.slow
 def test_the_tau_claims_need_short_tau_below_every_long_tau():
     good = {
         f"tau{t}": [v - 0.1, v, v + 0.1] for t, v in (("4", -9.0), ("6", -8.0), ("8", -2.3), ("10", -2.0), ("16", -2.6))

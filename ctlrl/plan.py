@@ -7,10 +7,14 @@ Which variants a claim reads is recorded while its check runs (``reads``), not d
 Each missing (experiment, variant) becomes one task, its seeds batched as one process. Its cost in
 core-hours is from a rate: the median wall time per step of the database's finished runs of that
 experiment when there are any (a task's, scaled by seeds / 3), else steps x seeds over the agents
-bench's seed-steps per second for its learner at that batch size (results/bench, interpolated in log k
-between the measured batch sizes), else unknown (ranked last). A task's worth is the claims it helps
-decide, each claim split over the tasks it needs; the plan takes tasks by worth per core-hour until the
-budget is spent.
+bench's seed-steps per second for its learner with that many seeds batched (results/bench: 2 x 256
+networks at the bench's largest mini-batch, interpolated in log k between the measured seed counts; a
+Stable-Baselines3 peer, one process per seed, at the SB3 rate the same bench rows measure beside it),
+else unknown (ranked last). The bench times the update loop on its own machine; whole runs measured from
+0.4 to 3 times its estimate (docs/experiments.md), so a bench estimate is an order of magnitude.
+
+A task's worth is the claims it helps decide, each claim split over the tasks it needs; the plan takes
+tasks by worth per core-hour until the budget is spent.
 """
 
 from __future__ import annotations
@@ -58,35 +62,44 @@ def reads(claim, results, profile: str) -> set[tuple[str, str]]:
     return seen
 
 
-def bench_rates(directory: Path = BENCH_DIR) -> dict[str, dict[int, float]]:
-    """{learner: {batch size k: seed-steps/s}} from the newest agents bench file (results/bench)."""
+def bench_rates(directory: Path = BENCH_DIR) -> dict[str, dict[tuple[int, int], float]]:
+    """{learner: {(seeds batched k, mini-batch b): seed-steps/s}} from the newest agents bench file
+    (results/bench); its rows' SB3 baselines as the learners ``sb3-<algo>`` at k = 1 (SB3 is not batched)."""
     files = sorted(directory.glob("*-agents.jsonl"))
-    out: dict[str, dict[int, float]] = {}
+    out: dict[str, dict[tuple[int, int], float]] = {}
     if not files:
         return out
     for line in files[-1].read_text().splitlines():
         row = json.loads(line)
         parts = row["name"].split("/")  # agents/<learner>/k<K>/b<batch>
-        if row.get("unit") == "seed-steps/s" and len(parts) >= 3 and parts[2].startswith("k"):
-            out.setdefault(parts[1], {})[int(parts[2][1:])] = float(row["value"])
+        if row.get("unit") != "seed-steps/s" or len(parts) < 4 or not parts[2].startswith("k"):
+            continue
+        k, b = int(parts[2][1:]), int(parts[3][1:])
+        out.setdefault(parts[1], {})[(k, b)] = float(row["value"])
+        if str(row.get("baseline_name", "")).startswith("SB3 ") and row.get("baseline"):
+            out.setdefault(f"sb3-{parts[1]}", {})[(1, b)] = float(row["baseline"])
     return out
 
 
-def _bench_rate(rates: dict[str, dict[int, float]], algo: str, k: int) -> float | None:
-    if algo not in rates:  # a learner the bench measures; a stage-2 or scoring job has no such rate
+def _bench_rate(rates: dict[str, dict[tuple[int, int], float]], algo: str, k: int) -> float | None:
+    """Seed-steps/s of ``algo`` with ``k`` seeds batched at the bench's largest mini-batch, interpolated in
+    log k between the measured seed counts and held at the ends; None where the bench has no such learner
+    (a stage-2 or scoring job)."""
+    if algo not in rates:
         return None
-    learner = algo
-    ks = sorted(rates[learner])
-    if k <= ks[0]:
-        return rates[learner][ks[0]]
+    b = max(bb for _, bb in rates[algo])
+    at = {kk: r for (kk, bb), r in rates[algo].items() if bb == b}
+    ks = sorted(at)
+    if algo.startswith("sb3-") or k <= ks[0]:  # a peer runs one process per seed: its rate does not grow with k
+        return at[ks[0]]
     if k >= ks[-1]:
-        return rates[learner][ks[-1]]
+        return at[ks[-1]]
     lo = max(x for x in ks if x <= k)
     hi = min(x for x in ks if x >= k)
     if lo == hi:
-        return rates[learner][lo]
+        return at[lo]
     w = (math.log(k) - math.log(lo)) / (math.log(hi) - math.log(lo))
-    return math.exp((1 - w) * math.log(rates[learner][lo]) + w * math.log(rates[learner][hi]))
+    return math.exp((1 - w) * math.log(at[lo]) + w * math.log(at[hi]))
 
 
 def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[tuple[str, str], dict]:
@@ -172,7 +185,7 @@ def plan(catalog, results, profile: str, budget: float = math.inf, store=None, r
         else:
             rate = _bench_rate(rates, algo, len(seeds))
             hours = steps * len(seeds) / rate / 3600 if rate else None
-            source = f"bench {algo} k={len(seeds)}, a lower bound" if rate else "no rate"
+            source = f"bench {algo} k={len(seeds)}" if rate else "no rate"
         worth = sum(1 / share[c] for c in slot["claims"])
         tasks.append(Task(e, v, seeds, steps, algo, hours, source, sorted(slot["claims"]), worth))
     tasks.sort(key=lambda t: (t.core_hours is None, -(t.worth / t.core_hours) if t.core_hours else 0, t.experiment))

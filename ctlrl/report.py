@@ -158,22 +158,25 @@ def decide_section(
 ) -> list[str]:
     """What would decide each open claim (of ``chapter``, else of all): its registered seeds
     (claims/registered.yaml), the way it leans, and the core-hours of the runs it still needs (``need``)."""
-    open_ = [v for v in verdicts if v.status in (cl.UNDECIDED, cl.PARTIAL) and v.claim.id in need]
+    open_ = [v for v in verdicts if v.status in (cl.UNDECIDED, cl.PARTIAL, cl.NO_DATA) and v.claim.id in need]
+    registered = cl.registry.load().get(profile, {})
     if not open_:
         return []
     lines = [
         "## What would decide the open claims" + (f" of Chapter {chapter}" if chapter else ""),
         "",
-        f"Each open claim with the seeds registered for it, the way its tests lean, and the estimated "
-        f"core-hours of the runs it still needs (`ctlrl plan --profile {profile}` schedules them; where no run "
-        f"of the experiment is in the database the estimate is the agents bench's update loop, a lower bound: "
-        f"whole runs here took several times as long; '?' where no rate is known).",
+        f"Each open claim (undecided, partial or without data) with the seeds registered for it, the way its "
+        f"tests lean, and the estimated core-hours of the runs it still needs (`ctlrl plan --profile {profile}` "
+        f"schedules them). Where no run of the experiment is in the database the estimate is the agents bench's "
+        f"update loop on the bench's machine; whole runs have measured 0.4 to 3 times it (the calibration in "
+        f"docs/experiments.md), so read it as an order of magnitude; '?' where no rate is known.",
         "",
         "| claim | status | registered seeds | leans | core-hours |",
         "|---|---|---|---|---|",
     ]
     for v in sorted(open_, key=lambda v: need[v.claim.id]):
-        n = max((e["n"] for e in v.registered.values()), default=None)
+        entries = v.registered or registered.get(v.claim.id, {})  # a claim without data: the registry's own entry
+        n = max((e["n"] for e in entries.values()), default=None)
         tests = v.measurement.tests if v.measurement else ()
         leans = sorted({t.leaning for t in tests if t.status == cl.UNDECIDED and not t.too_few})
         hours = need[v.claim.id]

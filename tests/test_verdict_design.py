@@ -290,3 +290,33 @@ def test_a_sample_that_splits_into_learned_and_not_is_read_by_the_typical_seed()
     assert test.kind == "share" and test.values == (0.0, 1.0, 0.0) and test.threshold == 0.5
     learned = [case2(s, 33.0 + s % 3) for s in range(6)]
     assert CLAIMS["6.10-case2-near"].check(_Runs(learned, load()), "quick").tests[0].status == HOLDS
+
+
+def test_the_plan_rates_a_peer_by_the_sb3_rows_of_the_bench_one_process_per_seed(tmp_path):
+    """The agents bench measures SB3 beside each learner: a peer task costs seeds x steps at that rate, not
+    at a batched one; the project's learner is read at the bench's largest mini-batch, interpolated in k."""
+    import json as js
+
+    from ctlrl import plan as pl
+
+    rows = [
+        {
+            "name": f"agents/ddpg/k{k}/b{b}",
+            "value": v,
+            "unit": "seed-steps/s",
+            "baseline": sb,
+            "baseline_name": "SB3 DDPG",
+        }
+        for k, b, v, sb in (
+            (1, 64, 300.0, 200.0),
+            (10, 64, 700.0, 200.0),
+            (1, 256, 160.0, 140.0),
+            (10, 256, 240.0, 140.0),
+        )
+    ]
+    (tmp_path / "2026-01-01-x-agents.jsonl").write_text("\n".join(js.dumps(r) for r in rows))
+    rates = pl.bench_rates(tmp_path)
+    assert pl._bench_rate(rates, "sb3-ddpg", 3) == pl._bench_rate(rates, "sb3-ddpg", 1) == 140.0
+    assert pl._bench_rate(rates, "ddpg", 1) == 160.0 and pl._bench_rate(rates, "ddpg", 10) == 240.0
+    assert 160.0 < pl._bench_rate(rates, "ddpg", 3) < 240.0
+    assert pl._bench_rate(rates, "naf", 3) is None

@@ -147,13 +147,21 @@ def _missing_inputs(catalog, profile: str, spec, stored: dict, found: set) -> No
 
 def _registered_gap(verdict, entries: dict, results, profile: str, stored: dict) -> list[tuple[str, str, list[int]]]:
     """The seeds a registered claim's tests need beyond those stored, for the variants its check reads (tests
-    whose units are run seeds; Chapter 3's stage-1 seeds are variants, declared in experiments.yaml)."""
-    if verdict is None or verdict.measurement is None:
+    whose units are run seeds; Chapter 3's stage-1 seeds are variants, declared in experiments.yaml). A claim
+    without data reads nothing yet: its registered count goes to the experiments it names that have a single
+    variant (a peer's), and to no other, since which variant it would read is not known before a run."""
+    if verdict is None:
         return []
-    seeded = {t.name for t in verdict.measurement.tests if all(isinstance(s, int) for s in t.seeds)}
-    n = max((e["n"] for name, e in entries.items() if name in seeded), default=0)
+    if verdict.measurement is None:
+        n = max((e["n"] for e in entries.values()), default=0)
+        exps = [results.catalog[e] for e in verdict.claim.reads(results.catalog) if e in results.catalog.experiments]
+        read = {(x.name, x.variant_names[0]) for x in exps if len(x.variant_names) == 1}
+    else:
+        seeded = {t.name for t in verdict.measurement.tests if all(isinstance(s, int) for s in t.seeds)}
+        n = max((e["n"] for name, e in entries.items() if name in seeded), default=0)
+        read = reads(verdict.claim, results, profile) if n else set()
     out = []
-    for e, var in sorted(reads(verdict.claim, results, profile)) if n else []:
+    for e, var in sorted(read):
         have = stored.get((e, var), set())
         if len(have) < n:
             out.append((e, var, [s for s in range(n) if s not in have]))

@@ -320,3 +320,20 @@ def test_the_plan_rates_a_peer_by_the_sb3_rows_of_the_bench_one_process_per_seed
     assert pl._bench_rate(rates, "ddpg", 1) == 160.0 and pl._bench_rate(rates, "ddpg", 10) == 240.0
     assert 160.0 < pl._bench_rate(rates, "ddpg", 3) < 240.0
     assert pl._bench_rate(rates, "naf", 3) is None
+
+
+@pytest.mark.slow
+def test_a_registered_claim_without_data_is_planned_at_its_registered_count(monkeypatch):
+    """4.8-response-settles/sb3 is registered at 8 seeds before any peer run: the plan schedules 8 seeds of
+    its one-variant experiment, not only the 3 the profile declares."""
+    from pathlib import Path
+
+    from ctlrl import plan as pl
+    from ctlrl.reference import ReferenceResults
+
+    monkeypatch.chdir(Path(__file__).resolve().parent.parent)
+    results = ReferenceResults("results/reference/quick")
+    tasks = {(t.experiment, t.variant): t for t in pl.plan(results.catalog, results, "quick")}
+    peer = tasks[("chapter4-pendulum-extended-sb3", "default")]
+    assert peer.seeds == list(range(8)) and "4.8-response-settles/sb3" in peer.claims
+    assert peer.rate_from == "bench sb3-ddpg k=8" and peer.core_hours > 0

@@ -331,8 +331,12 @@ def test_a_registered_claim_without_data_is_planned_at_its_registered_count(monk
     from ctlrl import plan as pl
     from ctlrl.reference import ReferenceResults
 
+    class WithoutThePeer(ReferenceResults):  # the reference as it was before any peer run was exported
+        def runs(self, experiment, profile):
+            return [] if experiment == "chapter4-pendulum-extended-sb3" else super().runs(experiment, profile)
+
     monkeypatch.chdir(Path(__file__).resolve().parent.parent)
-    results = ReferenceResults("results/reference/quick")
+    results = WithoutThePeer("results/reference/quick")
     tasks = {(t.experiment, t.variant): t for t in pl.plan(results.catalog, results, "quick")}
     peer = tasks[("chapter4-pendulum-extended-sb3", "default")]
     assert peer.seeds == list(range(8)) and "4.8-response-settles/sb3" in peer.claims

@@ -601,6 +601,21 @@ experiments:
     profiles:
       smoke: {protocol: {steps: 800, eval_every: 400, checkpoint_every: 400}, seeds: []}
       quick: {seeds: 3}
+  chapter4-pendulum-extended-factors:
+    <<: *ch4ext
+    description: >-
+      chapter4-pendulum-extended with one of the project's DDPG choices changed at a time, where
+      Stable-Baselines3's DDPG on the same settings learns it faster (issue 45): critic-scaled, the critic
+      reads the action divided by its bound (in [-1, 1], as SB3's critic does) instead of in action units,
+      the one learner setting the two do not share (docs/choices.md, "The peer learners"). Declared, with
+      its claims' seed counts, before any run
+    label: DDPG, extended state z_k, tau = 10, one factor changed
+    figures: []
+    variants:
+      critic-scaled: {label: "critic reads a / u_max", agent: {params: {critic_action: scaled}}}
+    profiles:
+      smoke: {protocol: {steps: 800, eval_every: 400, checkpoint_every: 400}, seeds: []}
+      quick: {seeds: 3}
   chapter4-pendulum-output-2000ep:
     <<: *ch4out
     description: >-

@@ -42,6 +42,7 @@ class Task:
     rate_from: str
     claims: list[str] = field(default_factory=list)
     worth: float = 0.0
+    claim_hours: dict[str, float | None] = field(default_factory=dict)  # each claim's own seeds of the task
 
     @property
     def command(self) -> str:
@@ -103,14 +104,16 @@ def _bench_rate(rates: dict[str, dict[tuple[int, int], float]], algo: str, k: in
 
 
 def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[tuple[str, str], dict]:
-    """{(experiment, variant): {"seeds": set, "claims": set}} of what is missing: declared runs not stored,
-    registered seeds beyond those stored, and the runs these load that are not stored either."""
+    """{(experiment, variant): {"seeds": set, "claims": {claim id: the seeds of it that claim needs}}} of what
+    is missing: declared runs not stored, registered seeds beyond those stored, and the runs these load
+    that are not stored either."""
     need: dict[tuple[str, str], dict] = {}
 
     def add(e, v, seeds, claims):
-        slot = need.setdefault((e, v), {"seeds": set(), "claims": set()})
+        slot = need.setdefault((e, v), {"seeds": set(), "claims": {}})
         slot["seeds"] |= set(seeds)
-        slot["claims"] |= set(claims)
+        for c in claims:
+            slot["claims"].setdefault(c, set()).update(seeds)
 
     open_claims = {v.claim.id: v for v in verdicts if v.status not in (HOLDS, FAILS)}
     stored: dict[tuple[str, str], set[int]] = {}
@@ -131,8 +134,8 @@ def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[
         found: set[tuple[str, str, int]] = set()
         for spec in catalog[e].runs(profile, sorted(slot["seeds"]), [v]):
             _missing_inputs(catalog, profile, spec, stored, found)
-        for e2, v2, s2 in found:
-            add(e2, v2, [s2], slot["claims"])
+        for e2, v2, s2 in found:  # an input run serves the claims of the seeds that load it (all, here)
+            add(e2, v2, [s2], list(slot["claims"]))
     return need
 
 
@@ -185,17 +188,11 @@ def plan(catalog, results, profile: str, budget: float = math.inf, store=None, r
         seeds = sorted(slot["seeds"])
         steps = int(cfg["protocol"].get("steps") or 1)
         algo = cfg["agent"]["algo"]
-        per_step = None
-        if store is not None:
-            per_step = seconds_per_step(store, e, profile)
-        if per_step:  # a stored run's wall per step is its task's (3 seeds batched, mostly): scaled by seeds / 3
-            hours, source = per_step * steps * max(1.0, len(seeds) / 3) / 3600, "stored wall time"
-        else:
-            rate = _bench_rate(rates, algo, len(seeds))
-            hours = steps * len(seeds) / rate / 3600 if rate else None
-            source = f"bench {algo} k={len(seeds)}" if rate else "no rate"
+        per_step = seconds_per_step(store, e, profile) if store is not None else None
+        hours, source = _task_hours(rates, algo, steps, len(seeds), per_step)
+        own = {c: _task_hours(rates, algo, steps, len(s), per_step)[0] for c, s in slot["claims"].items()}
         worth = sum(1 / share[c] for c in slot["claims"])
-        tasks.append(Task(e, v, seeds, steps, algo, hours, source, sorted(slot["claims"]), worth))
+        tasks.append(Task(e, v, seeds, steps, algo, hours, source, sorted(slot["claims"]), worth, own))
     tasks.sort(key=lambda t: (t.core_hours is None, -(t.worth / t.core_hours) if t.core_hours else 0, t.experiment))
     chosen, spent = [], 0.0
     for t in tasks:
@@ -205,13 +202,25 @@ def plan(catalog, results, profile: str, budget: float = math.inf, store=None, r
     return chosen
 
 
+def _task_hours(rates, algo: str, steps: int, k: int, per_step: float | None) -> tuple[float | None, str]:
+    """Core-hours of ``k`` seeds of ``steps`` steps batched as one task, and where the rate came from."""
+    if per_step:  # a stored run's wall per step is its task's (3 seeds batched, mostly): scaled by seeds / 3
+        return per_step * steps * max(1.0, k / 3) / 3600, "stored wall time"
+    rate = _bench_rate(rates, algo, k)
+    if not rate:
+        return None, "no rate"
+    return steps * k / rate / 3600, f"bench {algo} k={k}"
+
+
 def budgets(tasks_all: list[Task]) -> dict[str, float]:
-    """Per claim: the core-hours of every task it needs, the budget that would run its registered seeds
-    (inf where a task has no rate)."""
+    """Per claim: the core-hours of its own seeds of every task it needs (a claim registered at 3 seeds is
+    not charged the 8 seeds another claim asks of the same task), the budget that would run its
+    registered seeds (inf where a task has no rate)."""
     out: dict[str, float] = {}
     for t in tasks_all:
         for c in t.claims:
-            out[c] = out.get(c, 0.0) + (t.core_hours if t.core_hours is not None else math.inf)
+            hours = t.claim_hours.get(c, t.core_hours)
+            out[c] = out.get(c, 0.0) + (hours if hours is not None else math.inf)
     return out
 
 

@@ -402,3 +402,15 @@ def test_an_optimiser_never_imports_torch_compiler_stack():
     assert (
         subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout == "False\n"
     )
+
+
+def test_a_scaled_critic_reads_the_action_divided_by_its_bound():
+    """critic_action 'scaled' (SB3's input): the critic of Q(s, a) is the same network's Q(s, a / u_max)
+    in action units; the default reads a itself."""
+    hp = DDPGAlgorithm.hyperparams({"hidden": [8]}, 2.0)
+    native, scaled = (
+        DeterministicActorCritic([0, 1], 3, 1, replace(hp, critic_action=c)) for c in ("action", "scaled")
+    )
+    obs, act = torch.randn(2, 5, 3), 4 * torch.rand(2, 5, 1) - 2  # actions in [-2, 2]
+    assert torch.equal(scaled.critics(obs, act), native.critics(obs, act / 2))
+    assert not torch.equal(scaled.critics(obs, act), native.critics(obs, act))

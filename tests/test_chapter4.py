@@ -120,6 +120,22 @@ def test_the_peer_reads_4_12s_learn_line_and_the_parity_margin():
 
 
 @pytest.mark.slow
+def test_a_factor_variant_is_read_on_its_own_variant_against_the_peer():
+    """The critic-scaled DDPG's claims read chapter4-pendulum-extended-factors/critic-scaled only: it learns
+    and closes the gap to SB3 when its seeds end near SB3's; the project's default runs beside it change
+    nothing; a variant stuck below the line and clearly under SB3 fails both."""
+    factor = ("chapter4-pendulum-extended-factors", "critic-scaled")
+    peer = ("chapter4-pendulum-extended-sb3", "default")
+    ours = ("chapter4-pendulum-extended", "default")
+    closes = Synthetic({factor: [-3.0, -3.1, -2.9], peer: [-3.2, -3.0, -3.1], ours: [-5.0, -5.2, -4.9]})
+    assert _judge("4.12-tau10-learns/critic-scaled", closes).holds
+    assert _judge("4.7-peer-parity/critic-scaled", closes).holds and not _judge("4.7-peer-parity", closes).holds
+    stuck = Synthetic({factor: [-5.0, -5.2, -4.9], peer: [-3.2, -3.0, -3.1], ours: [-3.0, -3.1, -2.9]})
+    assert not _judge("4.12-tau10-learns/critic-scaled", stuck).holds
+    assert not _judge("4.7-peer-parity/critic-scaled", stuck).holds
+
+
+@pytest.mark.slow
 def test_the_tau_claims_need_short_tau_below_every_long_tau():
     good = {
         f"tau{t}": [v - 0.1, v, v + 0.1] for t, v in (("4", -9.0), ("6", -8.0), ("8", -2.3), ("10", -2.0), ("16", -2.6))

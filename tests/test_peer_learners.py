@@ -96,6 +96,18 @@ def test_the_lagrangian_form_is_refused_for_a_peer_naming_its_key(cli, experimen
     assert "agent.params.l_stl" in result.output and "peer" in result.output, result.output
 
 
+def test_a_peer_has_no_critic_action_setting_and_refuses_one_naming_it(cli, experiments, shipped):
+    """SB3's critic always reads the action scaled to [-1, 1]: critic_action (the project's one-factor
+    variant of that input) given to a peer exits 2 naming agent.params.critic_action."""
+    exp = shipped["experiments"]["chapter4-pendulum-extended-sb3"]
+    exp["agent"] = {"algo": "sb3-ddpg", "params": {**exp["agent"]["params"], "critic_action": "scaled"}}
+    exp["profiles"]["smoke"]["seeds"] = 1
+    result = cli(
+        "run", "chapter4-pendulum-extended-sb3", "--profile", "smoke", "--dry-run", experiments=experiments(shipped)
+    )
+    assert result.exit_code == 2 and "critic_action" in result.output, result.output
+
+
 def test_the_peers_noise_is_the_projects_schedule_in_scaled_actions():
     """(4.9): sigma and weight by episode; SB3 adds noise to actions scaled to [-1, 1], so the peer's noise
     is the project's OU draw divided by the action bound; nothing is drawn during the random warm-up."""

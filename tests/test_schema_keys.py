@@ -6,6 +6,7 @@ protocol they share), the test changes the key's value (in a context where the k
 """
 
 import hashlib
+import json
 
 import numpy as np
 import pytest
@@ -173,7 +174,20 @@ def _setting(job, key):
         if key == "pretrain_updates":
             params["pretrain_updates"] = 0
         return "stl-robot", {"formula": SHORT_FORMULA, "mdp": "tau-c", "episode_steps": 30}, params, protocol
+    if key == "critic_action":  # scaling by the action bound needs a bound other than 1 (the NCS pendulum's 2)
+        return "ncs-pendulum", {"tau": 3, "episode_steps": 20}, params, protocol
     return "xi-pendulum", {"episode_steps": 20}, params, protocol
+
+
+_BASELINES: dict[str, str] = {}
+
+
+def _baseline_numbers(algo: str, system: str, system_params: dict, params: dict, protocol: dict) -> str:
+    """_train_numbers of the unchanged setting, computed once per worker: most keys share one baseline."""
+    key = json.dumps([algo, system, system_params, params, protocol], sort_keys=True)
+    if key not in _BASELINES:
+        _BASELINES[key] = _train_numbers(LEARNERS[algo], system, system_params, params, protocol)
+    return _BASELINES[key]
 
 
 ALGO_KEYS = [(algo, key) for algo, job in sorted(LEARNERS.items()) for key in sorted(job.params)]
@@ -190,7 +204,7 @@ def test_every_algorithm_key_changes_the_first_steps(algo, key):
     current = resolve_params(job.params, params, "params")[key]
     if value is None:
         value = _changed(job.params[key], current, key)
-    before = _train_numbers(job, system, sp, params, protocol)
+    before = _baseline_numbers(algo, system, sp, params, protocol)
     after = _train_numbers(job, system, sp, {**params, key: value}, protocol)
     assert before != after, f"{algo}: changing {key} from {current!r} to {value!r} changed nothing"
 

@@ -341,3 +341,9 @@ def test_a_registered_claim_without_data_is_planned_at_its_registered_count(monk
     peer = tasks[("chapter4-pendulum-extended-sb3", "default")]
     assert peer.seeds == list(range(8)) and "4.8-response-settles/sb3" in peer.claims
     assert peer.rate_from == "bench sb3-ddpg k=8" and peer.core_hours > 0
+    # each claim is charged its own seeds of the task: 3 of the 8 for a claim registered at 3 (SB3 runs one
+    # process per seed, so 3/8 of the task's hours), the 8 for the share registered at 8
+    need = pl.budgets(list(tasks.values()))
+    assert need["4.8-response-settles/sb3"] == pytest.approx(peer.core_hours)
+    assert peer.claim_hours["4.12-tau10-learns/sb3"] == pytest.approx(peer.core_hours * 3 / 8)
+    assert need["4.12-tau10-learns/sb3"] < need["4.8-response-settles/sb3"]

@@ -23,12 +23,20 @@ from .optim import BatchedAdam
 
 
 class Critics:
-    """An ensemble of heads x copies critics per member in one BatchedMLP: Q [K, heads, copies, B]."""
+    """An ensemble of heads x copies critics per member in one BatchedMLP: Q [K, heads, copies, B]. Each
+    reads the action divided by ``action_scale`` (1: in action units, the project's; the action bound:
+    in [-1, 1], as Stable-Baselines3's critics read it, ``critic_action: scaled``)."""
 
-    def __init__(self, seeds, obs_dim, act_dim, hidden, heads: int, copies: int, device):
-        self.heads, self.copies = heads, copies
+    def __init__(self, seeds, obs_dim, act_dim, hidden, heads: int, copies: int, device, action_scale: float = 1.0):
+        self.heads, self.copies, self.action_scale = heads, copies, action_scale
         self.net = make_mlp(seeds, "critic", [obs_dim + act_dim, *hidden, 1], copies=heads * copies).to(device)
         self.target = copy.deepcopy(self.net)
+
+    @classmethod
+    def of(cls, seeds, obs_dim, act_dim, hp: HyperParams, heads: int, device) -> Critics:
+        """The critics ``hp`` asks for: twin copies or one, the action input ``hp.critic_action``."""
+        scale = hp.act_scale if hp.critic_action == "scaled" else 1.0
+        return cls(seeds, obs_dim, act_dim, hp.hidden, heads, 2 if hp.twin else 1, device, scale)
 
     def frozen(self):
         """Context: differentiate through the critics w.r.t. actions only (the actor's loss)."""
@@ -36,6 +44,8 @@ class Critics:
 
     def __call__(self, obs, act, target: bool = False) -> torch.Tensor:
         K, B, _ = obs.shape
+        if self.action_scale != 1.0:
+            act = act / self.action_scale
         x = torch.cat([obs, act], -1).repeat_interleave(self.heads * self.copies, 0)
         q = (self.target if target else self.net)(x)
         return q.view(K, self.heads, self.copies, B)
@@ -73,7 +83,7 @@ class DeterministicActorCritic(Agent):
         self.actor = make_mlp(seeds, "actor", [obs_dim, *hp.hidden, act_dim]).to(device)
         self.actor_target = copy.deepcopy(self.actor)
         self.lag = hp.lagrangian
-        self.critics = Critics(seeds, obs_dim, act_dim, hp.hidden, 2 if self.lag else 1, 2 if hp.twin else 1, device)
+        self.critics = Critics.of(seeds, obs_dim, act_dim, hp, 2 if self.lag else 1, device)
         self.actor_opt = BatchedAdam(self.actor.parameters(), hp.actor_lr)
         self.critic_opt = BatchedAdam(self.critics.net.parameters(), hp.critic_lr)
         self.multiplier = Multiplier(self.K, self.lag, device)

@@ -46,4 +46,5 @@ class HyperParams:
     grad_clip: float | None = None  # None: no clipping
     mu_penalty: float | None = None  # NAF: L2 on mu's pre-activation (the project's, beyond the text)
     act_scale: float = 1.0  # tanh x act_scale
+    critic_action: str = "action"  # 'scaled': the critics read a / act_scale (SB3's input), else a
     lagrangian: Lagrangian | None = None

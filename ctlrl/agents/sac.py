@@ -31,7 +31,7 @@ class SAC(Agent):
         self.K, self.act_dim, self.hp, self.device = len(seeds), act_dim, hp, device
         self.actor = make_mlp(seeds, "actor", [obs_dim, *hp.hidden, 2 * act_dim]).to(device)
         self.lag = hp.lagrangian
-        self.critics = Critics(seeds, obs_dim, act_dim, hp.hidden, 2 if self.lag else 1, 2 if hp.twin else 1, device)
+        self.critics = Critics.of(seeds, obs_dim, act_dim, hp, 2 if self.lag else 1, device)
         self.actor_opt = BatchedAdam(self.actor.parameters(), hp.actor_lr)
         self.critic_opt = BatchedAdam(self.critics.net.parameters(), hp.critic_lr)
         self.log_alpha = torch.full((self.K,), math.log(hp.alpha0), device=device, requires_grad=True)

@@ -8,6 +8,12 @@ from .base import Algorithm
 from .train import PROTOCOL, DDPGAlgorithm, SACAlgorithm, TD3Algorithm, TrainAlgorithm
 
 
+def _peer_params(learner: type[TrainAlgorithm]) -> dict:
+    """The settings of ``learner`` less ``critic_action``: SB3's critics always read the action scaled to
+    [-1, 1], so a peer has no such setting (an experiment giving one is refused, naming the key)."""
+    return {k: f for k, f in learner.params.items() if k != "critic_action"}
+
+
 class PeerAlgorithm(Algorithm):
     """An SB3 learner reading the settings of the project's ``peer_of`` (the same schema, so a peer variant
     changes ``agent.algo`` only); settings SB3 cannot express are refused at load, naming the key."""
@@ -35,19 +41,19 @@ class PeerAlgorithm(Algorithm):
 class SB3DDPGAlgorithm(PeerAlgorithm):
     """SB3's DDPG (TD3 with one critic, no smoothing, no delay): the peer of ``ddpg``."""
 
-    name, peer_of, params = "sb3-ddpg", DDPGAlgorithm, DDPGAlgorithm.params
+    name, peer_of, params = "sb3-ddpg", DDPGAlgorithm, _peer_params(DDPGAlgorithm)
 
 
 class SB3TD3Algorithm(PeerAlgorithm):
     """SB3's TD3: the peer of ``td3``."""
 
-    name, peer_of, params = "sb3-td3", TD3Algorithm, TD3Algorithm.params
+    name, peer_of, params = "sb3-td3", TD3Algorithm, _peer_params(TD3Algorithm)
 
 
 class SB3SACAlgorithm(PeerAlgorithm):
     """SB3's SAC with the temperature learned towards H0: the peer of ``sac``."""
 
-    name, peer_of, params = "sb3-sac", SACAlgorithm, SACAlgorithm.params
+    name, peer_of, params = "sb3-sac", SACAlgorithm, _peer_params(SACAlgorithm)
 
 
 PEERS = {a.name: a for a in (SB3DDPGAlgorithm, SB3TD3Algorithm, SB3SACAlgorithm)}

@@ -58,6 +58,9 @@ LAGRANGIAN_PARAMS = {  # the tau-CMDP form (Sec. 6.4), read when l_stl is set
 }
 
 
+CRITIC_ACTIONS = ("action", "scaled")
+
+
 def _actor_critic(actor_lr, critic_lr, tau) -> dict:
     return {
         "hidden": Field("list[int]", [256, 256], doc="hidden layer sizes"),
@@ -65,6 +68,14 @@ def _actor_critic(actor_lr, critic_lr, tau) -> dict:
         "critic_lr": Field("float", critic_lr),
         "gamma": Field("float", 0.99),
         "tau": Field("float", tau, doc="soft target update rate (2.18)"),
+        "critic_action": Field(
+            "str",
+            "action",
+            choices=CRITIC_ACTIONS,
+            added=True,
+            doc="the critic's action input: in action units (the project's), or divided by the action bound "
+            "to [-1, 1] (Stable-Baselines3's; issue 45's one-factor variant)",
+        ),
     }
 
 

@@ -345,16 +345,20 @@ def _c412_algorithms(results, profile):
 PEER = "beyond the dissertation: a peer learner (SB3 DDPG, jobs/peer.py), Fig. "
 
 
-def _parity(own: str, peer: str, variant: str | None):
+def _parity(own: str, peer: str, variant: str | None, own_variant: str | None = None, name: str = "project DDPG"):
+    """project - SB3 >= -MARGIN on the final reward; ``own_variant`` (default ``variant``) picks the
+    project's side, ``variant`` the peer's."""
+
     def check(results, profile):
         ours, theirs = (
-            [r for r in results.runs(e, profile) if variant is None or r.variant == variant] for e in (own, peer)
+            [r for r in results.runs(e, profile) if v is None or r.variant == v]
+            for e, v in ((own, own_variant or variant), (peer, variant))
         )
         if not ours or not theirs:
             raise MissingRuns([e for e, rs in ((own, ours), (peer, theirs)) if not rs], profile, results.source)
         m = MARGIN[_plant(ours)]
-        test = difference("project DDPG - SB3 DDPG final", final(ours), final(theirs), -m, ">=")
-        return Measurement((test,), f"project - SB3 >= -{m} on the final latest-state reward (4.11)")
+        test = difference(f"{name} - SB3 DDPG final", final(ours), final(theirs), -m, ">=")
+        return Measurement((test,), f"{name} - SB3 >= -{m} on the final latest-state reward (4.11)")
 
     return check
 
@@ -401,6 +405,44 @@ claim(
 def _c412_tau10_sb3(results, profile):
     return _learns("SB3 tau 10", require(results, "chapter4-pendulum-extended-sb3", profile))
 
+
+# -- One factor of the project's DDPG at a time (issue 45): chapter4-pendulum-extended-factors ---------------
+# Where SB3's DDPG learns the extended state faster on the same settings, each factor the two learners do not
+# share is a variant of the project's DDPG, read with the learn line of 4.12 and the parity margin of 4.7:
+# the factor explains the gap if the variant learns and ends within the margin of SB3 where the project's
+# default does not. Declared on 2026-12-24, with the seed counts (claims/registered.yaml), before any run.
+FACTORS = "beyond the dissertation: one factor of the project's DDPG changed (issue 45), Fig. "
+
+
+@claim(
+    "4.12-tau10-learns/critic-scaled",
+    "4.7-peer",
+    "4.12-algorithms' first test with the project's DDPG reading the action in [-1, 1] as SB3's critic does: "
+    f"on the extended state with tau = 10 the pendulum learns (final (4.11) at least {LEARNS['pendulum']})",
+    FACTORS + "4.7-peer",
+    experiments=("chapter4-pendulum-extended-factors",),
+)
+def _c412_tau10_critic_scaled(results, profile):
+    (runs,) = variant_runs(results, profile, "chapter4-pendulum-extended-factors", "critic-scaled")
+    return _learns("critic-scaled tau 10", runs)
+
+
+claim(
+    "4.7-peer-parity/critic-scaled",
+    "4.7-peer",
+    "4.7-peer-parity with the project's DDPG reading the action in [-1, 1] as SB3's critic does: it ends no "
+    f"more than {MARGIN['pendulum']} below Stable-Baselines3's DDPG on the extended state (final (4.11))",
+    FACTORS + "4.7-peer",
+    experiments=("chapter4-pendulum-extended-factors", "chapter4-pendulum-extended-sb3"),
+)(
+    _parity(
+        "chapter4-pendulum-extended-factors",
+        "chapter4-pendulum-extended-sb3",
+        None,
+        "critic-scaled",
+        "critic-scaled DDPG",
+    )
+)
 
 for _fig, _exp, _var, _what in (
     ("4.8", "chapter4-pendulum-extended-sb3", None, "extended state"),

@@ -1529,6 +1529,15 @@ profiles:
           source: results/reference/quick
           status: undecided
         power_n: 188
+    4.12-tau10-learns/critic-scaled:
+      critic-scaled tau 10 final:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-24'
+          seeds: 0
+          source: 'none: declared before any run of chapter4-pendulum-extended-factors (issue 45)'
+          status: not run
     4.12-tau10-learns/sb3:
       SB3 tau 10 final:
         design_min: 2
@@ -1670,6 +1679,15 @@ profiles:
           date: '2026-12-23'
           seeds: 0
           source: 'none: declared before any peer run (issue 45)'
+          status: not run
+    4.7-peer-parity/critic-scaled:
+      critic-scaled DDPG - SB3 DDPG final:
+        design_min: 2
+        n: 3
+        pilot:
+          date: '2026-12-24'
+          seeds: 0
+          source: 'none: declared before any run of chapter4-pendulum-extended-factors (issue 45)'
           status: not run
     4.8-response-settles:
       share of seeds settled:

@@ -742,15 +742,30 @@ class ReferenceResults:
         return sorted(out, key=lambda x: (x.variant, x.seed))
 
 
-def export(data: dict, path: Path, catalog: Catalog, profile: str, replace: bool = False) -> tuple[dict, dict, list]:
+def _experiments(doc: dict, names: set[str], keep: bool) -> dict:
+    """``doc`` with only the runs and failures of the experiments ``names`` (``keep``), or without them."""
+    pick = lambda rows: [r for r in rows if (r["experiment"] in names) == keep]  # noqa: E731
+    return {**doc, "runs": pick(doc["runs"]), "failed": pick(doc["failed"])}
+
+
+def export(
+    data: dict, path: Path, catalog: Catalog, profile: str, replace: bool = False, names: list[str] | None = None
+) -> tuple[dict, dict, list]:
     """Write the built document ``data`` to the reference ``path`` (a folder or a file): merged with the
-    runs it holds whose run ids still stand (``merge``), or alone with ``replace``. Returns (the document
-    written, {database, kept, dropped} run counts, the files rewritten)."""
-    if replace or not (path.is_file() or folder_files(path)):
+    runs it holds whose run ids still stand (``merge``), or alone with ``replace``. With ``names`` only
+    those experiments' runs come from ``data`` (and ``replace`` replaces only theirs): every other
+    experiment stays as the reference holds it. Returns (the document written, {database, kept, dropped}
+    run counts, the files rewritten)."""
+    if names is not None:
+        data = _experiments(data, set(names), keep=True)
+    if not (path.is_file() or folder_files(path)) or (replace and names is None):
         counts = {"database": len(data["runs"]), "kept": 0, "dropped": 0}
     else:
         try:
-            data, counts = merge(data, load(path), catalog, profile)
+            held = load(path)
+            if replace:
+                held = _experiments(normalised(held), set(names or ()), keep=False)
+            data, counts = merge(data, held, catalog, profile)
         except (ValueError, KeyError, TypeError, AttributeError) as e:
             raise UsageError(f"{path}: not a ctlrl reference file ({e}); --replace writes it anew") from None
     return data, counts, write(data, path)

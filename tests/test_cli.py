@@ -104,6 +104,30 @@ def test_run_plot_verify_export_check(cli, tmp_path):
 
 
 @pytest.mark.slow
+def test_a_named_reference_export_writes_that_experiment_alone(cli, tmp_path):
+    """`export NAME --reference` takes only NAME's runs from the database: another experiment's finished
+    runs there are not exported with it, and --replace replaces NAME's file only."""
+    folder = tmp_path / "smoke"
+    cli("run", "chapter3-lqr", "--variant", "nominal", "--profile", "smoke", "-q")
+    cli("run", "chapter3-authors", "--variant", "v1", "--profile", "smoke", "-q")
+    result = cli("export", "chapter3-lqr", "--reference", "--profile", "smoke", "--out", folder)
+    assert result.exit_code == 0 and "files rewritten: chapter3-lqr.ref.xz" in result.output, result.output
+    assert [p.name for p in reference.folder_files(folder)] == ["chapter3-lqr.ref.xz"]
+    cli("export", "--reference", "--profile", "smoke", "--out", folder)  # all: the other experiment too
+    authors = folder / "chapter3-authors.ref.xz"
+    before = authors.read_bytes()
+    cli("run", "chapter3-lqr", "--variant", "matched", "--profile", "smoke", "-q")
+    result = cli("export", "chapter3-lqr", "--reference", "--replace", "--profile", "smoke", "--out", folder)
+    assert result.exit_code == 0 and "files rewritten: chapter3-lqr.ref.xz" in result.output, result.output
+    assert authors.read_bytes() == before
+    assert {r["variant"] for r in reference.load(folder)["runs"] if r["experiment"] == "chapter3-lqr"} == {
+        "nominal",
+        "matched",
+    }
+    assert cli("export", "chapter9-nothing", "--reference", "--profile", "smoke", "--out", folder).exit_code == 2
+
+
+@pytest.mark.slow
 def test_reference_export_keeps_the_files_runs_a_fresh_database_lacks(cli, tmp_path):
     ref_file = tmp_path / "ref.json"
     cli("run", "chapter3-lqr", "--variant", "nominal", "--profile", "smoke", "-q")

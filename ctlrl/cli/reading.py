@@ -47,7 +47,9 @@ from .running import run
 @app.command()
 @guarded
 def export(
-    name: str | None = typer.Argument(None, help="experiment (all when omitted)"),
+    name: str | None = typer.Argument(
+        None, help="experiment (all when omitted); with --reference the other experiments' files stay as they are"
+    ),
     format: ExportFormat = typer.Option(ExportFormat.csv, "--format"),
     profile: Profile = typer.Option(DEFAULT_PROFILE),
     out_file: Path | None = typer.Option(None, "--out", help="file to write (default: stdout)"),
@@ -74,7 +76,9 @@ def export(
             paths.writable_dir(path, "--out" if out_file else "the reference folder")
         else:
             paths.writable_file(path, "--out" if out_file else "the reference file")
-        data, counts, written = ref.export(data, path, cat, profile, replace)
+        if name is not None:
+            cat[name]
+        data, counts, written = ref.export(data, path, cat, profile, replace, [name] if name else None)
         err.print(
             f"wrote {len(data['runs'])} runs to {path}: {counts['database']} from {store.path}, "
             f"{counts['kept']} kept from the reference, {counts['dropped']} of its runs dropped "

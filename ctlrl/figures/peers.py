@@ -42,7 +42,7 @@ def _responses(results, profile, number: str):
     for column, (experiment, algo) in zip(axes.T, learners):
         draw_responses(column, [r for r in runs if r.experiment == experiment], names)
         exp = results.catalog[experiment]
-        column[0].set_title(f"{algo}: {exp.label or exp.name}", fontsize=9, pad=22)
+        column[0].set_title(f"{algo}: {exp.label or exp.name}", fontsize=9, pad=36)  # above the legend
     fig.suptitle(f"Fig. {number} ({profile}): final policies from the evaluation initial state", fontsize=9)
     fig.tight_layout()
     return fig

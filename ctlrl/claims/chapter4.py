@@ -394,18 +394,6 @@ claim(
 )(_output_learns("chapter4-pendulum-output-sb3", "s2"))
 
 
-@claim(  # declared 2026-12-24, before any run of chapter4-pendulum-extended-sb3 finished
-    "4.12-tau10-learns/sb3",
-    "4.7-peer",
-    "4.12-algorithms' first test with Stable-Baselines3's DDPG: on the extended state with tau = 10 the "
-    f"pendulum learns (final (4.11) at least {LEARNS['pendulum']})",
-    PEER + "4.7-peer",
-    experiments=("chapter4-pendulum-extended-sb3",),
-)
-def _c412_tau10_sb3(results, profile):
-    return _learns("SB3 tau 10", require(results, "chapter4-pendulum-extended-sb3", profile))
-
-
 # -- One factor of the project's DDPG at a time (issue 45): chapter4-pendulum-extended-factors ---------------
 # Where SB3's DDPG learns the extended state faster on the same settings, each factor the two learners do not
 # share is a variant of the project's DDPG, read with the learn line of 4.12 and the parity margin of 4.7:
@@ -414,17 +402,37 @@ def _c412_tau10_sb3(results, profile):
 FACTORS = "beyond the dissertation: one factor of the project's DDPG changed (issue 45), Fig. "
 
 
-@claim(
-    "4.12-tau10-learns/critic-scaled",
-    "4.7-peer",
-    "4.12-algorithms' first test with the project's DDPG reading the action in [-1, 1] as SB3's critic does: "
-    f"on the extended state with tau = 10 the pendulum learns (final (4.11) at least {LEARNS['pendulum']})",
-    FACTORS + "4.7-peer",
-    experiments=("chapter4-pendulum-extended-factors",),
-)
-def _c412_tau10_critic_scaled(results, profile):
-    (runs,) = variant_runs(results, profile, "chapter4-pendulum-extended-factors", "critic-scaled")
-    return _learns("critic-scaled tau 10", runs)
+def _tau10_learns(experiment: str, variant: str | None, name: str):
+    """4.12-algorithms' first test (tau = 10 learns) on another learner's runs (of ``variant``, else all)."""
+
+    def check(results, profile):
+        if variant is None:
+            return _learns(name, require(results, experiment, profile))
+        (runs,) = variant_runs(results, profile, experiment, variant)
+        return _learns(name, runs)
+
+    return check
+
+
+for _id, _who, _kind, _exp, _var, _name in (  # both declared 2026-12-24, before any run of their experiment ended
+    ("sb3", "with Stable-Baselines3's DDPG", PEER, "chapter4-pendulum-extended-sb3", None, "SB3 tau 10"),
+    (
+        "critic-scaled",
+        "with the project's DDPG reading the action in [-1, 1] as SB3's critic does",
+        FACTORS,
+        "chapter4-pendulum-extended-factors",
+        "critic-scaled",
+        "critic-scaled tau 10",
+    ),
+):
+    claim(
+        f"4.12-tau10-learns/{_id}",
+        "4.7-peer",
+        f"4.12-algorithms' first test {_who}: on the extended state with tau = 10 the pendulum learns (final "
+        f"(4.11) at least {LEARNS['pendulum']})",
+        _kind + "4.7-peer",
+        experiments=(_exp,),
+    )(_tau10_learns(_exp, _var, _name))
 
 
 claim(

@@ -106,7 +106,9 @@ def _bench_rate(rates: dict[str, dict[tuple[int, int], float]], algo: str, k: in
 def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[tuple[str, str], dict]:
     """{(experiment, variant): {"seeds": set, "claims": {claim id: the seeds of it that claim needs}}} of what
     is missing: declared runs not stored, registered seeds beyond those stored, and the runs these load
-    that are not stored either."""
+    that are not stored either. A declared run helps a measured claim only if its check read that variant
+    (a claim on one variant of an experiment is not charged another's runs); a claim without data, by the
+    experiments it names."""
     need: dict[tuple[str, str], dict] = {}
 
     def add(e, v, seeds, claims):
@@ -122,11 +124,20 @@ def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[
             stored.setdefault((r.experiment, r.variant), set()).add(r.seed)
         for row in getattr(results, "failures", lambda e, p: [])(exp.name, profile):  # a divergence is a result:
             stored.setdefault((row["experiment"], row["variant"]), set()).add(row["seed"])  # rerun, it diverges again
+    read: dict[str, set[tuple[str, str]] | None] = {}
+
+    def helped(c: str, e: str, v: str) -> bool:  # a measured claim by the variants its check read, else by name
+        if c not in read:
+            measured = open_claims[c].measurement is not None
+            read[c] = reads(open_claims[c].claim, results, profile) if measured else None
+        pairs = read[c]
+        return (e, v) in pairs if pairs is not None else e in CLAIMS[c].reads(catalog)
+
     for exp in catalog:  # declared but not stored
         for v in exp.variant_names:
             lacking = [s for s in exp.resolve(v, profile)["seeds"] if s not in stored.get((exp.name, v), set())]
             if lacking:
-                add(exp.name, v, lacking, [c for c in open_claims if exp.name in CLAIMS[c].reads(catalog)])
+                add(exp.name, v, lacking, [c for c in open_claims if helped(c, exp.name, v)])
     for cid, entries in registered.items():  # registered seeds beyond those stored
         for e, v, seeds in _registered_gap(open_claims.get(cid), entries, results, profile, stored):
             add(e, v, seeds, [cid])

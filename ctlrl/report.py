@@ -19,6 +19,7 @@ import yaml
 
 from . import claims as cl
 from . import plan as pl
+from .claims.rule import MAX_SEEDS
 from .figures import FIGURES, FigureDef, MissingRuns, drawn, file_stem, render
 from .figures.chapter6 import pretrain_end
 from .readme import fill_values
@@ -157,8 +158,11 @@ def decide_section(
     need: dict[str, float], profile: str, verdicts: list[cl.Verdict], chapter: int | None = None
 ) -> list[str]:
     """What would decide each open claim (of ``chapter``, else of all): its registered seeds
-    (claims/registered.yaml), the way it leans, and the core-hours of the runs it still needs (``need``)."""
-    open_ = [v for v in verdicts if v.status in (cl.UNDECIDED, cl.PARTIAL, cl.NO_DATA) and v.claim.id in need]
+    (claims/registered.yaml), the way it leans, the core-hours of the runs its registered seeds still need
+    (``need``), and the seeds per side that would decide it at its measured mean and spread (rule.POWER).
+    A claim whose registered seeds are all stored and still undecided stays undecided at this profile (the
+    registered n is the n): its row says so, with the seeds that would decide."""
+    open_ = [v for v in verdicts if v.status in (cl.UNDECIDED, cl.PARTIAL, cl.NO_DATA)]
     registered = cl.registry.load().get(profile, {})
     if not open_:
         return []
@@ -166,25 +170,54 @@ def decide_section(
         "## What would decide the open claims" + (f" of Chapter {chapter}" if chapter else ""),
         "",
         f"Each open claim (undecided, partial or without data) with the seeds registered for it, the way its "
-        f"tests lean, and the estimated core-hours of the runs it still needs (`ctlrl plan --profile {profile}` "
-        f"schedules them). Where no run of the experiment is in the database the estimate is the agents bench's "
-        f"update loop on the bench's machine; whole runs have measured 0.4 to 3 times it (the calibration in "
-        f"docs/experiments.md), so read it as an order of magnitude; '?' where no rate is known.",
+        f"tests lean, the estimated core-hours of the runs its registered seeds still need (`ctlrl plan "
+        f"--profile {profile}` schedules them), and the seeds per side that would decide it with an 80% chance "
+        f"at its measured mean and spread. Where no run of the experiment is in the database the estimate is "
+        f"the agents bench's update loop on the bench's machine; whole runs have measured 0.4 to 3 times it "
+        f"(the calibration in docs/experiments.md), so read it as an order of magnitude. 'all stored': the "
+        f"registered seeds are in and the claim stays undecided at `{profile}` (a registered n is not raised "
+        f"after its runs); '?': no rate known, or the registered units are not run seeds (runs that learned); "
+        f"'-' in the last column: its registered seeds come first.",
         "",
-        "| claim | status | registered seeds | leans | core-hours |",
-        "|---|---|---|---|---|",
+        "| claim | status | registered seeds | leans | core-hours | would decide at |",
+        "|---|---|---|---|---|---|",
     ]
-    for v in sorted(open_, key=lambda v: need[v.claim.id]):
+    order = lambda v: (v.claim.id not in need, need.get(v.claim.id, 0.0))  # noqa: E731
+    for v in sorted(open_, key=order):
         entries = v.registered or registered.get(v.claim.id, {})  # a claim without data: the registry's own entry
         n = max((e["n"] for e in entries.values()), default=None)
         tests = v.measurement.tests if v.measurement else ()
-        leans = sorted({t.leaning for t in tests if t.status == cl.UNDECIDED and not t.too_few})
-        hours = need[v.claim.id]
+        undecided = [t for t in tests if t.status == cl.UNDECIDED and not t.too_few]
+        leans = sorted({t.leaning for t in undecided})
         lines.append(
             f"| {v.claim.id} | {v.status} | {n or '-'} | {', '.join(leans) or '-'} | "
-            f"{'?' if hours == float('inf') else f'{hours:.1f}'} |"
+            f"{_hours_cell(v, need)} | {_decide_cell(v, undecided)} |"
         )
     return lines + [""]
+
+
+def _hours_cell(v: cl.Verdict, need: dict[str, float]) -> str:
+    """The core-hours of the runs ``v``'s registered seeds still need; 'all stored' when none is left."""
+    hours = need.get(v.claim.id)
+    if hours is not None:
+        return "?" if hours == float("inf") else f"{hours:.1f}"
+    tests = v.measurement.tests if v.measurement else ()
+    short = any("registered seeds stored" in t.undecidable for t in tests)  # units the plan cannot count
+    short = short or v.status == cl.PARTIAL or v.measurement is None
+    return "?" if short else "all stored"
+
+
+def _decide_cell(v: cl.Verdict, undecided: list) -> str:
+    """The most seeds per side any of ``v``'s undecided tests needs to decide; its control where its own
+    tests are decided and it waits on that; '-' where its registered seeds are not all in yet."""
+    counts = [t.seeds_to_decide for t in undecided if not t.undecidable]
+    if not counts:
+        tests = v.measurement.tests if v.measurement else ()
+        waits = v.claim.control and tests and all(t.status != cl.UNDECIDED for t in tests)
+        return f"its control {v.claim.control}" if waits else "-"
+    if any(c is None for c in counts):
+        return f"> {MAX_SEEDS} seeds"
+    return f"{max(counts)} seeds"
 
 
 def chapter_page(

@@ -347,3 +347,37 @@ def test_a_registered_claim_without_data_is_planned_at_its_registered_count(monk
     assert need["4.8-response-settles/sb3"] == pytest.approx(peer.core_hours)
     assert peer.claim_hours["4.12-tau10-learns/sb3"] == pytest.approx(peer.core_hours * 3 / 8)
     assert need["4.12-tau10-learns/sb3"] < need["4.8-response-settles/sb3"]
+
+
+@pytest.mark.slow
+def test_a_declared_run_helps_only_the_claims_that_read_its_variant(monkeypatch):
+    """4.13-s2-learns/s2-trig reads the s2-trig variant of the readings experiment alone: the runs its sibling
+    s2-s-actions lacks do not help decide it (the plan charged them to every open claim naming the
+    experiment, and the report priced s2-trig, whose 3 registered seeds are stored, at their 1.7 core-hours).
+    Its row now says its registered seeds are all in and how many would decide it."""
+    from pathlib import Path
+
+    from ctlrl import plan as pl
+    from ctlrl import report
+    from ctlrl.reference import ReferenceResults
+
+    readings = "chapter4-pendulum-output-readings"
+
+    class WithoutSActions(ReferenceResults):  # s2-s-actions not yet run, s2-trig stored
+        def runs(self, experiment, profile):
+            runs = super().runs(experiment, profile)
+            return [r for r in runs if r.variant != "s2-s-actions"] if experiment == readings else runs
+
+    monkeypatch.chdir(Path(__file__).resolve().parent.parent)
+    results = WithoutSActions("results/reference/quick")
+    tasks = {(t.experiment, t.variant): t for t in pl.plan(results.catalog, results, "quick")}
+    assert tasks[(readings, "s2-s-actions")].claims == ["4.13-s2-learns/s2-s-actions"]  # by name: no data yet
+    verdicts = [v for v in evaluate(results, "quick") if v.claim.id.startswith("4.13-s2-learns/s2-")]
+    trig = next(v for v in verdicts if v.claim.id == "4.13-s2-learns/s2-trig")
+    assert trig.status == UNDECIDED and trig.measurement is not None
+    need = pl.budgets(list(tasks.values()))
+    assert "4.13-s2-learns/s2-trig" not in need and "4.13-s2-learns/s2-s-actions" in need
+    table = report.decide_section(need, "quick", verdicts)
+    rows = {line.split(" | ")[0][2:]: line for line in table if line[:3] == "| 4"}
+    assert " | all stored | " in rows["4.13-s2-learns/s2-trig"] and rows["4.13-s2-learns/s2-trig"].endswith(" seeds |")
+    assert " | all stored | " not in rows["4.13-s2-learns/s2-s-actions"]

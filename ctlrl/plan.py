@@ -167,18 +167,27 @@ def _registered_gap(verdict, entries: dict, results, profile: str, stored: dict)
     if verdict is None:
         return []
     if verdict.measurement is None:
-        n = max((e["n"] for e in entries.values()), default=0)
+        wanted = registered_seeds(entries.values())
         exps = [results.catalog[e] for e in verdict.claim.reads(results.catalog) if e in results.catalog.experiments]
         read = {(x.name, x.variant_names[0]) for x in exps if len(x.variant_names) == 1}
     else:
         seeded = {t.name for t in verdict.measurement.tests if all(isinstance(s, int) for s in t.seeds)}
-        n = max((e["n"] for name, e in entries.items() if name in seeded), default=0)
-        read = reads(verdict.claim, results, profile) if n else set()
+        wanted = registered_seeds(e for name, e in entries.items() if name in seeded)
+        read = reads(verdict.claim, results, profile) if wanted else set()
     out = []
     for e, var in sorted(read):
-        have = stored.get((e, var), set())
-        if len(have) < n:
-            out.append((e, var, [s for s in range(n) if s not in have]))
+        lacking = sorted(wanted - stored.get((e, var), set()))
+        if lacking:
+            out.append((e, var, lacking))
+    return out
+
+
+def registered_seeds(entries) -> set[int]:
+    """The run seeds registry entries are read on: n of them from each entry's ``first_seed`` (default 0)."""
+    out: set[int] = set()
+    for e in entries:
+        first = e.get("first_seed", 0)
+        out |= set(range(first, first + e["n"]))
     return out
 
 

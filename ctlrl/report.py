@@ -185,15 +185,26 @@ def decide_section(
     order = lambda v: (v.claim.id not in need, need.get(v.claim.id, 0.0))  # noqa: E731
     for v in sorted(open_, key=order):
         entries = v.registered or registered.get(v.claim.id, {})  # a claim without data: the registry's own entry
-        n = max((e["n"] for e in entries.values()), default=None)
+        n = _registered_cell(entries.values())
         tests = v.measurement.tests if v.measurement else ()
         undecided = [t for t in tests if t.status == cl.UNDECIDED and not t.too_few]
         leans = sorted({t.leaning for t in undecided})
         lines.append(
-            f"| {v.claim.id} | {v.status} | {n or '-'} | {', '.join(leans) or '-'} | "
+            f"| {v.claim.id} | {v.status} | {n} | {', '.join(leans) or '-'} | "
             f"{_hours_cell(v, need)} | {_decide_cell(v, undecided)} |"
         )
     return lines + [""]
+
+
+def _registered_cell(entries) -> str:
+    """The seeds per side registered for a claim's tests (the most of its tests), with the seeds a
+    confirmation reads when it starts after its pilot (``first_seed``)."""
+    entries = list(entries)
+    if not entries:
+        return "-"
+    e = max(entries, key=lambda e: e["n"])
+    first = e.get("first_seed", 0)
+    return f"{e['n']} (seeds {first}-{first + e['n'] - 1})" if first else str(e["n"])
 
 
 def _hours_cell(v: cl.Verdict, need: dict[str, float]) -> str:

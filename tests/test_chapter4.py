@@ -72,7 +72,8 @@ class Synthetic:
             for seed, level in enumerate(finals):
                 steps = np.arange(1, 101) * 400
                 curve = [(int(s), float(level - 5.0 * math.exp(-s / 8000))) for s in steps]
-                points, metrics = self.responses.get((e, v), ({}, {}))
+                response = self.responses.get((e, v), ({}, {}))
+                points, metrics = response[seed] if isinstance(response, list) else response  # per seed, or one
                 out.append(
                     RunResult(
                         e, v, profile, seed, f"{e}-{v}-{seed}", {}, {chapter4.METRIC: curve}, points, metrics, system
@@ -175,6 +176,26 @@ def test_a_response_claim_reads_the_last_five_seconds(settles):
     m = _judge("4.8-response-settles", few)  # 3 of 3 settle: [0.44, 1] straddles 2/3
     assert m.status == ("undecided" if settles else "does not hold")
     assert m.tests[0].seeds_to_decide == (8 if settles else None)
+
+
+@pytest.mark.slow
+def test_the_balance_parity_reads_the_distance_from_rest_on_its_confirmation_seeds_only():
+    """4.8-peer-balance: project - SB3 on the largest state norm over the last 5 s, at most 0.1. Project
+    policies that keep swinging beside SB3 ones that settle fail it; both settled hold it. Registered on seeds
+    3-7 (first_seed: declared after seeds 0-2 were seen): with seeds 0-2 alone it waits, whatever they show."""
+    from ctlrl.claims import evaluate
+
+    ours, peer = ("chapter4-pendulum-extended", "default"), ("chapter4-pendulum-extended-sb3", "default")
+    swings = [_response(lambda t, s=s: [(2.5 + 0.1 * s) * math.sin(t), 0.0]) for s in range(8)]
+    rests = [_response(lambda t, s=s: [math.pi * math.exp(-(1 + 0.1 * s) * t), 0.0]) for s in range(8)]
+    levels = {ours: [-3.0] * 8, peer: [-3.0] * 8}
+    assert not _judge("4.8-peer-balance", Synthetic(levels, {ours: swings, peer: rests})).holds
+    assert _judge("4.8-peer-balance", Synthetic(levels, {ours: rests, peer: rests})).holds
+    (v,) = evaluate(Synthetic(levels, {ours: swings, peer: rests}), "quick", [CLAIMS["4.8-peer-balance"]])
+    assert v.status == "does not hold" and v.measurement.tests[0].seeds == (3, 4, 5, 6, 7)
+    pilot = {ours: [-3.0] * 3, peer: [-3.0] * 3}
+    (v,) = evaluate(Synthetic(pilot, {ours: swings, peer: rests}), "quick", [CLAIMS["4.8-peer-balance"]])
+    assert v.status == "undecided" and "0 of the 5 registered seeds stored (seeds 3-7)" in v.measured
 
 
 @pytest.mark.slow

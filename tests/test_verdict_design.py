@@ -151,6 +151,22 @@ def test_a_registered_test_reads_exactly_its_seeds_and_waits_for_them():
     assert "registered: 8 seeds" in waiting.describe(8)
 
 
+def test_a_confirmation_reads_only_the_seeds_from_its_first_seed_on():
+    """A test declared after its pilot was seen (registry ``first_seed``) reads n seeds per side from that seed
+    on, never the pilot's; the plan asks for exactly those seeds."""
+    from ctlrl.claims.rule import difference
+    from ctlrl.plan import registered_seeds
+
+    t = difference("d", {s: float(s) for s in range(8)}, {s: 0.5 * s for s in range(6)}, 0.0, ">")
+    m = Measurement((t,), "d > 0")
+    cut = apply_registry(m, {"d": {"n": 3, "first_seed": 3}}).tests[0]
+    assert cut.seeds == (3, 4, 5) and cut.baseline_seeds == (3, 4, 5) and cut.values == (3.0, 4.0, 5.0)
+    waiting = apply_registry(m, {"d": {"n": 5, "first_seed": 3}}).tests[0]  # the baseline has seeds 3-5 only
+    assert waiting.status == UNDECIDED and waiting.undecidable == "3 of the 5 registered seeds stored (seeds 3-7)"
+    assert apply_registry(m, {"d": {"n": 3}}).tests[0].seeds == (0, 1, 2)  # without first_seed: as before
+    assert registered_seeds([{"n": 5, "first_seed": 3}, {"n": 3}]) == {0, 1, 2, 3, 4, 5, 6, 7}
+
+
 def test_registering_again_keeps_every_entry_as_it_was():
     class V:
         def __init__(self, cid, test):

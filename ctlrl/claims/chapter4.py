@@ -464,3 +464,40 @@ for _fig, _exp, _var, _what in (
         PEER + f"{_fig}-peer",
         experiments=(_exp,),
     )(_settles(_exp, _var))
+
+
+# The balance the two learners end in (issue 45): on the extended state SB3's two first policies held the
+# pendulum upright where the project's three fell over again. A parity test on the quantity behind 4.8 /
+# 4.14, the largest state norm over the last SETTLE_S: project - SB3 at most the settle line (the project's
+# policies end, on average, no farther from rest than that beyond SB3's). Declared on 2026-12-24 after the
+# pilot seeds 0-2 were seen, so it is read as a confirmation on seeds 3-7 only (the registry's first_seed),
+# the seeds the 4.8 / 4.14 shares (registered at 8) run anyway.
+def _balance_parity(own: str, peer: str, variant: str | None):
+    def check(results, profile):
+        ours, theirs = (
+            [r for r in results.runs(e, profile) if variant is None or r.variant == variant] for e in (own, peer)
+        )
+        if not ours or not theirs:
+            raise MissingRuns([e for e, rs in ((own, ours), (peer, theirs)) if not rs], profile, results.source)
+        line = SETTLED[_plant(ours)]
+        ends = lambda runs: {r.seed: settle_distance(r) for r in runs}  # noqa: E731
+        test = difference(f"project - SB3 distance over the last {SETTLE_S:g} s", ends(ours), ends(theirs), line, "<=")
+        return Measurement((test,), f"project - SB3 <= {line} on the largest state norm over the last {SETTLE_S:g} s")
+
+    return check
+
+
+for _fig, _own, _peer, _var, _what in (
+    ("4.8", "chapter4-pendulum-extended", "chapter4-pendulum-extended-sb3", None, "the extended state (tau = 10)"),
+    ("4.14", "chapter4-pendulum-output", "chapter4-pendulum-output-sb3", "s2", "the output-based state, s = 2"),
+):
+    claim(
+        f"{_fig}-peer-balance",
+        f"{_fig}-peer",
+        f"Pendulum under random delays with {_what}: the project's DDPG policy ends as near the upright rest as "
+        f"Stable-Baselines3's DDPG on the same task (largest state norm over the last {SETTLE_S:g} s of the "
+        f"response from [pi, 0], project minus SB3, at most {SETTLED['pendulum']}; read on seeds 3-7, declared "
+        f"after seeds 0-2 were seen)",
+        PEER + f"{_fig}-peer",
+        experiments=(_own, _peer),
+    )(_balance_parity(_own, _peer, _var))

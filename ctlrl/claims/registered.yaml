@@ -1583,6 +1583,17 @@ profiles:
           seeds: 0
           source: 'none: declared before any peer run (issue 45)'
           status: not run
+    4.14-peer-balance:
+      project - SB3 distance over the last 5 s:
+        design_min: 2
+        first_seed: 3
+        n: 5
+        pilot:
+          date: '2026-12-24'
+          seeds: 0
+          source: none of SB3's output-based runs had finished (issue 45); seeds 3-7 like 4.8-peer-balance
+          status: not run
+        why: 'declared beside 4.8-peer-balance: read on seeds 3-7, which the 4.14 shares (n = 8) run anyway'
     4.14-response-settles:
       share of seeds settled:
         design_min: 8
@@ -1689,6 +1700,19 @@ profiles:
           seeds: 0
           source: 'none: declared before any run of chapter4-pendulum-extended-factors (issue 45)'
           status: not run
+    4.8-peer-balance:
+      project - SB3 distance over the last 5 s:
+        design_min: 2
+        first_seed: 3
+        n: 5
+        pilot:
+          date: '2026-12-24'
+          estimate: 6.588425
+          seeds: 2
+          source: 'results/reference/quick (project seeds 0-2, SB3 seeds 0-1; not read: the confirmation reads seeds
+            3-7)'
+          status: does not hold
+        why: 'declared after its pilot was seen: read on seeds 3-7 only, which the 4.8 shares (n = 8) run anyway'
     4.8-response-settles:
       share of seeds settled:
         design_min: 8

@@ -12,6 +12,9 @@ reach both verdicts with them, is registered with ``n``, the seeds per side it w
 - at most CAP; a test whose power n is above it is registered at CAP and says so (``capped``): at the
   pilot's effect it will likely stay undecided, and the registry says so before the runs, not after.
 
+A test declared after its pilot seeds were seen (a confirmation) carries ``first_seed``: it is read on the
+n seeds from that seed on, never on the seeds it was declared after (``ctlrl plan`` asks for those).
+
 An entry is written once and never changed: ``ctlrl register`` adds entries for tests that have none and
 leaves every existing one as it is, so a seed count cannot follow the data. The verdict then reads exactly
 the first n seeds (claims.apply_registry) and is undecided, saying how many are stored, until all are.

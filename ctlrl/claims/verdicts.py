@@ -62,14 +62,20 @@ def claim_p_value(tests: tuple[Test, ...], status: str) -> float | None:
     return max(1.0 if t.p_value is None else t.p_value for t in tests)  # undecided: >= 0.05
 
 
-def _registered(test: Test, n: int) -> Test:
-    """``test`` on exactly its first ``n`` seeds per side; undecidable, saying so, while fewer are stored."""
-    if len(test.values) < n or (test.kind == "difference" and len(test.baseline) < n):
-        have = min(len(test.values), len(test.baseline)) if test.kind == "difference" else len(test.values)
-        return replace(test, undecidable=f"{have} of the {n} registered seeds stored")
-    cut = replace(test, values=test.values[:n], seeds=test.seeds[:n])
+def _registered(test: Test, n: int, first: int = 0) -> Test:
+    """``test`` on exactly its first ``n`` seeds per side from seed ``first`` on (a confirmation declared after
+    its pilot seeds were seen reads only the seeds after them: the entry's ``first_seed``); undecidable,
+    saying so, while fewer are stored (its values then stay those stored, the pilot's included)."""
+    after = lambda seeds: [i for i, s in enumerate(seeds) if not first or s >= first][:n]  # noqa: E731  (units: any)
+    side = after(test.seeds)
+    base = after(test.baseline_seeds) if test.kind == "difference" else side
+    if len(side) < n or len(base) < n:
+        which = f" (seeds {first}-{first + n - 1})" if first else ""
+        return replace(test, undecidable=f"{min(len(side), len(base))} of the {n} registered seeds stored{which}")
+    cut = replace(test, values=tuple(test.values[i] for i in side), seeds=tuple(test.seeds[i] for i in side))
     if test.kind == "difference":
-        cut = replace(cut, baseline=test.baseline[:n], baseline_seeds=test.baseline_seeds[:n])
+        kept = tuple(test.baseline[i] for i in base), tuple(test.baseline_seeds[i] for i in base)
+        cut = replace(cut, baseline=kept[0], baseline_seeds=kept[1])
     return cut
 
 
@@ -77,7 +83,10 @@ def apply_registry(m: Measurement, entries: dict) -> Measurement:
     """The measurement with each registered test read on exactly its registered seeds."""
     if not entries:
         return m
-    tests = tuple(_registered(t, entries[t.name]["n"]) if t.name in entries else t for t in m.tests)
+    tests = tuple(
+        _registered(t, entries[t.name]["n"], entries[t.name].get("first_seed", 0)) if t.name in entries else t
+        for t in m.tests
+    )
     return replace(m, tests=tests)
 
 

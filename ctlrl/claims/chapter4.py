@@ -345,17 +345,27 @@ def _c412_algorithms(results, profile):
 PEER = "beyond the dissertation: a peer learner (SB3 DDPG, jobs/peer.py), Fig. "
 
 
+EXTENDED_TAU10 = "the extended state (tau = 10)"
+PEER_PAIRS = (  # (figure of the curve, of the response, the project's experiment, the peer's, variant, what)
+    ("4.7", "4.8", "chapter4-pendulum-extended", "chapter4-pendulum-extended-sb3", None, EXTENDED_TAU10),
+    ("4.13", "4.14", "chapter4-pendulum-output", "chapter4-pendulum-output-sb3", "s2", "the output-based state, s = 2"),
+)
+
+
+def _pair_runs(results, profile: str, *sides: tuple[str, str | None]) -> list[list]:
+    """The runs of each (experiment, variant or None for all) side; MissingRuns naming those without any."""
+    runs = [[r for r in results.runs(e, profile) if v is None or r.variant == v] for e, v in sides]
+    if not all(runs):
+        raise MissingRuns([e for (e, _), rs in zip(sides, runs, strict=True) if not rs], profile, results.source)
+    return runs
+
+
 def _parity(own: str, peer: str, variant: str | None, own_variant: str | None = None, name: str = "project DDPG"):
     """project - SB3 >= -MARGIN on the final reward; ``own_variant`` (default ``variant``) picks the
     project's side, ``variant`` the peer's."""
 
     def check(results, profile):
-        ours, theirs = (
-            [r for r in results.runs(e, profile) if v is None or r.variant == v]
-            for e, v in ((own, own_variant or variant), (peer, variant))
-        )
-        if not ours or not theirs:
-            raise MissingRuns([e for e, rs in ((own, ours), (peer, theirs)) if not rs], profile, results.source)
+        ours, theirs = _pair_runs(results, profile, (own, own_variant or variant), (peer, variant))
         m = MARGIN[_plant(ours)]
         test = difference(f"{name} - SB3 DDPG final", final(ours), final(theirs), -m, ">=")
         return Measurement((test,), f"{name} - SB3 >= -{m} on the final latest-state reward (4.11)")
@@ -363,10 +373,24 @@ def _parity(own: str, peer: str, variant: str | None, own_variant: str | None = 
     return check
 
 
-for _fig, _own, _peer, _var, _what in (
-    ("4.7", "chapter4-pendulum-extended", "chapter4-pendulum-extended-sb3", None, "the extended state (tau = 10)"),
-    ("4.13", "chapter4-pendulum-output", "chapter4-pendulum-output-sb3", "s2", "the output-based state, s = 2"),
-):
+# The balance the two learners end in (issue 45): on the extended state SB3's two first policies held the
+# pendulum upright where the project's three fell over again. A parity test on the quantity behind 4.8 /
+# 4.14, the largest state norm over the last SETTLE_S: project - SB3 at most the settle line (the project's
+# policies end, on average, no farther from rest than that beyond SB3's). Declared on 2026-12-24 after the
+# pilot seeds 0-2 were seen, so it is read as a confirmation on seeds 3-7 only (the registry's first_seed),
+# the seeds the 4.8 / 4.14 shares (registered at 8) run anyway.
+def _balance_parity(own: str, peer: str, variant: str | None):
+    def check(results, profile):
+        ours, theirs = _pair_runs(results, profile, (own, variant), (peer, variant))
+        line = SETTLED[_plant(ours)]
+        ends = lambda runs: {r.seed: settle_distance(r) for r in runs}  # noqa: E731
+        test = difference(f"project - SB3 distance over the last {SETTLE_S:g} s", ends(ours), ends(theirs), line, "<=")
+        return Measurement((test,), f"project - SB3 <= {line} on the largest state norm over the last {SETTLE_S:g} s")
+
+    return check
+
+
+for _fig, _response, _own, _peer, _var, _what in PEER_PAIRS:
     claim(
         f"{_fig}-peer-parity",
         f"{_fig}-peer",
@@ -375,6 +399,17 @@ for _fig, _own, _peer, _var, _what in (
         PEER + f"{_fig}-peer",
         experiments=(_own, _peer),
     )(_parity(_own, _peer, _var))
+    claim(
+        f"{_response}-peer-balance",
+        f"{_response}-peer",
+        f"Pendulum under random delays with {_what}: the project's DDPG policy ends as near the upright rest as "
+        f"Stable-Baselines3's DDPG on the same task (largest state norm over the last {SETTLE_S:g} s of the "
+        f"response from [pi, 0], project minus SB3, at most {SETTLED['pendulum']}; read on seeds 3-7, declared "
+        f"after seeds 0-2 were seen)",
+        PEER + f"{_response}-peer",
+        experiments=(_own, _peer),
+    )(_balance_parity(_own, _peer, _var))
+
 
 claim(
     "4.7-extended-learns/sb3",
@@ -464,40 +499,3 @@ for _fig, _exp, _var, _what in (
         PEER + f"{_fig}-peer",
         experiments=(_exp,),
     )(_settles(_exp, _var))
-
-
-# The balance the two learners end in (issue 45): on the extended state SB3's two first policies held the
-# pendulum upright where the project's three fell over again. A parity test on the quantity behind 4.8 /
-# 4.14, the largest state norm over the last SETTLE_S: project - SB3 at most the settle line (the project's
-# policies end, on average, no farther from rest than that beyond SB3's). Declared on 2026-12-24 after the
-# pilot seeds 0-2 were seen, so it is read as a confirmation on seeds 3-7 only (the registry's first_seed),
-# the seeds the 4.8 / 4.14 shares (registered at 8) run anyway.
-def _balance_parity(own: str, peer: str, variant: str | None):
-    def check(results, profile):
-        ours, theirs = (
-            [r for r in results.runs(e, profile) if variant is None or r.variant == variant] for e in (own, peer)
-        )
-        if not ours or not theirs:
-            raise MissingRuns([e for e, rs in ((own, ours), (peer, theirs)) if not rs], profile, results.source)
-        line = SETTLED[_plant(ours)]
-        ends = lambda runs: {r.seed: settle_distance(r) for r in runs}  # noqa: E731
-        test = difference(f"project - SB3 distance over the last {SETTLE_S:g} s", ends(ours), ends(theirs), line, "<=")
-        return Measurement((test,), f"project - SB3 <= {line} on the largest state norm over the last {SETTLE_S:g} s")
-
-    return check
-
-
-for _fig, _own, _peer, _var, _what in (
-    ("4.8", "chapter4-pendulum-extended", "chapter4-pendulum-extended-sb3", None, "the extended state (tau = 10)"),
-    ("4.14", "chapter4-pendulum-output", "chapter4-pendulum-output-sb3", "s2", "the output-based state, s = 2"),
-):
-    claim(
-        f"{_fig}-peer-balance",
-        f"{_fig}-peer",
-        f"Pendulum under random delays with {_what}: the project's DDPG policy ends as near the upright rest as "
-        f"Stable-Baselines3's DDPG on the same task (largest state norm over the last {SETTLE_S:g} s of the "
-        f"response from [pi, 0], project minus SB3, at most {SETTLED['pendulum']}; read on seeds 3-7, declared "
-        f"after seeds 0-2 were seen)",
-        PEER + f"{_fig}-peer",
-        experiments=(_own, _peer),
-    )(_balance_parity(_own, _peer, _var))

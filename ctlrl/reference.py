@@ -98,7 +98,10 @@ def _unshuffle(raw: bytes, dtype) -> np.ndarray:
 
 
 def pack(data: dict) -> bytes:
-    """The document as an xz stream: MAGIC, the header's length, the header JSON and the shuffled blobs."""
+    """The document as an xz stream: MAGIC, the header's length, the header JSON and the shuffled blobs.
+    Canonical: dicts are walked in key order, so the bytes depend on the document alone, not on the order
+    its keys were made in (a run read back from a file and the same run fresh from a database pack alike;
+    before, an export rewrote every experiment whose file had been written from a database)."""
     blobs: dict[str, list[np.ndarray]] = {"i8": [], "f8": []}
     sizes = {"i8": 0, "f8": 0}
 
@@ -110,7 +113,7 @@ def pack(data: dict) -> bytes:
             sizes[kind] += len(x)
             return {"$": [kind, at, len(x)]}
         if isinstance(x, dict):
-            return {k: walk(v) for k, v in x.items()}
+            return {k: walk(x[k]) for k in sorted(x)}
         if isinstance(x, list):
             return [walk(v) for v in x]
         return x
@@ -424,14 +427,24 @@ def _dumps(obj, depth: int = 0) -> str:
     return json.dumps(obj)
 
 
-def _write_bytes(raw: bytes, path: Path) -> bool:
-    """Write ``raw`` to ``path`` through a temporary file unless the file holds those bytes already."""
-    if path.is_file() and path.read_bytes() == raw:
+def _write_bytes(raw: bytes, path: Path, same=None) -> bool:
+    """Write ``raw`` to ``path`` through a temporary file unless the file holds those bytes already (or,
+    given ``same``, bytes that ``same`` finds equal to them)."""
+    if path.is_file() and (path.read_bytes() == raw or (same is not None and same(path.read_bytes(), raw))):
         return False
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_bytes(raw)
     tmp.replace(path)
     return True
+
+
+def _same_document(old: bytes, new: bytes) -> bool:
+    """Whether two packed files hold one document: a file packed before ``pack`` was canonical holds the
+    same numbers in another order, and is left as it is rather than rewritten into git's history."""
+    try:
+        return pack(unpack(old)) == new
+    except (ValueError, lzma.LZMAError):
+        return False
 
 
 def per_experiment(data: dict) -> dict[str, dict]:
@@ -463,7 +476,7 @@ def write(data: dict, path: Path) -> list[Path]:
         written = [
             path / f"{n}{SUFFIX}"
             for n, part in parts.items()
-            if _write_bytes(pack(thinned(part)), path / f"{n}{SUFFIX}")
+            if _write_bytes(pack(thinned(part)), path / f"{n}{SUFFIX}", _same_document)
         ]
         for stale in folder_files(path):
             if stale.name[: -len(SUFFIX)] not in parts:

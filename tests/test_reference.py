@@ -251,3 +251,26 @@ def test_a_damaged_reference_file_is_a_value_error_naming_it(tmp_path):
     bad.write_bytes(bad.read_bytes()[:40])
     with pytest.raises(ValueError, match=r"chapter3-lqr\.ref\.xz"):
         reference.load(folder)
+
+
+def test_a_packed_document_does_not_depend_on_the_order_its_keys_were_made_in(tmp_path):
+    """A run fresh from a database and the same run read back from a file differ in key order only: they
+    pack to the same bytes (the export of chapter6-ddpg alone rewrote 17 other experiments' files, written
+    from a database in another order); a file of other bytes holding the same document is not rewritten."""
+    import lzma
+
+    fresh = _lqr_and_grid_doc(0.1)
+    flipped = {k: fresh[k] for k in reversed(list(fresh))}
+    flipped["runs"] = [{k: r[k] for k in reversed(list(r))} for r in fresh["runs"]]
+    assert list(flipped) != list(fresh) and reference.pack(flipped) == reference.pack(fresh)
+    folder = tmp_path / "quick"
+    reference.write(fresh, folder)
+    grid = folder / "chapter3-grid.ref.xz"
+    other_bytes = lzma.compress(lzma.decompress(grid.read_bytes()), preset=1)  # the same document
+    assert other_bytes != grid.read_bytes()
+    grid.write_bytes(other_bytes)
+    assert reference.write(flipped, folder) == [] and grid.read_bytes() == other_bytes
+    moved = _lqr_and_grid_doc(0.1)
+    moved["runs"][1]["seed"] = 9  # the grid's run changed: its file is rewritten
+    assert reference.write(moved, folder) == [grid]
+    assert not reference._same_document(b"not xz", grid.read_bytes())

@@ -137,7 +137,11 @@ def _needed(catalog, results, profile: str, registered: dict, verdicts) -> dict[
         for v in exp.variant_names:
             lacking = [s for s in exp.resolve(v, profile)["seeds"] if s not in stored.get((exp.name, v), set())]
             if lacking:
-                add(exp.name, v, lacking, [c for c in open_claims if helped(c, exp.name, v)])
+                add(exp.name, v, lacking, [])
+                for c in (c for c in open_claims if helped(c, exp.name, v)):
+                    first = min((e.get("first_seed", 0) for e in registered.get(c, {}).values()), default=0)
+                    if mine := [s for s in lacking if s >= first]:  # a confirmation never reads its pilot's seeds
+                        add(exp.name, v, mine, [c])
     for cid, entries in registered.items():  # registered seeds beyond those stored
         for e, v, seeds in _registered_gap(open_claims.get(cid), entries, results, profile, stored):
             add(e, v, seeds, [cid])

@@ -379,9 +379,9 @@ def test_a_declared_run_helps_only_the_claims_that_read_its_variant(monkeypatch)
 
     readings = "chapter4-pendulum-output-readings"
 
-    class WithoutSActions(ReferenceResults):  # s2-s-actions not yet run, s2-trig stored
+    class WithoutSActions(ReferenceResults):  # s2-s-actions and the output peer not yet run, s2-trig stored
         def runs(self, experiment, profile):
-            runs = super().runs(experiment, profile)
+            runs = [] if experiment == "chapter4-pendulum-output-sb3" else super().runs(experiment, profile)
             return [r for r in runs if r.variant != "s2-s-actions"] if experiment == readings else runs
 
     monkeypatch.chdir(Path(__file__).resolve().parent.parent)
@@ -393,6 +393,9 @@ def test_a_declared_run_helps_only_the_claims_that_read_its_variant(monkeypatch)
     assert trig.status == UNDECIDED and trig.measurement is not None
     need = pl.budgets(list(tasks.values()))
     assert "4.13-s2-learns/s2-trig" not in need and "4.13-s2-learns/s2-s-actions" in need
+    peer = tasks[("chapter4-pendulum-output-sb3", "s2")]  # seeds 0-7; the confirmation reads 3-7 alone
+    assert peer.seeds == list(range(8))
+    assert peer.claim_hours["4.14-peer-balance"] == pytest.approx(peer.core_hours * 5 / 8)
     table = report.decide_section(need, "quick", verdicts)
     rows = {line.split(" | ")[0][2:]: line for line in table if line[:3] == "| 4"}
     assert " | all stored | " in rows["4.13-s2-learns/s2-trig"] and rows["4.13-s2-learns/s2-trig"].endswith(" seeds |")

@@ -235,3 +235,26 @@ def test_the_output_state_readings_change_the_state_not_the_reward():
     lorenz = envs.lookup("ncs-lorenz").entry.resolve({"state": "output", "output_encoding": "trig"})
     with pytest.raises(ValueError, match="pendulum"):
         envs.make({"name": "ncs-lorenz", "params": lorenz}, [0])
+
+
+def test_an_environment_pickled_before_the_output_readings_existed_resumes_as_it_was():
+    """A peer's checkpoint pickles its environment: one written before `output_encoding` existed has no
+    `trig_outputs` (raw then) and stopped chapter4-pendulum-output-sb3's resume with an AttributeError. It
+    now unpickles as the raw reading and steps on exactly as the environment it was taken from."""
+    import pickle
+
+    from ctlrl import envs
+
+    params = envs.lookup("ncs-pendulum").entry.resolve({"state": "output", "s": 2, "tau": 10})
+    env = envs.make({"name": "ncs-pendulum", "params": params}, [3])
+    env.reset()
+    for a in (0.5, -1.0, 2.0):
+        env.step(np.full((1, 1), a))
+    now = pickle.loads(pickle.dumps(env))
+    del env.trig_outputs  # as a checkpoint of the code before the field
+    old = pickle.loads(pickle.dumps(env))
+    assert old.trig_outputs is False
+    for a in (1.0, -0.3):
+        (o_now, r_now, *_), (o_old, r_old, *_) = now.step(np.full((1, 1), a)), old.step(np.full((1, 1), a))
+        np.testing.assert_array_equal(o_now, o_old)
+        np.testing.assert_array_equal(r_now, r_old)

@@ -88,6 +88,14 @@ class NCSEnv(BatchedEnv):
         self._x0 = Stream(self.seeds, "ch4-x0", "uniform", p.n_x)
         self._eps = Stream(self.seeds, "ch4-delay", "integers", 2, self.delays.low, self.delays.high)
 
+    # Attributes added after checkpoints were written, with the value each earlier checkpoint had: a peer's
+    # checkpoint pickles its environment (jobs/peer.py), and one from before `output_encoding` (raw then)
+    # stopped its resume with "no attribute 'trig_outputs'". Such a checkpoint now resumes as it was.
+    ADDED_SINCE_CHECKPOINTS = {"trig_outputs": False}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update({**self.ADDED_SINCE_CHECKPOINTS, **state})
+
     def streams(self) -> dict:
         return {"x0": self._x0, "delay": self._eps}
 

@@ -104,9 +104,17 @@ def _split(runs: list[RunSpec], parts: int) -> list[list[RunSpec]]:
     return [runs[i : i + size] for i in range(0, len(runs), size)]
 
 
-def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False, threads: int | None = None) -> Plan:
+def plan(
+    store: Store,
+    specs: list[RunSpec],
+    jobs: int = 1,
+    force: bool = False,
+    threads: int | None = None,
+    retry: bool = False,
+) -> Plan:
     """What to do with each of ``specs`` (one execution: every spec computes on the same device and
-    arithmetic, see RunSpec.execution)."""
+    arithmetic, see RunSpec.execution). ``retry``: a run that failed by an error (not by diverging, which
+    is a result) resumes from its last checkpoint, as an interrupted one does (from scratch where none)."""
     out = Plan()
     executions = {json.dumps(s.execution, sort_keys=True) for s in specs}
     if len(executions) > 1:
@@ -120,6 +128,8 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
         row = store.run(spec.id)
         out.seen[spec.id] = store.snapshot(row)
         status = None if row is None or force else row["status"]
+        if retry and status == "failed" and not _diverged(row):
+            status = "interrupted"  # the error fixed since: what it finished and checkpointed stands
         live = status == "running" and alive(row)
         if not force and status not in ("finished", "failed") and not live:
             twin = store.twin(spec)
@@ -147,9 +157,8 @@ def plan(store: Store, specs: list[RunSpec], jobs: int = 1, force: bool = False,
         if status == "finished":
             out.skipped.append((spec, "finished"))
         elif status == "failed":
-            out.skipped.append(
-                (spec, f"failed earlier ({(row['error'] or '').splitlines()[0][:80]}); --force reruns it")
-            )
+            again = "--force reruns it" + ("" if _diverged(row) else ", --retry resumes it from its last checkpoint")
+            out.skipped.append((spec, f"failed earlier ({(row['error'] or '').splitlines()[0][:80]}); {again}"))
         elif live:
             out.skipped.append(
                 (spec, f"running in another process (heartbeat {now() - row['heartbeat_at']:.0f} s ago)")
@@ -254,14 +263,16 @@ def seconds_per_step(store: Store, experiment: str, profile: str) -> float | Non
     return None
 
 
-def dry_run(store: Store, stages: list[list[RunSpec]], jobs: int = 1, force: bool = False) -> list[PlannedRun]:
+def dry_run(
+    store: Store, stages: list[list[RunSpec]], jobs: int = 1, force: bool = False, retry: bool = False
+) -> list[PlannedRun]:
     """What ``ctlrl run`` would do with ``stages`` (Catalog.select), run by run, with nothing run or written:
     each stage planned as the driver would plan it; a stage whose inputs an earlier stage of this command
     makes is shown as waiting for it."""
     out: list[PlannedRun] = []
     for n, specs in enumerate(stages, 1):
         try:
-            p = plan(store, specs, jobs=jobs, force=force)
+            p = plan(store, specs, jobs=jobs, force=force, retry=retry)
         except MissingInputs:
             out.extend(PlannedRun(s, f"after stage {n - 1}", "loads networks an earlier stage trains") for s in specs)
             continue
@@ -486,6 +497,7 @@ def run_stages(
     console: Console | None = None,
     show_progress: bool = True,
     executor=None,
+    retry: bool = False,
 ) -> Outcome:
     """``ctlrl run``: plan and execute each stage in turn (an experiment that loads another's networks runs
     in a later stage), saying on ``console`` what is skipped or copied and when the cores are crowded.
@@ -494,7 +506,7 @@ def run_stages(
     say = console.print if console is not None else (lambda *a, **k: None)
     outcome = Outcome()
     for specs in stages:
-        plan_ = plan(store, specs, jobs=jobs, force=force, threads=threads)
+        plan_ = plan(store, specs, jobs=jobs, force=force, threads=threads, retry=retry)
         for task in plan_.tasks if checkpoint_dir else []:
             task.checkpoint_dir = checkpoint_dir
         for spec, why in plan_.skipped:

@@ -20,6 +20,7 @@ from .threads import ThreadPolicy
 
 Send = Callable[[tuple], None]
 FAULT_ENV = "CTLRL_FAULT"  # test hook, after checkpoint N: 'exit@N' kills the process, 'interrupt@N' raises
+# KeyboardInterrupt, 'error@N' a RuntimeError (a code error: the run fails), 'pause@N' sleeps
 # Ctrl-C, 'pause@N' sleeps (for a test to kill the driver while the run is half done)
 
 
@@ -120,6 +121,8 @@ class RunContext:
             os._exit(86)
         if what == "interrupt":
             raise KeyboardInterrupt
+        if what == "error":
+            raise RuntimeError(f"{FAULT_ENV}: an error after checkpoint {n}")
         if what == "pause":
             import time
 

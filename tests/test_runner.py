@@ -76,6 +76,27 @@ def test_ctrl_c_marks_interrupted_and_the_same_command_resumes(cli, tmp_path, mo
 
 
 @pytest.mark.slow
+def test_a_run_failed_by_an_error_resumes_from_its_checkpoint_with_retry(cli, tmp_path, monkeypatch):
+    """A code error after a checkpoint fails the run; once fixed, `--retry` resumes it from that checkpoint
+    to the numbers of an uninterrupted run (before: only --force, from scratch). Without --retry a failed
+    run is not run again, and the message says both ways."""
+    expected = uninterrupted(tmp_path)
+    monkeypatch.setenv("CTLRL_FAULT", "error@2")
+    result = cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
+    assert result.exit_code == 1
+    assert {r["status"] for r in Store(cli.db).runs()} == {"failed"}
+    monkeypatch.delenv("CTLRL_FAULT")
+    again = cli("run", "chapter3-lqr", "--profile", "smoke", "-q")
+    assert "--retry resumes it from its last checkpoint" in " ".join(again.output.split())
+    assert {r["status"] for r in Store(cli.db).runs()} == {"failed"}
+    retried = runner.plan(Store(cli.db), smoke_runs(), retry=True)
+    assert sorted(retried.resumed.values()) == [200, 200]
+    result = cli("run", "chapter3-lqr", "--profile", "smoke", "-q", "--retry")
+    assert result.exit_code == 0, result.output
+    assert numbers(Store(cli.db)) == expected
+
+
+@pytest.mark.slow
 def test_diverging_run_is_stored_as_failed(cli, experiments, shipped):
     exp = shipped["experiments"]["chapter3-lqr"]
     exp["grid"] = {"xi1": [-50.0], "xi2": [5.5]}  # negative damping: the state overflows
@@ -87,6 +108,9 @@ def test_diverging_run_is_stored_as_failed(cli, experiments, shipped):
     assert row["status"] == "failed" and "Diverged" in row["error"]
     again = cli("run", "chapter3-lqr", "--profile", "smoke", "-q", "--variant", "nominal", experiments=path)
     assert "failed earlier" in again.output and "--force" in again.output
+    assert "--retry" not in again.output  # a divergence is a result: retrying would diverge again
+    nominal = [r for r in spec.load(path)["chapter3-lqr"].runs("smoke") if r.variant == "nominal"]
+    assert not runner.plan(Store(cli.db), nominal, retry=True).tasks
 
 
 def test_tasks_never_mix_experiments_or_variants(tmp_path, experiments, shipped):

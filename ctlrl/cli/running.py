@@ -55,6 +55,9 @@ def run(
         help="torch threads per task (default: the cores other processes leave free, re-checked as it runs)",
     ),
     force: bool = typer.Option(False, "--force", help="rerun finished and failed runs from scratch"),
+    retry: bool = typer.Option(
+        False, "--retry", help="resume runs that failed by an error (not diverged ones) from their last checkpoint"
+    ),
     with_deps: bool = typer.Option(
         True, "--with-deps/--no-deps", help="also run the runs whose trained networks these load"
     ),
@@ -93,12 +96,12 @@ def run(
         cat = cat.overridden(names, settings)
     stages = cat.select(names, profile, seed_list, variant, with_deps, execution)
     if dry_run:
-        return print_plan(stages, jobs, force)
+        return print_plan(stages, jobs, force, retry)
     store = open_store()
     signal.signal(signal.SIGTERM, terminate)  # kill / a scheduler's stop: the same clean path as Ctrl-C
     try:
         checkpoints = str(artifacts.resolve()) if artifacts else None
-        outcome = runner.run_stages(store, stages, jobs, force, threads, checkpoints, err, not quiet, pool)
+        outcome = runner.run_stages(store, stages, jobs, force, threads, checkpoints, err, not quiet, pool, retry)
     except KeyboardInterrupt:
         err.print("[yellow]interrupted: finished results are stored; rerun the same command to resume[/]")
         raise typer.Exit(130) from None
@@ -134,12 +137,12 @@ def _render_outcome(store: Store, outcome) -> None:
         raise typer.Exit(1)
 
 
-def print_plan(stages, jobs: int, force: bool) -> None:
+def print_plan(stages, jobs: int, force: bool, retry: bool = False) -> None:
     """``ctlrl run --dry-run``: the plan against the database (an empty one if there is none), nothing written."""
     path = state.db or default_db_path()
     with tempfile.TemporaryDirectory() as tmp:
         store = Store(path, create=False) if path.exists() else Store(Path(tmp) / "empty.db")
-        rows = runner.dry_run(store, stages, jobs=jobs, force=force)
+        rows = runner.dry_run(store, stages, jobs=jobs, force=force, retry=retry)
         store.close()
     table = Table(title=f"ctlrl run --dry-run: {len(rows)} runs against {path}{'' if path.exists() else ' (none yet)'}")
     for col in ("experiment / variant", "seed", "action", "detail", "task (seed batch)", "estimate"):
